@@ -1,0 +1,1 @@
+//! cablebot's geometry layer: pure functions from coil positions and cable lengths to points, and back.
