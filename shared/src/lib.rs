@@ -1,1 +1,34 @@
 //! cablebot's geometry layer: pure functions from coil positions and cable lengths to points, and back.
+//!
+//! Frame: metres, z up, floor at z = 0; coils (cable exit points) are named A, B, C, … counter-clockwise
+//! seen from above. No I/O, no async: the same code runs in the server and, compiled to WASM, in the
+//! browser. Every fallible function returns a [`GeometryError`] (or a workspace [`Refusal`]) that names
+//! the quantity and the reason.
+
+pub mod design;
+pub mod error;
+pub mod fk;
+pub mod ik;
+pub mod layouts;
+pub mod linalg;
+pub mod per_cable;
+pub mod point;
+pub mod slack;
+pub mod small_lp;
+pub mod spheres;
+pub mod statics;
+pub mod suspended;
+pub mod winch;
+pub mod workspace;
+
+pub use design::RobotDesign;
+pub use error::GeometryError;
+pub use fk::{forward_kinematics, ForwardSolution, ForwardSolver};
+pub use ik::{cable_length, cable_lengths, motor_orders, motor_steps};
+pub use per_cable::PerCable;
+pub use point::{coil_name, vec3, Vec3, MAX_COILS, MIN_COILS};
+pub use slack::{lowest_point_in_balls, SlackAwareSolution};
+pub use statics::{statics, StaticsConfig, StaticsReport, TensionInterval};
+pub use suspended::{SuspendedConfig, SuspendedDesign};
+pub use winch::{Direction, WinchModel};
+pub use workspace::{check_target, Accepted, Refusal, WorkspaceLimits};

@@ -1,0 +1,209 @@
+//! Forward kinematics: from N cable lengths to the platform point.
+//!
+//! A closed-form seed from three spheres (the root with the smaller world z: the platform hangs below the
+//! coils), then Gauss–Newton with Levenberg–Marquardt damping on all N cables. The closed form works in the
+//! plane of three coils, so it stays exact when all coils are at one height (the usual case), where the
+//! linear "difference of spheres" system is rank-deficient and cannot give z.
+
+use nalgebra::{Matrix3, Vector3};
+use serde::{Deserialize, Serialize};
+
+use crate::error::GeometryError;
+use crate::linalg::sym3_eigenvalues;
+use crate::per_cable::PerCable;
+use crate::point::{check_coils, coil_name, Vec3, COORD_LIMIT_M};
+use crate::spheres::ThreeSphereFrame;
+
+/// Most Gauss–Newton / Levenberg–Marquardt iterations before giving up.
+pub const MAX_ITERATIONS: u32 = 50;
+
+/// The answer of forward kinematics.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ForwardSolution {
+    /// Least-squares platform point p minimising Σ(|p − aᵢ| − lᵢ)².
+    pub position: Vec3,
+    /// Residual |r| = √Σ(|p − aᵢ| − lᵢ)² in millimetres: 0 when the lengths agree. With 4 cables it is
+    /// one "inconsistency" number; it flags a slack, slipped or mis-zeroed cable but cannot say which.
+    pub residual_mm: f64,
+    /// Per-cable residuals rᵢ = |p − aᵢ| − lᵢ in millimetres.
+    pub residuals_mm: PerCable<f64>,
+    /// Conditioning σ_min(J): 1 mm of length error moves the answer by up to about 1/σ_min mm.
+    pub sigma_min: f64,
+    /// Iterations used.
+    pub iterations: u32,
+    /// The three-sphere closed form found h² < 0: those three lengths cannot meet at a point.
+    pub seed_inconsistent: bool,
+}
+
+impl ForwardSolution {
+    /// First-order bound on the position error for length errors of at most `length_error_m` on each of
+    /// the N cables: |δp| ≤ |δl|/σ_min ≤ √N·δl/σ_min.
+    pub fn position_error_bound_m(&self, length_error_m: f64) -> f64 {
+        (self.residuals_mm.len() as f64).sqrt() * length_error_m / self.sigma_min
+    }
+
+    /// Whether the lengths agree with each other within `tolerance_mm`.
+    pub fn lengths_agree(&self, tolerance_mm: f64) -> bool {
+        self.residual_mm <= tolerance_mm
+    }
+}
+
+/// A forward-kinematics solver for one coil layout (the seed frame is prepared once).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ForwardSolver {
+    coils: PerCable<Vec3>,
+    frame: ThreeSphereFrame,
+}
+
+/// Checks N lengths: the right count, finite, positive and not absurd.
+pub fn check_lengths(n: usize, lengths: &[f64]) -> Result<(), GeometryError> {
+    if lengths.len() != n {
+        return Err(GeometryError::WrongCount {
+            what: "cable lengths".into(),
+            expected: n,
+            got: lengths.len(),
+        });
+    }
+    for (i, &l) in lengths.iter().enumerate() {
+        if !l.is_finite() {
+            return Err(GeometryError::non_finite(format!("length {}", coil_name(i))));
+        }
+        if l <= 0.0 {
+            return Err(GeometryError::NonPositive {
+                field: format!("length {}", coil_name(i)).into(),
+                value: l,
+            });
+        }
+        if l > COORD_LIMIT_M {
+            return Err(GeometryError::OutOfRange {
+                field: format!("length {}", coil_name(i)).into(),
+                value: l,
+                min: 0.0,
+                max: COORD_LIMIT_M,
+            });
+        }
+    }
+    Ok(())
+}
+
+struct Normal {
+    jtj: Matrix3<f64>,
+    jtr: Vector3<f64>,
+    cost: f64,
+}
+
+impl ForwardSolver {
+    /// Prepares the solver: checks 3 ≤ N ≤ 8 finite coils, not all on one line, and picks the three coils
+    /// with the largest triangle for the closed-form seed.
+    pub fn new(coils: &[Vec3]) -> Result<Self, GeometryError> {
+        check_coils(coils)?;
+        let frame = ThreeSphereFrame::best(coils)?;
+        Ok(Self {
+            coils: PerCable::from_slice(coils)?,
+            frame,
+        })
+    }
+
+    /// The coils.
+    pub fn coils(&self) -> &[Vec3] {
+        &self.coils
+    }
+
+    fn normal_equations(&self, p: &Vec3, lengths: &[f64]) -> Normal {
+        let mut jtj = Matrix3::zeros();
+        let mut jtr = Vector3::zeros();
+        let mut cost = 0.0;
+        for (a, &l) in self.coils.iter().zip(lengths) {
+            let d = p - a;
+            let dist = d.norm();
+            let r = dist - l;
+            cost += r * r;
+            if dist > 0.0 {
+                let row = d / dist;
+                jtj += row * row.transpose();
+                jtr += row * r;
+            }
+        }
+        Normal { jtj, jtr, cost }
+    }
+
+    /// Forward kinematics: seed from the closed-form intersection of three spheres (lower root), then
+    /// Gauss–Newton / Levenberg–Marquardt on rᵢ(p) = |p − aᵢ| − lᵢ for all cables:
+    /// (JᵀJ + μI)·δ = −Jᵀr, J rows (p − aᵢ)ᵀ/|p − aᵢ|; σ_min = √λ_min(JᵀJ).
+    pub fn solve(&self, lengths: &[f64]) -> Result<ForwardSolution, GeometryError> {
+        check_lengths(self.coils.len(), lengths)?;
+        let [i, j, k] = self.frame.indices;
+        let roots = self.frame.intersect(lengths[i], lengths[j], lengths[k]);
+        let scale = lengths.iter().fold(1.0_f64, |s, &l| s.max(l));
+        let seed_inconsistent = roots.h_squared < -1e-12 * scale * scale;
+        let mut p = roots.lower;
+        let mut ne = self.normal_equations(&p, lengths);
+        let mut mu = 0.0_f64;
+        let mut iterations = 0;
+        let mut converged = false;
+        while iterations < MAX_ITERATIONS {
+            iterations += 1;
+            let damped = ne.jtj + Matrix3::identity() * mu;
+            let Some(chol) = damped.cholesky() else {
+                mu = (mu * 10.0).max(1e-9 * (1.0 + ne.jtj.trace()));
+                continue;
+            };
+            let delta = chol.solve(&(-ne.jtr));
+            let candidate = p + delta;
+            let next = self.normal_equations(&candidate, lengths);
+            if next.cost <= ne.cost * (1.0 + 1e-12) + 1e-30 {
+                p = candidate;
+                ne = next;
+                mu = if mu < 1e-12 { 0.0 } else { mu / 10.0 };
+                if delta.norm() <= 1e-13 * scale {
+                    converged = true;
+                    break;
+                }
+            } else {
+                if mu > 1e12 * (1.0 + ne.jtj.trace()) {
+                    converged = true; // no step improves the cost: p is a minimum to working precision
+                    break;
+                }
+                mu = (mu * 10.0).max(1e-9 * (1.0 + ne.jtj.trace()));
+            }
+        }
+        if !converged || !p.iter().all(|v| v.is_finite()) {
+            return Err(GeometryError::NotConverged {
+                what: "forward kinematics".into(),
+                iterations,
+            });
+        }
+        let sigma_min = sym3_eigenvalues(&ne.jtj)[0].max(0.0).sqrt();
+        let residuals_mm = PerCable::from_fn(self.coils.len(), |c| {
+            ((p - self.coils[c]).norm() - lengths[c]) * 1000.0
+        });
+        Ok(ForwardSolution {
+            position: p,
+            residual_mm: ne.cost.sqrt() * 1000.0,
+            residuals_mm,
+            sigma_min,
+            iterations,
+            seed_inconsistent,
+        })
+    }
+}
+
+/// σ_min(J) at point p: the smallest singular value of the length Jacobian, √λ_min(Σ uᵢuᵢᵀ) with
+/// uᵢ = (p − aᵢ)/|p − aᵢ|. Small near the coil plane: there the robot is weak and imprecise.
+pub fn sigma_min_at(coils: &[Vec3], p: &Vec3) -> f64 {
+    let mut jtj = Matrix3::zeros();
+    for a in coils {
+        let d = p - a;
+        let n = d.norm();
+        if n > 0.0 {
+            let u = d / n;
+            jtj += u * u.transpose();
+        }
+    }
+    sym3_eigenvalues(&jtj)[0].max(0.0).sqrt()
+}
+
+/// One-shot forward kinematics (prepares a [`ForwardSolver`] and solves once).
+pub fn forward_kinematics(coils: &[Vec3], lengths: &[f64]) -> Result<ForwardSolution, GeometryError> {
+    ForwardSolver::new(coils)?.solve(lengths)
+}

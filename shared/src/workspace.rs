@@ -1,0 +1,203 @@
+//! The workspace check: may the platform be sent to this target? Each refusal names the rule, the cable
+//! and the numbers.
+
+use std::borrow::Cow;
+
+use serde::{Deserialize, Serialize};
+use thiserror::Error;
+
+use crate::error::GeometryError;
+use crate::fk::sigma_min_at;
+use crate::per_cable::PerCable;
+use crate::point::{coil_name, finite_point, Vec3, TARGET};
+use crate::statics::{distribute, StaticsConfig, StaticsReport};
+use crate::winch::WinchModel;
+
+/// Where the platform may go, besides the winch ranges and tension bounds.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct WorkspaceLimits {
+    /// The platform must stay at least this far below every coil, metres (default 0.15). Near the coil
+    /// plane tensions explode and 1 mm of length error moves the platform by centimetres.
+    pub min_below_coils_m: f64,
+    /// Lowest allowed platform height (the floor), metres (default 0).
+    pub floor_z_m: f64,
+}
+
+impl Default for WorkspaceLimits {
+    fn default() -> Self {
+        Self {
+            min_below_coils_m: 0.15,
+            floor_z_m: 0.0,
+        }
+    }
+}
+
+/// Why a target was refused.
+#[derive(Debug, Clone, PartialEq, Error, Serialize, Deserialize)]
+#[non_exhaustive]
+pub enum Refusal {
+    /// The target is not made of finite numbers of sensible size.
+    #[error("the target is not valid: {reason}")]
+    InvalidTarget {
+        /// Which coordinate and why.
+        reason: Cow<'static, str>,
+    },
+    /// The target is below the floor.
+    #[error("the target is {z_m:.3} m high, below the floor at {floor_m:.3} m")]
+    BelowFloor {
+        /// Target height.
+        z_m: f64,
+        /// Floor height.
+        floor_m: f64,
+    },
+    /// The target is too close below (or above) a coil.
+    #[error(
+        "the target is only {below_m:.3} m below coil {cable}; keep at least {min_m:.3} m (near the \
+         coils the cables pull sideways, tensions explode and the robot is imprecise)"
+    )]
+    TooCloseToCoils {
+        /// The coil.
+        cable: char,
+        /// How far below that coil the target is (negative: above it).
+        below_m: f64,
+        /// The required distance.
+        min_m: f64,
+    },
+    /// A cable would have to be longer than its winch holds.
+    #[error("cable {cable} would need {needed_m:.2} m, the winch holds {max_m:.2} m")]
+    CableTooLong {
+        /// The cable.
+        cable: char,
+        /// Length needed.
+        needed_m: f64,
+        /// Longest length of that winch.
+        max_m: f64,
+    },
+    /// A cable would have to be shorter than its winch allows.
+    #[error("cable {cable} would need only {needed_m:.3} m, less than the winch's minimum {min_m:.3} m")]
+    CableTooShort {
+        /// The cable.
+        cable: char,
+        /// Length needed.
+        needed_m: f64,
+        /// Shortest length of that winch.
+        min_m: f64,
+    },
+    /// No equilibrium keeps every cable taut.
+    #[error(
+        "cable {cable} would go slack: at best it gets {best_n:.2} N and a taut cable needs {min_n:.2} N \
+         (is the target outside the area between the coils?)"
+    )]
+    Slack {
+        /// The cable that goes slack first.
+        cable: char,
+        /// Its tension in the best distribution (N).
+        best_n: f64,
+        /// The least tension for a taut cable (N).
+        min_n: f64,
+    },
+    /// Every equilibrium overloads a cable.
+    #[error("cable {cable} would need at least {needed_n:.2} N, more than the allowed {max_n:.2} N")]
+    TensionTooHigh {
+        /// The most loaded cable.
+        cable: char,
+        /// Its tension in the least-loaded distribution (N).
+        needed_n: f64,
+        /// Allowed maximum (N).
+        max_n: f64,
+    },
+}
+
+/// What an accepted target needs: lengths, the tensions, and the conditioning there.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Accepted {
+    /// Cable lengths lᵢ = |p − aᵢ| (m).
+    pub lengths_m: PerCable<f64>,
+    /// Statics at the target.
+    pub statics: StaticsReport,
+    /// σ_min(J) at the target: 1 mm of length error moves the platform up to ≈ 1/σ_min mm.
+    pub sigma_min: f64,
+}
+
+fn invalid(e: GeometryError) -> Refusal {
+    match e {
+        GeometryError::Refused(r) => r,
+        other => Refusal::InvalidTarget {
+            reason: other.to_string().into(),
+        },
+    }
+}
+
+/// Checks a target p in order: finite; z ≥ floor; a_z − p_z ≥ h_min for every coil; l_min ≤ |p − aᵢ| ≤ l_max
+/// for every winch; some equilibrium Σ tᵢuᵢ = m·g·e_z has every tᵢ ≥ t_min (taut) and every tᵢ ≤ t_max.
+/// Returns the first rule broken.
+pub fn check_target(
+    coils: &[Vec3],
+    winches: &[WinchModel],
+    statics: &StaticsConfig,
+    limits: &WorkspaceLimits,
+    p: &Vec3,
+) -> Result<Accepted, Refusal> {
+    finite_point(TARGET, p).map_err(invalid)?;
+    if p.z < limits.floor_z_m {
+        return Err(Refusal::BelowFloor {
+            z_m: p.z,
+            floor_m: limits.floor_z_m,
+        });
+    }
+    for (i, a) in coils.iter().enumerate() {
+        let below = a.z - p.z;
+        if below < limits.min_below_coils_m {
+            return Err(Refusal::TooCloseToCoils {
+                cable: coil_name(i),
+                below_m: below,
+                min_m: limits.min_below_coils_m,
+            });
+        }
+    }
+    let lengths = PerCable::from_fn(coils.len(), |i| (p - coils[i]).norm());
+    for (i, (l, w)) in lengths.iter().zip(winches).enumerate() {
+        if *l > w.max_length_m {
+            return Err(Refusal::CableTooLong {
+                cable: coil_name(i),
+                needed_m: *l,
+                max_m: w.max_length_m,
+            });
+        }
+        if *l < w.min_length_m {
+            return Err(Refusal::CableTooShort {
+                cable: coil_name(i),
+                needed_m: *l,
+                min_m: w.min_length_m,
+            });
+        }
+    }
+    let units = PerCable::from_fn(coils.len(), |i| (coils[i] - p) / lengths[i]);
+    let report = distribute(
+        &units,
+        statics.weight_n(),
+        statics.min_tension_n,
+        statics.max_tension_n,
+    )
+    .map_err(invalid)?;
+    if !report.can_be_taut {
+        return Err(Refusal::Slack {
+            cable: coil_name(report.slackest_cable),
+            best_n: report.best_min_tension_n,
+            min_n: statics.min_tension_n,
+        });
+    }
+    if !report.feasible {
+        return Err(Refusal::TensionTooHigh {
+            cable: coil_name(report.tightest_cable),
+            needed_n: report.least_max_tension_n,
+            max_n: statics.max_tension_n,
+        });
+    }
+    Ok(Accepted {
+        lengths_m: lengths,
+        statics: report,
+        sigma_min: sigma_min_at(coils, p),
+    })
+}
