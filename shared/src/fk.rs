@@ -207,3 +207,70 @@ pub fn sigma_min_at(coils: &[Vec3], p: &Vec3) -> f64 {
 pub fn forward_kinematics(coils: &[Vec3], lengths: &[f64]) -> Result<ForwardSolution, GeometryError> {
     ForwardSolver::new(coils)?.solve(lengths)
 }
+
+#[cfg(test)]
+mod tests {
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
+
+    use super::*;
+    use crate::ik::cable_lengths;
+    use crate::layouts::{square, tilted};
+    use crate::point::vec3;
+
+    #[test]
+    fn round_trip_on_coplanar_and_tilted_coils() {
+        for coils in [square(), tilted()] {
+            let solver = ForwardSolver::new(&coils).unwrap();
+            for p in [
+                vec3(1.5, 1.5, 1.0),
+                vec3(0.3, 2.6, 0.2),
+                vec3(2.9, 0.1, 1.7),
+            ] {
+                let l = cable_lengths(&coils, &p).unwrap();
+                let s = solver.solve(&l).unwrap();
+                assert!((s.position - p).norm() < 1e-12, "{p:?} → {:?}", s.position);
+                assert!(s.residual_mm < 1e-9);
+                assert!(!s.seed_inconsistent);
+                assert!(s.sigma_min > 0.0);
+            }
+        }
+    }
+
+    #[test]
+    fn inconsistent_lengths_show_in_the_residual() {
+        let coils = square();
+        let mut l = cable_lengths(&coils, &vec3(1.5, 1.5, 1.0)).unwrap();
+        l[3] += 0.010;
+        let s = forward_kinematics(&coils, &l).unwrap();
+        assert!(s.residual_mm > 1.0, "{}", s.residual_mm);
+        assert!(!s.lengths_agree(1.0));
+    }
+
+    #[test]
+    fn conditioning_is_worse_near_the_coil_plane() {
+        let coils = square();
+        let deep = sigma_min_at(&coils, &vec3(1.5, 1.5, 0.5));
+        let shallow = sigma_min_at(&coils, &vec3(1.5, 1.5, 1.9));
+        assert!(shallow < deep / 3.0, "{shallow} vs {deep}");
+        let s = forward_kinematics(&coils, &cable_lengths(&coils, &vec3(1.5, 1.5, 1.9)).unwrap())
+            .unwrap();
+        assert!((s.sigma_min - shallow).abs() < 1e-9);
+    }
+
+    #[test]
+    fn bad_lengths_are_named() {
+        let coils = square();
+        let e = forward_kinematics(&coils, &[1.0, 1.0, f64::NAN, 1.0]).unwrap_err();
+        assert_eq!(e.to_string(), "length C is not a finite number");
+        let e = forward_kinematics(&coils, &[1.0, 1.0, 1.0]).unwrap_err();
+        assert!(matches!(e, GeometryError::WrongCount { expected: 4, got: 3, .. }));
+        let e = forward_kinematics(&coils, &[1.0, -1.0, 1.0, 1.0]).unwrap_err();
+        assert!(matches!(e, GeometryError::NonPositive { .. }));
+        let line = [vec3(0.0, 0.0, 2.0), vec3(1.0, 0.0, 2.0), vec3(2.0, 0.0, 2.0)];
+        assert!(matches!(
+            ForwardSolver::new(&line),
+            Err(GeometryError::DegenerateLayout { .. })
+        ));
+    }
+}

@@ -132,3 +132,58 @@ pub fn lowest_point_in_balls(
         slack,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
+
+    use super::*;
+    use crate::ik::cable_lengths;
+    use crate::layouts::{square, tilted};
+    use crate::point::vec3;
+
+    #[test]
+    fn consistent_lengths_give_the_point_and_no_slack_cable() {
+        let p = vec3(1.2, 1.7, 0.8);
+        for coils in [square(), tilted()] {
+            let l = cable_lengths(&coils, &p).unwrap();
+            let s = lowest_point_in_balls(&coils, &l).unwrap();
+            assert!((s.position - p).norm() < 1e-9, "{:?}", s.position);
+            assert_eq!(s.slack_cables(), "");
+        }
+    }
+
+    #[test]
+    fn ten_mm_of_slack_on_d_is_found_and_named() {
+        // p inside triangle ABC: A, B, C alone hold it, D is 10 mm too long.
+        let coils = square();
+        let p = vec3(2.0, 1.0, 1.0);
+        let mut l = cable_lengths(&coils, &p).unwrap();
+        l[3] += 0.010;
+        let s = lowest_point_in_balls(&coils, &l).unwrap();
+        assert!((s.position - p).norm() < 1e-9, "{:?}", s.position);
+        assert_eq!(s.slack_cables(), "D");
+        assert!((s.spare_m[3] - 0.010).abs() < 1e-9);
+        assert!(s.tension_per_weight[0] > 0.0 && s.tension_per_weight[3] == 0.0);
+    }
+
+    #[test]
+    fn one_long_cable_pair_hangs_below_the_others() {
+        // Lengthen B and D a lot: the platform hangs on A and C, on the circle below the AC diagonal.
+        let coils = square();
+        let l = [2.5, 5.0, 2.5, 5.0];
+        let s = lowest_point_in_balls(&coils, &l).unwrap();
+        let mid = vec3(1.5, 1.5, 2.0);
+        let half = (18.0_f64).sqrt() / 2.0;
+        let depth = (6.25 - half * half).sqrt();
+        assert!((s.position - (mid - Vec3::z() * depth)).norm() < 1e-9, "{:?}", s.position);
+        assert_eq!(s.slack_cables(), "BD");
+    }
+
+    #[test]
+    fn lengths_that_cannot_meet_are_refused() {
+        let e = lowest_point_in_balls(&square(), &[0.5, 0.5, 0.5, 0.5]).unwrap_err();
+        assert!(matches!(e, GeometryError::NoCommonPoint { .. }));
+    }
+}

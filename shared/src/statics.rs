@@ -448,3 +448,125 @@ fn many(units: &[Vec3], w: Vector3<f64>, t_min: f64, t_max: f64) -> StaticsRepor
     }
     report
 }
+
+#[cfg(test)]
+mod tests {
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
+
+    use super::*;
+    use crate::layouts::{square, tilted};
+    use crate::point::vec3;
+
+    fn cfg() -> StaticsConfig {
+        StaticsConfig::default()
+    }
+
+    #[test]
+    fn centre_one_metre_down_shares_the_weight() {
+        // By symmetry every cable carries t = W·l/(4h) = 0.2·9.81·√5.5/(4·1) ≈ 1.150 N.
+        let r = statics(&square(), &vec3(1.5, 1.5, 1.0), &cfg()).unwrap();
+        let expected = 0.2 * 9.81 * 5.5_f64.sqrt() / 4.0;
+        for t in r.tensions_n.iter() {
+            assert!((t - expected).abs() < 1e-9, "{t}");
+        }
+        assert!((expected - 1.150).abs() < 1e-3);
+        assert!(r.feasible && r.can_be_taut);
+        assert!(r.equilibrium_residual_n < 1e-12);
+    }
+
+    #[test]
+    fn tensions_explode_near_the_coil_plane() {
+        // 0.1 m below the plane: W·l/(4·0.1) ≈ 10.4 N per cable, above the 10 N default bound.
+        let r = statics(&square(), &vec3(1.5, 1.5, 1.9), &cfg()).unwrap();
+        let expected = 0.2 * 9.81 * (4.5_f64 + 0.01).sqrt() / 0.4;
+        assert!((r.least_max_tension_n - expected).abs() < 1e-9);
+        assert!((expected - 10.4).abs() < 0.05);
+        assert!(r.can_be_taut && !r.feasible);
+    }
+
+    #[test]
+    fn max_min_distribution_off_centre() {
+        // geometry.md: at (0.5, 0.5, 1.0) the max-min distribution is 1.77 / 0.51 / 0.51 / 0.51 N.
+        let r = statics(&square(), &vec3(0.5, 0.5, 1.0), &cfg()).unwrap();
+        let t = r.tensions_n;
+        assert!((t[0] - 1.77).abs() < 0.005, "{t:?}");
+        for i in 1..4 {
+            assert!((t[i] - 0.51).abs() < 0.005, "{t:?}");
+        }
+        let iv = r.interval.unwrap();
+        assert!(!iv.is_empty());
+    }
+
+    #[test]
+    fn outside_the_footprint_a_cable_goes_slack() {
+        let r = statics(&square(), &vec3(3.4, 1.5, 1.0), &cfg()).unwrap();
+        assert!(!r.can_be_taut && !r.feasible);
+        assert!(r.best_min_tension_n < 0.17);
+        // The coils on the far side (A at x = 0 or D) are the ones that cannot pull.
+        assert!(r.slackest_cable == 0 || r.slackest_cable == 3, "{}", r.slackest_cable);
+    }
+
+    #[test]
+    fn the_general_method_agrees_with_the_interval_on_four_cables() {
+        for coils in [square(), tilted()] {
+            for p in [
+                vec3(1.5, 1.5, 1.0),
+                vec3(0.5, 0.5, 1.0),
+                vec3(2.7, 0.4, 0.3),
+                vec3(1.0, 2.0, 1.7),
+                vec3(3.4, 1.5, 1.0),
+            ] {
+                let u = unit_vectors(&coils, &p).unwrap();
+                let w = Vector3::new(0.0, 0.0, 1.962);
+                let a = four(&u, w, 0.17, 10.0);
+                let b = many(&u, w, 0.17, 10.0);
+                assert_eq!(a.can_be_taut, b.can_be_taut, "{p:?}");
+                assert_eq!(a.feasible, b.feasible, "{p:?}");
+                assert!((a.best_min_tension_n - b.best_min_tension_n).abs() < 1e-9);
+                if a.can_be_taut {
+                    assert!((a.least_max_tension_n - b.least_max_tension_n).abs() < 1e-9);
+                }
+                if a.feasible {
+                    let mina = a.tensions_n.iter().copied().fold(f64::INFINITY, f64::min);
+                    let minb = b.tensions_n.iter().copied().fold(f64::INFINITY, f64::min);
+                    assert!((mina - minb).abs() < 1e-9);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn three_and_eight_cables() {
+        let tri = [vec3(0.0, 0.0, 2.0), vec3(3.0, 0.0, 2.0), vec3(1.5, 2.6, 2.0)];
+        let r = statics(&tri, &vec3(1.5, 0.87, 1.0), &cfg()).unwrap();
+        assert!(r.feasible && r.equilibrium_residual_n < 1e-12);
+        let oct: Vec<Vec3> = (0..8)
+            .map(|k| {
+                let a = k as f64 * std::f64::consts::TAU / 8.0;
+                vec3(1.5 + 1.5 * a.cos(), 1.5 + 1.5 * a.sin(), 2.0)
+            })
+            .collect();
+        let r = statics(&oct, &vec3(1.6, 1.4, 1.0), &cfg()).unwrap();
+        assert!(r.feasible);
+        assert!(r.equilibrium_residual_n < 1e-9);
+        for t in r.tensions_n.iter() {
+            assert!(*t >= 0.17 - 1e-9 && *t <= 10.0 + 1e-9);
+        }
+    }
+
+    #[test]
+    fn bad_input_is_named() {
+        let e = statics(&square(), &vec3(0.0, f64::INFINITY, 1.0), &cfg()).unwrap_err();
+        assert_eq!(e, GeometryError::non_finite("target.y"));
+        let bad = StaticsConfig {
+            mass_kg: -1.0,
+            ..cfg()
+        };
+        assert!(matches!(
+            statics(&square(), &vec3(1.0, 1.0, 1.0), &bad),
+            Err(GeometryError::NonPositive { .. })
+        ));
+        assert!(statics(&square(), &vec3(0.0, 0.0, 2.0), &cfg()).is_err());
+    }
+}
