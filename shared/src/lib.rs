@@ -11,6 +11,7 @@ pub mod fk;
 pub mod ik;
 pub mod layouts;
 pub mod linalg;
+pub mod mds;
 pub mod per_cable;
 pub mod point;
 pub mod slack;
@@ -18,6 +19,7 @@ pub mod small_lp;
 pub mod spheres;
 pub mod statics;
 pub mod suspended;
+pub mod trilateration;
 pub mod winch;
 pub mod workspace;
 
@@ -32,3 +34,7 @@ pub use statics::{statics, StaticsConfig, StaticsReport, TensionInterval};
 pub use suspended::{SuspendedConfig, SuspendedDesign};
 pub use winch::{Direction, WinchModel};
 pub use workspace::{check_target, Accepted, Refusal, WorkspaceLimits};
+pub use trilateration::{
+    trilaterate, trilaterate_n, trilaterate_with_heights, PairResidual, TetraDistances,
+    Trilateration, TrilaterationOptions,
+};
