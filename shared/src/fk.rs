@@ -66,7 +66,10 @@ pub fn check_lengths(n: usize, lengths: &[f64]) -> Result<(), GeometryError> {
     }
     for (i, &l) in lengths.iter().enumerate() {
         if !l.is_finite() {
-            return Err(GeometryError::non_finite(format!("length {}", coil_name(i))));
+            return Err(GeometryError::non_finite(format!(
+                "length {}",
+                coil_name(i)
+            )));
         }
         if l <= 0.0 {
             return Err(GeometryError::NonPositive {
@@ -204,7 +207,10 @@ pub fn sigma_min_at(coils: &[Vec3], p: &Vec3) -> f64 {
 }
 
 /// One-shot forward kinematics (prepares a [`ForwardSolver`] and solves once).
-pub fn forward_kinematics(coils: &[Vec3], lengths: &[f64]) -> Result<ForwardSolution, GeometryError> {
+pub fn forward_kinematics(
+    coils: &[Vec3],
+    lengths: &[f64],
+) -> Result<ForwardSolution, GeometryError> {
     ForwardSolver::new(coils)?.solve(lengths)
 }
 
@@ -253,8 +259,11 @@ mod tests {
         let deep = sigma_min_at(&coils, &vec3(1.5, 1.5, 0.5));
         let shallow = sigma_min_at(&coils, &vec3(1.5, 1.5, 1.9));
         assert!(shallow < deep / 3.0, "{shallow} vs {deep}");
-        let s = forward_kinematics(&coils, &cable_lengths(&coils, &vec3(1.5, 1.5, 1.9)).unwrap())
-            .unwrap();
+        let s = forward_kinematics(
+            &coils,
+            &cable_lengths(&coils, &vec3(1.5, 1.5, 1.9)).unwrap(),
+        )
+        .unwrap();
         assert!((s.sigma_min - shallow).abs() < 1e-9);
     }
 
@@ -264,10 +273,21 @@ mod tests {
         let e = forward_kinematics(&coils, &[1.0, 1.0, f64::NAN, 1.0]).unwrap_err();
         assert_eq!(e.to_string(), "length C is not a finite number");
         let e = forward_kinematics(&coils, &[1.0, 1.0, 1.0]).unwrap_err();
-        assert!(matches!(e, GeometryError::WrongCount { expected: 4, got: 3, .. }));
+        assert!(matches!(
+            e,
+            GeometryError::WrongCount {
+                expected: 4,
+                got: 3,
+                ..
+            }
+        ));
         let e = forward_kinematics(&coils, &[1.0, -1.0, 1.0, 1.0]).unwrap_err();
         assert!(matches!(e, GeometryError::NonPositive { .. }));
-        let line = [vec3(0.0, 0.0, 2.0), vec3(1.0, 0.0, 2.0), vec3(2.0, 0.0, 2.0)];
+        let line = [
+            vec3(0.0, 0.0, 2.0),
+            vec3(1.0, 0.0, 2.0),
+            vec3(2.0, 0.0, 2.0),
+        ];
         assert!(matches!(
             ForwardSolver::new(&line),
             Err(GeometryError::DegenerateLayout { .. })

@@ -46,13 +46,19 @@ fn check_count(what: &'static str, expected: usize, got: usize) -> Result<(), Ge
 
 /// Exact (real-valued) motor positions for given lengths, one winch per cable:
 /// ρᵢ = (lᵢ − l₀)/(2πr)·N for constant radius (see [`WinchModel::length_to_steps`]).
-pub fn motor_steps(winches: &[WinchModel], lengths: &[f64]) -> Result<PerCable<f64>, GeometryError> {
+pub fn motor_steps(
+    winches: &[WinchModel],
+    lengths: &[f64],
+) -> Result<PerCable<f64>, GeometryError> {
     check_count("cable lengths", winches.len(), lengths.len())?;
     PerCable::try_from_fn(lengths.len(), |i| winches[i].length_to_steps(lengths[i]))
 }
 
 /// Motor orders (whole counts) for given lengths: ρᵢ = round((lᵢ − l₀)/(2πr)·N).
-pub fn motor_orders(winches: &[WinchModel], lengths: &[f64]) -> Result<PerCable<i64>, GeometryError> {
+pub fn motor_orders(
+    winches: &[WinchModel],
+    lengths: &[f64],
+) -> Result<PerCable<i64>, GeometryError> {
     check_count("cable lengths", winches.len(), lengths.len())?;
     PerCable::try_from_fn(lengths.len(), |i| winches[i].motor_order(lengths[i]))
 }
@@ -118,6 +124,13 @@ mod tests {
         let e = cable_lengths(&square(), &vec3(0.0, 1e300, 1.0)).unwrap_err();
         assert!(matches!(e, GeometryError::OutOfRange { .. }), "{e}");
         let e = motor_orders(&[WinchModel::default(); 3], &[1.0; 4]).unwrap_err();
-        assert!(matches!(e, GeometryError::WrongCount { expected: 3, got: 4, .. }));
+        assert!(matches!(
+            e,
+            GeometryError::WrongCount {
+                expected: 3,
+                got: 4,
+                ..
+            }
+        ));
     }
 }

@@ -177,7 +177,11 @@ mod tests {
         let mid = vec3(1.5, 1.5, 2.0);
         let half = (18.0_f64).sqrt() / 2.0;
         let depth = (6.25 - half * half).sqrt();
-        assert!((s.position - (mid - Vec3::z() * depth)).norm() < 1e-9, "{:?}", s.position);
+        assert!(
+            (s.position - (mid - Vec3::z() * depth)).norm() < 1e-9,
+            "{:?}",
+            s.position
+        );
         assert_eq!(s.slack_cables(), "BD");
     }
 

@@ -87,7 +87,9 @@ pub struct TensionInterval {
 impl TensionInterval {
     /// Tensions t = base + λ·direction.
     pub fn at(&self, lambda: f64) -> PerCable<f64> {
-        PerCable::from_fn(self.base_n.len(), |i| self.base_n[i] + lambda * self.direction[i])
+        PerCable::from_fn(self.base_n.len(), |i| {
+            self.base_n[i] + lambda * self.direction[i]
+        })
     }
 
     /// Whether the interval holds at least one λ.
@@ -504,7 +506,11 @@ mod tests {
         assert!(!r.can_be_taut && !r.feasible);
         assert!(r.best_min_tension_n < 0.17);
         // The coils on the far side (A at x = 0 or D) are the ones that cannot pull.
-        assert!(r.slackest_cable == 0 || r.slackest_cable == 3, "{}", r.slackest_cable);
+        assert!(
+            r.slackest_cable == 0 || r.slackest_cable == 3,
+            "{}",
+            r.slackest_cable
+        );
     }
 
     #[test]
@@ -538,7 +544,11 @@ mod tests {
 
     #[test]
     fn three_and_eight_cables() {
-        let tri = [vec3(0.0, 0.0, 2.0), vec3(3.0, 0.0, 2.0), vec3(1.5, 2.6, 2.0)];
+        let tri = [
+            vec3(0.0, 0.0, 2.0),
+            vec3(3.0, 0.0, 2.0),
+            vec3(1.5, 2.6, 2.0),
+        ];
         let r = statics(&tri, &vec3(1.5, 0.87, 1.0), &cfg()).unwrap();
         assert!(r.feasible && r.equilibrium_residual_n < 1e-12);
         let oct: Vec<Vec3> = (0..8)

@@ -264,7 +264,10 @@ pub fn trilaterate_with_heights(
     }
     for (i, h) in heights.iter().enumerate() {
         if !h.is_finite() {
-            return Err(GeometryError::non_finite(format!("height of coil {}", coil_name(i))));
+            return Err(GeometryError::non_finite(format!(
+                "height of coil {}",
+                coil_name(i)
+            )));
         }
         if h.abs() > COORD_LIMIT_M {
             return Err(GeometryError::OutOfRange {
@@ -458,7 +461,10 @@ mod tests {
         ));
         let pairs = TetraDistances::from_coils(&square()).to_pairs();
         let e = trilaterate_with_heights(&pairs, &[2.0, 2.0, 2.0, 6.0]).unwrap_err();
-        assert!(matches!(e, GeometryError::DistanceBelowHeightDifference { .. }), "{e}");
+        assert!(
+            matches!(e, GeometryError::DistanceBelowHeightDifference { .. }),
+            "{e}"
+        );
         assert!(trilaterate_with_heights(&pairs[..5], &[2.0; 4]).is_err());
     }
 

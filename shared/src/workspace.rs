@@ -75,7 +75,9 @@ pub enum Refusal {
         max_m: f64,
     },
     /// A cable would have to be shorter than its winch allows.
-    #[error("cable {cable} would need only {needed_m:.3} m, less than the winch's minimum {min_m:.3} m")]
+    #[error(
+        "cable {cable} would need only {needed_m:.3} m, less than the winch's minimum {min_m:.3} m"
+    )]
     CableTooShort {
         /// The cable.
         cable: char,
@@ -98,7 +100,9 @@ pub enum Refusal {
         min_n: f64,
     },
     /// Every equilibrium overloads a cable.
-    #[error("cable {cable} would need at least {needed_n:.2} N, more than the allowed {max_n:.2} N")]
+    #[error(
+        "cable {cable} would need at least {needed_n:.2} N, more than the allowed {max_n:.2} N"
+    )]
     TensionTooHigh {
         /// The most loaded cable.
         cable: char,
