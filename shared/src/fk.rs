@@ -154,6 +154,17 @@ impl ForwardSolver {
             let delta = chol.solve(&(-ne.jtr));
             let candidate = p + delta;
             let next = self.normal_equations(&candidate, lengths);
+            let tiny = delta.norm() <= 1e-10 * scale;
+            if tiny && (mu == 0.0 || next.cost > ne.cost) {
+                // A step of a tenth of a nanometre: converged (the cost can no longer tell; with
+                // consistent lengths convergence is quadratic, so the error left is far smaller).
+                if next.cost <= ne.cost {
+                    p = candidate;
+                    ne = next;
+                }
+                converged = true;
+                break;
+            }
             if next.cost <= ne.cost * (1.0 + 1e-12) + 1e-30 {
                 p = candidate;
                 ne = next;
