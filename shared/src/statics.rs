@@ -111,12 +111,14 @@ pub struct StaticsReport {
     pub feasible: bool,
     /// Some distribution has every tᵢ ≥ t_min (all cables taut), ignoring t_max.
     pub can_be_taut: bool,
-    /// The largest least tension over all equilibria, max_t minᵢ tᵢ (N).
-    pub best_min_tension_n: f64,
+    /// The largest least tension over all equilibria, max_t minᵢ tᵢ (N); `None` when no equilibrium
+    /// exists at all (e.g. the platform level with the coils).
+    pub best_min_tension_n: Option<f64>,
     /// The cable that has that least tension (the first to go slack).
     pub slackest_cable: usize,
-    /// The smallest largest tension over equilibria with all tᵢ ≥ t_min (N); +∞ if none.
-    pub least_max_tension_n: f64,
+    /// The smallest largest tension over equilibria with all tᵢ ≥ t_min (N); `None` if no such
+    /// equilibrium exists.
+    pub least_max_tension_n: Option<f64>,
     /// The cable that has that largest tension.
     pub tightest_cable: usize,
     /// For 4 cables: the exact feasible set.
@@ -205,9 +207,9 @@ fn degenerate(n: usize, weight_n: f64) -> StaticsReport {
         tensions_n: PerCable::filled(n),
         feasible: false,
         can_be_taut: false,
-        best_min_tension_n: f64::NEG_INFINITY,
+        best_min_tension_n: None,
         slackest_cable: 0,
-        least_max_tension_n: f64::INFINITY,
+        least_max_tension_n: None,
         tightest_cable: 0,
         interval: None,
         equilibrium_residual_n: weight_n,
@@ -226,9 +228,9 @@ fn three(units: &[Vec3], w: Vector3<f64>, t_min: f64, t_max: f64) -> StaticsRepo
         tensions_n: t,
         feasible: t[lo] >= t_min && t[hi] <= t_max,
         can_be_taut: t[lo] >= t_min,
-        best_min_tension_n: t[lo],
+        best_min_tension_n: Some(t[lo]),
         slackest_cable: lo,
-        least_max_tension_n: if t[lo] >= t_min { t[hi] } else { f64::INFINITY },
+        least_max_tension_n: (t[lo] >= t_min).then_some(t[hi]),
         tightest_cable: hi,
         interval: None,
         equilibrium_residual_n: 0.0,
@@ -317,7 +319,7 @@ fn four(units: &[Vec3], w: Vector3<f64>, t_min: f64, t_max: f64) -> StaticsRepor
         let (x, v) = max_min(&neg_base, &neg_dir, l_lo, l_hi);
         (x, -v)
     } else {
-        (lam_slack, f64::INFINITY)
+        (lam_slack, f64::NAN)
     };
     let tightest_cable = argmax(&at(lam_tight));
     let (b_lo, b_hi) = interval(&base, &dir, t_min, t_max);
@@ -334,9 +336,9 @@ fn four(units: &[Vec3], w: Vector3<f64>, t_min: f64, t_max: f64) -> StaticsRepor
         tensions_n: at(chosen),
         feasible,
         can_be_taut,
-        best_min_tension_n: best_min,
+        best_min_tension_n: Some(best_min),
         slackest_cable,
-        least_max_tension_n: least_max,
+        least_max_tension_n: can_be_taut.then_some(least_max),
         tightest_cable,
         interval: Some(TensionInterval {
             base_n: PerCable::from_fn(4, |i| base[i]),
@@ -415,9 +417,9 @@ fn many(units: &[Vec3], w: Vector3<f64>, t_min: f64, t_max: f64) -> StaticsRepor
         tensions_n: t1,
         feasible: false,
         can_be_taut,
-        best_min_tension_n: best_min,
+        best_min_tension_n: Some(best_min),
         slackest_cable,
-        least_max_tension_n: f64::INFINITY,
+        least_max_tension_n: None,
         tightest_cable: argmax(&t1),
         interval: None,
         equilibrium_residual_n: 0.0,
@@ -436,8 +438,9 @@ fn many(units: &[Vec3], w: Vector3<f64>, t_min: f64, t_max: f64) -> StaticsRepor
     };
     let t3 = tensions(&x3);
     report.tightest_cable = argmax(&t3);
-    report.least_max_tension_n = t3[report.tightest_cable];
-    report.feasible = report.least_max_tension_n <= t_max;
+    let least_max = t3[report.tightest_cable];
+    report.least_max_tension_n = Some(least_max);
+    report.feasible = least_max <= t_max;
     if !report.feasible {
         report.tensions_n = t3;
     } else if t1[argmax(&t1)] > t_max {
@@ -482,7 +485,7 @@ mod tests {
         // 0.1 m below the plane: W·l/(4·0.1) ≈ 10.4 N per cable, above the 10 N default bound.
         let r = statics(&square(), &vec3(1.5, 1.5, 1.9), &cfg()).unwrap();
         let expected = 0.2 * 9.81 * (4.5_f64 + 0.01).sqrt() / 0.4;
-        assert!((r.least_max_tension_n - expected).abs() < 1e-9);
+        assert!((r.least_max_tension_n.unwrap() - expected).abs() < 1e-9);
         assert!((expected - 10.4).abs() < 0.05);
         assert!(r.can_be_taut && !r.feasible);
     }
@@ -504,7 +507,7 @@ mod tests {
     fn outside_the_footprint_a_cable_goes_slack() {
         let r = statics(&square(), &vec3(3.4, 1.5, 1.0), &cfg()).unwrap();
         assert!(!r.can_be_taut && !r.feasible);
-        assert!(r.best_min_tension_n < 0.17);
+        assert!(r.best_min_tension_n.unwrap() < 0.17);
         // The coils on the far side (A at x = 0 or D) are the ones that cannot pull.
         assert!(
             r.slackest_cable == 0 || r.slackest_cable == 3,
@@ -529,9 +532,14 @@ mod tests {
                 let b = many(&u, w, 0.17, 10.0);
                 assert_eq!(a.can_be_taut, b.can_be_taut, "{p:?}");
                 assert_eq!(a.feasible, b.feasible, "{p:?}");
-                assert!((a.best_min_tension_n - b.best_min_tension_n).abs() < 1e-9);
+                assert!(
+                    (a.best_min_tension_n.unwrap() - b.best_min_tension_n.unwrap()).abs() < 1e-9
+                );
                 if a.can_be_taut {
-                    assert!((a.least_max_tension_n - b.least_max_tension_n).abs() < 1e-9);
+                    assert!(
+                        (a.least_max_tension_n.unwrap() - b.least_max_tension_n.unwrap()).abs()
+                            < 1e-9
+                    );
                 }
                 if a.feasible {
                     let mina = a.tensions_n.iter().copied().fold(f64::INFINITY, f64::min);

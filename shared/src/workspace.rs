@@ -94,7 +94,7 @@ pub enum Refusal {
     Slack {
         /// The cable that goes slack first.
         cable: char,
-        /// Its tension in the best distribution (N).
+        /// Its tension in the best distribution (N); 0 when no equilibrium exists at all.
         best_n: f64,
         /// The least tension for a taut cable (N).
         min_n: f64,
@@ -188,14 +188,14 @@ pub fn check_target(
     if !report.can_be_taut {
         return Err(Refusal::Slack {
             cable: coil_name(report.slackest_cable),
-            best_n: report.best_min_tension_n,
+            best_n: report.best_min_tension_n.unwrap_or(0.0),
             min_n: statics.min_tension_n,
         });
     }
     if !report.feasible {
         return Err(Refusal::TensionTooHigh {
             cable: coil_name(report.tightest_cable),
-            needed_n: report.least_max_tension_n,
+            needed_n: report.least_max_tension_n.unwrap_or(f64::MAX),
             max_n: statics.max_tension_n,
         });
     }

@@ -140,8 +140,8 @@ proptest! {
         // Coplanar coils: all taut ⇔ the vertical projection lies inside the footprint (away from edges).
         if coils == square() {
             let margin = p.x.min(p.y).min(3.0 - p.x).min(3.0 - p.y);
-            if margin > 0.01 { prop_assert!(r.best_min_tension_n > 0.0); }
-            if margin < -0.01 { prop_assert!(r.best_min_tension_n < 0.0); }
+            if margin > 0.01 { prop_assert!(r.best_min_tension_n.unwrap() > 0.0); }
+            if margin < -0.01 { prop_assert!(r.best_min_tension_n.unwrap() < 0.0); }
         }
     }
 
