@@ -1,6 +1,8 @@
 //! The agreement suite: runs natively and as WASM (wasm-bindgen-test in Node), and compares a fingerprint
 //! of IK, motor orders, FK, slack-aware FK, statics, trilateration and planning against the same golden
 //! figures, so server and browser are known to compute the same answers.
+// Test code: helpers outside #[test] functions may unwrap too (clippy.toml only covers tests).
+#![allow(clippy::unwrap_used)]
 
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test as test;

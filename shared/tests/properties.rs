@@ -1,6 +1,8 @@
 //! Property tests on the two reference layouts (SQUARE, coplanar at 2 m; TILTED, 1.90/2.05/2.20/1.95 m).
 //! Native only: proptest does not build for wasm32 (the agreement suite runs there).
 #![cfg(not(target_arch = "wasm32"))]
+// Test code: helpers outside #[test] functions may unwrap too (clippy.toml only covers tests).
+#![allow(clippy::unwrap_used)]
 
 use cablebot_shared::fk::sigma_min_at;
 use cablebot_shared::layouts::{square, tilted};
