@@ -221,6 +221,8 @@ static int64_t round_i64(double x) { return (int64_t)(x < 0 ? x - 0.5 : x + 0.5)
 
 static double dsqrt(double x) { return __builtin_sqrt(x); }
 
+static double dist_sign(double x) { return x < 0 ? -1.0 : 1.0; }
+
 static PhidgetReturnCode fail(PhidgetReturnCode code, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 
 /* Record the calling thread's last error (Phidget_getLastError) and return it. */
@@ -395,11 +397,17 @@ static void step_axis(struct cbd_channel *ch, double dt) {
     } else {
         if (stepping) {
             double vmax = dabs(ch->velocity_limit);
-            double vbrake;
+            double sgn = dist_sign((double)ch->target - d->count);
+            double far = dabs((double)ch->target - d->count);
+            double toward = v * sgn; /* speed toward the target */
+            /* Fastest end-of-step speed from which braking at `a` still stops on the target, counting the
+             * distance covered during this step: vb^2 = 2a(far - (toward + vb) dt / 2). */
+            double disc = a * a * dt * dt + 8.0 * a * far - 4.0 * a * toward * dt;
+            double vbrake = disc > 0 ? 0.5 * (dsqrt(disc) - a * dt) : 0;
             dist = (double)ch->target - d->count;
-            vbrake = dsqrt(2.0 * a * dabs(dist)); /* fastest speed that can still stop on the target */
-            vdes = vmax < vbrake ? vmax : vbrake;
-            vdes = dist < 0 ? -vdes : vdes;
+            if (vbrake < 0)
+                vbrake = 0;
+            vdes = sgn * (vmax < vbrake ? vmax : vbrake);
         } else {
             vdes = ch->velocity_limit;
         }
@@ -411,8 +419,12 @@ static void step_axis(struct cbd_channel *ch, double dt) {
         vnew = v + dv;
         step = 0.5 * (v + vnew) * dt;
         if (stepping && dist != 0 && dabs(vnew) <= 4.0 * a * dt &&
-            ((dist > 0 && step >= dist) || (dist < 0 && step <= dist))) {
-            step = dist; /* arrived: land exactly on the target count */
+            (dabs(dist - step) < 0.5 || (dist > 0 && step >= dist) || (dist < 0 && step <= dist))) {
+            /* arrived: the board lands exactly on its target count */
+            d->phys += dist;
+            d->count = (double)ch->target;
+            d->vel = 0;
+            step = 0;
             vnew = 0;
         }
         d->count += step;
