@@ -87,7 +87,11 @@ pub struct Address {
 impl Address {
     /// Board `serial` on `hub_port`, channel 0.
     pub const fn new(serial: i32, hub_port: i32) -> Self {
-        Address { serial, hub_port, channel: 0 }
+        Address {
+            serial,
+            hub_port,
+            channel: 0,
+        }
     }
 }
 

@@ -17,7 +17,7 @@ fn positions(s: &mut Stepper) -> mpsc::Receiver<f64> {
     s.set_on_position_change_handler(move |_, p| {
         let _ = tx.send(p);
     })
-    .unwrap();
+    .expect("position handler");
     rx
 }
 
@@ -58,7 +58,10 @@ fn step_move_follows_the_trapezoid_and_reports_arrival() {
     assert!(vmax >= 9990.0, "never reached cruise: {vmax}");
     assert!(v.iter().all(|&x| x >= 0.0), "no overshoot or reversal");
     for w in v.windows(2) {
-        assert!((w[1] - w[0]).abs() / 0.01 <= 20000.0 * 1.05, "acceleration exceeded: {w:?}");
+        assert!(
+            (w[1] - w[0]).abs() / 0.01 <= 20000.0 * 1.05,
+            "acceleration exceeded: {w:?}"
+        );
     }
     // Still accelerating 0.25 s in, cruising in the middle, braking near the end.
     assert!((v[24] - 5000.0).abs() < 300.0, "{}", v[24]);
@@ -66,8 +69,15 @@ fn step_move_follows_the_trapezoid_and_reports_arrival() {
     assert!(v[v.len() - 10] < 2500.0);
 
     let events: Vec<f64> = pos_rx.try_iter().collect();
-    assert!(events.windows(2).all(|w| w[1] > w[0]), "one event per change, increasing");
-    assert_eq!(events.last().copied(), Some(32000.0), "final position reported before Stopped");
+    assert!(
+        events.windows(2).all(|w| w[1] > w[0]),
+        "one event per change, increasing"
+    );
+    assert_eq!(
+        events.last().copied(),
+        Some(32000.0),
+        "final position reported before Stopped"
+    );
     // One event per 100 ms data interval plus the final report.
     assert!((36..=39).contains(&events.len()), "{} position events", events.len());
     assert_eq!(s.position().unwrap(), 32000.0);
@@ -87,7 +97,9 @@ fn the_simulation_thread_runs_on_its_own_at_the_time_scale() {
     s.set_engaged(true).unwrap();
     let t0 = double::sim_time();
     s.set_target_position(32000.0).unwrap();
-    stop_rx.recv_timeout(WAIT).expect("Stopped fired from the simulation thread");
+    stop_rx
+        .recv_timeout(WAIT)
+        .expect("Stopped fired from the simulation thread");
     let took = (double::sim_time() - t0).as_secs_f64();
     assert!((3.6..4.2).contains(&took), "simulated {took} s");
     assert_eq!(double::true_position(addr).unwrap(), 32000.0);
@@ -114,7 +126,11 @@ fn zeroing_with_add_position_offset_keeps_the_board_count() {
     run_for(Duration::from_secs(3), Duration::from_millis(50));
     stop_rx.try_recv().expect("arrived");
     assert_eq!(s.position().unwrap(), -1000.0);
-    assert_eq!(double::true_position(addr).unwrap(), 4000.0, "the board still counts from its own zero");
+    assert_eq!(
+        double::true_position(addr).unwrap(),
+        4000.0,
+        "the board still counts from its own zero"
+    );
 }
 
 #[test]
@@ -130,9 +146,17 @@ fn run_mode_turns_both_ways_and_stops_on_zero_velocity() {
     s.set_engaged(true).unwrap();
     s.set_velocity_limit(5000.0).unwrap();
     assert!(s.is_moving().unwrap());
-    assert_eq!(s.target_position().unwrap(), 1e15, "RUN is a move to the end of the range");
+    assert_eq!(
+        s.target_position().unwrap(),
+        1e15,
+        "RUN is a move to the end of the range"
+    );
     run_for(Duration::from_secs(1), Duration::from_millis(50));
-    assert_eq!(velocity(&s).unwrap(), 5000.0, "reached 5000 counts/s after 0.5 s at 10000 counts/s²");
+    assert_eq!(
+        velocity(&s).unwrap(),
+        5000.0,
+        "reached 5000 counts/s after 0.5 s at 10000 counts/s²"
+    );
     let forward = double::true_position(addr).unwrap();
     // 0.5 s ramp (1250 counts) + 0.5 s at speed (2500 counts).
     assert!((forward - 3750.0).abs() < 10.0, "{forward}");
@@ -173,7 +197,11 @@ fn rescale_turns_counts_into_metres_of_cable() {
     s.set_target_position(0.5).unwrap();
     run_for(Duration::from_secs(5), Duration::from_millis(50));
     stop_rx.try_recv().expect("arrived");
-    assert_eq!(double::true_position(addr).unwrap(), 16000.0, "sent round(0.5 / rescale)");
+    assert_eq!(
+        double::true_position(addr).unwrap(),
+        16000.0,
+        "sent round(0.5 / rescale)"
+    );
     assert!((s.position().unwrap() - 0.5).abs() < 1e-12);
 
     // A negative factor reverses the direction; offsets are in the scaled unit.
@@ -203,7 +231,11 @@ fn disengaging_mid_move_stops_at_once() {
     stop_rx.try_recv().expect("Stopped");
     let here = double::true_position(addr).unwrap();
     run_for(Duration::from_secs(1), Duration::from_millis(50));
-    assert_eq!(double::true_position(addr).unwrap(), here, "a disengaged motor does not move");
+    assert_eq!(
+        double::true_position(addr).unwrap(),
+        here,
+        "a disengaged motor does not move"
+    );
     assert!(here > 0.0 && here < 50000.0);
     assert!(!s.is_moving().unwrap());
 }
@@ -216,6 +248,10 @@ fn slip_moves_the_shaft_but_not_the_count() {
     let s = open_on(addr, BoardKind::Stc1005);
     double::slip(addr, -250.0).unwrap();
     run_for(Duration::from_millis(500), Duration::from_millis(50));
-    assert_eq!(s.position().unwrap(), 0.0, "open loop: the controller cannot see a missed step");
+    assert_eq!(
+        s.position().unwrap(),
+        0.0,
+        "open loop: the controller cannot see a missed step"
+    );
     assert_eq!(double::true_position(addr).unwrap(), -250.0);
 }

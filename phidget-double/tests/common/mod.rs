@@ -37,7 +37,8 @@ pub fn stepper_for(addr: double::Address) -> Stepper {
 pub fn open_on(addr: double::Address, kind: double::BoardKind) -> Stepper {
     double::plug(addr, kind).expect("plug");
     let mut s = stepper_for(addr);
-    s.open_wait(Duration::from_secs(5)).expect("open_wait on a plugged board");
+    s.open_wait(Duration::from_secs(5))
+        .expect("open_wait on a plugged board");
     s
 }
 
