@@ -490,6 +490,15 @@ static void *sim_main(void *arg) {
     return NULL;
 }
 
+/* Still a live handle? (a handler may have deleted its own channel) */
+static int listed(const struct cbd_channel *ch) {
+    const struct cbd_channel *c;
+    for (c = all_channels; c; c = c->next_all)
+        if (c == ch)
+            return 1;
+    return 0;
+}
+
 static void *dispatch_main(void *arg) {
     (void)arg;
     pthread_mutex_lock(&lock);
@@ -512,7 +521,7 @@ static void *dispatch_main(void *arg) {
             if (f)
                 f(ch, ctx);
             pthread_mutex_lock(&lock);
-            if (ch->attached && ch->attach_gen == ev->gen)
+            if (listed(ch) && ch->attached && ch->attach_gen == ev->gen)
                 ch->attach_done = 1;
             break;
         }
