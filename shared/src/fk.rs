@@ -89,10 +89,75 @@ pub fn check_lengths(n: usize, lengths: &[f64]) -> Result<(), GeometryError> {
     Ok(())
 }
 
+/// Normal equations of the length residuals at one point, accumulated by hand (symmetric 3×3).
 struct Normal {
-    jtj: Matrix3<f64>,
-    jtr: Vector3<f64>,
+    /// JᵀJ upper triangle: xx, xy, xz, yy, yz, zz.
+    jtj: [f64; 6],
+    jtr: [f64; 3],
     cost: f64,
+    /// Longest length (m), for rounding estimates.
+    scale: f64,
+    /// Number of cables, as f64.
+    count: f64,
+}
+
+impl Normal {
+    fn matrix(&self) -> Matrix3<f64> {
+        let [xx, xy, xz, yy, yz, zz] = self.jtj;
+        Matrix3::new(xx, xy, xz, xy, yy, yz, xz, yz, zz)
+    }
+
+    /// Solves (JᵀJ + μI)·δ = −Jᵀr by a hand-written 3×3 Cholesky factorisation; `None` if not positive
+    /// definite.
+    fn step(&self, mu: f64) -> Option<Vector3<f64>> {
+        let [xx, xy, xz, yy, yz, zz] = self.jtj;
+        let l11 = (xx + mu).sqrt();
+        if !(l11 > 0.0) {
+            return None;
+        }
+        let l21 = xy / l11;
+        let l31 = xz / l11;
+        let d22 = yy + mu - l21 * l21;
+        if !(d22 > 0.0) {
+            return None;
+        }
+        let l22 = d22.sqrt();
+        let l32 = (yz - l31 * l21) / l22;
+        let d33 = zz + mu - l31 * l31 - l32 * l32;
+        if !(d33 > 0.0) {
+            return None;
+        }
+        let l33 = d33.sqrt();
+        let [bx, by, bz] = self.jtr;
+        // L·y = −Jᵀr, then Lᵀ·δ = y.
+        let y1 = -bx / l11;
+        let y2 = (-by - l21 * y1) / l22;
+        let y3 = (-bz - l31 * y1 - l32 * y2) / l33;
+        let z = y3 / l33;
+        let y = (y2 - l32 * z) / l22;
+        let x = (y1 - l21 * y - l31 * z) / l11;
+        Some(Vector3::new(x, y, z))
+    }
+
+    /// δᵀ·JᵀJ·δ: the cost decrease a full Gauss–Newton step predicts.
+    fn predicted_decrease(&self, d: &Vector3<f64>) -> f64 {
+        let [xx, xy, xz, yy, yz, zz] = self.jtj;
+        xx * d.x * d.x
+            + yy * d.y * d.y
+            + zz * d.z * d.z
+            + 2.0 * (xy * d.x * d.y + xz * d.x * d.z + yz * d.y * d.z)
+    }
+
+    fn trace(&self) -> f64 {
+        self.jtj[0] + self.jtj[3] + self.jtj[5]
+    }
+}
+
+/// How much rounding blurs the cost: each residual carries ≈ ε·scale of error, so
+/// Σrᵢ² wobbles by ≈ 2·|r|·ε·scale·√N.
+fn noise_floor(ne: &Normal) -> f64 {
+    2.0 * ne.cost.sqrt() * f64::EPSILON * ne.scale * ne.count.sqrt()
+        + (f64::EPSILON * ne.scale).powi(2)
 }
 
 impl ForwardSolver {
@@ -113,21 +178,37 @@ impl ForwardSolver {
     }
 
     fn normal_equations(&self, p: &Vec3, lengths: &[f64]) -> Normal {
-        let mut jtj = Matrix3::zeros();
-        let mut jtr = Vector3::zeros();
+        let mut jtj = [0.0; 6];
+        let mut jtr = [0.0; 3];
         let mut cost = 0.0;
+        let mut scale = 0.0_f64;
         for (a, &l) in self.coils.iter().zip(lengths) {
-            let d = p - a;
-            let dist = d.norm();
+            scale = scale.max(l);
+            let (dx, dy, dz) = (p.x - a.x, p.y - a.y, p.z - a.z);
+            let dist = (dx * dx + dy * dy + dz * dz).sqrt();
             let r = dist - l;
             cost += r * r;
             if dist > 0.0 {
-                let row = d / dist;
-                jtj += row * row.transpose();
-                jtr += row * r;
+                let inv = 1.0 / dist;
+                let (ux, uy, uz) = (dx * inv, dy * inv, dz * inv);
+                jtj[0] += ux * ux;
+                jtj[1] += ux * uy;
+                jtj[2] += ux * uz;
+                jtj[3] += uy * uy;
+                jtj[4] += uy * uz;
+                jtj[5] += uz * uz;
+                jtr[0] += ux * r;
+                jtr[1] += uy * r;
+                jtr[2] += uz * r;
             }
         }
-        Normal { jtj, jtr, cost }
+        Normal {
+            jtj,
+            jtr,
+            cost,
+            scale,
+            count: lengths.len() as f64,
+        }
     }
 
     /// Forward kinematics: seed from the closed-form intersection of three spheres (lower root), then
@@ -143,19 +224,26 @@ impl ForwardSolver {
         let mut ne = self.normal_equations(&p, lengths);
         let mut mu = 0.0_f64;
         let mut iterations = 0;
-        let mut converged = false;
-        while iterations < MAX_ITERATIONS {
+        // Consistent lengths: the closed form is already exact to rounding.
+        let mut converged = ne.cost <= (1e-13 * scale).powi(2);
+        while !converged && iterations < MAX_ITERATIONS {
             iterations += 1;
-            let damped = ne.jtj + Matrix3::identity() * mu;
-            let Some(chol) = damped.cholesky() else {
-                mu = (mu * 10.0).max(1e-9 * (1.0 + ne.jtj.trace()));
+            let Some(delta) = ne.step(mu) else {
+                mu = (mu * 10.0).max(1e-9 * (1.0 + ne.trace()));
                 continue;
             };
-            let delta = chol.solve(&(-ne.jtr));
             let candidate = p + delta;
-            let next = self.normal_equations(&candidate, lengths);
             let tiny = delta.norm() <= 1e-10 * scale;
-            if tiny && (mu == 0.0 || next.cost > ne.cost) {
+            if mu == 0.0 && (tiny || ne.predicted_decrease(&delta) <= 16.0 * noise_floor(&ne)) {
+                // The Gauss–Newton step would lower the cost by less than rounding can show: take it
+                // and stop (with consistent lengths convergence is quadratic, so the error left is far
+                // below the step).
+                p = candidate;
+                converged = true;
+                break;
+            }
+            let next = self.normal_equations(&candidate, lengths);
+            if tiny && next.cost > ne.cost {
                 // A step of a tenth of a nanometre: converged (the cost can no longer tell; with
                 // consistent lengths convergence is quadratic, so the error left is far smaller).
                 if next.cost <= ne.cost {
@@ -169,16 +257,12 @@ impl ForwardSolver {
                 p = candidate;
                 ne = next;
                 mu = if mu < 1e-12 { 0.0 } else { mu / 10.0 };
-                if delta.norm() <= 1e-13 * scale {
-                    converged = true;
-                    break;
-                }
             } else {
-                if mu > 1e12 * (1.0 + ne.jtj.trace()) {
+                if mu > 1e12 * (1.0 + ne.trace()) {
                     converged = true; // no step improves the cost: p is a minimum to working precision
                     break;
                 }
-                mu = (mu * 10.0).max(1e-9 * (1.0 + ne.jtj.trace()));
+                mu = (mu * 10.0).max(1e-9 * (1.0 + ne.trace()));
             }
         }
         if !converged || !p.iter().all(|v| v.is_finite()) {
@@ -187,13 +271,14 @@ impl ForwardSolver {
                 iterations,
             });
         }
-        let sigma_min = sym3_eigenvalues(&ne.jtj)[0].max(0.0).sqrt();
+        let sigma_min = sym3_eigenvalues(&ne.matrix())[0].max(0.0).sqrt();
         let residuals_mm = PerCable::from_fn(self.coils.len(), |c| {
             ((p - self.coils[c]).norm() - lengths[c]) * 1000.0
         });
+        let residual_mm = residuals_mm.iter().map(|r| r * r).sum::<f64>().sqrt();
         Ok(ForwardSolution {
             position: p,
-            residual_mm: ne.cost.sqrt() * 1000.0,
+            residual_mm,
             residuals_mm,
             sigma_min,
             iterations,
