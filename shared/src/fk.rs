@@ -112,19 +112,19 @@ impl Normal {
     fn step(&self, mu: f64) -> Option<Vector3<f64>> {
         let [xx, xy, xz, yy, yz, zz] = self.jtj;
         let l11 = (xx + mu).sqrt();
-        if !(l11 > 0.0) {
+        if l11.is_nan() || l11 <= 0.0 {
             return None;
         }
         let l21 = xy / l11;
         let l31 = xz / l11;
         let d22 = yy + mu - l21 * l21;
-        if !(d22 > 0.0) {
+        if d22.is_nan() || d22 <= 0.0 {
             return None;
         }
         let l22 = d22.sqrt();
         let l32 = (yz - l31 * l21) / l22;
         let d33 = zz + mu - l31 * l31 - l32 * l32;
-        if !(d33 > 0.0) {
+        if d33.is_nan() || d33 <= 0.0 {
             return None;
         }
         let l33 = d33.sqrt();
