@@ -1,0 +1,103 @@
+# cablebot: `make run` serves the simulated robot on port 8080; `make test` runs every check.
+# Both install what is missing first (and only what is missing, at the pinned versions).
+
+SHELL := bash
+.SHELLFLAGS := -eu -o pipefail -c
+.DEFAULT_GOAL := help
+
+ROOT := $(CURDIR)
+TOOLS := $(ROOT)/tools
+export CARGO_TARGET_DIR ?= $(ROOT)/target
+export PATH := $(TOOLS)/node_modules/.bin:$(HOME)/.cargo/bin:$(PATH)
+
+CARGO_LEPTOS_VERSION := 0.3.5
+BINARYEN_VERSION := 132
+# The wasm-bindgen CLI must be exactly the version of the crate in Cargo.lock.
+WASM_BINDGEN_VERSION := $(shell awk '/^name = "wasm-bindgen"$$/ { getline; gsub(/version = |"/, ""); print }' Cargo.lock)
+CHROMIUM ?= /usr/bin/chromium
+SITE_ROOT := $(CARGO_TARGET_DIR)/site
+SERVER := $(CARGO_TARGET_DIR)/release/cablebot
+
+.PHONY: help tools run build test fmt-check clippy unit wasm-test e2e bench clean
+
+help:
+	@echo "make run    install what is missing, build, serve the simulated robot on http://localhost:8080"
+	@echo "make test   install what is missing, then format, lint, unit, wasm, build and browser tests"
+	@echo "make bench  benchmarks (figures go to docs/PERFORMANCE.md)"
+
+# ---- tools: each step checks first and does nothing when the right version is there ----
+
+tools: $(TOOLS)/.wasm32 $(TOOLS)/.cargo-leptos-$(CARGO_LEPTOS_VERSION) \
+       $(TOOLS)/.wasm-bindgen-$(WASM_BINDGEN_VERSION) $(TOOLS)/node_modules/.bin/wasm-opt
+
+$(TOOLS)/.wasm32:
+	@mkdir -p $(TOOLS)
+	rustup target list --installed | grep -qx wasm32-unknown-unknown || rustup target add wasm32-unknown-unknown
+	@touch $@
+
+$(TOOLS)/.cargo-leptos-$(CARGO_LEPTOS_VERSION):
+	@mkdir -p $(TOOLS)
+	cargo leptos --version 2>/dev/null | grep -qw $(CARGO_LEPTOS_VERSION) \
+	  || cargo install --locked cargo-leptos@$(CARGO_LEPTOS_VERSION) --features no_downloads
+	@touch $@
+
+$(TOOLS)/.wasm-bindgen-$(WASM_BINDGEN_VERSION):
+	@mkdir -p $(TOOLS)
+	wasm-bindgen --version 2>/dev/null | grep -qw $(WASM_BINDGEN_VERSION) \
+	  || cargo install wasm-bindgen-cli --version $(WASM_BINDGEN_VERSION)
+	@touch $@
+
+$(TOOLS)/node_modules/.bin/wasm-opt:
+	@mkdir -p $(TOOLS)
+	npm install --prefix $(TOOLS) --no-save --no-audit --no-fund binaryen@$(BINARYEN_VERSION)
+	@test -x $@
+
+end2end/node_modules/.installed: end2end/package.json end2end/package-lock.json
+	cd end2end && npm ci --no-audit --no-fund
+	@touch $@
+
+$(CHROMIUM):
+	(apt-get update && apt-get install -y --no-install-recommends chromium) || \
+	  (echo "cannot install Debian's chromium: install it by hand (apt-get install chromium)" >&2; exit 1)
+
+# ---- build and run ----
+
+build: tools
+	cargo leptos build --release
+
+run: build
+	$(SERVER) --addr 0.0.0.0:8080 --site-root $(SITE_ROOT)
+
+# ---- tests ----
+
+test: tools end2end/node_modules/.installed $(CHROMIUM)
+	$(MAKE) fmt-check clippy unit wasm-test build e2e
+	@echo "make test: all checks passed"
+
+fmt-check:
+	cargo fmt --all --check
+
+clippy:
+	cargo clippy --workspace --all-targets -- -D warnings
+	cargo clippy -p cablebot-app --target wasm32-unknown-unknown --no-default-features --features hydrate -- -D warnings
+	cargo clippy -p cablebot-shared --target wasm32-unknown-unknown --all-targets -- -D warnings
+
+unit:
+	cargo test --workspace
+
+wasm-test:
+	cargo build -p cablebot-shared --target wasm32-unknown-unknown
+	cargo test -p cablebot-shared --target wasm32-unknown-unknown
+
+# Playwright starts the release server on a free port and stops it afterwards, also when a test fails.
+e2e: end2end/node_modules/.installed $(CHROMIUM)
+	cd end2end && CABLEBOT_SERVER=$(SERVER) CABLEBOT_SITE_ROOT=$(SITE_ROOT) CHROMIUM=$(CHROMIUM) \
+	  CABLEBOT_PORT=$$(python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])') \
+	  npx playwright test
+
+bench:
+	cargo bench -p cablebot-shared -- --warm-up-time 1 --measurement-time 3
+
+clean:
+	cargo clean
+	rm -rf $(TOOLS) end2end/node_modules end2end/screenshots end2end/test-results

@@ -1,0 +1,17 @@
+//! cablebot's web layer: the Leptos app rendered on the server and hydrated in the browser.
+
+pub mod app;
+pub mod components;
+pub mod pages;
+pub mod shell;
+
+pub use app::App;
+pub use shell::shell;
+
+/// The WASM entry: takes over the server-rendered page in the browser.
+#[cfg(feature = "hydrate")]
+#[wasm_bindgen::prelude::wasm_bindgen]
+pub fn hydrate() {
+    console_error_panic_hook::set_once();
+    leptos::mount::hydrate_body(App);
+}

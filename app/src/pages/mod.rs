@@ -1,0 +1,5 @@
+//! One file per page of the app.
+
+pub mod calibration;
+pub mod control;
+pub mod setup;

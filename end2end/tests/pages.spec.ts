@@ -1,0 +1,79 @@
+// The app shell as a person meets it: three pages, a navigation bar, live buttons, no errors.
+import { expect, test, type Page } from "@playwright/test";
+
+const pages = [
+  { path: "/", title: "Control · cablebot", heading: "Control" },
+  { path: "/setup", title: "Setup · cablebot", heading: "Setup" },
+  { path: "/calibration", title: "Calibration · cablebot", heading: "Calibration" },
+];
+
+/** Collects console errors and uncaught exceptions, which must stay empty. */
+function watchErrors(page: Page): string[] {
+  const errors: string[] = [];
+  page.on("console", (message) => {
+    if (message.type() === "error") errors.push(message.text());
+  });
+  page.on("pageerror", (error) => errors.push(error.message));
+  return errors;
+}
+
+async function waitForHydration(page: Page) {
+  await expect(page.locator("main")).toHaveAttribute("data-hydrated", "true");
+}
+
+for (const { path, title, heading } of pages) {
+  test(`${path} loads, hydrates and shows no error`, async ({ page }, info) => {
+    const errors = watchErrors(page);
+    const response = await page.goto(path);
+    expect(response?.status()).toBe(200);
+    await expect(page).toHaveTitle(title);
+    await expect(page.getByRole("heading", { level: 1 })).toHaveText(heading);
+    await waitForHydration(page);
+    await expect(page.getByRole("navigation", { name: "Pages" }).getByRole("link", { name: heading }))
+      .toHaveAttribute("aria-current", "page");
+    const overflow = await page.evaluate(() => document.documentElement.scrollWidth - window.innerWidth);
+    expect(overflow, "no horizontal scroll").toBeLessThanOrEqual(0);
+    await page.screenshot({ path: `screenshots/${info.project.name}${path === "/" ? "/control" : path}.png`, fullPage: true });
+    expect(errors).toEqual([]);
+  });
+}
+
+test("the navigation bar switches pages without a full reload", async ({ page }) => {
+  const errors = watchErrors(page);
+  await page.goto("/");
+  await waitForHydration(page);
+  // A full reload would wipe this marker; client-side navigation keeps it.
+  await page.evaluate(() => ((window as unknown as { keptAcrossNavigation: number }).keptAcrossNavigation = 42));
+  const nav = page.getByRole("navigation", { name: "Pages" });
+  for (const { path, title, heading } of [pages[1], pages[2], pages[0]]) {
+    await nav.getByRole("link", { name: heading }).click();
+    await expect(page).toHaveURL(path);
+    await expect(page).toHaveTitle(title);
+    await expect(page.getByRole("heading", { level: 1 })).toHaveText(heading);
+  }
+  expect(await page.evaluate(() => (window as unknown as { keptAcrossNavigation?: number }).keptAcrossNavigation)).toBe(42);
+  expect(errors).toEqual([]);
+});
+
+test("a block folds and unfolds when its title is tapped (hydration probe)", async ({ page }, info) => {
+  await page.goto("/setup");
+  await waitForHydration(page);
+  const title = page.getByRole("button", { name: "Coil positions" });
+  const body = page.locator("#block-coil-positions");
+  await expect(title).toHaveAttribute("aria-expanded", "true");
+  await expect(body).toBeVisible();
+  await title.click();
+  await expect(title).toHaveAttribute("aria-expanded", "false");
+  await expect(body).toBeHidden();
+  await page.screenshot({ path: `screenshots/${info.project.name}/setup-folded.png`, fullPage: true });
+  await title.click();
+  await expect(title).toHaveAttribute("aria-expanded", "true");
+  await expect(body).toBeVisible();
+});
+
+test("an unknown address answers 404 with a way back", async ({ page }) => {
+  const response = await page.goto("/no-such-page");
+  expect(response?.status()).toBe(404);
+  await expect(page.getByRole("heading", { level: 1 })).toHaveText("Page not found");
+  await expect(page.getByRole("navigation", { name: "Pages" }).getByRole("link", { name: "Control" })).toBeVisible();
+});

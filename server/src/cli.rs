@@ -1,0 +1,48 @@
+//! The command line: every flag, with the environment variable that can set it instead.
+
+use clap::Parser;
+use leptos::prelude::LeptosOptions;
+use std::net::SocketAddr;
+use std::path::PathBuf;
+
+/// Serve cablebot: the web app for a cable-driven parallel robot, with a simulated robot by default.
+///
+/// Run it from the repository root after `make build` (or `make run`), or point --site-root at the built site.
+#[derive(Debug, Parser)]
+#[command(name = "cablebot", version, about, long_about = None)]
+pub struct Args {
+    /// Address and port to listen on. Port 0 picks a free port (the chosen address is printed on stdout).
+    #[arg(long, env = "CABLEBOT_ADDR", default_value = "0.0.0.0:8080")]
+    pub addr: SocketAddr,
+
+    /// The robot's configuration file (TOML). Created with defaults the first time something is saved;
+    /// a missing file means the default robot.
+    #[arg(long, env = "CABLEBOT_CONFIG", default_value = "cablebot.toml")]
+    pub config: PathBuf,
+
+    /// Folder with the built site (the WASM bundle, CSS and assets) made by `cargo leptos build`.
+    #[arg(long, env = "LEPTOS_SITE_ROOT", default_value = "target/site")]
+    pub site_root: String,
+
+    /// Sub-folder of the site root that holds the WASM and JS bundle.
+    #[arg(long, env = "LEPTOS_SITE_PKG_DIR", default_value = "pkg")]
+    pub site_pkg_dir: String,
+
+    /// Base name of the bundle files (`<name>.js`, `<name>.wasm`, `<name>.css`).
+    #[arg(long, env = "LEPTOS_OUTPUT_NAME", default_value = "cablebot")]
+    pub output_name: String,
+}
+
+impl Args {
+    /// The Leptos options for rendering pages, taken from the flags rather than from Cargo.toml,
+    /// so the binary runs on its own without cargo-leptos.
+    pub fn leptos_options(&self) -> LeptosOptions {
+        LeptosOptions::builder()
+            .output_name(self.output_name.as_str())
+            .site_root(self.site_root.as_str())
+            .site_pkg_dir(self.site_pkg_dir.as_str())
+            .site_addr(self.addr)
+            .env(leptos::config::Env::PROD)
+            .build()
+    }
+}

@@ -1,0 +1,28 @@
+//! The HTTP routes: server-rendered pages, the built bundle and static assets, compressed.
+
+use crate::config::Config;
+use axum::Router;
+use cablebot_app::{shell, App};
+use leptos::prelude::LeptosOptions;
+use leptos_axum::{generate_route_list, LeptosRoutes};
+use std::path::Path;
+use tower_http::compression::CompressionLayer;
+use tower_http::services::ServeDir;
+use tower_http::trace::TraceLayer;
+
+pub fn router(options: LeptosOptions, _config: Config) -> Router {
+    let routes = generate_route_list(App);
+    let pkg = Path::new(options.site_root.as_ref()).join(options.site_pkg_dir.as_ref());
+    let pkg_route = options.site_pkg_dir_route_base();
+    Router::new()
+        .leptos_routes(&options, routes, {
+            let options = options.clone();
+            move || shell(options.clone())
+        })
+        .nest_service(pkg_route.trim_end_matches('/'), ServeDir::new(pkg))
+        // Other files of the site root (favicon, images); anything else is rendered by the app as "not found".
+        .fallback(leptos_axum::file_and_error_handler(shell))
+        .with_state(options)
+        .layer(CompressionLayer::new())
+        .layer(TraceLayer::new_for_http())
+}
