@@ -1,9 +1,6 @@
 //! `cablebot`: serves the web app and drives the robot (simulated unless told otherwise).
 
-mod cli;
-mod config;
-mod site;
-
+use cablebot::{cli, config, site};
 use clap::Parser;
 use std::process::ExitCode;
 use tracing_subscriber::EnvFilter;

@@ -1,0 +1,6 @@
+//! The cablebot server: the web layer's HTTP side, the motion service and the drive layer.
+
+pub mod cli;
+pub mod config;
+pub mod drive;
+pub mod site;
