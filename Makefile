@@ -15,7 +15,8 @@ BINARYEN_VERSION := 132
 # The wasm-bindgen CLI must be exactly the version of the crate in Cargo.lock.
 WASM_BINDGEN_VERSION := $(shell awk '/^name = "wasm-bindgen"$$/ { getline; gsub(/version = |"/, ""); print }' Cargo.lock)
 CHROMIUM ?= /usr/bin/chromium
-SITE_ROOT := $(CARGO_TARGET_DIR)/site
+# cargo-leptos always writes the site under the workspace, whatever CARGO_TARGET_DIR says.
+SITE_ROOT := $(ROOT)/target/site
 SERVER := $(CARGO_TARGET_DIR)/release/cablebot
 
 .PHONY: help tools run build test fmt-check clippy unit wasm-test e2e bench clean
