@@ -34,9 +34,7 @@ mod native {
             let solver = ForwardSolver::new(&coils).unwrap();
             let p = vec3(1.2, 1.7, 0.9);
             let l = cable_lengths(&coils, &p).unwrap();
-            c.bench_function(&format!("fk/{name} exact"), |b| {
-                b.iter(|| solver.solve(black_box(&l)))
-            });
+            c.bench_function(&format!("fk/{name} exact"), |b| b.iter(|| solver.solve(black_box(&l))));
             let mut noisy = l;
             for (v, e) in noisy.iter_mut().zip([0.0004, -0.0003, 0.0005, -0.0002]) {
                 *v += e;
@@ -57,9 +55,7 @@ mod native {
         let coils = tilted();
         let d = TetraDistances::from_coils(&coils);
         let opts = TrilaterationOptions::default();
-        c.bench_function("trilateration/plain", |b| {
-            b.iter(|| trilaterate(black_box(&d), &opts))
-        });
+        c.bench_function("trilateration/plain", |b| b.iter(|| trilaterate(black_box(&d), &opts)));
         let pairs = d.to_pairs();
         let h = coils.map(|c| c.z);
         c.bench_function("trilateration/with heights", |b| {
@@ -93,8 +89,7 @@ mod native {
         c.bench_function("planner/2 m line, whole plan", |b| {
             b.iter(|| {
                 let plan = LinePlan::new(&d, black_box(&p0), black_box(&p1), &limits).unwrap();
-                plan.map(|s| s.map(|s| s.motor_steps[0]).unwrap_or(0))
-                    .sum::<i64>()
+                plan.map(|s| s.map(|s| s.motor_steps[0]).unwrap_or(0)).sum::<i64>()
             })
         });
     }

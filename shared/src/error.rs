@@ -124,9 +124,7 @@ pub enum GeometryError {
 impl GeometryError {
     /// Shorthand for [`GeometryError::NonFinite`].
     pub fn non_finite(field: impl Into<Cow<'static, str>>) -> Self {
-        Self::NonFinite {
-            field: field.into(),
-        }
+        Self::NonFinite { field: field.into() }
     }
 }
 

@@ -66,10 +66,7 @@ pub fn check_lengths(n: usize, lengths: &[f64]) -> Result<(), GeometryError> {
     }
     for (i, &l) in lengths.iter().enumerate() {
         if !l.is_finite() {
-            return Err(GeometryError::non_finite(format!(
-                "length {}",
-                coil_name(i)
-            )));
+            return Err(GeometryError::non_finite(format!("length {}", coil_name(i))));
         }
         if l <= 0.0 {
             return Err(GeometryError::NonPositive {
@@ -142,10 +139,7 @@ impl Normal {
     /// δᵀ·JᵀJ·δ: the cost decrease a full Gauss–Newton step predicts.
     fn predicted_decrease(&self, d: &Vector3<f64>) -> f64 {
         let [xx, xy, xz, yy, yz, zz] = self.jtj;
-        xx * d.x * d.x
-            + yy * d.y * d.y
-            + zz * d.z * d.z
-            + 2.0 * (xy * d.x * d.y + xz * d.x * d.z + yz * d.y * d.z)
+        xx * d.x * d.x + yy * d.y * d.y + zz * d.z * d.z + 2.0 * (xy * d.x * d.y + xz * d.x * d.z + yz * d.y * d.z)
     }
 
     fn trace(&self) -> f64 {
@@ -156,8 +150,7 @@ impl Normal {
 /// How much rounding blurs the cost: each residual carries ≈ ε·scale of error, so
 /// Σrᵢ² wobbles by ≈ 2·|r|·ε·scale·√N.
 fn noise_floor(ne: &Normal) -> f64 {
-    2.0 * ne.cost.sqrt() * f64::EPSILON * ne.scale * ne.count.sqrt()
-        + (f64::EPSILON * ne.scale).powi(2)
+    2.0 * ne.cost.sqrt() * f64::EPSILON * ne.scale * ne.count.sqrt() + (f64::EPSILON * ne.scale).powi(2)
 }
 
 impl ForwardSolver {
@@ -272,9 +265,7 @@ impl ForwardSolver {
             });
         }
         let sigma_min = sym3_eigenvalues(&ne.matrix())[0].max(0.0).sqrt();
-        let residuals_mm = PerCable::from_fn(self.coils.len(), |c| {
-            ((p - self.coils[c]).norm() - lengths[c]) * 1000.0
-        });
+        let residuals_mm = PerCable::from_fn(self.coils.len(), |c| ((p - self.coils[c]).norm() - lengths[c]) * 1000.0);
         let residual_mm = residuals_mm.iter().map(|r| r * r).sum::<f64>().sqrt();
         Ok(ForwardSolution {
             position: p,
@@ -303,10 +294,7 @@ pub fn sigma_min_at(coils: &[Vec3], p: &Vec3) -> f64 {
 }
 
 /// One-shot forward kinematics (prepares a [`ForwardSolver`] and solves once).
-pub fn forward_kinematics(
-    coils: &[Vec3],
-    lengths: &[f64],
-) -> Result<ForwardSolution, GeometryError> {
+pub fn forward_kinematics(coils: &[Vec3], lengths: &[f64]) -> Result<ForwardSolution, GeometryError> {
     ForwardSolver::new(coils)?.solve(lengths)
 }
 
@@ -324,11 +312,7 @@ mod tests {
     fn round_trip_on_coplanar_and_tilted_coils() {
         for coils in [square(), tilted()] {
             let solver = ForwardSolver::new(&coils).unwrap();
-            for p in [
-                vec3(1.5, 1.5, 1.0),
-                vec3(0.3, 2.6, 0.2),
-                vec3(2.9, 0.1, 1.7),
-            ] {
+            for p in [vec3(1.5, 1.5, 1.0), vec3(0.3, 2.6, 0.2), vec3(2.9, 0.1, 1.7)] {
                 let l = cable_lengths(&coils, &p).unwrap();
                 let s = solver.solve(&l).unwrap();
                 assert!((s.position - p).norm() < 1e-12, "{p:?} → {:?}", s.position);
@@ -355,11 +339,7 @@ mod tests {
         let deep = sigma_min_at(&coils, &vec3(1.5, 1.5, 0.5));
         let shallow = sigma_min_at(&coils, &vec3(1.5, 1.5, 1.9));
         assert!(shallow < deep / 3.0, "{shallow} vs {deep}");
-        let s = forward_kinematics(
-            &coils,
-            &cable_lengths(&coils, &vec3(1.5, 1.5, 1.9)).unwrap(),
-        )
-        .unwrap();
+        let s = forward_kinematics(&coils, &cable_lengths(&coils, &vec3(1.5, 1.5, 1.9)).unwrap()).unwrap();
         assert!((s.sigma_min - shallow).abs() < 1e-9);
     }
 
@@ -379,11 +359,7 @@ mod tests {
         ));
         let e = forward_kinematics(&coils, &[1.0, -1.0, 1.0, 1.0]).unwrap_err();
         assert!(matches!(e, GeometryError::NonPositive { .. }));
-        let line = [
-            vec3(0.0, 0.0, 2.0),
-            vec3(1.0, 0.0, 2.0),
-            vec3(2.0, 0.0, 2.0),
-        ];
+        let line = [vec3(0.0, 0.0, 2.0), vec3(1.0, 0.0, 2.0), vec3(2.0, 0.0, 2.0)];
         assert!(matches!(
             ForwardSolver::new(&line),
             Err(GeometryError::DegenerateLayout { .. })

@@ -46,28 +46,19 @@ fn check_count(what: &'static str, expected: usize, got: usize) -> Result<(), Ge
 
 /// Exact (real-valued) motor positions for given lengths, one winch per cable:
 /// ρᵢ = (lᵢ − l₀)/(2πr)·N for constant radius (see [`WinchModel::length_to_steps`]).
-pub fn motor_steps(
-    winches: &[WinchModel],
-    lengths: &[f64],
-) -> Result<PerCable<f64>, GeometryError> {
+pub fn motor_steps(winches: &[WinchModel], lengths: &[f64]) -> Result<PerCable<f64>, GeometryError> {
     check_count("cable lengths", winches.len(), lengths.len())?;
     PerCable::try_from_fn(lengths.len(), |i| winches[i].length_to_steps(lengths[i]))
 }
 
 /// Motor orders (whole counts) for given lengths: ρᵢ = round((lᵢ − l₀)/(2πr)·N).
-pub fn motor_orders(
-    winches: &[WinchModel],
-    lengths: &[f64],
-) -> Result<PerCable<i64>, GeometryError> {
+pub fn motor_orders(winches: &[WinchModel], lengths: &[f64]) -> Result<PerCable<i64>, GeometryError> {
     check_count("cable lengths", winches.len(), lengths.len())?;
     PerCable::try_from_fn(lengths.len(), |i| winches[i].motor_order(lengths[i]))
 }
 
 /// Cable lengths back from motor positions: the inverse of [`motor_steps`].
-pub fn lengths_from_steps(
-    winches: &[WinchModel],
-    steps: &[f64],
-) -> Result<PerCable<f64>, GeometryError> {
+pub fn lengths_from_steps(winches: &[WinchModel], steps: &[f64]) -> Result<PerCable<f64>, GeometryError> {
     check_count("motor positions", winches.len(), steps.len())?;
     PerCable::try_from_fn(steps.len(), |i| winches[i].steps_to_length(steps[i]))
 }

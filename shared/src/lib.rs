@@ -30,16 +30,14 @@ pub use error::GeometryError;
 pub use fk::{forward_kinematics, ForwardSolution, ForwardSolver};
 pub use ik::{cable_length, cable_lengths, motor_orders, motor_steps};
 pub use per_cable::PerCable;
-pub use planner::{
-    continuous_run, LinePlan, LinePlanSummary, MotionLimits, Setpoint, SingleCableMove,
-};
+pub use planner::{continuous_run, LinePlan, LinePlanSummary, MotionLimits, Setpoint, SingleCableMove};
 pub use point::{coil_name, vec3, Vec3, MAX_COILS, MIN_COILS};
 pub use slack::{lowest_point_in_balls, SlackAwareSolution};
 pub use statics::{statics, StaticsConfig, StaticsReport, TensionInterval};
 pub use suspended::{SuspendedConfig, SuspendedDesign};
 pub use trilateration::{
-    trilaterate, trilaterate_n, trilaterate_with_heights, PairResidual, TetraDistances,
-    Trilateration, TrilaterationOptions,
+    trilaterate, trilaterate_n, trilaterate_with_heights, PairResidual, TetraDistances, Trilateration,
+    TrilaterationOptions,
 };
 pub use winch::{Direction, WinchModel};
 pub use workspace::{check_target, Accepted, Refusal, WorkspaceLimits};

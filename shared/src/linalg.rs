@@ -38,12 +38,7 @@ pub const SMALL: usize = 6;
 
 /// Solves the n×n system M·x = b (n ≤ [`SMALL`]) by Gaussian elimination with partial pivoting.
 /// `None` if a pivot is below `tol` times the largest entry (singular or nearly so).
-pub fn solve_small(
-    n: usize,
-    mut m: [[f64; SMALL]; SMALL],
-    mut b: [f64; SMALL],
-    tol: f64,
-) -> Option<[f64; SMALL]> {
+pub fn solve_small(n: usize, mut m: [[f64; SMALL]; SMALL], mut b: [f64; SMALL], tol: f64) -> Option<[f64; SMALL]> {
     let scale = m
         .iter()
         .take(n)

@@ -101,12 +101,7 @@ fn align(pts: &mut [Vec3], planar: bool) -> Result<(), GeometryError> {
 /// Fits N coils to measured distances `d` (pair order). `seed_d` are the distances given to MDS
 /// (horizontal ones when heights are known). With `heights`, coil i keeps z = hᵢ and only the horizontal
 /// layout is fitted (2N − 3 unknowns); without, all of 3-D (3N − 6 unknowns).
-pub fn fit_layout(
-    n: usize,
-    d: &[f64],
-    seed_d: &[f64],
-    heights: Option<&[f64]>,
-) -> Result<Vec<Vec3>, GeometryError> {
+pub fn fit_layout(n: usize, d: &[f64], seed_d: &[f64], heights: Option<&[f64]>) -> Result<Vec<Vec3>, GeometryError> {
     let planar = heights.is_some();
     let mut pts = classical_mds(n, seed_d, if planar { 2 } else { 3 })?;
     if let Some(h) = heights {

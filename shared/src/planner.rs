@@ -134,11 +134,7 @@ impl<'a> LinePlan<'a> {
         admit(design, p1)?;
         let delta = p1 - p0;
         let length = delta.norm();
-        let direction = if length > 0.0 {
-            delta / length
-        } else {
-            Vec3::zeros()
-        };
+        let direction = if length > 0.0 { delta / length } else { Vec3::zeros() };
         let coils = design.coils();
         // Workspace and conditioning along the line.
         let samples = ((length / 0.01).ceil() as usize).max(1);
@@ -148,10 +144,7 @@ impl<'a> LinePlan<'a> {
             if q != 0 && q != samples {
                 admit(design, &p)?;
             }
-            let l_min = coils
-                .iter()
-                .map(|a| (p - a).norm())
-                .fold(f64::INFINITY, f64::min);
+            let l_min = coils.iter().map(|a| (p - a).norm()).fold(f64::INFINITY, f64::min);
             weakest = weakest.min(l_min * design.sigma_min(&p));
         }
         let max_step = 0.9 * (8.0 * limits.line_tolerance_m * weakest).sqrt();
@@ -354,10 +347,7 @@ impl<'a> SingleCableMove<'a> {
             });
         };
         if !target_m.is_finite() {
-            return Err(GeometryError::non_finite(format!(
-                "target length {}",
-                coil_name(cable)
-            )));
+            return Err(GeometryError::non_finite(format!("target length {}", coil_name(cable))));
         }
         if target_m > w.max_length_m {
             return Err(crate::workspace::Refusal::CableTooLong {
@@ -447,8 +437,7 @@ mod tests {
         // (|l′| < 1), so the default 0.10 m/s and 0.20 m/s² apply... unless a cable limit bites.
         let d = design();
         let limits = MotionLimits::default();
-        let plan =
-            LinePlan::new(&d, &vec3(1.25, 1.5, 1.0), &vec3(1.75, 1.5, 1.0), &limits).unwrap();
+        let plan = LinePlan::new(&d, &vec3(1.25, 1.5, 1.0), &vec3(1.75, 1.5, 1.0), &limits).unwrap();
         let s = *plan.summary();
         assert!((s.length_m - 0.5).abs() < 1e-15);
         assert!(s.speed_m_s <= 0.1 && s.speed_m_s > 0.09);
@@ -484,8 +473,7 @@ mod tests {
     fn continuous_run_stops_at_the_boundary_and_on_request() {
         let d = design();
         let limits = MotionLimits::default();
-        let mut run =
-            continuous_run(&d, &vec3(1.5, 1.5, 1.0), &vec3(0.0, 0.0, 1.0), 5.0, &limits).unwrap();
+        let mut run = continuous_run(&d, &vec3(1.5, 1.5, 1.0), &vec3(0.0, 0.0, 1.0), 5.0, &limits).unwrap();
         // Up until 0.15 m below the coils (or until tensions pass 10 N).
         let end = run.summary().end;
         assert!(end.z < 1.85 + 1e-9 && end.z > 1.5, "{end:?}");
@@ -509,11 +497,7 @@ mod tests {
         assert!((last.lengths_m[3] - l[3] - 0.05).abs() < 1e-12);
         assert_eq!(last.lengths_m[0], l[0]);
         // D goes slack; A and C (the diagonal through the centre) still hold the platform where it was.
-        assert!(
-            (last.point - vec3(1.5, 1.5, 1.0)).norm() < 1e-9,
-            "{:?}",
-            last.point
-        );
+        assert!((last.point - vec3(1.5, 1.5, 1.0)).norm() < 1e-9, "{:?}", last.point);
         let slack = d.forward_slack_aware(&last.lengths_m).unwrap();
         assert!(slack.slack[3]);
         // Shortening B instead pulls the platform towards B.
@@ -521,9 +505,6 @@ mod tests {
         let last = mv.last().unwrap().unwrap();
         assert!(last.point.x > 1.5 && last.point.y < 1.5, "{:?}", last.point);
         let e = SingleCableMove::new(&d, &l, 3, 9.0, &MotionLimits::default()).unwrap_err();
-        assert_eq!(
-            e.to_string(),
-            "cable D would need 9.00 m, the winch holds 3.50 m"
-        );
+        assert_eq!(e.to_string(), "cable D would need 9.00 m, the winch holds 3.50 m");
     }
 }

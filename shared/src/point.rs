@@ -43,10 +43,7 @@ pub fn finite_point(fields: PointFields, p: &Vec3) -> Result<Vec3, GeometryError
     Ok(*p)
 }
 
-fn check_coordinate(
-    v: f64,
-    name: impl FnOnce() -> std::borrow::Cow<'static, str>,
-) -> Result<(), GeometryError> {
+fn check_coordinate(v: f64, name: impl FnOnce() -> std::borrow::Cow<'static, str>) -> Result<(), GeometryError> {
     if !v.is_finite() {
         return Err(GeometryError::NonFinite { field: name() });
     }

@@ -114,11 +114,7 @@ impl Profile {
             return *self;
         }
         let mut out = *self;
-        let keep = self.phases[..self.count]
-            .iter()
-            .filter(|q| q.t0 <= t)
-            .count()
-            .max(1);
+        let keep = self.phases[..self.count].iter().filter(|q| q.t0 <= t).count().max(1);
         out.count = keep + 1;
         out.phases[keep] = Phase {
             t0: t,

@@ -45,10 +45,7 @@ impl SlackAwareSolution {
 /// Exact active-set enumeration: the optimum touches 1, 2 or 3 spheres, so it is the lowest point of one
 /// ball (aᵢ − lᵢ·e_z), an extreme point of the circle of two spheres, or a root of three spheres; the
 /// lowest candidate inside every ball wins. Multipliers from Σ_{active} (tᵢ/W)·uᵢ = e_z.
-pub fn lowest_point_in_balls(
-    coils: &[Vec3],
-    lengths: &[f64],
-) -> Result<SlackAwareSolution, GeometryError> {
+pub fn lowest_point_in_balls(coils: &[Vec3], lengths: &[f64]) -> Result<SlackAwareSolution, GeometryError> {
     check_coils(coils)?;
     check_lengths(coils.len(), lengths)?;
     let n = coils.len();
@@ -57,10 +54,7 @@ pub fn lowest_point_in_balls(
     let inside = |p: &Vec3| (0..n).all(|i| (p - coils[i]).norm() <= lengths[i] + tol);
     let mut best: Option<Vec3> = None;
     let mut offer = |p: Vec3| {
-        if p.iter().all(|v| v.is_finite())
-            && inside(&p)
-            && best.is_none_or(|b| p.z < b.z - 1e-12 * scale)
-        {
+        if p.iter().all(|v| v.is_finite()) && inside(&p) && best.is_none_or(|b| p.z < b.z - 1e-12 * scale) {
             best = Some(p);
         }
     };

@@ -124,11 +124,7 @@ pub fn circle_extremes(a: &Vec3, ra: f64, b: &Vec3, rb: f64) -> Option<[Vec3; 2]
     let vn = v.norm();
     if vn < 1e-12 {
         // The circle is horizontal: every point is as low as any other; take one.
-        let helper = if n.x.abs() < 0.9 {
-            Vec3::x()
-        } else {
-            Vec3::y()
-        };
+        let helper = if n.x.abs() < 0.9 { Vec3::x() } else { Vec3::y() };
         v = n.cross(&helper).normalize();
     } else {
         v /= vn;

@@ -87,9 +87,7 @@ pub struct TensionInterval {
 impl TensionInterval {
     /// Tensions t = base + λ·direction.
     pub fn at(&self, lambda: f64) -> PerCable<f64> {
-        PerCable::from_fn(self.base_n.len(), |i| {
-            self.base_n[i] + lambda * self.direction[i]
-        })
+        PerCable::from_fn(self.base_n.len(), |i| self.base_n[i] + lambda * self.direction[i])
     }
 
     /// Whether the interval holds at least one λ.
@@ -146,49 +144,25 @@ pub fn unit_vectors(coils: &[Vec3], p: &Vec3) -> Result<PerCable<Vec3>, Geometry
 }
 
 /// Statics at point p: weight W = m·g, equilibrium Σ tᵢuᵢ = W·e_z, tension bounds from `config`.
-pub fn statics(
-    coils: &[Vec3],
-    p: &Vec3,
-    config: &StaticsConfig,
-) -> Result<StaticsReport, GeometryError> {
+pub fn statics(coils: &[Vec3], p: &Vec3, config: &StaticsConfig) -> Result<StaticsReport, GeometryError> {
     finite_point(TARGET, p)?;
     config.validate()?;
     let units = unit_vectors(coils, p)?;
-    distribute(
-        &units,
-        config.weight_n(),
-        config.min_tension_n,
-        config.max_tension_n,
-    )
+    distribute(&units, config.weight_n(), config.min_tension_n, config.max_tension_n)
 }
 
 /// Equilibrium tensions for unit vectors uᵢ (platform → coil), weight W and bounds
 /// t_min ≤ tᵢ ≤ t_max (t_max may be +∞). Solves A·t = W·e_z exactly: 3 cables t = A⁻¹w; 4 cables the
 /// interval t = A⁺w + λn; 5 to 8 cables small linear programmes.
-pub fn distribute(
-    units: &[Vec3],
-    weight_n: f64,
-    t_min: f64,
-    t_max: f64,
-) -> Result<StaticsReport, GeometryError> {
+pub fn distribute(units: &[Vec3], weight_n: f64, t_min: f64, t_max: f64) -> Result<StaticsReport, GeometryError> {
     let w = Vector3::new(0.0, 0.0, weight_n);
     let mut report = match units.len() {
         3 => three(units, w, t_min, t_max),
         4 => four(units, w, t_min, t_max),
         5..=8 => many(units, w, t_min, t_max),
-        n => {
-            return Err(GeometryError::CoilCount {
-                got: n,
-                min: 3,
-                max: 8,
-            })
-        }
+        n => return Err(GeometryError::CoilCount { got: n, min: 3, max: 8 }),
     };
-    let force: Vector3<f64> = units
-        .iter()
-        .zip(report.tensions_n.iter())
-        .map(|(u, t)| u * *t)
-        .sum();
+    let force: Vector3<f64> = units.iter().zip(report.tensions_n.iter()).map(|(u, t)| u * *t).sum();
     report.equilibrium_residual_n = (force - w).norm();
     Ok(report)
 }
@@ -262,11 +236,7 @@ fn interval(a: &[f64], b: &[f64], lo: f64, hi: f64) -> (f64, f64) {
 /// max over λ ∈ [l, u] of minᵢ(aᵢ + λ·bᵢ) (concave, piecewise linear: the optimum is an end or a
 /// crossing of two lines). Returns (λ, value).
 fn max_min(a: &[f64], b: &[f64], l: f64, u: f64) -> (f64, f64) {
-    let g = |x: f64| {
-        a.iter()
-            .zip(b)
-            .fold(f64::INFINITY, |m, (&ai, &bi)| m.min(ai + x * bi))
-    };
+    let g = |x: f64| a.iter().zip(b).fold(f64::INFINITY, |m, (&ai, &bi)| m.min(ai + x * bi));
     let mut best = (l, g(l));
     let mut consider = |x: f64| {
         if x >= l && x <= u {
@@ -389,9 +359,7 @@ fn many(units: &[Vec3], w: Vector3<f64>, t_min: f64, t_max: f64) -> StaticsRepor
             v[c][q] = -x[r];
         }
     }
-    let tensions = |x: &[f64; SMALL]| {
-        PerCable::from_fn(n, |i| t0[i] + (0..k).map(|q| v[i][q] * x[q]).sum::<f64>())
-    };
+    let tensions = |x: &[f64; SMALL]| PerCable::from_fn(n, |i| t0[i] + (0..k).map(|q| v[i][q] * x[q]).sum::<f64>());
     let m = k + 1;
     let row = |i: usize, sign_l: f64, s: f64, h: f64| {
         let mut g = [0.0; SMALL];
@@ -509,11 +477,7 @@ mod tests {
         assert!(!r.can_be_taut && !r.feasible);
         assert!(r.best_min_tension_n.unwrap() < 0.17);
         // The coils on the far side (A at x = 0 or D) are the ones that cannot pull.
-        assert!(
-            r.slackest_cable == 0 || r.slackest_cable == 3,
-            "{}",
-            r.slackest_cable
-        );
+        assert!(r.slackest_cable == 0 || r.slackest_cable == 3, "{}", r.slackest_cable);
     }
 
     #[test]
@@ -532,14 +496,9 @@ mod tests {
                 let b = many(&u, w, 0.17, 10.0);
                 assert_eq!(a.can_be_taut, b.can_be_taut, "{p:?}");
                 assert_eq!(a.feasible, b.feasible, "{p:?}");
-                assert!(
-                    (a.best_min_tension_n.unwrap() - b.best_min_tension_n.unwrap()).abs() < 1e-9
-                );
+                assert!((a.best_min_tension_n.unwrap() - b.best_min_tension_n.unwrap()).abs() < 1e-9);
                 if a.can_be_taut {
-                    assert!(
-                        (a.least_max_tension_n.unwrap() - b.least_max_tension_n.unwrap()).abs()
-                            < 1e-9
-                    );
+                    assert!((a.least_max_tension_n.unwrap() - b.least_max_tension_n.unwrap()).abs() < 1e-9);
                 }
                 if a.feasible {
                     let mina = a.tensions_n.iter().copied().fold(f64::INFINITY, f64::min);
@@ -552,11 +511,7 @@ mod tests {
 
     #[test]
     fn three_and_eight_cables() {
-        let tri = [
-            vec3(0.0, 0.0, 2.0),
-            vec3(3.0, 0.0, 2.0),
-            vec3(1.5, 2.6, 2.0),
-        ];
+        let tri = [vec3(0.0, 0.0, 2.0), vec3(3.0, 0.0, 2.0), vec3(1.5, 2.6, 2.0)];
         let r = statics(&tri, &vec3(1.5, 0.87, 1.0), &cfg()).unwrap();
         assert!(r.feasible && r.equilibrium_residual_n < 1e-12);
         let oct: Vec<Vec3> = (0..8)
@@ -577,10 +532,7 @@ mod tests {
     fn bad_input_is_named() {
         let e = statics(&square(), &vec3(0.0, f64::INFINITY, 1.0), &cfg()).unwrap_err();
         assert_eq!(e, GeometryError::non_finite("target.y"));
-        let bad = StaticsConfig {
-            mass_kg: -1.0,
-            ..cfg()
-        };
+        let bad = StaticsConfig { mass_kg: -1.0, ..cfg() };
         assert!(matches!(
             statics(&square(), &vec3(1.0, 1.0, 1.0), &bad),
             Err(GeometryError::NonPositive { .. })

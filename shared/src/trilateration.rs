@@ -147,11 +147,7 @@ pub fn check_distances(n: usize, d: &[f64]) -> Result<(), GeometryError> {
     for i in 0..n {
         for j in i + 1..n {
             for k in j + 1..n {
-                let s = [
-                    d[pair_index(i, j, n)],
-                    d[pair_index(i, k, n)],
-                    d[pair_index(j, k, n)],
-                ];
+                let s = [d[pair_index(i, j, n)], d[pair_index(i, k, n)], d[pair_index(j, k, n)]];
                 let longest = s[0].max(s[1]).max(s[2]);
                 let others = s[0] + s[1] + s[2] - longest;
                 if longest > others * (1.0 + 1e-12) {
@@ -198,10 +194,7 @@ pub fn residuals(coils: &[Vec3], d: &[f64]) -> (Vec<PairResidual>, f64) {
 /// z_D = √(d_AD² − x_D² − y_D²) ≥ 0 (by convention: D above the plane ABC; the mirror is
 /// indistinguishable). Checks the triangle inequality on all four faces and the Cayley–Menger
 /// determinant (288·V² = 8·d_AB²·y_C²·z_D² must be ≥ 0, within the coplanar tolerance).
-pub fn trilaterate(
-    d: &TetraDistances,
-    options: &TrilaterationOptions,
-) -> Result<Trilateration, GeometryError> {
+pub fn trilaterate(d: &TetraDistances, options: &TrilaterationOptions) -> Result<Trilateration, GeometryError> {
     let pairs = d.to_pairs();
     check_distances(4, &pairs)?;
     let [ab, ac, ad, bc, bd, cd] = pairs;
@@ -250,10 +243,7 @@ pub fn trilaterate(
 /// Gauss–Newton minimises Σ(√(|Pᵢ − Pⱼ|² + (hᵢ − hⱼ)²) − dᵢⱼ)² over the horizontal positions. Coil i is
 /// returned at height hᵢ; A horizontally at the origin, B on +x, C with y > 0. The per-distance residuals
 /// are real: with 1 mm tape noise the coils come out ≈ 0.85 mm from the truth (median).
-pub fn trilaterate_with_heights(
-    distances: &[f64],
-    heights: &[f64],
-) -> Result<Trilateration, GeometryError> {
+pub fn trilaterate_with_heights(distances: &[f64], heights: &[f64]) -> Result<Trilateration, GeometryError> {
     let n = coils_for_pairs(distances.len())?;
     if heights.len() != n {
         return Err(GeometryError::WrongCount {
@@ -264,10 +254,7 @@ pub fn trilaterate_with_heights(
     }
     for (i, h) in heights.iter().enumerate() {
         if !h.is_finite() {
-            return Err(GeometryError::non_finite(format!(
-                "height of coil {}",
-                coil_name(i)
-            )));
+            return Err(GeometryError::non_finite(format!("height of coil {}", coil_name(i))));
         }
         if h.abs() > COORD_LIMIT_M {
             return Err(GeometryError::OutOfRange {
@@ -308,10 +295,7 @@ pub fn trilaterate_with_heights(
 /// Coils from distances alone for any 4 ≤ N ≤ 8: N = 4 is [`trilaterate`]; N > 4 uses classical MDS in
 /// 3-D (B = −½·J·D²·J, top three eigenvectors) refined by Gauss–Newton on the distance errors. Frame: A
 /// at the origin, B on +x, C in the xy-plane with y > 0, D with z ≥ 0.
-pub fn trilaterate_n(
-    distances: &[f64],
-    options: &TrilaterationOptions,
-) -> Result<Trilateration, GeometryError> {
+pub fn trilaterate_n(distances: &[f64], options: &TrilaterationOptions) -> Result<Trilateration, GeometryError> {
     let n = coils_for_pairs(distances.len())?;
     if n == 4 {
         let d = distances;
@@ -461,10 +445,7 @@ mod tests {
         ));
         let pairs = TetraDistances::from_coils(&square()).to_pairs();
         let e = trilaterate_with_heights(&pairs, &[2.0, 2.0, 2.0, 6.0]).unwrap_err();
-        assert!(
-            matches!(e, GeometryError::DistanceBelowHeightDifference { .. }),
-            "{e}"
-        );
+        assert!(matches!(e, GeometryError::DistanceBelowHeightDifference { .. }), "{e}");
         assert!(trilaterate_with_heights(&pairs[..5], &[2.0; 4]).is_err());
     }
 

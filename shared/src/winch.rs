@@ -233,9 +233,7 @@ mod tests {
         // θ(L) = (2/β)(√(r₀² + βL) − r₀), written directly.
         let w = WinchModel {
             drum_radius_m: 0.005,
-            build_up_m: 0.5e-6 * 0.5e-6 * std::f64::consts::PI
-                / 4.0
-                / (std::f64::consts::PI * 0.002),
+            build_up_m: 0.5e-6 * 0.5e-6 * std::f64::consts::PI / 4.0 / (std::f64::consts::PI * 0.002),
             wound_at_home_m: 4.0,
             ..WinchModel::default()
         };
@@ -254,17 +252,9 @@ mod tests {
         // Paying out more cable than the drum holds is refused.
         assert!(w.length_to_steps(1.0 + 4.0 + 0.01).is_err());
         // β → 0 joins the constant-radius formula continuously.
-        let tiny = WinchModel {
-            build_up_m: 1e-18,
-            ..w
-        };
-        let flat = WinchModel {
-            build_up_m: 0.0,
-            ..w
-        };
-        assert!(
-            (tiny.length_to_steps(2.0).unwrap() - flat.length_to_steps(2.0).unwrap()).abs() < 1e-6
-        );
+        let tiny = WinchModel { build_up_m: 1e-18, ..w };
+        let flat = WinchModel { build_up_m: 0.0, ..w };
+        assert!((tiny.length_to_steps(2.0).unwrap() - flat.length_to_steps(2.0).unwrap()).abs() < 1e-6);
     }
 
     #[test]
@@ -277,10 +267,7 @@ mod tests {
             home_length_m: 0.5,
             ..WinchModel::default()
         };
-        let flat = WinchModel {
-            build_up_m: 0.0,
-            ..w
-        };
+        let flat = WinchModel { build_up_m: 0.0, ..w };
         let s = w.length_to_steps(3.5).unwrap();
         let s_flat = flat.length_to_steps(3.5).unwrap();
         assert!(s.abs() < s_flat.abs());
@@ -293,21 +280,13 @@ mod tests {
             ..WinchModel::default()
         };
         let e = w.validate(2).unwrap_err();
-        assert_eq!(
-            e.to_string(),
-            "winch C drum radius must be greater than zero (got 0)"
-        );
+        assert_eq!(e.to_string(), "winch C drum radius must be greater than zero (got 0)");
         let w = WinchModel {
             steps_per_turn: f64::NAN,
             ..WinchModel::default()
         };
-        assert!(matches!(
-            w.validate(0),
-            Err(GeometryError::NonFinite { .. })
-        ));
-        assert!(WinchModel::default()
-            .length_to_steps(f64::INFINITY)
-            .is_err());
+        assert!(matches!(w.validate(0), Err(GeometryError::NonFinite { .. })));
+        assert!(WinchModel::default().length_to_steps(f64::INFINITY).is_err());
         assert!(WinchModel::default().steps_to_length(f64::NAN).is_err());
         assert!(WinchModel::default().motor_order(1e300).is_err());
     }

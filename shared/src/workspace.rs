@@ -75,9 +75,7 @@ pub enum Refusal {
         max_m: f64,
     },
     /// A cable would have to be shorter than its winch allows.
-    #[error(
-        "cable {cable} would need only {needed_m:.3} m, less than the winch's minimum {min_m:.3} m"
-    )]
+    #[error("cable {cable} would need only {needed_m:.3} m, less than the winch's minimum {min_m:.3} m")]
     CableTooShort {
         /// The cable.
         cable: char,
@@ -100,9 +98,7 @@ pub enum Refusal {
         min_n: f64,
     },
     /// Every equilibrium overloads a cable.
-    #[error(
-        "cable {cable} would need at least {needed_n:.2} N, more than the allowed {max_n:.2} N"
-    )]
+    #[error("cable {cable} would need at least {needed_n:.2} N, more than the allowed {max_n:.2} N")]
     TensionTooHigh {
         /// The most loaded cable.
         cable: char,
@@ -178,13 +174,8 @@ pub fn check_target(
         }
     }
     let units = PerCable::from_fn(coils.len(), |i| (coils[i] - p) / lengths[i]);
-    let report = distribute(
-        &units,
-        statics.weight_n(),
-        statics.min_tension_n,
-        statics.max_tension_n,
-    )
-    .map_err(invalid)?;
+    let report =
+        distribute(&units, statics.weight_n(), statics.min_tension_n, statics.max_tension_n).map_err(invalid)?;
     if !report.can_be_taut {
         return Err(Refusal::Slack {
             cable: coil_name(report.slackest_cable),

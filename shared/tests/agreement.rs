@@ -29,11 +29,7 @@ fn fingerprint() -> Vec<f64> {
         let design = SuspendedDesign::new(SuspendedConfig::with_coils(coils.to_vec())).unwrap();
         let (mut sum_l, mut sum_steps, mut sum_fk, mut sum_t) = (0.0, 0i64, 0.0, 0.0);
         for _ in 0..200 {
-            let p = vec3(
-                0.2 + 2.6 * rng.next(),
-                0.2 + 2.6 * rng.next(),
-                0.2 + 1.4 * rng.next(),
-            );
+            let p = vec3(0.2 + 2.6 * rng.next(), 0.2 + 2.6 * rng.next(), 0.2 + 1.4 * rng.next());
             let l = design.inverse(&p).unwrap();
             sum_l += l.iter().sum::<f64>();
             sum_steps += design.motor_orders(&l).unwrap().iter().sum::<i64>();
@@ -52,11 +48,7 @@ fn fingerprint() -> Vec<f64> {
         l[3] += 0.01;
         let slack = design.forward_slack_aware(&l).unwrap();
         out.extend(slack.position.iter().copied());
-        let t = trilaterate_with_heights(
-            &TetraDistances::from_coils(&coils).to_pairs(),
-            &coils.map(|c| c.z),
-        )
-        .unwrap();
+        let t = trilaterate_with_heights(&TetraDistances::from_coils(&coils).to_pairs(), &coils.map(|c| c.z)).unwrap();
         out.push(t.coils.iter().map(|c| c.sum()).sum());
         let plan = LinePlan::new(
             &design,
@@ -124,9 +116,7 @@ fn hand_checked_pythagoras() {
     }
     // ρ = (√5.5 − 1)/(2π·0.02)·3200 ≈ 34255.4 → 34255 counts.
     assert_eq!(
-        motor_orders(&[WinchModel::default(); 4], &l)
-            .unwrap()
-            .as_slice(),
+        motor_orders(&[WinchModel::default(); 4], &l).unwrap().as_slice(),
         &[34255; 4]
     );
 }
@@ -135,10 +125,7 @@ fn hand_checked_pythagoras() {
 fn refusals_read_the_same() {
     let d = SuspendedDesign::new(SuspendedConfig::default()).unwrap();
     let e = d.check(&vec3(3.0, 3.0, 0.2)).unwrap_err();
-    assert_eq!(
-        e.to_string(),
-        "cable A would need 4.61 m, the winch holds 3.50 m"
-    );
+    assert_eq!(e.to_string(), "cable A would need 4.61 m, the winch holds 3.50 m");
     let e = d.check(&vec3(f64::NAN, 1.0, 1.0)).unwrap_err();
     assert_eq!(
         e.to_string(),
@@ -160,10 +147,7 @@ fn configuration_round_trips_through_json() {
         .unwrap();
     let back: StaticsReport = serde_json::from_str(&serde_json::to_string(&r).unwrap()).unwrap();
     assert!((back.tensions_n[2] - r.tensions_n[2]).abs() < 1e-15);
-    assert_eq!(
-        back.least_max_tension_n.is_some(),
-        r.least_max_tension_n.is_some()
-    );
+    assert_eq!(back.least_max_tension_n.is_some(), r.least_max_tension_n.is_some());
     // Out of reach of any equilibrium: still serialisable (no infinities in the report).
     let r = statics(&square(), &vec3(1.5, 1.5, 2.0), &StaticsConfig::default()).unwrap();
     assert!(!r.feasible && r.least_max_tension_n.is_none());
@@ -176,8 +160,5 @@ fn configuration_round_trips_through_json() {
     });
     let back: GeometryError = serde_json::from_str(&serde_json::to_string(&e).unwrap()).unwrap();
     assert_eq!(back, e);
-    assert_eq!(
-        e.to_string(),
-        "cable C would need 4.12 m, the winch holds 3.50 m"
-    );
+    assert_eq!(e.to_string(), "cable C would need 4.12 m, the winch holds 3.50 m");
 }

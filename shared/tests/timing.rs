@@ -65,17 +65,13 @@ fn ik_and_fk_timing() {
         cable_lengths(black_box(&coils), black_box(&p)).map_or(0.0, |l| l[0])
     });
     let l = cable_lengths(&coils, &p).unwrap();
-    time("fk exact", || {
-        solver.solve(black_box(&l)).map_or(0.0, |s| s.position.x)
-    });
+    time("fk exact", || solver.solve(black_box(&l)).map_or(0.0, |s| s.position.x));
     let mut noisy = l;
     for (v, e) in noisy.iter_mut().zip([0.0004, -0.0003, 0.0005, -0.0002]) {
         *v += e;
     }
     time("fk 0.5 mm noise", || {
-        solver
-            .solve(black_box(&noisy))
-            .map_or(0.0, |s| s.position.x)
+        solver.solve(black_box(&noisy)).map_or(0.0, |s| s.position.x)
     });
     let cfg = StaticsConfig::default();
     time("statics 4 cables", || {
