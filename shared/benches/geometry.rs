@@ -84,7 +84,7 @@ mod native {
 
     fn planner(c: &mut Criterion) {
         let d = SuspendedDesign::new(SuspendedConfig::default()).unwrap();
-        let (p0, p1) = (vec3(0.6, 0.6, 1.0), vec3(2.0, 2.0, 1.0)); // 1.98 m
+        let (p0, p1) = (vec3(0.7, 0.7, 1.2), vec3(2.1, 2.1, 1.2)); // 1.98 m
         let limits = MotionLimits::default();
         c.bench_function("planner/2 m line, whole plan", |b| {
             b.iter(|| {
