@@ -57,3 +57,32 @@ pub trait CoilDrive: Send + Sync {
     /// Attach, detach, stop and error events from now on.
     fn subscribe(&self) -> broadcast::Receiver<DriveEvent>;
 }
+
+/// A shared drive is a drive: the simulator keeps a handle on its steppers for fault injection.
+#[async_trait]
+impl<D: CoilDrive + ?Sized> CoilDrive for std::sync::Arc<D> {
+    async fn engage(&self, engaged: bool) -> Result<(), DriveError> {
+        (**self).engage(engaged).await
+    }
+    async fn set_motion_limits(&self, velocity: f64, acceleration: f64) -> Result<(), DriveError> {
+        (**self).set_motion_limits(velocity, acceleration).await
+    }
+    async fn move_to(&self, target: f64) -> Result<(), DriveError> {
+        (**self).move_to(target).await
+    }
+    async fn run(&self, velocity: f64) -> Result<(), DriveError> {
+        (**self).run(velocity).await
+    }
+    async fn stop(&self) -> Result<(), DriveError> {
+        (**self).stop().await
+    }
+    async fn zero(&self, position: f64) -> Result<(), DriveError> {
+        (**self).zero(position).await
+    }
+    fn status(&self) -> DriveStatus {
+        (**self).status()
+    }
+    fn subscribe(&self) -> broadcast::Receiver<DriveEvent> {
+        (**self).subscribe()
+    }
+}
