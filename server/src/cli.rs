@@ -15,10 +15,18 @@ pub struct Args {
     #[arg(long, env = "CABLEBOT_ADDR", default_value = "0.0.0.0:8080")]
     pub addr: SocketAddr,
 
-    /// The robot's configuration file (TOML). Created with defaults the first time something is saved;
-    /// a missing file means the default robot.
+    /// The robot's configuration file (TOML): coils, winches, limits, saved positions. Created with the
+    /// documented defaults when it does not exist; every change is written to it atomically.
     #[arg(long, env = "CABLEBOT_CONFIG", default_value = "cablebot.toml")]
     pub config: PathBuf,
+
+    /// Which drives to use: the simulated robot (default, no hardware needed).
+    #[arg(long, env = "CABLEBOT_BACKEND", value_enum, default_value = "sim")]
+    pub backend: crate::backend::Backend,
+
+    /// Simulated time runs this many times faster than the clock on the wall (tests use 4 or 10).
+    #[arg(long, env = "CABLEBOT_SIM_TIME_SCALE", default_value_t = 1.0)]
+    pub sim_time_scale: f64,
 
     /// Folder with the built site (the WASM bundle, CSS and assets) made by `cargo leptos build`.
     #[arg(long, env = "LEPTOS_SITE_ROOT", default_value = "target/site")]

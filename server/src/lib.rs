@@ -1,6 +1,9 @@
 //! The cablebot server: the web layer's HTTP side, the motion service and the drive layer.
 
+pub mod api;
+pub mod backend;
 pub mod cli;
 pub mod config;
 pub mod drive;
+pub mod motion;
 pub mod site;

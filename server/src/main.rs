@@ -1,6 +1,8 @@
 //! `cablebot`: serves the web app and drives the robot (simulated unless told otherwise).
 
-use cablebot::{cli, config, site};
+use cablebot::config::ConfigStore;
+use cablebot::motion::MotionService;
+use cablebot::{backend, cli, site};
 use clap::Parser;
 use std::process::ExitCode;
 use tracing_subscriber::EnvFilter;
@@ -23,10 +25,17 @@ async fn main() -> ExitCode {
 }
 
 async fn run(args: cli::Args) -> Result<(), Box<dyn std::error::Error>> {
-    let config = config::Config::load(&args.config)?;
+    let store = ConfigStore::open(&args.config)?;
     tracing::info!(path = %args.config.display(), "configuration loaded");
-    let options = args.leptos_options();
-    let router = site::router(options, config);
+    let config = store.get();
+    let design = config
+        .validate()
+        .map_err(|error| format!("the configuration is not valid: {error}"))?;
+    let (coils, _simulation) = match args.backend {
+        backend::Backend::Sim => backend::simulated(&config, &design, args.sim_time_scale),
+    };
+    let service = MotionService::start(coils, design, config.motion, store);
+    let router = site::router(args.leptos_options(), service);
     let listener = tokio::net::TcpListener::bind(args.addr)
         .await
         .map_err(|error| format!("cannot listen on {}: {error}", args.addr))?;

@@ -17,7 +17,7 @@ use crate::profile::Profile;
 
 /// Speed, acceleration, tolerance and rate of the planner.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct MotionLimits {
     /// Platform speed limit (m/s), default 0.10.
     pub max_speed_m_s: f64,

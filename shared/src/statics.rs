@@ -21,7 +21,7 @@ use crate::small_lp::{maximize, Constraint};
 
 /// Platform mass, gravity and the tension bounds.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct StaticsConfig {
     /// Platform mass m in kg (default 0.2).
     pub mass_kg: f64,

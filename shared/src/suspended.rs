@@ -15,7 +15,7 @@ use crate::workspace::{check_target, Accepted, Refusal, WorkspaceLimits};
 
 /// Everything that describes one suspended robot; the server stores it and the UI edits it.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct SuspendedConfig {
     /// Coil exit points aᵢ, A first, counter-clockwise seen from above.
     pub coils: Vec<Vec3>,

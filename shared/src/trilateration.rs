@@ -54,7 +54,7 @@ impl TetraDistances {
 
 /// Options of the trilateration checks.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct TrilaterationOptions {
     /// How far below zero z_D² may come, as a length ζ: z_D² ≥ −ζ² is accepted (and z_D taken as 0).
     /// With 1 mm of tape noise on coplanar coils z_D² is negative half the time and |z_D| reaches

@@ -37,7 +37,7 @@ impl Direction {
 /// build-up the radius grows with the cable wound on the drum, r² = r₀² + β·w (square-root model, as in
 /// RepRapFirmware), where w is the wound length and β = cable cross-section/(π·spool width).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct WinchModel {
     /// Drum radius r₀ in metres (the empty core when β > 0).
     pub drum_radius_m: f64,

@@ -15,7 +15,7 @@ use crate::winch::WinchModel;
 
 /// Where the platform may go, besides the winch ranges and tension bounds.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct WorkspaceLimits {
     /// The platform must stay at least this far below every coil, metres (default 0.15). Near the coil
     /// plane tensions explode and 1 mm of length error moves the platform by centimetres.

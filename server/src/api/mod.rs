@@ -1,0 +1,33 @@
+//! The JSON API (`/api/...`): what the UI and student scripts call. Documented in docs/API.md.
+
+mod body;
+mod error;
+mod events;
+mod kinematics;
+mod motion;
+mod positions;
+
+pub use error::ApiError;
+
+use crate::motion::MotionService;
+use axum::routing::{get, post};
+use axum::Router;
+
+pub fn router() -> Router<MotionService> {
+    Router::new()
+        .route("/api/state", get(motion::state))
+        .route("/api/move", post(motion::move_to))
+        .route("/api/jog", post(motion::jog))
+        .route("/api/stop", post(motion::stop))
+        .route("/api/coil/step", post(motion::step_coil))
+        .route("/api/coil/run", post(motion::run_coil))
+        .route("/api/coil/zero", post(motion::zero_coil))
+        .route("/api/positions", get(positions::list))
+        .route("/api/positions/save", post(positions::save))
+        .route("/api/positions/delete", post(positions::delete))
+        .route("/api/positions/go", post(positions::go))
+        .route("/api/kinematics/ik", post(kinematics::inverse))
+        .route("/api/kinematics/fk", post(kinematics::forward))
+        .route("/api/trilaterate", post(kinematics::trilaterate))
+        .route("/api/events", get(events::stream))
+}

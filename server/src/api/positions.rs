@@ -1,0 +1,46 @@
+//! Saved positions: list, save the current one, delete, go.
+
+use super::body::Body;
+use super::ApiError;
+use crate::config::SavedPosition;
+use crate::motion::{MotionService, Started};
+use axum::extract::State;
+use axum::Json;
+use serde::{Deserialize, Serialize};
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct NameRequest {
+    name: String,
+}
+
+pub async fn list(State(service): State<MotionService>) -> Json<Vec<SavedPosition>> {
+    Json(service.positions())
+}
+
+pub async fn save(
+    State(service): State<MotionService>,
+    Body(request): Body<NameRequest>,
+) -> Result<Json<SavedPosition>, ApiError> {
+    Ok(Json(service.save_position(&request.name)?))
+}
+
+#[derive(Serialize)]
+pub struct Deleted {
+    deleted: String,
+}
+
+pub async fn delete(
+    State(service): State<MotionService>,
+    Body(request): Body<NameRequest>,
+) -> Result<Json<Deleted>, ApiError> {
+    service.delete_position(&request.name)?;
+    Ok(Json(Deleted { deleted: request.name }))
+}
+
+pub async fn go(
+    State(service): State<MotionService>,
+    Body(request): Body<NameRequest>,
+) -> Result<Json<Started>, ApiError> {
+    Ok(Json(service.go_to_saved(&request.name).await?))
+}

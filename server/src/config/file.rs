@@ -1,0 +1,171 @@
+//! Loading and saving the configuration file. Saving is atomic: a temporary file in the same folder is
+//! written, flushed to disk and renamed over the old one, so a crash leaves either the old or the new file.
+
+use super::Config;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::sync::{Arc, Mutex};
+
+#[derive(Debug, thiserror::Error)]
+pub enum ConfigError {
+    #[error("cannot read the configuration file {path}: {source}")]
+    Read { path: String, source: std::io::Error },
+    #[error("the configuration file {path} is not valid: {source}")]
+    Parse { path: String, source: Box<toml::de::Error> },
+    #[error("the configuration file {path} is not valid: {reason}")]
+    Invalid { path: String, reason: String },
+    #[error("cannot save the configuration file {path}: {reason}")]
+    Write { path: String, reason: String },
+}
+
+/// The configuration in memory and on disk, always the same: every change is written before it counts.
+#[derive(Debug, Clone)]
+pub struct ConfigStore {
+    path: PathBuf,
+    current: Arc<Mutex<Config>>,
+}
+
+impl ConfigStore {
+    /// Reads and validates the file; creates it with the documented defaults if it does not exist yet.
+    pub fn open(path: &Path) -> Result<Self, ConfigError> {
+        let shown = path.display().to_string();
+        let config = match std::fs::read_to_string(path) {
+            Ok(text) => {
+                let config: Config = toml::from_str(&text).map_err(|source| ConfigError::Parse {
+                    path: shown.clone(),
+                    source: Box::new(source),
+                })?;
+                config.validate().map_err(|error| ConfigError::Invalid {
+                    path: shown,
+                    reason: error,
+                })?;
+                config
+            }
+            Err(error) if error.kind() == std::io::ErrorKind::NotFound => {
+                let config = Config::default();
+                write_atomically(path, &config)?;
+                tracing::info!(path = %path.display(), "created the configuration file with defaults");
+                config
+            }
+            Err(source) => return Err(ConfigError::Read { path: shown, source }),
+        };
+        Ok(Self {
+            path: path.to_path_buf(),
+            current: Arc::new(Mutex::new(config)),
+        })
+    }
+
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// A copy of the current configuration.
+    pub fn get(&self) -> Config {
+        self.current
+            .lock()
+            .unwrap_or_else(|poisoned| poisoned.into_inner())
+            .clone()
+    }
+
+    /// Applies a change, validates it and writes it to disk; only then does it count. On any error the
+    /// file and the memory keep the previous configuration.
+    pub fn update(&self, change: impl FnOnce(&mut Config)) -> Result<Config, ConfigError> {
+        let mut current = self.current.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+        let mut next = current.clone();
+        change(&mut next);
+        if next == *current {
+            return Ok(next);
+        }
+        next.validate().map_err(|error| ConfigError::Invalid {
+            path: self.path.display().to_string(),
+            reason: error,
+        })?;
+        write_atomically(&self.path, &next)?;
+        *current = next.clone();
+        Ok(next)
+    }
+}
+
+fn write_atomically(path: &Path, config: &Config) -> Result<(), ConfigError> {
+    let fail = |reason: String| ConfigError::Write {
+        path: path.display().to_string(),
+        reason,
+    };
+    let text = toml::to_string_pretty(config).map_err(|error| fail(error.to_string()))?;
+    let folder = match path.parent() {
+        Some(parent) if !parent.as_os_str().is_empty() => parent.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    std::fs::create_dir_all(&folder).map_err(|error| fail(error.to_string()))?;
+    let mut file = tempfile::NamedTempFile::new_in(&folder).map_err(|error| fail(error.to_string()))?;
+    file.write_all(HEADER.as_bytes())
+        .map_err(|error| fail(error.to_string()))?;
+    file.write_all(text.as_bytes())
+        .map_err(|error| fail(error.to_string()))?;
+    file.as_file().sync_all().map_err(|error| fail(error.to_string()))?;
+    file.persist(path).map_err(|error| fail(error.to_string()))?;
+    // The rename itself is only durable once the folder is flushed too.
+    if let Ok(dir) = std::fs::File::open(&folder) {
+        let _ = dir.sync_all();
+    }
+    Ok(())
+}
+
+const HEADER: &str = "# cablebot configuration: metres, z up, coils A, B, C, D counter-clockwise seen from above.\n\
+# Written by the server on every change (see docs/CONFIG.md); edit it while the server is stopped.\n\n";
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn temp_path(name: &str) -> PathBuf {
+        let dir = std::env::temp_dir().join(format!("cablebot-config-{}-{name}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        dir.join("cablebot.toml")
+    }
+
+    #[test]
+    fn a_missing_file_is_created_with_defaults_that_load_again() {
+        let path = temp_path("defaults");
+        let store = ConfigStore::open(&path).unwrap();
+        assert!(path.exists());
+        assert_eq!(store.get(), Config::default());
+        assert_eq!(ConfigStore::open(&path).unwrap().get(), Config::default());
+    }
+
+    #[test]
+    fn a_change_is_on_disk_when_update_returns() {
+        let path = temp_path("update");
+        let store = ConfigStore::open(&path).unwrap();
+        store
+            .update(|config| config.last_lengths = Some(vec![1.0, 2.0, 3.0, 4.0]))
+            .unwrap();
+        assert_eq!(
+            ConfigStore::open(&path).unwrap().get().last_lengths,
+            Some(vec![1.0, 2.0, 3.0, 4.0])
+        );
+    }
+
+    #[test]
+    fn an_invalid_change_is_refused_and_changes_nothing() {
+        let path = temp_path("invalid");
+        let store = ConfigStore::open(&path).unwrap();
+        let before = std::fs::read_to_string(&path).unwrap();
+        let error = store.update(|config| config.robot.coils[2].z = f64::NAN).unwrap_err();
+        assert!(error.to_string().contains("not valid"), "{error}");
+        assert_eq!(store.get(), Config::default());
+        assert_eq!(std::fs::read_to_string(&path).unwrap(), before);
+    }
+
+    #[test]
+    fn errors_name_the_key() {
+        let path = temp_path("typo");
+        std::fs::write(&path, "[robot]\nhome = [1.5, 1.5, 1.0]\n[motion]\nmax_sped_m_s = 0.1\n").unwrap();
+        let error = ConfigStore::open(&path).unwrap_err().to_string();
+        assert!(error.contains("max_sped_m_s"), "{error}");
+        std::fs::write(&path, "[motion]\nmax_speed_m_s = -1.0\n").unwrap();
+        let error = ConfigStore::open(&path).unwrap_err().to_string();
+        assert!(error.contains("speed"), "{error}");
+    }
+}

@@ -1,0 +1,51 @@
+//! The robot's configuration file: what the server must remember across restarts.
+
+mod file;
+mod saved_position;
+
+pub use file::{ConfigError, ConfigStore};
+pub use saved_position::SavedPosition;
+
+use cablebot_shared::{MotionLimits, RobotDesign, SuspendedConfig, SuspendedDesign};
+use serde::{Deserialize, Serialize};
+
+/// Everything cablebot keeps in its TOML file. Unknown keys are refused, so a typo is reported, not ignored.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Config {
+    /// Language of the interface for a first visit: `en` or `fr`.
+    pub language: Language,
+    /// Coil coordinates (metres, z up), one winch model per coil, platform mass, workspace limits, home.
+    pub robot: SuspendedConfig,
+    /// Speed and acceleration limits of the platform and of each cable.
+    pub motion: MotionLimits,
+    /// Positions saved with "Save!", in the order they were saved.
+    pub positions: Vec<SavedPosition>,
+    /// Cable lengths (metres) when the server last saw the robot, so a restart can offer to restore them.
+    pub last_lengths: Option<Vec<f64>>,
+}
+
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Language {
+    #[default]
+    En,
+    Fr,
+}
+
+impl Config {
+    /// Checks everything that cannot be expressed in types; the error names the key and the reason.
+    pub fn validate(&self) -> Result<SuspendedDesign, String> {
+        self.motion.validate().map_err(|error| format!("motion: {error}"))?;
+        let design = SuspendedDesign::new(self.robot.clone()).map_err(|error| format!("robot: {error}"))?;
+        for (i, position) in self.positions.iter().enumerate() {
+            position.validate(i, design.coils().len())?;
+        }
+        if let Some(lengths) = &self.last_lengths {
+            if let Some(bad) = lengths.iter().position(|l| !l.is_finite()) {
+                return Err(format!("last_lengths[{bad}] is not a finite number"));
+            }
+        }
+        Ok(design)
+    }
+}

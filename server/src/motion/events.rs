@@ -1,0 +1,29 @@
+//! Discrete events pushed to every client next to the periodic state.
+
+use serde::Serialize;
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(tag = "event", rename_all = "snake_case")]
+pub enum MotionEvent {
+    MotionStarted {
+        motion: String,
+        duration_s: f64,
+    },
+    MotionFinished {
+        motion: String,
+    },
+    /// A motion that could not start (busy, unreachable, bad input), with the reason.
+    MotionRefused {
+        reason: String,
+    },
+    /// The motion ended early: the emergency stop, or a drive fault.
+    MotionStopped {
+        motion: Option<String>,
+        reason: String,
+    },
+    CoilStatusChanged {
+        coil: String,
+        status: super::CoilStatus,
+        message: Option<String>,
+    },
+}

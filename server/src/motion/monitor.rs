@@ -1,0 +1,107 @@
+//! The state monitor: every tick, reads the drives (cached, never waiting), computes the position from
+//! the cable lengths and publishes it.
+
+use super::service::Inner;
+use super::state::Progress;
+use super::{CoilState, CoilStatus, MotionEvent, RobotState};
+use cablebot_shared::RobotDesign;
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+/// 50 Hz: the planner's rate, and more than the 20 state updates per second promised during motion.
+const TICK: Duration = Duration::from_millis(20);
+/// When nothing changes, clients still get the state this often.
+const IDLE_REFRESH: Duration = Duration::from_millis(500);
+
+pub(super) fn spawn(inner: Arc<Inner>) {
+    tokio::spawn(async move {
+        let mut ticks = tokio::time::interval(TICK);
+        let mut last_sent = Instant::now();
+        loop {
+            ticks.tick().await;
+            let previous = inner.state.borrow().clone();
+            let mut next = read(&inner);
+            for (before, after) in previous.coils.iter().zip(&next.coils) {
+                if before.status != after.status || before.message != after.message {
+                    let _ = inner.events.send(MotionEvent::CoilStatusChanged {
+                        coil: after.name.clone(),
+                        status: after.status,
+                        message: after.message.clone(),
+                    });
+                }
+            }
+            next.sequence = previous.sequence;
+            let changed = next != previous;
+            if changed || next.moving || last_sent.elapsed() >= IDLE_REFRESH {
+                next.sequence = previous.sequence + 1;
+                inner.state.send_replace(next);
+                last_sent = Instant::now();
+            }
+        }
+    });
+}
+
+pub(super) fn read(inner: &Inner) -> RobotState {
+    let coils: Vec<CoilState> = inner
+        .coils
+        .iter()
+        .zip(inner.design.coils())
+        .map(|(coil, anchor)| {
+            let status = coil.drive.status();
+            let (state, message) = if !status.attached || status.error.is_some() {
+                (
+                    CoilStatus::Error,
+                    Some(status.error.clone().unwrap_or_else(|| "motor not detected".into())),
+                )
+            } else if !status.zeroed {
+                (
+                    CoilStatus::NotZeroed,
+                    Some("zero lost: wind to the mark and save the zero".into()),
+                )
+            } else {
+                (CoilStatus::Zeroed, None)
+            };
+            CoilState {
+                name: coil.name.clone(),
+                anchor: [anchor.x, anchor.y, anchor.z],
+                length: coil.length(),
+                steps: status.position,
+                status: state,
+                message,
+                moving: status.moving,
+            }
+        })
+        .collect();
+    let lengths: Vec<Option<f64>> = coils.iter().map(|coil| coil.length).collect();
+    let solution = lengths
+        .iter()
+        .copied()
+        .collect::<Option<Vec<f64>>>()
+        .and_then(|l| inner.design.forward(&l).ok());
+    let progress = inner.progress.lock().ok().and_then(|progress| {
+        progress.map(|(start, duration)| {
+            let elapsed = start.elapsed().as_secs_f64();
+            if duration > 0.0 {
+                Progress {
+                    fraction: (elapsed / duration).min(1.0),
+                    remaining_s: (duration - elapsed).max(0.0),
+                }
+            } else {
+                Progress {
+                    fraction: 0.0,
+                    remaining_s: 0.0,
+                }
+            }
+        })
+    });
+    RobotState {
+        position: solution.as_ref().map(|s| [s.position.x, s.position.y, s.position.z]),
+        residual_mm: solution.as_ref().map(|s| s.residual_mm),
+        moving: coils.iter().any(|coil| coil.moving),
+        motion: inner.lock.current(),
+        progress,
+        lengths,
+        coils,
+        sequence: 0,
+    }
+}

@@ -1,0 +1,411 @@
+//! The motion service's commands. Each motion checks its input and the workspace, then takes the one
+//! motion lock without waiting, then runs in its own task; reading state and stopping never take the lock.
+
+use super::lock::{Busy, MotionGuard};
+use super::{monitor, stream, Coil, MotionEvent, MotionLock, RobotState};
+use crate::config::{ConfigError, ConfigStore, SavedPosition};
+use crate::drive::DriveError;
+use cablebot_shared::{coil_name, GeometryError, LinePlan, MotionLimits, Refusal, SuspendedDesign, Vec3};
+use std::sync::{Arc, Mutex};
+use std::time::Instant;
+use tokio::sync::{broadcast, watch};
+
+/// Why a command was not carried out. Nothing moved and nothing changed.
+#[derive(Debug, thiserror::Error)]
+pub enum MotionError {
+    #[error(transparent)]
+    Busy(#[from] Busy),
+    #[error("{field}: {reason}")]
+    Invalid { field: String, reason: String },
+    #[error("{field}: {refusal}")]
+    Unreachable { field: String, refusal: Refusal },
+    #[error("{field}: {reason}")]
+    NotFound { field: String, reason: String },
+    #[error("{field}: {reason}")]
+    NotReady { field: String, reason: String },
+    #[error("coil {coil}: {error}")]
+    Drive { coil: String, error: DriveError },
+    #[error(transparent)]
+    Config(#[from] ConfigError),
+}
+
+/// A motion that was accepted and is now running.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Started {
+    pub motion: String,
+    /// Planned duration, seconds (0 for "until stopped").
+    pub duration_s: f64,
+}
+
+#[derive(Clone)]
+pub struct MotionService {
+    inner: Arc<Inner>,
+}
+
+pub(super) struct Inner {
+    pub coils: Vec<Coil>,
+    pub design: SuspendedDesign,
+    pub limits: MotionLimits,
+    pub config: ConfigStore,
+    pub lock: MotionLock,
+    /// Bumped by every emergency stop; running motions watch it.
+    pub stops: watch::Sender<u64>,
+    pub state: watch::Sender<RobotState>,
+    pub events: broadcast::Sender<MotionEvent>,
+    /// Start and planned duration of the running motion, for its progress.
+    pub progress: Mutex<Option<(Instant, f64)>>,
+}
+
+impl MotionService {
+    /// Takes ownership of the drives (one per coil, in config order) and starts the state monitor.
+    pub fn start(coils: Vec<Coil>, design: SuspendedDesign, limits: MotionLimits, config: ConfigStore) -> Self {
+        let inner = Arc::new(Inner {
+            coils,
+            design,
+            limits,
+            config,
+            lock: MotionLock::default(),
+            stops: watch::channel(0).0,
+            state: watch::channel(RobotState::default()).0,
+            events: broadcast::channel(256).0,
+            progress: Mutex::new(None),
+        });
+        // The first state is read now, so the very first request already knows where the platform is.
+        inner.state.send_replace(monitor::read(&inner));
+        monitor::spawn(inner.clone());
+        Self { inner }
+    }
+
+    /// The latest state (never waits for a motion).
+    pub fn state(&self) -> RobotState {
+        self.inner.state.borrow().clone()
+    }
+
+    pub fn watch_state(&self) -> watch::Receiver<RobotState> {
+        self.inner.state.subscribe()
+    }
+
+    pub fn events(&self) -> broadcast::Receiver<MotionEvent> {
+        self.inner.events.subscribe()
+    }
+
+    pub fn design(&self) -> &SuspendedDesign {
+        &self.inner.design
+    }
+
+    pub fn config(&self) -> &ConfigStore {
+        &self.inner.config
+    }
+
+    /// Number of coils.
+    pub fn coil_count(&self) -> usize {
+        self.inner.coils.len()
+    }
+
+    /// Emergency stop: tells every drive to stop at once and ends the running motion. Never waits for
+    /// the motion lock; returns when every drive has been told.
+    pub async fn stop(&self) -> Vec<(String, DriveError)> {
+        self.inner.stops.send_modify(|generation| *generation += 1);
+        let orders: Vec<_> = self
+            .inner
+            .coils
+            .iter()
+            .map(|coil| {
+                let drive = coil.drive.clone();
+                let name = coil.name.clone();
+                tokio::spawn(async move { (name, drive.stop().await) })
+            })
+            .collect();
+        let mut failures = Vec::new();
+        for order in orders {
+            if let Ok((name, Err(error))) = order.await {
+                failures.push((name, error));
+            }
+        }
+        let _ = self.inner.events.send(MotionEvent::MotionStopped {
+            motion: self.inner.lock.current(),
+            reason: "emergency stop".into(),
+        });
+        failures
+    }
+
+    /// Goes to `target` (absolute), or shifts by it (`relative`), along a straight line.
+    pub async fn move_to(&self, target: [f64; 3], relative: bool) -> Result<Started, MotionError> {
+        let target = finite_point("target", target)?;
+        let from = self.current_position()?;
+        let to = if relative { from + target } else { target };
+        let what = format!("move to ({:.3}, {:.3}, {:.3})", to.x, to.y, to.z);
+        self.line(from, to, what).await
+    }
+
+    /// Moves along one axis by `delta` metres.
+    pub async fn jog(&self, axis: &str, delta: f64) -> Result<Started, MotionError> {
+        let index = match axis {
+            "x" => 0,
+            "y" => 1,
+            "z" => 2,
+            other => {
+                return Err(invalid("axis", format!("must be \"x\", \"y\" or \"z\", not {other:?}")));
+            }
+        };
+        if !delta.is_finite() || delta == 0.0 {
+            return Err(invalid("delta", "must be a finite, non-zero number of metres"));
+        }
+        let from = self.current_position()?;
+        let mut to = from;
+        to[index] += delta;
+        self.line(from, to, format!("jog {axis} {delta:+.3} m")).await
+    }
+
+    /// Goes to a saved position, by name.
+    pub async fn go_to_saved(&self, name: &str) -> Result<Started, MotionError> {
+        let saved = self.find_saved(name)?;
+        let from = self.current_position()?;
+        self.line(from, saved.point(), format!("go to \"{}\"", saved.name))
+            .await
+    }
+
+    /// Winds (`turns` > 0) or unwinds (`turns` < 0) one coil by a number of drum turns; the others hold.
+    pub async fn step_coil(&self, coil: &str, turns: f64) -> Result<Started, MotionError> {
+        let index = self.coil_index(coil)?;
+        if !turns.is_finite() || turns == 0.0 || turns.abs() > 1000.0 {
+            return Err(invalid(
+                "turns",
+                "must be a finite, non-zero number of turns (at most 1000)",
+            ));
+        }
+        let coil = &self.inner.coils[index];
+        let status = coil.drive.status();
+        if !status.attached {
+            return Err(not_ready(
+                &coil.name,
+                status.error.as_deref().unwrap_or("motor not detected"),
+            ));
+        }
+        // Winding shortens the cable: the count moves against the pay-out direction.
+        let counts = -turns * coil.winch.steps_per_turn * coil.winch.direction.sign();
+        let target = status.position + counts;
+        let speed = self.inner.limits.max_cable_speed_m_s * coil.winch.steps_per_metre(coil.winch.home_length_m).abs();
+        let what = format!(
+            "{} coil {} by {} turns",
+            if turns > 0.0 { "wind" } else { "unwind" },
+            coil.name,
+            turns.abs()
+        );
+        let guard = self.inner.lock.try_acquire(&what)?;
+        let duration = counts.abs() / speed;
+        stream::prepare(coil, speed, &self.inner.limits)
+            .await
+            .map_err(|error| drive_error(coil, error))?;
+        coil.drive
+            .move_to(target)
+            .await
+            .map_err(|error| drive_error(coil, error))?;
+        Ok(self.spawn_wait(guard, what, duration, vec![index]))
+    }
+
+    /// Runs one coil continuously (calibration) until [`MotionService::stop`].
+    pub async fn run_coil(&self, coil: &str, wind: bool) -> Result<Started, MotionError> {
+        let index = self.coil_index(coil)?;
+        let coil = &self.inner.coils[index];
+        let status = coil.drive.status();
+        if !status.attached {
+            return Err(not_ready(
+                &coil.name,
+                status.error.as_deref().unwrap_or("motor not detected"),
+            ));
+        }
+        let speed = self.inner.limits.max_cable_speed_m_s * coil.winch.steps_per_metre(coil.winch.home_length_m).abs();
+        let velocity = if wind { -speed } else { speed } * coil.winch.direction.sign();
+        let what = format!(
+            "{} coil {} until stopped",
+            if wind { "wind" } else { "unwind" },
+            coil.name
+        );
+        let guard = self.inner.lock.try_acquire(&what)?;
+        stream::prepare(coil, speed, &self.inner.limits)
+            .await
+            .map_err(|error| drive_error(coil, error))?;
+        coil.drive
+            .run(velocity)
+            .await
+            .map_err(|error| drive_error(coil, error))?;
+        Ok(self.spawn_wait(guard, what, 0.0, vec![index]))
+    }
+
+    /// Zeroes a coil: its cable mark is at the exit, so its length is the winch's home length l₀.
+    pub async fn zero_coil(&self, coil: &str) -> Result<(), MotionError> {
+        let index = self.coil_index(coil)?;
+        let coil = &self.inner.coils[index];
+        let _guard = self.inner.lock.try_acquire(&format!("zero coil {}", coil.name))?;
+        let status = coil.drive.status();
+        if status.moving {
+            return Err(not_ready(&coil.name, "is turning; stop it first"));
+        }
+        let count = coil
+            .winch
+            .length_to_steps(coil.winch.home_length_m)
+            .map_err(|error| invalid(&format!("winch {}", coil.name), error.to_string()))?;
+        coil.drive.zero(count).await.map_err(|error| drive_error(coil, error))?;
+        self.remember_lengths()?;
+        Ok(())
+    }
+
+    /// Saves the current position under `name` (replacing one of the same name).
+    pub fn save_position(&self, name: &str) -> Result<SavedPosition, MotionError> {
+        let name = valid_name(name)?;
+        let state = self.state();
+        let (Some(position), Some(lengths)) = (
+            state.position,
+            state.lengths.iter().copied().collect::<Option<Vec<_>>>(),
+        ) else {
+            return Err(not_ready("position", "is unknown: zero every coil first"));
+        };
+        let saved = SavedPosition {
+            name: name.clone(),
+            position,
+            lengths,
+        };
+        self.inner.config.update(|config| {
+            config.positions.retain(|p| p.name != name);
+            config.positions.push(saved.clone());
+        })?;
+        Ok(saved)
+    }
+
+    pub fn delete_position(&self, name: &str) -> Result<(), MotionError> {
+        self.find_saved(name)?;
+        self.inner
+            .config
+            .update(|config| config.positions.retain(|p| p.name != name))?;
+        Ok(())
+    }
+
+    pub fn positions(&self) -> Vec<SavedPosition> {
+        self.inner.config.get().positions
+    }
+
+    fn find_saved(&self, name: &str) -> Result<SavedPosition, MotionError> {
+        self.positions()
+            .into_iter()
+            .find(|p| p.name == name)
+            .ok_or_else(|| MotionError::NotFound {
+                field: "name".into(),
+                reason: format!("no saved position is called {name:?}"),
+            })
+    }
+
+    fn coil_index(&self, coil: &str) -> Result<usize, MotionError> {
+        self.inner
+            .coils
+            .iter()
+            .position(|c| c.name.eq_ignore_ascii_case(coil))
+            .ok_or_else(|| {
+                let names: Vec<_> = (0..self.inner.coils.len()).map(|i| coil_name(i).to_string()).collect();
+                MotionError::NotFound {
+                    field: "coil".into(),
+                    reason: format!("no coil {coil:?}; coils are {}", names.join(", ")),
+                }
+            })
+    }
+
+    fn current_position(&self) -> Result<Vec3, MotionError> {
+        match self.state().position {
+            Some([x, y, z]) => Ok(Vec3::new(x, y, z)),
+            None => Err(not_ready("position", "is unknown: zero every coil first")),
+        }
+    }
+
+    /// Plans the line (which checks the workspace), takes the lock and starts streaming.
+    async fn line(&self, from: Vec3, to: Vec3, what: String) -> Result<Started, MotionError> {
+        let duration = {
+            let plan = LinePlan::new(&self.inner.design, &from, &to, &self.inner.limits).map_err(geometry_error)?;
+            plan.summary().duration_s
+        };
+        let guard = self.inner.lock.try_acquire(&what)?;
+        let inner = self.inner.clone();
+        let started = self.started(&what, duration);
+        tokio::spawn(stream::run_line(inner, guard, from, to, what));
+        Ok(started)
+    }
+
+    /// Holds the lock until the given coils stop (or an emergency stop), then releases it.
+    fn spawn_wait(&self, guard: MotionGuard, what: String, duration: f64, coils: Vec<usize>) -> Started {
+        let started = self.started(&what, duration);
+        tokio::spawn(stream::wait_for_coils(self.inner.clone(), guard, what, coils));
+        started
+    }
+
+    fn started(&self, what: &str, duration: f64) -> Started {
+        if let Ok(mut progress) = self.inner.progress.lock() {
+            *progress = Some((Instant::now(), duration));
+        }
+        let _ = self.inner.events.send(MotionEvent::MotionStarted {
+            motion: what.into(),
+            duration_s: duration,
+        });
+        Started {
+            motion: what.into(),
+            duration_s: duration,
+        }
+    }
+
+    fn remember_lengths(&self) -> Result<(), ConfigError> {
+        stream::remember_lengths(&self.inner)
+    }
+}
+
+fn invalid(field: &str, reason: impl Into<String>) -> MotionError {
+    MotionError::Invalid {
+        field: field.into(),
+        reason: reason.into(),
+    }
+}
+
+fn not_ready(field: &str, reason: &str) -> MotionError {
+    MotionError::NotReady {
+        field: field.into(),
+        reason: reason.into(),
+    }
+}
+
+fn drive_error(coil: &Coil, error: DriveError) -> MotionError {
+    MotionError::Drive {
+        coil: coil.name.clone(),
+        error,
+    }
+}
+
+fn finite_point(field: &str, p: [f64; 3]) -> Result<Vec3, MotionError> {
+    for (i, value) in p.iter().enumerate() {
+        if !value.is_finite() {
+            return Err(invalid(
+                &format!("{field}[{i}]"),
+                format!("{value} is not a finite number of metres"),
+            ));
+        }
+    }
+    Ok(Vec3::new(p[0], p[1], p[2]))
+}
+
+fn valid_name(name: &str) -> Result<String, MotionError> {
+    let name = name.trim();
+    if name.is_empty() || name.chars().count() > 60 {
+        return Err(invalid("name", "must have between 1 and 60 characters"));
+    }
+    Ok(name.to_string())
+}
+
+/// A planner error as the user's fault: the target (unreachable) or an input.
+fn geometry_error(error: GeometryError) -> MotionError {
+    match error {
+        GeometryError::Refused(refusal) => MotionError::Unreachable {
+            field: "target".into(),
+            refusal,
+        },
+        other => MotionError::Invalid {
+            field: "target".into(),
+            reason: other.to_string(),
+        },
+    }
+}

@@ -1,0 +1,55 @@
+//! The robot's state as every client sees it (`GET /api/state` and the event stream).
+
+use serde::Serialize;
+
+/// Green, orange or red in the UI.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum CoilStatus {
+    /// The count is tied to the cable mark: lengths are known.
+    Zeroed,
+    /// Attached, but the zero is unknown (first start of a real robot, or after a detach).
+    NotZeroed,
+    /// Not detected, or a fault; see the message.
+    Error,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CoilState {
+    pub name: String,
+    /// Cable exit point, metres.
+    pub anchor: [f64; 3],
+    /// Free cable length, metres; `null` when unknown (not zeroed or not detected).
+    pub length: Option<f64>,
+    /// Motor position in counts (1/16 steps), as the drive reports it.
+    pub steps: f64,
+    pub status: CoilStatus,
+    pub message: Option<String>,
+    pub moving: bool,
+}
+
+/// Progress of the running motion.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Progress {
+    /// 0 to 1.
+    pub fraction: f64,
+    pub remaining_s: f64,
+}
+
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+pub struct RobotState {
+    /// Platform position from forward kinematics on the current lengths; `null` when a length is unknown.
+    pub position: Option<[f64; 3]>,
+    /// Cable lengths, metres, A first (`null` where unknown).
+    pub lengths: Vec<Option<f64>>,
+    /// How much the lengths disagree with one rigid point (forward-kinematics residual), mm.
+    pub residual_mm: Option<f64>,
+    /// Some coil is turning.
+    pub moving: bool,
+    /// What holds the motion lock, if anything.
+    pub motion: Option<String>,
+    pub progress: Option<Progress>,
+    pub coils: Vec<CoilState>,
+    /// Increases with every new state, so a client can tell fresh from repeated.
+    pub sequence: u64,
+}

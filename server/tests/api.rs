@@ -1,0 +1,253 @@
+//! The JSON API over real HTTP against the server with the simulated robot.
+// A test that meets unexpected data should panic with it; helpers outside #[test] functions too.
+#![allow(clippy::unwrap_used)]
+
+mod common;
+
+use common::{temp_config, Server};
+use serde_json::Value;
+use std::io::BufRead;
+use std::time::{Duration, Instant};
+
+fn position(state: &Value) -> [f64; 3] {
+    let p = state["position"]
+        .as_array()
+        .unwrap_or_else(|| panic!("no position in {state}"));
+    [p[0].as_f64().unwrap(), p[1].as_f64().unwrap(), p[2].as_f64().unwrap()]
+}
+
+fn distance(a: [f64; 3], b: [f64; 3]) -> f64 {
+    ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
+}
+
+#[test]
+fn the_simulated_robot_starts_zeroed_at_home_and_reports_its_state() {
+    let server = Server::start(&temp_config("state"));
+    let state = server.state();
+    assert!(distance(position(&state), [1.5, 1.5, 1.0]) < 1e-6, "{state}");
+    assert!(state["residual_mm"].as_f64().unwrap() < 1e-3);
+    let coils = state["coils"].as_array().unwrap();
+    assert_eq!(coils.len(), 4);
+    for (coil, name) in coils.iter().zip(["A", "B", "C", "D"]) {
+        assert_eq!(coil["name"], name);
+        assert_eq!(coil["status"], "zeroed");
+        // √(1.5² + 1.5² + 1²) = √5.5 m from every coil of the 3 m square at 2 m.
+        assert!(
+            (coil["length"].as_f64().unwrap() - 5.5_f64.sqrt()).abs() < 1e-6,
+            "{coil}"
+        );
+    }
+}
+
+#[test]
+fn a_move_reaches_its_target_along_the_line() {
+    let server = Server::start_with(&temp_config("move"), 4.0);
+    let mut events = server.events();
+    let start = position(&server.state());
+    let target = [1.9, 1.2, 0.8];
+    let answer = server.post("/api/move", r#"{"target":[1.9,1.2,0.8],"relative":false}"#);
+    assert_eq!(answer.status, 200, "{}", answer.text());
+    assert!(answer.json()["duration_s"].as_f64().unwrap() > 0.0);
+    // Sample the platform from the event stream while it moves: it must stay within 0.5 mm of the line.
+    let (dx, dy, dz) = (target[0] - start[0], target[1] - start[1], target[2] - start[2]);
+    let length = (dx * dx + dy * dy + dz * dz).sqrt();
+    let deadline = Instant::now() + Duration::from_secs(20);
+    let (mut samples, mut worst, mut line) = (0, 0.0_f64, String::new());
+    loop {
+        line.clear();
+        events.read_line(&mut line).expect("event stream");
+        let Some(data) = line.strip_prefix("data: ") else {
+            continue;
+        };
+        let state: Value = match serde_json::from_str(data.trim()) {
+            Ok(state) => state,
+            Err(_) => continue,
+        };
+        if state.get("position").is_none() {
+            continue;
+        }
+        let p = position(&state);
+        let t = ((p[0] - start[0]) * dx + (p[1] - start[1]) * dy + (p[2] - start[2]) * dz) / (length * length);
+        let t = t.clamp(0.0, 1.0);
+        let nearest = [start[0] + t * dx, start[1] + t * dy, start[2] + t * dz];
+        worst = worst.max(distance(p, nearest));
+        samples += 1;
+        if distance(p, target) < 1e-4 && state["motion"].is_null() {
+            break;
+        }
+        assert!(Instant::now() < deadline, "did not arrive: {state}");
+    }
+    assert!(samples >= 20, "only {samples} states during the move");
+    assert!(worst <= 0.5e-3, "left the line by {:.3} mm", worst * 1e3);
+}
+
+#[test]
+fn of_many_simultaneous_moves_exactly_one_runs_and_the_rest_are_told_busy() {
+    let server = Server::start(&temp_config("busy"));
+    let answers: Vec<(u16, Value)> = std::thread::scope(|scope| {
+        let handles: Vec<_> = (0..100)
+            .map(|_| {
+                scope.spawn(|| {
+                    let answer = server.post("/api/move", r#"{"target":[1.0,1.0,1.0]}"#);
+                    (answer.status, answer.json())
+                })
+            })
+            .collect();
+        handles.into_iter().map(|h| h.join().expect("thread")).collect()
+    });
+    let accepted = answers.iter().filter(|(status, _)| *status == 200).count();
+    assert_eq!(accepted, 1, "{answers:?}");
+    for (status, body) in answers.iter().filter(|(status, _)| *status != 200) {
+        assert_eq!(*status, 409, "{body}");
+        assert_eq!(body["error"], "busy");
+        assert!(body["moving"].as_str().unwrap().contains("move to"), "{body}");
+    }
+}
+
+#[test]
+fn the_emergency_stop_ends_a_move_at_once_and_the_position_stays_consistent() {
+    let server = Server::start(&temp_config("stop"));
+    assert_eq!(server.post("/api/move", r#"{"target":[0.8,0.8,0.7]}"#).status, 200);
+    std::thread::sleep(Duration::from_millis(400));
+    let before = position(&server.state());
+    let started = Instant::now();
+    let stop = server.post("/api/stop", "");
+    assert_eq!(stop.status, 200, "{}", stop.text());
+    assert_eq!(stop.json()["stopped"], true);
+    let state = server.wait_until_idle(Duration::from_secs(2));
+    assert!(started.elapsed() < Duration::from_millis(1500));
+    let after = position(&state);
+    assert!(
+        distance(after, [0.8, 0.8, 0.7]) > 0.1,
+        "stopped well before the target: {after:?}"
+    );
+    assert!(
+        distance(after, before) < 0.05,
+        "braked within a few cm: {before:?} → {after:?}"
+    );
+    assert!(state["residual_mm"].as_f64().unwrap() < 0.5, "{state}");
+    // And the robot takes orders again.
+    let jog = server.post("/api/jog", r#"{"axis":"z","delta":0.05}"#);
+    assert_eq!(jog.status, 200, "{}", jog.text());
+}
+
+#[test]
+fn bad_input_gets_a_4xx_naming_the_field_and_changes_nothing() {
+    let config = temp_config("bad");
+    let server = Server::start(&config);
+    let before = server.state();
+    let file_before = std::fs::read_to_string(&config).unwrap();
+    let cases = [
+        ("/api/move", r#"{"target":[NaN,1,1]}"#, 400, "target"),
+        ("/api/move", r#"{"target":"here"}"#, 400, "target"),
+        ("/api/move", r#"{"target":[1,1]}"#, 400, "target"),
+        ("/api/move", r#"{"target":[1,1,1e999]}"#, 400, "target"),
+        ("/api/move", r#"{"target":[1.5,1.5,5.0]}"#, 422, "target"),
+        ("/api/move", r#"{"target":[9.0,1.5,1.0]}"#, 422, "target"),
+        ("/api/move", r#"{"target":[1,1,1],"speed":3}"#, 400, "speed"),
+        ("/api/jog", r#"{"axis":"w","delta":0.05}"#, 400, "axis"),
+        ("/api/jog", r#"{"axis":"x","delta":"far"}"#, 400, "delta"),
+        ("/api/coil/step", r#"{"coil":"Q","turns":0.5}"#, 404, "coil"),
+        ("/api/coil/step", r#"{"coil":"A","turns":0}"#, 400, "turns"),
+        (
+            "/api/coil/run",
+            r#"{"coil":"A","direction":"sideways"}"#,
+            400,
+            "direction",
+        ),
+        ("/api/coil/zero", r#"{"coil":"E"}"#, 404, "coil"),
+        ("/api/positions/go", r#"{"name":"nowhere"}"#, 404, "name"),
+        ("/api/positions/save", r#"{"name":"   "}"#, 400, "name"),
+        ("/api/kinematics/ik", r#"{"point":[1,null,1]}"#, 400, "point"),
+        ("/api/kinematics/fk", r#"{"lengths":[1,2]}"#, 422, "lengths"),
+        (
+            "/api/trilaterate",
+            r#"{"distances":{"ab":3,"ac":4.24,"ad":3,"bc":3,"bd":4.24,"cd":9}}"#,
+            422,
+            "ACD",
+        ),
+        (
+            "/api/trilaterate",
+            r#"{"distances":{"ab":3,"ac":4.24,"ad":3,"bc":3,"bd":-4}}"#,
+            400,
+            "distances",
+        ),
+    ];
+    for (path, body, status, field) in cases {
+        let answer = server.post(path, body);
+        assert_eq!(answer.status, status, "{path} {body}: {}", answer.text());
+        let json = answer.json();
+        let named = json["field"].as_str().unwrap_or_default();
+        assert!(
+            named.contains(field),
+            "{path} {body}: field {named:?} should name {field:?}: {json}"
+        );
+        assert!(!json["reason"].as_str().unwrap_or_default().is_empty(), "{json}");
+    }
+    std::thread::sleep(Duration::from_millis(100));
+    let after = server.state();
+    assert_eq!(after["position"], before["position"]);
+    assert_eq!(after["moving"], false);
+    assert_eq!(
+        std::fs::read_to_string(&config).unwrap(),
+        file_before,
+        "the config file is untouched"
+    );
+}
+
+#[test]
+fn saved_positions_survive_a_restart() {
+    let config = temp_config("restart");
+    let server = Server::start(&config);
+    let saved = server.post("/api/positions/save", r#"{"name":"above the desk"}"#);
+    assert_eq!(saved.status, 200, "{}", saved.text());
+    assert!(server.terminate().success());
+
+    let server = Server::start(&config);
+    let positions = server.get("/api/positions").json();
+    assert_eq!(positions[0]["name"], "above the desk", "{positions}");
+    assert!(distance(position(&positions[0]), [1.5, 1.5, 1.0]) < 1e-6);
+    assert_eq!(positions[0]["lengths"].as_array().unwrap().len(), 4);
+    assert_eq!(
+        server
+            .post("/api/positions/delete", r#"{"name":"above the desk"}"#)
+            .status,
+        200
+    );
+    assert_eq!(server.get("/api/positions").json(), serde_json::json!([]));
+}
+
+#[test]
+fn the_event_stream_sends_the_state_often_during_a_move() {
+    let server = Server::start(&temp_config("events"));
+    let mut events = server.events();
+    assert_eq!(server.post("/api/jog", r#"{"axis":"x","delta":0.1}"#).status, 200);
+    let started = Instant::now();
+    let (mut states, mut line) = (0, String::new());
+    while started.elapsed() < Duration::from_millis(500) {
+        line.clear();
+        events.read_line(&mut line).expect("event stream");
+        if line.starts_with("event: state") {
+            states += 1;
+        }
+    }
+    // ≥ 20 per second promised during motion.
+    assert!(states >= 10, "{states} states in 0.5 s");
+}
+
+#[test]
+fn a_coil_is_zeroed_at_its_mark_whatever_the_truth() {
+    let server = Server::start_with(&temp_config("zero"), 10.0);
+    assert_eq!(
+        server.post("/api/coil/step", r#"{"coil":"B","turns":-0.5}"#).status,
+        200
+    );
+    let state = server.wait_until_idle(Duration::from_secs(10));
+    // Half a turn of a 2 cm drum: π·0.02 ≈ 62.8 mm of cable paid out.
+    let b = state["coils"][1]["length"].as_f64().unwrap();
+    assert!((b - 5.5_f64.sqrt() - std::f64::consts::PI * 0.02).abs() < 1e-4, "{b}");
+    let zeroed = server.post("/api/coil/zero", r#"{"coil":"B"}"#);
+    assert_eq!(zeroed.status, 200, "{}", zeroed.text());
+    std::thread::sleep(Duration::from_millis(100));
+    assert!((server.state()["coils"][1]["length"].as_f64().unwrap() - 1.0).abs() < 1e-9);
+}

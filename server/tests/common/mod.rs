@@ -1,0 +1,175 @@
+//! Starts the real `cablebot` binary on a free port and talks HTTP to it, as a browser or a script would.
+#![allow(dead_code)]
+
+use std::io::{BufRead, BufReader, Read, Write};
+use std::net::TcpStream;
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, ExitStatus, Stdio};
+use std::time::{Duration, Instant};
+
+/// A running server, killed when dropped.
+pub struct Server {
+    child: Child,
+    pub addr: String,
+}
+
+pub struct Response {
+    pub status: u16,
+    pub head: String,
+    pub body: Vec<u8>,
+}
+
+impl Response {
+    pub fn text(&self) -> String {
+        String::from_utf8_lossy(&self.body).to_string()
+    }
+
+    pub fn json(&self) -> serde_json::Value {
+        serde_json::from_slice(&self.body).unwrap_or_else(|e| panic!("not JSON ({e}): {}", self.text()))
+    }
+}
+
+impl Server {
+    /// Starts the server with `config`; simulated time runs `time_scale` times faster than wall time.
+    pub fn start_with(config: &Path, time_scale: f64) -> Server {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_cablebot"))
+            .args([
+                "--addr",
+                "127.0.0.1:0",
+                "--sim-time-scale",
+                &time_scale.to_string(),
+                "--config",
+            ])
+            .arg(config)
+            .stdout(Stdio::piped())
+            .stderr(Stdio::null())
+            .spawn()
+            .expect("the server binary starts");
+        let stdout = child.stdout.take().expect("stdout is piped");
+        let mut line = String::new();
+        BufReader::new(stdout)
+            .read_line(&mut line)
+            .expect("the server prints its address");
+        let addr = line
+            .trim()
+            .strip_prefix("cablebot listening on http://")
+            .unwrap_or_else(|| panic!("unexpected first line {line:?}"))
+            .to_string();
+        Server { child, addr }
+    }
+
+    pub fn start(config: &Path) -> Server {
+        Self::start_with(config, 1.0)
+    }
+
+    fn connect(&self) -> TcpStream {
+        let stream = TcpStream::connect(&self.addr).expect("connects");
+        stream
+            .set_read_timeout(Some(Duration::from_secs(20)))
+            .expect("timeout set");
+        stream
+    }
+
+    /// One HTTP/1.1 request with `Connection: close`.
+    pub fn request(&self, method: &str, path: &str, extra_headers: &str, body: &str) -> Response {
+        let mut stream = self.connect();
+        write!(
+            stream,
+            "{method} {path} HTTP/1.1\r\nHost: {}\r\nConnection: close\r\nContent-Type: application/json\r\n\
+             Content-Length: {}\r\n{extra_headers}\r\n{body}",
+            self.addr,
+            body.len()
+        )
+        .expect("request sent");
+        let mut raw = Vec::new();
+        stream.read_to_end(&mut raw).expect("response read");
+        let split = raw.windows(4).position(|w| w == b"\r\n\r\n").expect("headers end");
+        let head = String::from_utf8_lossy(&raw[..split]).to_string();
+        let status = head
+            .split(' ')
+            .nth(1)
+            .and_then(|code| code.parse().ok())
+            .expect("status code");
+        Response {
+            status,
+            head,
+            body: raw[split + 4..].to_vec(),
+        }
+    }
+
+    pub fn get(&self, path: &str) -> Response {
+        self.request("GET", path, "", "")
+    }
+
+    pub fn post(&self, path: &str, body: &str) -> Response {
+        self.request("POST", path, "", body)
+    }
+
+    pub fn state(&self) -> serde_json::Value {
+        self.get("/api/state").json()
+    }
+
+    /// Waits until the robot stands still with no motion running, or panics after `limit`.
+    pub fn wait_until_idle(&self, limit: Duration) -> serde_json::Value {
+        let deadline = Instant::now() + limit;
+        loop {
+            let state = self.state();
+            if state["moving"] == false && state["motion"].is_null() {
+                return state;
+            }
+            assert!(Instant::now() < deadline, "still moving after {limit:?}: {state}");
+            std::thread::sleep(Duration::from_millis(20));
+        }
+    }
+
+    /// Opens the event stream; returns a reader of its lines.
+    pub fn events(&self) -> BufReader<TcpStream> {
+        let mut stream = self.connect();
+        write!(
+            stream,
+            "GET /api/events HTTP/1.1\r\nHost: {}\r\nAccept: text/event-stream\r\n\r\n",
+            self.addr
+        )
+        .expect("request sent");
+        let mut reader = BufReader::new(stream);
+        let mut line = String::new();
+        while reader.read_line(&mut line).expect("headers") > 0 && line != "\r\n" {
+            line.clear();
+        }
+        reader
+    }
+
+    pub fn terminate(mut self) -> ExitStatus {
+        let status = Command::new("kill")
+            .args(["-TERM", &self.child.id().to_string()])
+            .status()
+            .expect("kill runs");
+        assert!(status.success());
+        let deadline = Instant::now() + Duration::from_secs(10);
+        loop {
+            if let Some(status) = self.child.try_wait().expect("wait works") {
+                return status;
+            }
+            assert!(
+                Instant::now() < deadline,
+                "the server did not stop within 10 s of SIGTERM"
+            );
+            std::thread::sleep(Duration::from_millis(20));
+        }
+    }
+}
+
+impl Drop for Server {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+/// A configuration path in a fresh temporary folder (the file itself does not exist yet).
+pub fn temp_config(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("cablebot-test-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    dir.join("cablebot.toml")
+}
