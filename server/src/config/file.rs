@@ -91,7 +91,7 @@ fn write_atomically(path: &Path, config: &Config) -> Result<(), ConfigError> {
         path: path.display().to_string(),
         reason,
     };
-    let text = toml::to_string_pretty(config).map_err(|error| fail(error.to_string()))?;
+    let text = toml::to_string(config).map_err(|error| fail(error.to_string()))?;
     let folder = match path.parent() {
         Some(parent) if !parent.as_os_str().is_empty() => parent.to_path_buf(),
         _ => PathBuf::from("."),
