@@ -6,6 +6,8 @@
 mod coil_drive;
 mod error;
 mod limited;
+#[cfg(feature = "phidget")]
+pub mod phidget;
 pub mod sim;
 
 pub use coil_drive::{CoilDrive, DriveEvent, DriveStatus};
