@@ -304,14 +304,19 @@ impl Coil {
                 Ok(())
             }
             Command::MoveTo(target) => {
-                if self.mode()? != ControlMode::Step {
-                    s.set_control_mode(ControlMode::Step)
-                        .map_err(|c| drive_error("set step mode", c))?;
-                    s.set_velocity_limit(self.speed)
-                        .map_err(|c| drive_error("set the velocity limit", c))?;
+                if self.mode()? == ControlMode::Step {
+                    return s
+                        .set_target_position(target)
+                        .map_err(|c| drive_error("set the target position", c));
                 }
+                // From run mode: the target first (run mode left it at the end of the range), then the
+                // step-mode speed in place of the signed run velocity.
+                s.set_control_mode(ControlMode::Step)
+                    .map_err(|c| drive_error("set step mode", c))?;
                 s.set_target_position(target)
-                    .map_err(|c| drive_error("set the target position", c))
+                    .map_err(|c| drive_error("set the target position", c))?;
+                s.set_velocity_limit(self.speed)
+                    .map_err(|c| drive_error("set the velocity limit", c))
             }
             Command::Run(velocity) => {
                 if self.mode()? != ControlMode::Run {
