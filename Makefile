@@ -85,6 +85,8 @@ clippy:
 
 unit:
 	cargo test --workspace
+	cargo test -p cablebot --features phidget-double --test phidget_double
+	phidget-double/install-real-libphidget22.sh $(TOOLS)/libphidget22 && PHIDGET_ROOT=$(TOOLS)/libphidget22 LD_LIBRARY_PATH=$(TOOLS)/libphidget22 CARGO_TARGET_DIR=$(CARGO_TARGET_DIR)/real-libphidget22 cargo test -p cablebot --features phidget --test phidget_real
 
 wasm-test:
 	cargo build -p cablebot-shared --target wasm32-unknown-unknown
