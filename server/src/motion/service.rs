@@ -167,25 +167,17 @@ impl MotionService {
 
     /// Winds (`turns` > 0) or unwinds (`turns` < 0) one coil by a number of drum turns; the others hold.
     pub async fn step_coil(&self, coil: &str, turns: f64) -> Result<Started, MotionError> {
-        let index = self.coil_index(coil)?;
         if !turns.is_finite() || turns == 0.0 || turns.abs() > 1000.0 {
             return Err(invalid(
                 "turns",
                 "must be a finite, non-zero number of turns (at most 1000)",
             ));
         }
-        let coil = &self.inner.coils[index];
-        let status = coil.drive.status();
-        if !status.attached {
-            return Err(not_ready(
-                &coil.name,
-                status.error.as_deref().unwrap_or("motor not detected"),
-            ));
-        }
+        let (index, coil, status) = self.attached_coil(coil)?;
         // Winding shortens the cable: the count moves against the pay-out direction.
         let counts = -turns * coil.winch.steps_per_turn * coil.winch.direction.sign();
         let target = status.position + counts;
-        let speed = self.inner.limits.max_cable_speed_m_s * coil.winch.steps_per_metre(coil.winch.home_length_m).abs();
+        let speed = self.coil_speed(coil);
         let what = format!(
             "{} coil {} by {} turns",
             if turns > 0.0 { "wind" } else { "unwind" },
@@ -206,16 +198,8 @@ impl MotionService {
 
     /// Runs one coil continuously (calibration) until [`MotionService::stop`].
     pub async fn run_coil(&self, coil: &str, wind: bool) -> Result<Started, MotionError> {
-        let index = self.coil_index(coil)?;
-        let coil = &self.inner.coils[index];
-        let status = coil.drive.status();
-        if !status.attached {
-            return Err(not_ready(
-                &coil.name,
-                status.error.as_deref().unwrap_or("motor not detected"),
-            ));
-        }
-        let speed = self.inner.limits.max_cable_speed_m_s * coil.winch.steps_per_metre(coil.winch.home_length_m).abs();
+        let (index, coil, _) = self.attached_coil(coil)?;
+        let speed = self.coil_speed(coil);
         let velocity = if wind { -speed } else { speed } * coil.winch.direction.sign();
         let what = format!(
             "{} coil {} until stopped",
@@ -307,6 +291,25 @@ impl MotionService {
                     reason: format!("no coil {coil:?}; coils are {}", names.join(", ")),
                 }
             })
+    }
+
+    /// The coil named `coil`, if its board answers, with its index and status.
+    fn attached_coil(&self, coil: &str) -> Result<(usize, &Coil, crate::drive::DriveStatus), MotionError> {
+        let index = self.coil_index(coil)?;
+        let coil = &self.inner.coils[index];
+        let status = coil.drive.status();
+        if !status.attached {
+            return Err(not_ready(
+                &coil.name,
+                status.error.as_deref().unwrap_or("motor not detected"),
+            ));
+        }
+        Ok((index, coil, status))
+    }
+
+    /// Speed of a single-coil motion, counts/s: the cable speed limit.
+    fn coil_speed(&self, coil: &Coil) -> f64 {
+        self.inner.limits.max_cable_speed_m_s * coil.winch.steps_per_metre(coil.winch.home_length_m).abs()
     }
 
     fn current_position(&self) -> Result<Vec3, MotionError> {

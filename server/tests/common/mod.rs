@@ -109,12 +109,15 @@ impl Server {
         self.get("/api/state").json()
     }
 
-    /// Waits until the robot stands still with no motion running, or panics after `limit`.
+    /// Waits until the robot stands still with no motion running, or panics after `limit`. Only states
+    /// published after this call count, so a motion just accepted is not mistaken for finished.
     pub fn wait_until_idle(&self, limit: Duration) -> serde_json::Value {
         let deadline = Instant::now() + limit;
+        let called_at = self.state()["sequence"].as_u64().unwrap_or_default();
         loop {
             let state = self.state();
-            if state["moving"] == false && state["motion"].is_null() {
+            let fresh = state["sequence"].as_u64().unwrap_or_default() > called_at;
+            if fresh && state["moving"] == false && state["motion"].is_null() {
                 return state;
             }
             assert!(Instant::now() < deadline, "still moving after {limit:?}: {state}");
