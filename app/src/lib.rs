@@ -4,6 +4,7 @@ pub mod app;
 pub mod components;
 pub mod pages;
 pub mod shell;
+pub mod wire;
 
 pub use app::App;
 pub use shell::shell;

@@ -6,28 +6,10 @@ use crate::motion::MotionService;
 use axum::extract::State;
 use axum::http::StatusCode;
 use axum::Json;
-use cablebot_shared::{
-    trilaterate as solve_plain, trilaterate_with_heights, RobotDesign, TetraDistances, TrilaterationOptions, Vec3,
+use cablebot_app::wire::{
+    ForwardAnswer, ForwardRequest, InverseAnswer, InverseRequest, TrilaterateAnswer, TrilaterateRequest,
 };
-use serde::{Deserialize, Serialize};
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct InverseRequest {
-    point: [f64; 3],
-}
-
-#[derive(Serialize)]
-pub struct InverseAnswer {
-    /// Cable lengths lᵢ = |p − aᵢ|, metres.
-    lengths: Vec<f64>,
-    /// Motor positions in counts, ρᵢ = (lᵢ − l₀)/(2πr)·N.
-    steps: Vec<i64>,
-    reachable: bool,
-    /// Why not, when not reachable.
-    reason: Option<String>,
-    refusal: Option<cablebot_shared::Refusal>,
-}
+use cablebot_shared::{trilaterate as solve_plain, trilaterate_with_heights, RobotDesign, TrilaterationOptions, Vec3};
 
 pub async fn inverse(
     State(service): State<MotionService>,
@@ -53,22 +35,6 @@ pub async fn inverse(
     }))
 }
 
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct ForwardRequest {
-    lengths: Vec<f64>,
-}
-
-#[derive(Serialize)]
-pub struct ForwardAnswer {
-    position: [f64; 3],
-    residual_mm: f64,
-    /// σ_min of the Jacobian: 1 mm of length error moves the platform by up to ≈ 1/σ_min mm.
-    sigma_min: f64,
-    /// Cables that hang slack at the physically right position (the lowest point all cables allow).
-    slack: Vec<String>,
-}
-
 pub async fn forward(
     State(service): State<MotionService>,
     Body(request): Body<ForwardRequest>,
@@ -86,22 +52,6 @@ pub async fn forward(
         sigma_min: solution.sigma_min,
         slack,
     }))
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct TrilaterateRequest {
-    distances: TetraDistances,
-    /// Heights of A, B, C, D above the floor (m): recommended, they make the answer robust.
-    heights: Option<Vec<f64>>,
-}
-
-#[derive(Serialize)]
-pub struct TrilaterateAnswer {
-    coils: Vec<[f64; 3]>,
-    /// measured − fitted per distance, AB AC AD BC BD CD, millimetres.
-    residuals_mm: Vec<f64>,
-    pairs: Vec<String>,
 }
 
 pub async fn trilaterate(Body(request): Body<TrilaterateRequest>) -> Result<Json<TrilaterateAnswer>, ApiError> {

@@ -6,8 +6,10 @@ mod events;
 mod kinematics;
 mod motion;
 mod positions;
+mod robot;
 
 pub use error::ApiError;
+pub use robot::robot_info;
 
 use crate::motion::MotionService;
 use axum::routing::{get, post};
@@ -16,6 +18,7 @@ use axum::Router;
 pub fn router() -> Router<MotionService> {
     Router::new()
         .route("/api/state", get(motion::state))
+        .route("/api/robot", get(robot::info))
         .route("/api/move", post(motion::move_to))
         .route("/api/jog", post(motion::jog))
         .route("/api/stop", post(motion::stop))

@@ -5,18 +5,12 @@ use super::ApiError;
 use crate::motion::{MotionService, RobotState, Started};
 use axum::extract::State;
 use axum::Json;
-use serde::{Deserialize, Serialize};
+use cablebot_app::wire::{
+    CoilRequest, CoilRunRequest, CoilStepRequest, JogRequest, MoveRequest, RunDirection, StopFailure, Stopped, Zeroed,
+};
 
 pub async fn state(State(service): State<MotionService>) -> Json<RobotState> {
     Json(service.state())
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct MoveRequest {
-    target: [f64; 3],
-    #[serde(default)]
-    relative: bool,
 }
 
 pub async fn move_to(
@@ -24,19 +18,6 @@ pub async fn move_to(
     Body(request): Body<MoveRequest>,
 ) -> Result<Json<Started>, ApiError> {
     Ok(Json(service.move_to(request.target, request.relative).await?))
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct JogRequest {
-    axis: String,
-    /// Metres; the UI's default step is 5 cm.
-    #[serde(default = "default_jog")]
-    delta: f64,
-}
-
-fn default_jog() -> f64 {
-    0.05
 }
 
 pub async fn jog(
@@ -48,38 +29,11 @@ pub async fn jog(
     ))
 }
 
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct CoilStepRequest {
-    coil: String,
-    /// Drum turns; positive winds (shorter cable), negative unwinds. A half-turn by default.
-    #[serde(default = "default_turns")]
-    turns: f64,
-}
-
-fn default_turns() -> f64 {
-    0.5
-}
-
 pub async fn step_coil(
     State(service): State<MotionService>,
     Body(request): Body<CoilStepRequest>,
 ) -> Result<Json<Started>, ApiError> {
     Ok(Json(service.step_coil(&request.coil, request.turns).await?))
-}
-
-#[derive(Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Direction {
-    Wind,
-    Unwind,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct CoilRunRequest {
-    coil: String,
-    direction: Direction,
 }
 
 pub async fn run_coil(
@@ -88,21 +42,9 @@ pub async fn run_coil(
 ) -> Result<Json<Started>, ApiError> {
     Ok(Json(
         service
-            .run_coil(&request.coil, matches!(request.direction, Direction::Wind))
+            .run_coil(&request.coil, request.direction == RunDirection::Wind)
             .await?,
     ))
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct CoilRequest {
-    coil: String,
-}
-
-#[derive(Serialize)]
-pub struct Zeroed {
-    coil: String,
-    status: &'static str,
 }
 
 pub async fn zero_coil(
@@ -112,21 +54,8 @@ pub async fn zero_coil(
     service.zero_coil(&request.coil).await?;
     Ok(Json(Zeroed {
         coil: request.coil.to_ascii_uppercase(),
-        status: "zeroed",
+        status: "zeroed".to_string(),
     }))
-}
-
-#[derive(Serialize)]
-pub struct Stopped {
-    stopped: bool,
-    /// Coils that could not be told (not detected, …); the others stopped.
-    failures: Vec<StopFailure>,
-}
-
-#[derive(Serialize)]
-pub struct StopFailure {
-    coil: String,
-    reason: String,
 }
 
 /// Always accepted, whatever the body says: stopping must never fail on a detail.

@@ -6,13 +6,7 @@ use crate::config::SavedPosition;
 use crate::motion::{MotionService, Started};
 use axum::extract::State;
 use axum::Json;
-use serde::{Deserialize, Serialize};
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct NameRequest {
-    name: String,
-}
+use cablebot_app::wire::{Deleted, NameRequest};
 
 pub async fn list(State(service): State<MotionService>) -> Json<Vec<SavedPosition>> {
     Json(service.positions())
@@ -23,11 +17,6 @@ pub async fn save(
     Body(request): Body<NameRequest>,
 ) -> Result<Json<SavedPosition>, ApiError> {
     Ok(Json(service.save_position(&request.name)?))
-}
-
-#[derive(Serialize)]
-pub struct Deleted {
-    deleted: String,
 }
 
 pub async fn delete(

@@ -1,10 +1,9 @@
 //! The robot's configuration file: what the server must remember across restarts.
 
 mod file;
-mod saved_position;
 
+pub use cablebot_app::wire::SavedPosition;
 pub use file::{ConfigError, ConfigStore};
-pub use saved_position::SavedPosition;
 
 use cablebot_shared::{MotionLimits, RobotDesign, SuspendedConfig, SuspendedDesign};
 use serde::{Deserialize, Serialize};

@@ -2,7 +2,7 @@
 //! the cable lengths and publishes it.
 
 use super::service::Inner;
-use super::state::Progress;
+use super::Progress;
 use super::{CoilState, CoilStatus, MotionEvent, RobotState};
 use cablebot_shared::RobotDesign;
 use std::sync::Arc;

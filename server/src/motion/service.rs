@@ -2,7 +2,7 @@
 //! motion lock without waiting, then runs in its own task; reading state and stopping never take the lock.
 
 use super::lock::{Busy, MotionGuard};
-use super::{monitor, stream, Coil, MotionEvent, MotionLock, RobotState};
+use super::{monitor, stream, Coil, MotionEvent, MotionLock, RobotState, Started};
 use crate::config::{ConfigError, ConfigStore, SavedPosition};
 use crate::drive::DriveError;
 use cablebot_shared::{coil_name, GeometryError, LinePlan, MotionLimits, Refusal, SuspendedDesign, Vec3};
@@ -27,14 +27,6 @@ pub enum MotionError {
     Drive { coil: String, error: DriveError },
     #[error(transparent)]
     Config(#[from] ConfigError),
-}
-
-/// A motion that was accepted and is now running.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
-pub struct Started {
-    pub motion: String,
-    /// Planned duration, seconds (0 for "until stopped").
-    pub duration_s: f64,
 }
 
 #[derive(Clone)]

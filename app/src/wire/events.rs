@@ -1,8 +1,8 @@
 //! Discrete events pushed to every client next to the periodic state.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "event", rename_all = "snake_case")]
 pub enum MotionEvent {
     MotionStarted {

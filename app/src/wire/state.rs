@@ -1,9 +1,9 @@
 //! The robot's state as every client sees it (`GET /api/state` and the event stream).
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// Green, orange or red in the UI.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum CoilStatus {
     /// The count is tied to the cable mark: lengths are known.
@@ -14,7 +14,7 @@ pub enum CoilStatus {
     Error,
 }
 
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct CoilState {
     pub name: String,
     /// Cable exit point, metres.
@@ -29,14 +29,14 @@ pub struct CoilState {
 }
 
 /// Progress of the running motion.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Progress {
     /// 0 to 1.
     pub fraction: f64,
     pub remaining_s: f64,
 }
 
-#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct RobotState {
     /// Platform position from forward kinematics on the current lengths; `null` when a length is unknown.
     pub position: Option<[f64; 3]>,

@@ -1,0 +1,14 @@
+//! The JSON API's types, shared by the server (which answers) and the browser (which asks). Student scripts see
+//! the same shapes; docs/API.md shows them.
+
+mod answers;
+mod events;
+mod requests;
+mod saved_position;
+mod state;
+
+pub use answers::*;
+pub use events::MotionEvent;
+pub use requests::*;
+pub use saved_position::SavedPosition;
+pub use state::{CoilState, CoilStatus, Progress, RobotState};

@@ -1,0 +1,98 @@
+//! Request bodies of the JSON API. Unknown fields are refused, so a typo is reported, not ignored.
+
+use cablebot_shared::TetraDistances;
+use serde::{Deserialize, Serialize};
+
+/// `POST /api/move`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MoveRequest {
+    pub target: [f64; 3],
+    /// Shift by `target` instead of going to it.
+    #[serde(default)]
+    pub relative: bool,
+}
+
+/// `POST /api/jog`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct JogRequest {
+    /// `x`, `y` or `z`.
+    pub axis: String,
+    /// Metres; the UI's default step is 5 cm.
+    #[serde(default = "default_jog")]
+    pub delta: f64,
+}
+
+fn default_jog() -> f64 {
+    0.05
+}
+
+/// `POST /api/coil/step`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CoilStepRequest {
+    pub coil: String,
+    /// Drum turns; positive winds (shorter cable), negative unwinds. A half-turn by default.
+    #[serde(default = "default_turns")]
+    pub turns: f64,
+}
+
+fn default_turns() -> f64 {
+    0.5
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum RunDirection {
+    /// Shortens the cable.
+    Wind,
+    /// Pays cable out.
+    Unwind,
+}
+
+/// `POST /api/coil/run`: runs until `POST /api/stop`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CoilRunRequest {
+    pub coil: String,
+    pub direction: RunDirection,
+}
+
+/// `POST /api/coil/zero`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CoilRequest {
+    pub coil: String,
+}
+
+/// `POST /api/positions/save`, `/delete`, `/go`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct NameRequest {
+    pub name: String,
+}
+
+/// `POST /api/kinematics/ik`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct InverseRequest {
+    pub point: [f64; 3],
+}
+
+/// `POST /api/kinematics/fk`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ForwardRequest {
+    pub lengths: Vec<f64>,
+}
+
+/// `POST /api/trilaterate`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TrilaterateRequest {
+    pub distances: TetraDistances,
+    /// Heights of A, B, C, D above the floor (m): recommended, they make the answer robust.
+    #[serde(default)]
+    pub heights: Option<Vec<f64>>,
+}

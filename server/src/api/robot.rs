@@ -1,0 +1,24 @@
+//! The robot's geometry and limits, so the browser can preview moves with the same `shared` code.
+
+use crate::config::Language;
+use crate::motion::MotionService;
+use axum::extract::State;
+use axum::Json;
+use cablebot_app::wire::RobotInfo;
+
+pub async fn info(State(service): State<MotionService>) -> Json<RobotInfo> {
+    Json(robot_info(&service))
+}
+
+pub fn robot_info(service: &MotionService) -> RobotInfo {
+    let config = service.config().get();
+    RobotInfo {
+        robot: config.robot,
+        motion: config.motion,
+        language: match config.language {
+            Language::En => "en",
+            Language::Fr => "fr",
+        }
+        .to_string(),
+    }
+}
