@@ -15,9 +15,13 @@ pub struct ThreeSphereFrame {
     ex: Vec3,
     ey: Vec3,
     ez_down: Vec3,
-    d: f64,
-    i: f64,
-    j: f64,
+    /// d² and i² + j², with d = |b − a| and (i, j) the coordinates of c in the plane frame.
+    d_squared: f64,
+    c_squared: f64,
+    /// 1/(2d), 1/(2j) and i/j: the closed form needs no division per call.
+    half_inv_d: f64,
+    half_inv_j: f64,
+    i_over_j: f64,
 }
 
 /// The two intersection points of three spheres, and h² (negative: the spheres do not meet).
@@ -58,9 +62,11 @@ impl ThreeSphereFrame {
             ex,
             ey,
             ez_down,
-            d,
-            i,
-            j,
+            d_squared: d * d,
+            c_squared: i * i + j * j,
+            half_inv_d: 0.5 / d,
+            half_inv_j: 0.5 / j,
+            i_over_j: i / j,
         })
     }
 
@@ -88,9 +94,8 @@ impl ThreeSphereFrame {
     /// x = (r₁² − r₂² + d²)/(2d), y = (r₁² − r₃² + i² + j²)/(2j) − (i/j)·x, h = ±√(r₁² − x² − y²),
     /// p = a + x·eₓ + y·e_y + h·e_z.
     pub fn intersect(&self, r1: f64, r2: f64, r3: f64) -> SphereRoots {
-        let (d, i, j) = (self.d, self.i, self.j);
-        let x = (r1 * r1 - r2 * r2 + d * d) / (2.0 * d);
-        let y = (r1 * r1 - r3 * r3 + i * i + j * j) / (2.0 * j) - (i / j) * x;
+        let x = (r1 * r1 - r2 * r2 + self.d_squared) * self.half_inv_d;
+        let y = (r1 * r1 - r3 * r3 + self.c_squared) * self.half_inv_j - self.i_over_j * x;
         let h_squared = r1 * r1 - x * x - y * y;
         let h = h_squared.max(0.0).sqrt();
         let base = self.origin + self.ex * x + self.ey * y;
