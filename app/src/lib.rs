@@ -1,10 +1,16 @@
 //! cablebot's web layer: the Leptos app rendered on the server and hydrated in the browser.
 
 pub mod app;
+pub mod client;
 pub mod components;
+pub mod format;
+pub mod live;
 pub mod pages;
 pub mod shell;
 pub mod wire;
+
+// The translations (locales/en.json, locales/fr.json): build.rs generates the `i18n` module.
+include!(concat!(env!("OUT_DIR"), "/i18n/mod.rs"));
 
 pub use app::App;
 pub use shell::shell;

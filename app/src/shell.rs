@@ -1,14 +1,17 @@
 //! The HTML document around the app, rendered once per request on the server.
 
+use crate::live::snapshot::{snapshot_json, SNAPSHOT_ID};
+use crate::wire::Snapshot;
 use crate::App;
 use leptos::prelude::*;
 use leptos_meta::MetaTags;
 
-/// The whole page: head with the hydration scripts, body with the app.
+/// The whole page: head with the hydration scripts, body with the first snapshot and the app.
 pub fn shell(options: LeptosOptions) -> impl IntoView {
+    let snapshot = snapshot_json(&use_context::<Snapshot>().unwrap_or_default());
     view! {
         <!DOCTYPE html>
-        <html lang="en">
+        <html>
             <head>
                 <meta charset="utf-8" />
                 <meta name="viewport" content="width=device-width, initial-scale=1" />
@@ -19,6 +22,7 @@ pub fn shell(options: LeptosOptions) -> impl IntoView {
                 <MetaTags />
             </head>
             <body>
+                <script type="application/json" id=SNAPSHOT_ID inner_html=snapshot></script>
                 <App />
             </body>
         </html>

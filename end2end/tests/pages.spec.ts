@@ -55,20 +55,34 @@ test("the navigation bar switches pages without a full reload", async ({ page })
   expect(errors).toEqual([]);
 });
 
-test("a block folds and unfolds when its title is tapped (hydration probe)", async ({ page }, info) => {
+test("a block folds and unfolds when its title is tapped, and stays as left", async ({ page }, info) => {
   await page.goto("/setup");
   await waitForHydration(page);
-  const title = page.getByRole("button", { name: "Coil positions" });
-  const body = page.locator("#block-coil-positions");
+  const title = page.getByRole("button", { name: "Coil coordinates" });
+  const body = page.locator("#block-coordinates-body");
   await expect(title).toHaveAttribute("aria-expanded", "true");
   await expect(body).toBeVisible();
   await title.click();
   await expect(title).toHaveAttribute("aria-expanded", "false");
   await expect(body).toBeHidden();
   await page.screenshot({ path: `screenshots/${info.project.name}/setup-folded.png`, fullPage: true });
+  // The browser remembers the fold across a reload.
+  await page.reload();
+  await waitForHydration(page);
+  await expect(title).toHaveAttribute("aria-expanded", "false");
+  await expect(body).toBeHidden();
   await title.click();
   await expect(title).toHaveAttribute("aria-expanded", "true");
   await expect(body).toBeVisible();
+});
+
+test("the first paint shows the status before any JavaScript runs", async ({ browser }) => {
+  const context = await browser.newContext({ javaScriptEnabled: false });
+  const page = await context.newPage();
+  await page.goto("/");
+  await expect(page.locator("#status-position")).toContainText(/x [\d.]+ · y [\d.]+ · z [\d.]+ m/);
+  await expect(page.locator("#block-status tr[data-coil]")).toHaveCount(4);
+  await context.close();
 });
 
 test("an unknown address answers 404 with a way back", async ({ page }) => {

@@ -2,6 +2,7 @@
 
 use crate::motion::MotionService;
 use axum::Router;
+use cablebot_app::wire::Snapshot;
 use cablebot_app::{shell, App};
 use leptos::prelude::LeptosOptions;
 use leptos_axum::{generate_route_list, LeptosRoutes};
@@ -14,11 +15,18 @@ pub fn router(options: LeptosOptions, service: MotionService) -> Router {
     let routes = generate_route_list(App);
     let pkg = Path::new(options.site_root.as_ref()).join(options.site_pkg_dir.as_ref());
     let pkg_route = options.site_pkg_dir_route_base();
+    let snapshot_service = service.clone();
     Router::new()
-        .leptos_routes(&options, routes, {
-            let options = options.clone();
-            move || shell(options.clone())
-        })
+        .leptos_routes_with_context(
+            &options,
+            routes,
+            // Each page is rendered with the robot as it is now, so its first paint shows the status.
+            move || leptos::prelude::provide_context(snapshot(&snapshot_service)),
+            {
+                let options = options.clone();
+                move || shell(options.clone())
+            },
+        )
         .nest_service(pkg_route.trim_end_matches('/'), ServeDir::new(pkg))
         // Other files of the site root (favicon, images); anything else is rendered by the app as "not found".
         .fallback(leptos_axum::file_and_error_handler(shell))
@@ -26,4 +34,12 @@ pub fn router(options: LeptosOptions, service: MotionService) -> Router {
         .merge(crate::api::router().with_state(service))
         .layer(CompressionLayer::new())
         .layer(TraceLayer::new_for_http())
+}
+
+fn snapshot(service: &MotionService) -> Snapshot {
+    Snapshot {
+        state: service.state(),
+        robot: crate::api::robot_info(service),
+        positions: service.positions(),
+    }
 }

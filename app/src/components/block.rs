@@ -1,27 +1,40 @@
-//! A titled block of a page that folds and unfolds when its title is tapped.
+//! A titled block of a page that folds and unfolds when its title is tapped; the browser remembers which.
 
 use leptos::prelude::*;
 
 /// Every page is made of these. The title is a real button, so it works with a thumb, a mouse or a keyboard.
 #[component]
 pub fn Block(
-    /// Shown as the block's heading; also names the block for screen readers.
-    title: &'static str,
+    /// Names the block in the page (`block-<id>`) and in the browser's memory of folded blocks.
+    id: &'static str,
+    /// The heading, in the current language.
+    #[prop(into)]
+    title: ViewFn,
     children: Children,
 ) -> impl IntoView {
-    let (open, set_open) = signal(true);
-    let body_id = format!("block-{}", title.to_lowercase().replace(' ', "-"));
+    let open = RwSignal::new(true);
+    let body_id = format!("block-{id}-body");
+    // The server renders every block open; the browser then folds those the person folded last time.
+    Effect::new(move |_| {
+        if remembered_folded(id) {
+            open.set(false);
+        }
+    });
+    let toggle = move |_| {
+        open.update(|open| *open = !*open);
+        remember_folded(id, !open.get_untracked());
+    };
     view! {
-        <section class="block" class:folded=move || !open.get()>
+        <section class="block" id=format!("block-{id}") class:folded=move || !open.get()>
             <h2>
                 <button
                     class="block-title"
                     aria-expanded=move || open.get().to_string()
                     aria-controls=body_id.clone()
-                    on:click=move |_| set_open.update(|open| *open = !*open)
+                    on:click=toggle
                 >
                     <span class="chevron" aria-hidden="true"></span>
-                    {title}
+                    {title.run()}
                 </button>
             </h2>
             <div class="block-body" id=body_id hidden=move || !open.get()>
@@ -29,4 +42,35 @@ pub fn Block(
             </div>
         </section>
     }
+}
+
+fn storage_key(id: &str) -> String {
+    format!("cablebot.folded.{id}")
+}
+
+fn remembered_folded(id: &str) -> bool {
+    #[cfg(feature = "hydrate")]
+    {
+        let storage = web_sys::window().and_then(|window| window.local_storage().ok().flatten());
+        storage.and_then(|s| s.get_item(&storage_key(id)).ok().flatten()).as_deref() == Some("1")
+    }
+    #[cfg(not(feature = "hydrate"))]
+    {
+        let _ = storage_key(id);
+        false
+    }
+}
+
+fn remember_folded(id: &str, folded: bool) {
+    #[cfg(feature = "hydrate")]
+    if let Some(storage) = web_sys::window().and_then(|window| window.local_storage().ok().flatten()) {
+        // Private browsing may refuse to store; folding still works, it is just not remembered.
+        let _ = if folded {
+            storage.set_item(&storage_key(id), "1")
+        } else {
+            storage.remove_item(&storage_key(id))
+        };
+    }
+    #[cfg(not(feature = "hydrate"))]
+    let _ = (id, folded);
 }

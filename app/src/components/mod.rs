@@ -1,4 +1,9 @@
 //! Reusable pieces of the pages.
 
 pub mod block;
+pub mod estop;
 pub mod nav;
+pub mod notices;
+pub mod picture;
+pub mod refusal;
+pub mod status;

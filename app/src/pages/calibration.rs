@@ -1,19 +1,83 @@
-//! Calibration: zero each coil at its cable mark.
+//! Calibration: run each coil until its mark reaches the tripod, then "Save zero" ties the count to the
+//! mark's length (1.00 m by default).
 
+use crate::components::status::{coil_status_text, CoilDot, StatusBlock};
 use crate::components::block::Block;
+use crate::format::metres;
+use crate::i18n::*;
+use crate::live::use_live;
+use crate::wire::{CoilRequest, CoilRunRequest, RunDirection};
 use leptos::prelude::*;
 use leptos_meta::Title;
 
 #[component]
 pub fn CalibrationPage() -> impl IntoView {
+    let i18n = use_i18n();
     view! {
-        <Title text="Calibration" />
-        <h1>"Calibration"</h1>
-        <Block title="Status">
-            <p>"Cable lengths and the platform position computed from them will appear here."</p>
-        </Block>
-        <Block title="Coils">
-            <p>"Wind or unwind each coil until its cable mark (1.00 m) reaches the exit, then save the zero."</p>
+        <Title text=move || t_string!(i18n, nav.calibration) />
+        <h1>{t!(i18n, nav.calibration)}</h1>
+        <div class="blocks">
+            <StatusBlock />
+            <ZeroBlock />
+        </div>
+    }
+}
+
+#[component]
+fn ZeroBlock() -> impl IntoView {
+    let i18n = use_i18n();
+    let live = use_live();
+    let run = move |coil: String, direction: RunDirection| live.send("/api/coil/run", CoilRunRequest { coil, direction });
+    let zero = move |coil: String| live.send("/api/coil/zero", CoilRequest { coil });
+    let home = move |i: usize| live.robot.with(|info| info.robot.winches.get(i).map(|w| w.home_length_m));
+    let cards = move || {
+        live.state.with(|state| {
+            state
+                .coils
+                .iter()
+                .enumerate()
+                .map(|(i, coil)| {
+                    let name = coil.name.clone();
+                    let (wind, unwind, zeroing) = (name.clone(), name.clone(), name.clone());
+                    let status = coil.status;
+                    view! {
+                        <li class=format!("zero-card coil-{}", crate::components::status::status_class(status)) data-coil=name.clone()>
+                            <p class="name">
+                                <CoilDot status />
+                                <strong>{name.clone()}</strong>
+                                " · "
+                                <span class="status-text">{coil_status_text(i18n, status)}</span>
+                                " · "
+                                {coil.length.map(metres).unwrap_or_else(|| "–".into())}
+                            </p>
+                            {coil.message.clone().map(|m| view! { <p class="message">{m}</p> })}
+                            <div class="zero-buttons">
+                                <button type="button" class="wind" on:click=move |_| run(wind.clone(), RunDirection::Wind)>
+                                    {t!(i18n, calibration.wind)}
+                                </button>
+                                <button type="button" class="unwind" on:click=move |_| run(unwind.clone(), RunDirection::Unwind)>
+                                    {t!(i18n, calibration.unwind)}
+                                </button>
+                                <button type="button" class="stop" on:click=move |_| live.stop()>
+                                    {t!(i18n, calibration.stop)}
+                                </button>
+                                <button type="button" class="zero primary" on:click=move |_| zero(zeroing.clone())>
+                                    {t!(i18n, calibration.save_zero)}
+                                </button>
+                            </div>
+                            <p class="hint">
+                                {t!(i18n, calibration.mark_at, length = home(i).map(metres).unwrap_or_default())}
+                            </p>
+                        </li>
+                    }
+                })
+                .collect_view()
+        })
+    };
+    view! {
+        <Block id="zero" title=move || t!(i18n, calibration.title)>
+            <p class="help">{t!(i18n, calibration.help)}</p>
+            <ul class="zero-cards">{cards}</ul>
         </Block>
     }
 }

@@ -72,7 +72,7 @@ pub struct TrilaterateAnswer {
 }
 
 /// `GET /api/robot`: the geometry the browser needs for its own previews.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct RobotInfo {
     pub robot: SuspendedConfig,
     pub motion: MotionLimits,
@@ -95,4 +95,13 @@ pub struct ErrorBody {
     /// For `busy`: what is moving.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub moving: Option<String>,
+}
+
+/// What a page needs for its first paint: written into the HTML by the server, read back by the browser, so
+/// the status shows without JavaScript and hydration starts from the same numbers.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct Snapshot {
+    pub state: super::RobotState,
+    pub robot: RobotInfo,
+    pub positions: Vec<super::SavedPosition>,
 }

@@ -49,6 +49,11 @@ pub struct RobotState {
     /// What holds the motion lock, if anything.
     pub motion: Option<String>,
     pub progress: Option<Progress>,
+    /// Where the running straight-line motion started and where it goes, for the planned path.
+    #[serde(default)]
+    pub start: Option<[f64; 3]>,
+    #[serde(default)]
+    pub target: Option<[f64; 3]>,
     pub coils: Vec<CoilState>,
     /// Increases with every new state, so a client can tell fresh from repeated.
     pub sequence: u64,

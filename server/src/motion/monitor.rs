@@ -100,6 +100,8 @@ pub(super) fn read(inner: &Inner) -> RobotState {
         moving: coils.iter().any(|coil| coil.moving),
         motion: inner.lock.current(),
         progress,
+        start: None,
+        target: None,
         lengths,
         coils,
         sequence: 0,

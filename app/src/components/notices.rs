@@ -1,0 +1,68 @@
+//! The motion bar (what is moving, how far along, time left) and the last notice, under the top bar.
+
+use super::refusal::refusal_text;
+use crate::i18n::*;
+use crate::live::{use_live, Notice};
+use leptos::prelude::*;
+
+#[component]
+pub fn MotionBar() -> impl IntoView {
+    let i18n = use_i18n();
+    let live = use_live();
+    let motion = move || live.state.with(|state| state.motion.clone());
+    let progress = move || live.state.with(|state| state.progress.clone());
+    view! {
+        <div class="motion-bar" role="status" aria-live="polite">
+            <Show when=move || motion().is_some()>
+                <div class="moving">
+                    <span class="what">{t!(i18n, motion.moving)} " " {move || motion().unwrap_or_default()}</span>
+                    {move || {
+                        progress()
+                            .map(|p| {
+                                let percent = (p.fraction * 100.0).clamp(0.0, 100.0);
+                                view! {
+                                    <progress max="100" value=format!("{percent:.0}")></progress>
+                                    <span class="left">
+                                        {format!("{percent:.0} %")} " · "
+                                        {t!(i18n, motion.left, seconds = format!("{:.1}", p.remaining_s))}
+                                    </span>
+                                }
+                            })
+                    }}
+                </div>
+            </Show>
+            <Show when=move || !live.connected.get()>
+                <p class="notice offline" data-hydrated-only="">{t!(i18n, notice.offline)}</p>
+            </Show>
+            {move || live.notice.get().map(|notice| view! { <NoticeLine notice /> })}
+        </div>
+    }
+}
+
+#[component]
+fn NoticeLine(notice: Notice) -> impl IntoView {
+    let i18n = use_i18n();
+    let live = use_live();
+    let (class, text) = match &notice {
+        Notice::Busy { moving } => ("busy", t_string!(i18n, notice.busy, moving = moving.clone()).to_string()),
+        Notice::Unreachable { refusal, reason } => {
+            let why = refusal.as_ref().map(|r| refusal_text(i18n, r)).unwrap_or_else(|| reason.clone());
+            ("refused", t_string!(i18n, notice.unreachable, reason = why).to_string())
+        }
+        Notice::Refused { field, reason } => {
+            let field = field.clone().unwrap_or_default();
+            ("refused", t_string!(i18n, notice.refused, field = field, reason = reason.clone()).to_string())
+        }
+        Notice::Failed { reason } => ("failed", t_string!(i18n, notice.failed, reason = reason.clone()).to_string()),
+        Notice::Stopped { reason } => ("stopped", t_string!(i18n, notice.stopped, reason = reason.clone()).to_string()),
+        Notice::Done { what } => ("done", what.clone()),
+    };
+    view! {
+        <p class=format!("notice {class}") role="alert">
+            <span>{text}</span>
+            <button class="dismiss" aria-label=move || t_string!(i18n, notice.dismiss) on:click=move |_| live.notice.set(None)>
+                "×"
+            </button>
+        </p>
+    }
+}

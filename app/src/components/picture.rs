@@ -1,0 +1,235 @@
+//! The live picture: the robot seen from above and from the side, with tripods, cables coloured by their
+//! computed tension, the platform, the target as a ghost and the planned path.
+
+use super::block::Block;
+use crate::format::newtons;
+use crate::i18n::*;
+use crate::live::use_live;
+use cablebot_shared::{coil_name, RobotDesign, Vec3};
+use leptos::prelude::*;
+
+/// SVG units per metre: centimetres keep stroke widths readable numbers.
+const SCALE: f64 = 100.0;
+
+#[derive(Clone, Copy, PartialEq)]
+enum Projection {
+    /// From above: x to the right, y up the screen.
+    Top,
+    /// From the front: x to the right, z up.
+    Side,
+}
+
+impl Projection {
+    /// Screen coordinates (SVG y grows downwards).
+    fn project(self, p: &Vec3) -> (f64, f64) {
+        match self {
+            Projection::Top => (p.x * SCALE, -p.y * SCALE),
+            Projection::Side => (p.x * SCALE, -p.z * SCALE),
+        }
+    }
+}
+
+/// Everything one frame of the picture needs.
+#[derive(Clone, PartialEq)]
+struct Scene {
+    coils: Vec<Vec3>,
+    platform: Option<Vec3>,
+    /// Tension per cable at the platform (N), and the bounds that colour them.
+    tensions: Option<Vec<f64>>,
+    min_tension: f64,
+    max_tension: f64,
+    ghost: Option<Vec3>,
+    path: Option<(Vec3, Vec3)>,
+}
+
+impl Scene {
+    /// Corners of the drawing: the coils, the floor, the platform and the ghost, with a margin.
+    fn bounds(&self, projection: Projection) -> (f64, f64, f64, f64) {
+        let floor = self.coils.iter().map(|c| Vec3::new(c.x, c.y, 0.0));
+        let points: Vec<(f64, f64)> = self
+            .coils
+            .iter()
+            .copied()
+            .chain(floor)
+            .chain(self.platform)
+            .chain(self.ghost)
+            .map(|p| projection.project(&p))
+            .collect();
+        let (mut x0, mut y0, mut x1, mut y1) = (f64::MAX, f64::MAX, f64::MIN, f64::MIN);
+        for (x, y) in points {
+            x0 = x0.min(x);
+            y0 = y0.min(y);
+            x1 = x1.max(x);
+            y1 = y1.max(y);
+        }
+        if x0 > x1 {
+            return (-100.0, -100.0, 200.0, 200.0);
+        }
+        let margin = 25.0;
+        (x0 - margin, y0 - margin, x1 - x0 + 2.0 * margin, y1 - y0 + 2.0 * margin)
+    }
+
+    /// Stroke colour of cable `i`: grey and dashed when slack, green (light load) to red (at the limit).
+    fn cable_style(&self, i: usize) -> (String, bool) {
+        match self.tensions.as_ref().and_then(|t| t.get(i)) {
+            Some(&t) if t >= self.min_tension => {
+                let load = ((t - self.min_tension) / (self.max_tension - self.min_tension)).clamp(0.0, 1.0);
+                (format!("hsl({:.0} 75% 38%)", 120.0 * (1.0 - load)), false)
+            }
+            Some(_) => ("#8a939e".into(), true),
+            None => ("#5b6470".into(), false),
+        }
+    }
+}
+
+#[component]
+pub fn PictureBlock() -> impl IntoView {
+    let i18n = use_i18n();
+    let live = use_live();
+    let scene = Memo::new(move |_| {
+        let design = live.design();
+        let platform = live.position();
+        let statics = live.robot.with(|info| info.robot.statics);
+        let tensions = match (&design, platform) {
+            (Some(design), Some(p)) => design.statics(&p).ok().map(|report| report.tensions_n.as_slice().to_vec()),
+            _ => None,
+        };
+        let path = live.state.with(|state| match (state.start, state.target) {
+            (Some(a), Some(b)) => Some((Vec3::new(a[0], a[1], a[2]), Vec3::new(b[0], b[1], b[2]))),
+            _ => None,
+        });
+        Scene {
+            coils: design.map(|d| d.coils().to_vec()).unwrap_or_default(),
+            platform,
+            tensions,
+            min_tension: statics.min_tension_n,
+            max_tension: statics.max_tension_n,
+            ghost: live.ghost.get(),
+            path,
+        }
+    });
+    view! {
+        <Block id="picture" title=move || t!(i18n, picture.title)>
+            <div class="picture">
+                <figure>
+                    <RobotView scene projection=Projection::Top />
+                    <figcaption>{t!(i18n, picture.top)}</figcaption>
+                </figure>
+                <figure>
+                    <RobotView scene projection=Projection::Side />
+                    <figcaption>{t!(i18n, picture.side)}</figcaption>
+                </figure>
+            </div>
+            <p class="legend">
+                <span class="swatch light"></span>
+                {t!(i18n, picture.legend_light)}
+                <span class="swatch heavy"></span>
+                {t!(i18n, picture.legend_heavy)}
+                <span class="swatch slack"></span>
+                {t!(i18n, picture.legend_slack)}
+                <span class="swatch ghost"></span>
+                {t!(i18n, picture.legend_ghost)}
+            </p>
+        </Block>
+    }
+}
+
+#[component]
+fn RobotView(scene: Memo<Scene>, projection: Projection) -> impl IntoView {
+    let view_box = move || {
+        let (x, y, w, h) = scene.with(|s| s.bounds(projection));
+        format!("{x:.1} {y:.1} {w:.1} {h:.1}")
+    };
+    let class = match projection {
+        Projection::Top => "robot-view top",
+        Projection::Side => "robot-view side",
+    };
+    view! {
+        <svg class=class viewBox=view_box role="img" preserveAspectRatio="xMidYMid meet">
+            {move || scene.with(|s| draw(s, projection))}
+        </svg>
+    }
+}
+
+fn draw(scene: &Scene, projection: Projection) -> impl IntoView + use<> {
+    let floor = (projection == Projection::Side).then(|| {
+        let (x, _, w, _) = scene.bounds(projection);
+        view! { <line class="floor" x1=x y1=0 x2=x + w y2=0 /> }
+    });
+    let tripods = scene
+        .coils
+        .iter()
+        .enumerate()
+        .map(|(i, coil)| {
+            let (x, y) = projection.project(coil);
+            let name = coil_name(i).to_string();
+            let legs = (projection == Projection::Side).then(|| {
+                view! {
+                    <path class="tripod" d=format!("M{:.1} 0 L{x:.1} {y:.1} L{:.1} 0 M{x:.1} {y:.1} L{x:.1} 0", x - 15.0, x + 15.0) />
+                }
+            });
+            view! {
+                {legs}
+                <circle class="coil" cx=x cy=y r="6" />
+                <text class="coil-label" x=x + 9.0 y=y - 9.0>
+                    {name}
+                </text>
+            }
+        })
+        .collect_view();
+    let cables = scene.platform.map(|p| {
+        let (px, py) = projection.project(&p);
+        scene
+            .coils
+            .iter()
+            .enumerate()
+            .map(|(i, coil)| {
+                let (x, y) = projection.project(coil);
+                let (colour, slack) = scene.cable_style(i);
+                let tension = scene.tensions.as_ref().and_then(|t| t.get(i).copied());
+                view! {
+                    <line
+                        class="cable"
+                        class:slack=slack
+                        data-cable=coil_name(i).to_string()
+                        x1=x
+                        y1=y
+                        x2=px
+                        y2=py
+                        stroke=colour
+                    >
+                        <title>{format!("{} {}", coil_name(i), tension.map(newtons).unwrap_or_default())}</title>
+                    </line>
+                }
+            })
+            .collect_view()
+    });
+    let path = scene.path.map(|(a, b)| {
+        let (x1, y1) = projection.project(&a);
+        let (x2, y2) = projection.project(&b);
+        view! { <line class="path" x1=x1 y1=y1 x2=x2 y2=y2 /> }
+    });
+    let ghost = scene.ghost.map(|g| {
+        let (gx, gy) = projection.project(&g);
+        let line = scene.platform.map(|p| {
+            let (px, py) = projection.project(&p);
+            view! { <line class="ghost-path" x1=px y1=py x2=gx y2=gy /> }
+        });
+        view! {
+            {line}
+            <circle class="ghost" cx=gx cy=gy r="7" />
+        }
+    });
+    let platform = scene.platform.map(|p| {
+        let (x, y) = projection.project(&p);
+        view! { <circle class="platform" cx=x cy=y r="7" /> }
+    });
+    view! {
+        {floor}
+        {tripods}
+        {cables}
+        {path}
+        {ghost}
+        {platform}
+    }
+}

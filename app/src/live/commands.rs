@@ -1,0 +1,47 @@
+//! Sending orders: every button goes through here, so every refusal ends up in the same notice.
+
+use super::{Live, Notice};
+use crate::client;
+use crate::wire::SavedPosition;
+use leptos::prelude::*;
+use leptos::task::spawn_local;
+use serde::de::DeserializeOwned;
+use serde::Serialize;
+
+impl Live {
+    /// Posts `body` to `path`; a refusal or failure becomes the notice, an answer goes to `done`.
+    pub fn send_then<B, A>(self, path: &'static str, body: B, done: impl FnOnce(Live, A) + 'static)
+    where
+        B: Serialize + 'static,
+        A: DeserializeOwned + 'static,
+    {
+        spawn_local(async move {
+            match client::post::<B, A>(path, &body).await {
+                Ok(answer) => {
+                    self.notice.set(None);
+                    done(self, answer);
+                }
+                Err(failure) => self.notice.set(Some(Notice::from(failure))),
+            }
+        });
+    }
+
+    /// Posts an order whose answer needs nothing more than clearing the notice.
+    pub fn send<B: Serialize + 'static>(self, path: &'static str, body: B) {
+        self.send_then::<B, serde_json::Value>(path, body, |_, _| {});
+    }
+
+    /// The emergency stop: sent at once, never waits for anything else.
+    pub fn stop(self) {
+        self.send("/api/stop", serde_json::json!({}));
+    }
+
+    /// Reads the saved positions again (after a save or a delete).
+    pub fn refresh_positions(self) {
+        spawn_local(async move {
+            if let Ok(positions) = client::get::<Vec<SavedPosition>>("/api/positions").await {
+                self.positions.set(positions);
+            }
+        });
+    }
+}

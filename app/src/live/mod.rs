@@ -1,0 +1,58 @@
+//! The robot as this browser sees it: one reactive copy of the server's state, kept fresh by the event
+//! stream, shared by every block of every page.
+
+mod commands;
+mod notice;
+pub mod snapshot;
+mod stream;
+
+pub use notice::Notice;
+pub use snapshot::initial_snapshot;
+
+use crate::wire::{RobotInfo, RobotState, SavedPosition, Snapshot};
+use cablebot_shared::{SuspendedDesign, Vec3};
+use leptos::prelude::*;
+
+#[derive(Clone, Copy)]
+pub struct Live {
+    pub state: RwSignal<RobotState>,
+    pub robot: RwSignal<RobotInfo>,
+    pub positions: RwSignal<Vec<SavedPosition>>,
+    /// The event stream is open.
+    pub connected: RwSignal<bool>,
+    /// The last thing worth telling: busy, refused, failed, stopped.
+    pub notice: RwSignal<Option<Notice>>,
+    /// The target typed in "Go to", drawn as a ghost before it is sent.
+    pub ghost: RwSignal<Option<Vec3>>,
+}
+
+impl Live {
+    /// Makes the context for this page from the first snapshot and, in the browser, opens the event stream.
+    pub fn provide(snapshot: Snapshot) -> Self {
+        let live = Self {
+            state: RwSignal::new(snapshot.state),
+            robot: RwSignal::new(snapshot.robot),
+            positions: RwSignal::new(snapshot.positions),
+            connected: RwSignal::new(false),
+            notice: RwSignal::new(None),
+            ghost: RwSignal::new(None),
+        };
+        provide_context(live);
+        stream::follow(live);
+        live
+    }
+
+    /// The robot's geometry, for previews; `None` if the server's config is not a valid design.
+    pub fn design(&self) -> Option<SuspendedDesign> {
+        SuspendedDesign::new(self.robot.with(|info| info.robot.clone())).ok()
+    }
+
+    /// Current platform position, if every length is known.
+    pub fn position(&self) -> Option<Vec3> {
+        self.state.with(|state| state.position.map(|[x, y, z]| Vec3::new(x, y, z)))
+    }
+}
+
+pub fn use_live() -> Live {
+    expect_context::<Live>()
+}

@@ -1,0 +1,57 @@
+//! The live event stream (`GET /api/events`): state many times a second while moving, and motion events.
+
+use super::Live;
+
+/// In the browser: follows the stream for as long as the page lives; `EventSource` reconnects by itself.
+pub fn follow(live: Live) {
+    #[cfg(feature = "hydrate")]
+    browser::follow(live);
+    #[cfg(not(feature = "hydrate"))]
+    let _ = live;
+}
+
+#[cfg(feature = "hydrate")]
+mod browser {
+    use super::super::{Live, Notice};
+    use crate::wire::{MotionEvent, RobotState};
+    use futures::StreamExt;
+    use gloo_net::eventsource::futures::EventSource;
+    use leptos::prelude::*;
+    use leptos::task::spawn_local;
+
+    pub fn follow(live: Live) {
+        let Ok(mut source) = EventSource::new("/api/events") else {
+            live.connected.set(false);
+            return;
+        };
+        let (Ok(mut states), Ok(mut motions)) = (source.subscribe("state"), source.subscribe("motion")) else {
+            return;
+        };
+        spawn_local(async move {
+            while let Some(message) = states.next().await {
+                match message {
+                    Ok((_, event)) => {
+                        let text = event.data().as_string().unwrap_or_default();
+                        if let Ok(state) = serde_json::from_str::<RobotState>(&text) {
+                            live.connected.set(true);
+                            live.state.set(state);
+                        }
+                    }
+                    Err(_) => live.connected.set(false),
+                }
+            }
+        });
+        spawn_local(async move {
+            while let Some(Ok((_, event))) = motions.next().await {
+                let text = event.data().as_string().unwrap_or_default();
+                match serde_json::from_str::<MotionEvent>(&text) {
+                    Ok(MotionEvent::MotionStopped { reason, .. }) => live.notice.set(Some(Notice::Stopped { reason })),
+                    Ok(MotionEvent::MotionStarted { .. }) => live.notice.set(None),
+                    _ => {}
+                }
+            }
+            // Keep the source open as long as its streams are read.
+            drop(source);
+        });
+    }
+}

@@ -1,0 +1,221 @@
+//! "Go to": type x, y, z (absolute, or relative to where the platform is) and see at once — computed in the
+//! browser with the same geometry code as the server — the cable lengths, motor steps, tensions and whether
+//! the point can be reached. Nothing is sent until Go.
+
+use crate::components::block::Block;
+use crate::components::refusal::refusal_text;
+use crate::format::{metres, newtons, parse_number};
+use crate::i18n::*;
+use crate::live::use_live;
+use crate::wire::MoveRequest;
+use cablebot_shared::{coil_name, Refusal, RobotDesign, Vec3};
+use leptos::prelude::*;
+
+/// What the typed target would do.
+#[derive(Clone, PartialEq)]
+enum Preview {
+    /// A field is not a number.
+    NotANumber { field: &'static str },
+    /// Relative move while the position is unknown.
+    PositionUnknown,
+    /// The server's configuration is not a usable design.
+    NoDesign,
+    Unreachable { target: Vec3, refusal: Refusal },
+    Reachable { target: Vec3, cables: Vec<CablePreview> },
+}
+
+#[derive(Clone, PartialEq)]
+struct CablePreview {
+    name: char,
+    length: f64,
+    /// Change from the current length (m), if known.
+    change: Option<f64>,
+    steps: i64,
+    tension: f64,
+}
+
+#[component]
+pub fn GoToBlock() -> impl IntoView {
+    let i18n = use_i18n();
+    let live = use_live();
+    // Starts at the current position (or home), so Go without typing goes nowhere surprising.
+    let start = live.state.with_untracked(|s| s.position).unwrap_or_else(|| {
+        let home = live.robot.with_untracked(|info| info.robot.home);
+        [home.x, home.y, home.z]
+    });
+    let fields = [0, 1, 2].map(|i| RwSignal::new(format!("{:.3}", start[i])));
+    let relative = RwSignal::new(false);
+    let switch_mode = move |checked: bool| {
+        // Keep the meaning of what is typed sensible when the mode flips: absolute point ↔ zero shift.
+        let base = live.state.with_untracked(|s| s.position);
+        for (i, field) in fields.iter().enumerate() {
+            match (checked, base) {
+                (true, _) => field.set("0".into()),
+                (false, Some(p)) => field.set(format!("{:.3}", p[i])),
+                (false, None) => {}
+            }
+        }
+        relative.set(checked);
+    };
+
+    let preview = Memo::new(move |_| {
+        let mut typed = [0.0; 3];
+        for (i, name) in ["x", "y", "z"].into_iter().enumerate() {
+            match fields[i].with(|text| parse_number(text)) {
+                Some(value) => typed[i] = value,
+                None => return Preview::NotANumber { field: name },
+            }
+        }
+        let target = if relative.get() {
+            match live.position() {
+                Some(p) => p + Vec3::new(typed[0], typed[1], typed[2]),
+                None => return Preview::PositionUnknown,
+            }
+        } else {
+            Vec3::new(typed[0], typed[1], typed[2])
+        };
+        let Some(design) = live.design() else {
+            return Preview::NoDesign;
+        };
+        match design.check(&target) {
+            Err(refusal) => Preview::Unreachable { target, refusal },
+            Ok(accepted) => {
+                let lengths = accepted.lengths_m.as_slice().to_vec();
+                let steps = design.motor_orders(&lengths).map(|s| s.as_slice().to_vec()).unwrap_or_default();
+                let current = live.state.with(|s| s.lengths.clone());
+                let cables = lengths
+                    .iter()
+                    .enumerate()
+                    .map(|(i, &length)| CablePreview {
+                        name: coil_name(i),
+                        length,
+                        change: current.get(i).copied().flatten().map(|now| length - now),
+                        steps: steps.get(i).copied().unwrap_or_default(),
+                        tension: accepted.statics.tensions_n.as_slice().get(i).copied().unwrap_or_default(),
+                    })
+                    .collect();
+                Preview::Reachable { target, cables }
+            }
+        }
+    });
+    // The ghost in the picture follows the typing.
+    Effect::new(move |_| {
+        live.ghost.set(match preview.get() {
+            Preview::Reachable { target, .. } | Preview::Unreachable { target, .. } => Some(target),
+            _ => None,
+        })
+    });
+    on_cleanup(move || live.ghost.set(None));
+
+    let go = move |event: leptos::ev::SubmitEvent| {
+        event.prevent_default();
+        let target = fields.map(|f| f.with_untracked(|text| parse_number(text).unwrap_or(f64::NAN)));
+        live.send("/api/move", MoveRequest { target, relative: relative.get_untracked() });
+    };
+    let can_go = move || matches!(preview.get(), Preview::Reachable { .. });
+
+    view! {
+        <Block id="goto" title=move || t!(i18n, goto.title)>
+            <form class="goto" on:submit=go novalidate>
+                <div class="xyz">
+                    {["x", "y", "z"]
+                        .into_iter()
+                        .enumerate()
+                        .map(|(i, name)| {
+                            let id = format!("goto-{name}");
+                            view! {
+                                <label for=id.clone()>{name} " (m)"</label>
+                                <input
+                                    id=id
+                                    name=name
+                                    type="text"
+                                    inputmode="decimal"
+                                    autocomplete="off"
+                                    prop:value=move || fields[i].get()
+                                    on:input=move |event| fields[i].set(event_target_value(&event))
+                                />
+                            }
+                        })
+                        .collect_view()}
+                </div>
+                <label class="check">
+                    <input
+                        type="checkbox"
+                        id="goto-relative"
+                        prop:checked=move || relative.get()
+                        on:change=move |event| switch_mode(event_target_checked(&event))
+                    />
+                    {t!(i18n, goto.relative)}
+                </label>
+                <div class="preview" id="goto-preview" aria-live="polite">
+                    {move || preview_view(i18n, preview.get())}
+                </div>
+                <button type="submit" class="primary wide" id="goto-go" disabled=move || !can_go()>
+                    {t!(i18n, goto.go)}
+                </button>
+            </form>
+        </Block>
+    }
+}
+
+fn preview_view(i18n: leptos_i18n::I18nContext<Locale>, preview: Preview) -> AnyView {
+    match preview {
+        Preview::NotANumber { field } => view! {
+            <p class="preview-status refused">{t!(i18n, goto.not_a_number, field = field)}</p>
+        }
+        .into_any(),
+        Preview::PositionUnknown => {
+            view! { <p class="preview-status refused">{t!(i18n, goto.position_unknown)}</p> }.into_any()
+        }
+        Preview::NoDesign => view! { <p class="preview-status refused">{t!(i18n, goto.no_design)}</p> }.into_any(),
+        Preview::Unreachable { target, refusal } => {
+            let why = refusal_text(i18n, &refusal);
+            view! {
+                <p class="preview-status refused" data-reachable="false">
+                    <strong>{t!(i18n, goto.unreachable)}</strong>
+                    " "
+                    {format!("({:.3}, {:.3}, {:.3}) m: ", target.x, target.y, target.z)}
+                    {why}
+                </p>
+            }
+            .into_any()
+        }
+        Preview::Reachable { target, cables } => view! {
+            <p class="preview-status ok" data-reachable="true">
+                <strong>{t!(i18n, goto.reachable)}</strong>
+                " "
+                {format!("({:.3}, {:.3}, {:.3}) m", target.x, target.y, target.z)}
+            </p>
+            <table class="preview-table">
+                <thead>
+                    <tr>
+                        <th scope="col">{t!(i18n, status.coil)}</th>
+                        <th scope="col">{t!(i18n, goto.length)}</th>
+                        <th scope="col">{t!(i18n, goto.change)}</th>
+                        <th scope="col">{t!(i18n, goto.steps)}</th>
+                        <th scope="col">{t!(i18n, goto.tension)}</th>
+                    </tr>
+                </thead>
+                <tbody>
+                    {cables
+                        .into_iter()
+                        .map(|cable| {
+                            view! {
+                                <tr data-cable=cable.name.to_string()>
+                                    <th scope="row">{cable.name.to_string()}</th>
+                                    <td class="length">{metres(cable.length)}</td>
+                                    <td class="change">
+                                        {cable.change.map(|c| format!("{:+.1} cm", c * 100.0)).unwrap_or_default()}
+                                    </td>
+                                    <td class="steps">{cable.steps}</td>
+                                    <td class="tension">{newtons(cable.tension)}</td>
+                                </tr>
+                            }
+                        })
+                        .collect_view()}
+                </tbody>
+            </table>
+        }
+        .into_any(),
+    }
+}

@@ -1,0 +1,35 @@
+//! Setup: where the coils are — typed in, or measured with a tape and solved by trilateration.
+
+mod coordinates;
+mod trilateration;
+
+use crate::components::status::StatusBlock;
+use crate::i18n::*;
+use leptos::prelude::*;
+use leptos_meta::Title;
+
+#[component]
+pub fn SetupPage() -> impl IntoView {
+    let i18n = use_i18n();
+    view! {
+        <Title text=move || t_string!(i18n, nav.setup) />
+        <h1>{t!(i18n, nav.setup)}</h1>
+        <div class="blocks">
+            <StatusBlock />
+            <coordinates::CoordinatesBlock />
+            <trilateration::TrilaterationBlock />
+        </div>
+    }
+}
+
+/// Sends new coil coordinates; on success the whole page (previews, picture) uses them at once.
+pub fn save_coils(live: crate::live::Live, coils: Vec<[f64; 3]>, saved_text: String) {
+    live.send_then(
+        "/api/robot/coils",
+        crate::wire::CoilsRequest { coils },
+        move |live, info: crate::wire::RobotInfo| {
+            live.robot.set(info);
+            live.notice.set(Some(crate::live::Notice::Done { what: saved_text }));
+        },
+    );
+}

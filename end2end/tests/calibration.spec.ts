@@ -1,0 +1,26 @@
+// Calibration: run a coil, stop it, save its zero; the colour tells the state.
+import { expect, test } from "@playwright/test";
+import { goHome, open, shot } from "./helpers";
+
+test("a coil that lost its zero is orange; run, stop and save zero make it green", async ({ page, request }, info) => {
+  await goHome(request);
+  // The simulator's fault injection: unplug coil B, then plug it back (it lost its count).
+  expect((await request.post("/api/sim/fault", { data: { coil: "B", fault: "detach" } })).ok()).toBeTruthy();
+  await open(page, "/calibration");
+  const card = page.locator('li.zero-card[data-coil="B"]');
+  await expect(card.locator(".dot")).toHaveClass(/dot-error/);
+  await expect(card).toContainText("motor not detected");
+  expect((await request.post("/api/sim/fault", { data: { coil: "B", fault: "attach" } })).ok()).toBeTruthy();
+  await expect(card.locator(".dot")).toHaveClass(/dot-not-zeroed/);
+  await page.screenshot({ path: shot(info.project.name, "calibration-not-zeroed"), fullPage: true });
+
+  await card.getByRole("button", { name: "Unwind", exact: true }).click();
+  await expect(page.locator(".moving")).toBeVisible();
+  await page.waitForTimeout(300);
+  await card.getByRole("button", { name: "Stop" }).click();
+  await expect(page.locator(".moving")).toHaveCount(0, { timeout: 2_000 });
+  await card.getByRole("button", { name: "Save zero" }).click();
+  await expect(card.locator(".dot")).toHaveClass(/dot-zeroed/);
+  // The status block on the same page agrees.
+  await expect(page.locator('#block-status tr[data-coil="B"]')).toHaveClass(/coil-zeroed/);
+});

@@ -1,0 +1,57 @@
+// What every UI test needs: open a page ready to use, read the status block, wait for the robot to rest.
+import { expect, type APIRequestContext, type Page } from "@playwright/test";
+
+/** Collects console errors and uncaught exceptions, which must stay empty. */
+export function watchErrors(page: Page): string[] {
+  const errors: string[] = [];
+  page.on("console", (message) => {
+    if (message.type() === "error") errors.push(message.text());
+  });
+  page.on("pageerror", (error) => errors.push(error.message));
+  return errors;
+}
+
+/** Opens `path` and waits until the page is hydrated and the live stream has delivered the state. */
+export async function open(page: Page, path: string) {
+  await page.goto(path);
+  await expect(page.locator("main")).toHaveAttribute("data-hydrated", "true");
+  await expect(page.locator(".notice.offline")).toHaveCount(0);
+}
+
+/** The platform position shown in the status block, metres. */
+export async function shownPosition(page: Page): Promise<[number, number, number]> {
+  const text = (await page.locator("#status-position").textContent()) ?? "";
+  const match = text.match(/x (-?[\d.]+) · y (-?[\d.]+) · z (-?[\d.]+)/);
+  expect(match, `position in "${text}"`).not.toBeNull();
+  return [Number(match![1]), Number(match![2]), Number(match![3])];
+}
+
+/** Waits until the status block shows `target` (within `tolerance` metres on each axis). */
+export async function expectShownPosition(page: Page, target: number[], tolerance = 0.002) {
+  await expect
+    .poll(async () => {
+      const shown = await shownPosition(page);
+      return Math.max(...shown.map((v, i) => Math.abs(v - target[i])));
+    }, { timeout: 15_000 })
+    .toBeLessThanOrEqual(tolerance);
+}
+
+/** Waits until nothing moves, as the server tells it. */
+export async function waitUntilIdle(request: APIRequestContext) {
+  await expect
+    .poll(async () => (await (await request.get("/api/state")).json()).motion, { timeout: 20_000 })
+    .toBeNull();
+}
+
+/** Brings the platform back to the home point through the API, so each test starts from the same place. */
+export async function goHome(request: APIRequestContext) {
+  await waitUntilIdle(request);
+  const answer = await request.post("/api/move", { data: { target: [1.5, 1.5, 1.0] } });
+  expect(answer.ok(), await answer.text()).toBeTruthy();
+  await waitUntilIdle(request);
+}
+
+/** The screenshot folder for this project (phone or tablet). */
+export function shot(project: string, name: string) {
+  return `screenshots/${project}/${name}.png`;
+}
