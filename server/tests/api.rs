@@ -251,3 +251,89 @@ fn a_coil_is_zeroed_at_its_mark_whatever_the_truth() {
     std::thread::sleep(Duration::from_millis(100));
     assert!((server.state()["coils"][1]["length"].as_f64().unwrap() - 1.0).abs() < 1e-9);
 }
+
+#[test]
+fn the_coil_coordinates_change_at_run_time_and_survive_a_restart() {
+    let config = temp_config("coils");
+    let server = Server::start(&config);
+    // Every coil 10 cm further along x: the cables keep their lengths, so the platform is 10 cm further too.
+    let moved = r#"{"coils":[[0.1,0,2],[3.1,0,2],[3.1,3,2],[0.1,3,2]]}"#;
+    let answer = server.post("/api/robot/coils", moved);
+    assert_eq!(answer.status, 200, "{}", answer.text());
+    let expected = serde_json::json!([[0.1, 0.0, 2.0], [3.1, 0.0, 2.0], [3.1, 3.0, 2.0], [0.1, 3.0, 2.0]]);
+    assert_eq!(answer.json()["robot"]["coils"], expected);
+    assert_eq!(server.get("/api/robot").json()["robot"]["coils"], expected);
+    let state = server.state();
+    assert_eq!(state["coils"][1]["anchor"], expected[1], "{state}");
+    assert!(distance(position(&state), [1.6, 1.5, 1.0]) < 1e-6, "{state}");
+    for coil in state["coils"].as_array().unwrap() {
+        assert!(
+            (coil["length"].as_f64().unwrap() - 5.5_f64.sqrt()).abs() < 1e-6,
+            "{coil}"
+        );
+    }
+    // The new geometry is the one motions use.
+    let jog = server.post("/api/jog", r#"{"axis":"z","delta":0.02}"#);
+    assert_eq!(jog.status, 200, "{}", jog.text());
+    let state = server.wait_until_idle(Duration::from_secs(10));
+    assert!(distance(position(&state), [1.6, 1.5, 1.02]) < 1e-4, "{state}");
+    assert!(server.terminate().success());
+
+    let server = Server::start(&config);
+    assert_eq!(server.get("/api/robot").json()["robot"]["coils"], expected);
+    assert_eq!(server.state()["coils"][3]["anchor"], expected[3]);
+}
+
+#[test]
+fn bad_coil_coordinates_are_refused_naming_the_coil_and_change_nothing() {
+    let config = temp_config("bad-coils");
+    let server = Server::start(&config);
+    let robot_before = server.get("/api/robot").json();
+    let file_before = std::fs::read_to_string(&config).unwrap();
+    let cases = [
+        (r#"{"coils":[[NaN,0,2],[3,0,2],[3,3,2],[0,3,2]]}"#, "coils[0]"),
+        (r#"{"coils":[[0,0,2],[3,0,1e999],[3,3,2],[0,3,2]]}"#, "coils[1]"),
+        (r#"{"coils":[[0,0,2],[3,0,2],[3,3,2]]}"#, "coils"),
+        (r#"{"coils":[[0,0,2],[3,0,2],[3,3,2],[0,3,2],[1,1,2]]}"#, "coils"),
+        (r#"{"coils":[[0,0,2],[3,0,2],[3,3,2],[3,3,2]]}"#, "coils[3]"),
+        (r#"{"coils":[[0,0,2],[3,0,2],[3,0,1],[0,0,1]]}"#, "coils"),
+        (r#"{"coils":[[0,0,2],[1,1,2],[2,2,2],[3,3,2]]}"#, "coils"),
+        (r#"{"coils":[[0,0,2],[3,0,2],[3,3,2],[0,3,"high"]]}"#, "coils[3]"),
+        (r#"{"coils":[[0,0,2],[3,0,2],[3,3,2],[0,3]]}"#, "coils[3]"),
+        (r#"{"anchors":[]}"#, "anchors"),
+    ];
+    for (body, field) in cases {
+        let answer = server.post("/api/robot/coils", body);
+        assert_eq!(answer.status, 400, "{body}: {}", answer.text());
+        let json = answer.json();
+        let named = json["field"].as_str().unwrap_or_default();
+        assert!(
+            named.starts_with(field),
+            "{body}: field {named:?} should name {field:?}: {json}"
+        );
+        assert!(!json["reason"].as_str().unwrap_or_default().is_empty(), "{json}");
+    }
+    assert_eq!(server.get("/api/robot").json(), robot_before);
+    assert_eq!(
+        std::fs::read_to_string(&config).unwrap(),
+        file_before,
+        "the config file is untouched"
+    );
+    assert!(distance(position(&server.state()), [1.5, 1.5, 1.0]) < 1e-6);
+}
+
+#[test]
+fn the_coil_coordinates_cannot_change_while_something_moves() {
+    let server = Server::start(&temp_config("coils-busy"));
+    assert_eq!(server.post("/api/move", r#"{"target":[1.0,1.0,1.0]}"#).status, 200);
+    let answer = server.post(
+        "/api/robot/coils",
+        r#"{"coils":[[0.1,0,2],[3.1,0,2],[3.1,3,2],[0.1,3,2]]}"#,
+    );
+    assert_eq!(answer.status, 409, "{}", answer.text());
+    assert_eq!(answer.json()["error"], "busy");
+    assert_eq!(
+        server.get("/api/robot").json()["robot"]["coils"][0],
+        serde_json::json!([0.0, 0.0, 2.0])
+    );
+}

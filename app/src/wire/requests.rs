@@ -96,3 +96,10 @@ pub struct TrilaterateRequest {
     #[serde(default)]
     pub heights: Option<Vec<f64>>,
 }
+
+/// `POST /api/robot/coils`: new coil coordinates, one `[x, y, z]` per coil (metres), A first.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CoilsRequest {
+    pub coils: Vec<[f64; 3]>,
+}

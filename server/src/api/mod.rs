@@ -19,6 +19,7 @@ pub fn router() -> Router<MotionService> {
     Router::new()
         .route("/api/state", get(motion::state))
         .route("/api/robot", get(robot::info))
+        .route("/api/robot/coils", post(robot::set_coils))
         .route("/api/move", post(motion::move_to))
         .route("/api/jog", post(motion::jog))
         .route("/api/stop", post(motion::stop))

@@ -1,13 +1,24 @@
 //! The robot's geometry and limits, so the browser can preview moves with the same `shared` code.
 
+use super::body::Body;
+use super::ApiError;
 use crate::config::Language;
 use crate::motion::MotionService;
 use axum::extract::State;
 use axum::Json;
-use cablebot_app::wire::RobotInfo;
+use cablebot_app::wire::{CoilsRequest, RobotInfo};
 
 pub async fn info(State(service): State<MotionService>) -> Json<RobotInfo> {
     Json(robot_info(&service))
+}
+
+/// `POST /api/robot/coils`: new coil coordinates, saved before the answer (the new geometry).
+pub async fn set_coils(
+    State(service): State<MotionService>,
+    Body(request): Body<CoilsRequest>,
+) -> Result<Json<RobotInfo>, ApiError> {
+    service.set_coils(&request.coils).await?;
+    Ok(Json(robot_info(&service)))
 }
 
 pub fn robot_info(service: &MotionService) -> RobotInfo {

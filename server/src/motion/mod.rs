@@ -1,6 +1,7 @@
 //! The motion service: the only owner of the drives. One motion at a time; the emergency stop never waits.
 
 mod coils;
+mod coordinates;
 mod lock;
 mod monitor;
 mod service;

@@ -33,19 +33,33 @@ pub(super) fn spawn(inner: Arc<Inner>) {
             next.sequence = previous.sequence;
             let changed = next != previous;
             if changed || next.moving || last_sent.elapsed() >= IDLE_REFRESH {
-                next.sequence = previous.sequence + 1;
-                inner.state.send_replace(next);
+                // Numbered at the moment it is sent: a command may have published a state meanwhile.
+                inner.state.send_modify(|state| {
+                    next.sequence = state.sequence + 1;
+                    *state = next;
+                });
                 last_sent = Instant::now();
             }
         }
     });
 }
 
+/// Reads and publishes the state at once (after a command that changes it), so that the next request
+/// already sees the change.
+pub(super) fn publish_now(inner: &Inner) {
+    let mut next = read(inner);
+    inner.state.send_modify(|state| {
+        next.sequence = state.sequence + 1;
+        *state = next;
+    });
+}
+
 pub(super) fn read(inner: &Inner) -> RobotState {
+    let design = inner.design();
     let coils: Vec<CoilState> = inner
         .coils
         .iter()
-        .zip(inner.design.coils())
+        .zip(design.coils())
         .map(|(coil, anchor)| {
             let status = coil.drive.status();
             let (state, message) = if !status.attached || status.error.is_some() {
@@ -77,7 +91,7 @@ pub(super) fn read(inner: &Inner) -> RobotState {
         .iter()
         .copied()
         .collect::<Option<Vec<f64>>>()
-        .and_then(|l| inner.design.forward(&l).ok());
+        .and_then(|l| design.forward(&l).ok());
     let progress = inner.progress.lock().ok().and_then(|progress| {
         progress.map(|(start, duration)| {
             let elapsed = start.elapsed().as_secs_f64();

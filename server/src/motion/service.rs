@@ -6,7 +6,7 @@ use super::{monitor, stream, Coil, MotionEvent, MotionLock, RobotState, Started}
 use crate::config::{ConfigError, ConfigStore, SavedPosition};
 use crate::drive::DriveError;
 use cablebot_shared::{coil_name, GeometryError, LinePlan, MotionLimits, Refusal, SuspendedDesign, Vec3};
-use std::sync::{Arc, Mutex};
+use std::sync::{Arc, Mutex, RwLock};
 use std::time::Instant;
 use tokio::sync::{broadcast, watch};
 
@@ -31,12 +31,14 @@ pub enum MotionError {
 
 #[derive(Clone)]
 pub struct MotionService {
-    inner: Arc<Inner>,
+    pub(super) inner: Arc<Inner>,
 }
 
 pub(super) struct Inner {
     pub coils: Vec<Coil>,
-    pub design: SuspendedDesign,
+    /// The geometry every motion and the monitor use; replaced (under the motion lock) when the coil
+    /// coordinates change. Readers clone the `Arc` and never hold the lock across an await.
+    pub design: RwLock<Arc<SuspendedDesign>>,
     pub limits: MotionLimits,
     pub config: ConfigStore,
     pub lock: MotionLock,
@@ -48,12 +50,26 @@ pub(super) struct Inner {
     pub progress: Mutex<Option<(Instant, f64)>>,
 }
 
+impl Inner {
+    pub fn design(&self) -> Arc<SuspendedDesign> {
+        self.design
+            .read()
+            .unwrap_or_else(|poisoned| poisoned.into_inner())
+            .clone()
+    }
+
+    /// Replaces the geometry (the caller holds the motion lock).
+    pub fn set_design(&self, design: SuspendedDesign) {
+        *self.design.write().unwrap_or_else(|poisoned| poisoned.into_inner()) = Arc::new(design);
+    }
+}
+
 impl MotionService {
     /// Takes ownership of the drives (one per coil, in config order) and starts the state monitor.
     pub fn start(coils: Vec<Coil>, design: SuspendedDesign, limits: MotionLimits, config: ConfigStore) -> Self {
         let inner = Arc::new(Inner {
             coils,
-            design,
+            design: RwLock::new(Arc::new(design)),
             limits,
             config,
             lock: MotionLock::default(),
@@ -81,8 +97,9 @@ impl MotionService {
         self.inner.events.subscribe()
     }
 
-    pub fn design(&self) -> &SuspendedDesign {
-        &self.inner.design
+    /// The current geometry (it changes when the coil coordinates are edited).
+    pub fn design(&self) -> Arc<SuspendedDesign> {
+        self.inner.design()
     }
 
     pub fn config(&self) -> &ConfigStore {
@@ -314,7 +331,8 @@ impl MotionService {
     /// Plans the line (which checks the workspace), takes the lock and starts streaming.
     async fn line(&self, from: Vec3, to: Vec3, what: String) -> Result<Started, MotionError> {
         let duration = {
-            let plan = LinePlan::new(&self.inner.design, &from, &to, &self.inner.limits).map_err(geometry_error)?;
+            let design = self.inner.design();
+            let plan = LinePlan::new(&*design, &from, &to, &self.inner.limits).map_err(geometry_error)?;
             plan.summary().duration_s
         };
         let guard = self.inner.lock.try_acquire(&what)?;
@@ -350,14 +368,14 @@ impl MotionService {
     }
 }
 
-fn invalid(field: &str, reason: impl Into<String>) -> MotionError {
+pub(super) fn invalid(field: &str, reason: impl Into<String>) -> MotionError {
     MotionError::Invalid {
         field: field.into(),
         reason: reason.into(),
     }
 }
 
-fn not_ready(field: &str, reason: &str) -> MotionError {
+pub(super) fn not_ready(field: &str, reason: &str) -> MotionError {
     MotionError::NotReady {
         field: field.into(),
         reason: reason.into(),

@@ -25,7 +25,9 @@ pub(super) async fn prepare(coil: &Coil, speed: f64, limits: &MotionLimits) -> R
 /// platform stays on the line.
 pub(super) async fn run_line(inner: Arc<Inner>, guard: MotionGuard, from: Vec3, to: Vec3, what: String) {
     let mut stops = inner.stops.subscribe();
-    let outcome = match LinePlan::new(&inner.design, &from, &to, &inner.limits) {
+    // The motion lock is held: the geometry cannot change until this motion ends.
+    let design = inner.design();
+    let outcome = match LinePlan::new(&*design, &from, &to, &inner.limits) {
         Ok(plan) => stream_plan(&inner, plan, &mut stops).await,
         Err(error) => Err(error.to_string()),
     };
