@@ -337,3 +337,43 @@ fn the_coil_coordinates_cannot_change_while_something_moves() {
         serde_json::json!([0.0, 0.0, 2.0])
     );
 }
+
+#[test]
+fn every_client_sees_the_planned_line_while_a_move_runs() {
+    let server = Server::start(&temp_config("planned"));
+    assert!(server.state()["target"].is_null() && server.state()["start"].is_null());
+    let answer = server.post("/api/move", r#"{"target":[1.2,1.3,0.9]}"#);
+    assert_eq!(answer.status, 200, "{}", answer.text());
+    // Another client, which did not send the move, reads the state.
+    let deadline = Instant::now() + Duration::from_secs(2);
+    let state = loop {
+        let state = server.state();
+        if !state["target"].is_null() {
+            break state;
+        }
+        assert!(
+            Instant::now() < deadline,
+            "no target in the state during the move: {state}"
+        );
+        std::thread::sleep(Duration::from_millis(10));
+    };
+    assert!(state["motion"].as_str().unwrap().contains("move to"), "{state}");
+    let as_point = |v: &Value| -> [f64; 3] {
+        let a = v.as_array().unwrap_or_else(|| panic!("not a point: {v}"));
+        [a[0].as_f64().unwrap(), a[1].as_f64().unwrap(), a[2].as_f64().unwrap()]
+    };
+    assert!(distance(as_point(&state["target"]), [1.2, 1.3, 0.9]) < 1e-9, "{state}");
+    assert!(distance(as_point(&state["start"]), [1.5, 1.5, 1.0]) < 1e-6, "{state}");
+    // A relative move's target is the absolute point it goes to; both go away when the motion ends.
+    let state = server.wait_until_idle(Duration::from_secs(20));
+    assert!(state["target"].is_null() && state["start"].is_null(), "{state}");
+    assert_eq!(
+        server
+            .post("/api/move", r#"{"target":[0.1,0,0],"relative":true}"#)
+            .status,
+        200
+    );
+    std::thread::sleep(Duration::from_millis(100));
+    let state = server.state();
+    assert!(distance(as_point(&state["target"]), [1.3, 1.3, 0.9]) < 1e-4, "{state}");
+}

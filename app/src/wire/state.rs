@@ -49,6 +49,13 @@ pub struct RobotState {
     /// What holds the motion lock, if anything.
     pub motion: Option<String>,
     pub progress: Option<Progress>,
+    /// Where the running straight-line motion started, metres; `null` when none runs.
+    #[serde(default)]
+    pub start: Option<[f64; 3]>,
+    /// Where the running straight-line motion goes, metres; `null` when none runs. With `start`, every
+    /// client can draw the planned path, whoever sent the move.
+    #[serde(default)]
+    pub target: Option<[f64; 3]>,
     pub coils: Vec<CoilState>,
     /// Increases with every new state, so a client can tell fresh from repeated.
     pub sequence: u64,

@@ -92,28 +92,31 @@ pub(super) fn read(inner: &Inner) -> RobotState {
         .copied()
         .collect::<Option<Vec<f64>>>()
         .and_then(|l| design.forward(&l).ok());
-    let progress = inner.progress.lock().ok().and_then(|progress| {
-        progress.map(|(start, duration)| {
-            let elapsed = start.elapsed().as_secs_f64();
-            if duration > 0.0 {
-                Progress {
-                    fraction: (elapsed / duration).min(1.0),
-                    remaining_s: (duration - elapsed).max(0.0),
-                }
-            } else {
-                Progress {
-                    fraction: 0.0,
-                    remaining_s: 0.0,
-                }
+    let running = inner.running.lock().ok().and_then(|running| *running);
+    let progress = running.map(|running| {
+        let elapsed = running.started.elapsed().as_secs_f64();
+        let duration = running.duration_s;
+        if duration > 0.0 {
+            Progress {
+                fraction: (elapsed / duration).min(1.0),
+                remaining_s: (duration - elapsed).max(0.0),
             }
-        })
+        } else {
+            Progress {
+                fraction: 0.0,
+                remaining_s: 0.0,
+            }
+        }
     });
+    let line = running.and_then(|running| running.line);
     RobotState {
         position: solution.as_ref().map(|s| [s.position.x, s.position.y, s.position.z]),
         residual_mm: solution.as_ref().map(|s| s.residual_mm),
         moving: coils.iter().any(|coil| coil.moving),
         motion: inner.lock.current(),
         progress,
+        start: line.map(|(from, _)| [from.x, from.y, from.z]),
+        target: line.map(|(_, to)| [to.x, to.y, to.z]),
         lengths,
         coils,
         sequence: 0,

@@ -34,6 +34,16 @@ pub struct MotionService {
     pub(super) inner: Arc<Inner>,
 }
 
+/// What the state tells every client about the running motion.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Running {
+    pub started: Instant,
+    /// Planned duration, seconds (0 for "until stopped").
+    pub duration_s: f64,
+    /// Start and target of a straight-line motion.
+    pub line: Option<(Vec3, Vec3)>,
+}
+
 pub(super) struct Inner {
     pub coils: Vec<Coil>,
     /// The geometry every motion and the monitor use; replaced (under the motion lock) when the coil
@@ -46,8 +56,8 @@ pub(super) struct Inner {
     pub stops: watch::Sender<u64>,
     pub state: watch::Sender<RobotState>,
     pub events: broadcast::Sender<MotionEvent>,
-    /// Start and planned duration of the running motion, for its progress.
-    pub progress: Mutex<Option<(Instant, f64)>>,
+    /// The running motion's start, planned duration and line, for its progress and every client's preview.
+    pub running: Mutex<Option<Running>>,
 }
 
 impl Inner {
@@ -76,7 +86,7 @@ impl MotionService {
             stops: watch::channel(0).0,
             state: watch::channel(RobotState::default()).0,
             events: broadcast::channel(256).0,
-            progress: Mutex::new(None),
+            running: Mutex::new(None),
         });
         // The first state is read now, so the very first request already knows where the platform is.
         inner.state.send_replace(monitor::read(&inner));
@@ -337,21 +347,25 @@ impl MotionService {
         };
         let guard = self.inner.lock.try_acquire(&what)?;
         let inner = self.inner.clone();
-        let started = self.started(&what, duration);
+        let started = self.started(&what, duration, Some((from, to)));
         tokio::spawn(stream::run_line(inner, guard, from, to, what));
         Ok(started)
     }
 
     /// Holds the lock until the given coils stop (or an emergency stop), then releases it.
     fn spawn_wait(&self, guard: MotionGuard, what: String, duration: f64, coils: Vec<usize>) -> Started {
-        let started = self.started(&what, duration);
+        let started = self.started(&what, duration, None);
         tokio::spawn(stream::wait_for_coils(self.inner.clone(), guard, what, coils));
         started
     }
 
-    fn started(&self, what: &str, duration: f64) -> Started {
-        if let Ok(mut progress) = self.inner.progress.lock() {
-            *progress = Some((Instant::now(), duration));
+    fn started(&self, what: &str, duration: f64, line: Option<(Vec3, Vec3)>) -> Started {
+        if let Ok(mut running) = self.inner.running.lock() {
+            *running = Some(Running {
+                started: Instant::now(),
+                duration_s: duration,
+                line,
+            });
         }
         let _ = self.inner.events.send(MotionEvent::MotionStarted {
             motion: what.into(),

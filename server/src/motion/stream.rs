@@ -125,8 +125,8 @@ fn finish(inner: &Inner, guard: MotionGuard, what: String, outcome: Result<(), S
     if let Err(error) = remember_lengths(inner) {
         tracing::error!("cannot remember the cable lengths: {error}");
     }
-    if let Ok(mut progress) = inner.progress.lock() {
-        *progress = None;
+    if let Ok(mut running) = inner.running.lock() {
+        *running = None;
     }
     let event = match outcome {
         Ok(()) => MotionEvent::MotionFinished { motion: what },
