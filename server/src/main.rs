@@ -31,11 +31,14 @@ async fn run(args: cli::Args) -> Result<(), Box<dyn std::error::Error>> {
     let design = config
         .validate()
         .map_err(|error| format!("the configuration is not valid: {error}"))?;
-    let (coils, _simulation) = match args.backend {
-        backend::Backend::Sim => backend::simulated(&config, &design, args.sim_time_scale),
+    let (coils, simulation) = match args.backend {
+        backend::Backend::Sim => {
+            let (coils, simulation) = backend::simulated(&config, &design, args.sim_time_scale);
+            (coils, Some(std::sync::Arc::new(simulation)))
+        }
     };
     let service = MotionService::start(coils, design, config.motion, store);
-    let router = site::router(args.leptos_options(), service);
+    let router = site::router(args.leptos_options(), service, simulation);
     let listener = tokio::net::TcpListener::bind(args.addr)
         .await
         .map_err(|error| format!("cannot listen on {}: {error}", args.addr))?;

@@ -1,16 +1,19 @@
 //! The HTTP routes: server-rendered pages, the JSON API, the built bundle and static assets, compressed.
 
+use crate::backend::SimRobot;
 use crate::motion::MotionService;
 use axum::Router;
 use cablebot_app::{shell, App};
 use leptos::prelude::LeptosOptions;
 use leptos_axum::{generate_route_list, LeptosRoutes};
 use std::path::Path;
+use std::sync::Arc;
 use tower_http::compression::CompressionLayer;
 use tower_http::services::ServeDir;
 use tower_http::trace::TraceLayer;
 
-pub fn router(options: LeptosOptions, service: MotionService) -> Router {
+/// Every route; `sim` is the simulated robot when the backend is the simulator (fault injection).
+pub fn router(options: LeptosOptions, service: MotionService, sim: Option<Arc<SimRobot>>) -> Router {
     let routes = generate_route_list(App);
     let pkg = Path::new(options.site_root.as_ref()).join(options.site_pkg_dir.as_ref());
     let pkg_route = options.site_pkg_dir_route_base();
@@ -23,6 +26,7 @@ pub fn router(options: LeptosOptions, service: MotionService) -> Router {
         // Other files of the site root (favicon, images); anything else is rendered by the app as "not found".
         .fallback(leptos_axum::file_and_error_handler(shell))
         .with_state(options)
+        .merge(crate::api::sim::router(service.clone(), sim))
         .merge(crate::api::router().with_state(service))
         .layer(CompressionLayer::new())
         .layer(TraceLayer::new_for_http())

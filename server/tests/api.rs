@@ -377,3 +377,155 @@ fn every_client_sees_the_planned_line_while_a_move_runs() {
     let state = server.state();
     assert!(distance(as_point(&state["target"]), [1.3, 1.3, 0.9]) < 1e-4, "{state}");
 }
+
+/// Polls the state until `ok` holds for it, for at most two seconds.
+fn wait_for_state(server: &Server, what: &str, ok: impl Fn(&Value) -> bool) -> Value {
+    let deadline = Instant::now() + Duration::from_secs(2);
+    loop {
+        let state = server.state();
+        if ok(&state) {
+            return state;
+        }
+        assert!(Instant::now() < deadline, "timed out waiting for {what}: {state}");
+        std::thread::sleep(Duration::from_millis(10));
+    }
+}
+
+#[test]
+fn a_detached_simulated_coil_turns_red_refuses_moves_and_comes_back_not_zeroed() {
+    let server = Server::start(&temp_config("sim-detach"));
+    let answer = server.post("/api/sim/fault", r#"{"coil":"a","fault":"detach"}"#);
+    assert_eq!(answer.status, 200, "{}", answer.text());
+    assert_eq!(answer.json()["coil"], "A");
+    let state = wait_for_state(&server, "A in error", |s| s["coils"][0]["status"] == "error");
+    assert_eq!(state["coils"][0]["message"], "motor not detected", "{state}");
+    assert!(state["position"].is_null(), "{state}");
+    let refused = server.post("/api/move", r#"{"target":[1.4,1.4,1.0]}"#);
+    assert_eq!(refused.status, 409, "{}", refused.text());
+    let json = refused.json();
+    assert_eq!(
+        (json["error"].as_str(), json["field"].as_str()),
+        (Some("not_ready"), Some("A")),
+        "{json}"
+    );
+    assert!(
+        json["reason"].as_str().unwrap().contains("motor not detected"),
+        "{json}"
+    );
+    let step = server.post("/api/coil/step", r#"{"coil":"A","turns":0.5}"#);
+    assert_eq!(
+        (step.status, step.json()["field"].as_str()),
+        (409, Some("A")),
+        "{}",
+        step.text()
+    );
+
+    assert_eq!(
+        server.post("/api/sim/fault", r#"{"coil":"A","fault":"attach"}"#).status,
+        200
+    );
+    let state = wait_for_state(&server, "A not zeroed", |s| s["coils"][0]["status"] == "not_zeroed");
+    assert!(state["coils"][0]["length"].is_null(), "{state}");
+    let refused = server.post("/api/move", r#"{"target":[1.4,1.4,1.0]}"#);
+    assert_eq!(
+        (refused.status, refused.json()["field"].as_str()),
+        (409, Some("A")),
+        "{}",
+        refused.text()
+    );
+
+    assert_eq!(server.post("/api/coil/zero", r#"{"coil":"A"}"#).status, 200);
+    let state = wait_for_state(&server, "A zeroed", |s| s["coils"][0]["status"] == "zeroed");
+    assert!(
+        (state["coils"][0]["length"].as_f64().unwrap() - 1.0).abs() < 1e-9,
+        "{state}"
+    );
+
+    // The reset puts the whole simulated robot back as at start.
+    let reset = server.post("/api/sim/reset", "");
+    assert_eq!(reset.status, 200, "{}", reset.text());
+    let state = server.state();
+    assert!(distance(position(&state), [1.5, 1.5, 1.0]) < 1e-6, "{state}");
+    assert!(
+        state["coils"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .all(|c| c["status"] == "zeroed"),
+        "{state}"
+    );
+}
+
+#[test]
+fn injected_failures_and_slow_replies_reach_the_caller() {
+    let server = Server::start_with(&temp_config("sim-faults"), 10.0);
+    let fail = server.post(
+        "/api/sim/fault",
+        r#"{"coil":"B","fault":"fail_next","message":"cable snagged"}"#,
+    );
+    assert_eq!(fail.status, 200, "{}", fail.text());
+    let step = server.post("/api/coil/step", r#"{"coil":"B","turns":0.25}"#);
+    assert_eq!(step.status, 503, "{}", step.text());
+    let json = step.json();
+    assert_eq!(json["error"], "drive");
+    assert!(
+        json["reason"]
+            .as_str()
+            .unwrap()
+            .contains("coil B: communication failed: cable snagged"),
+        "{json}"
+    );
+    // Only the next command failed.
+    assert_eq!(
+        server.post("/api/coil/step", r#"{"coil":"B","turns":0.25}"#).status,
+        200
+    );
+    server.wait_until_idle(Duration::from_secs(10));
+
+    let slow = server.post("/api/sim/fault", r#"{"coil":"C","fault":"slow","delay_ms":150}"#);
+    assert_eq!(slow.status, 200, "{}", slow.text());
+    let started = Instant::now();
+    assert_eq!(
+        server.post("/api/coil/step", r#"{"coil":"C","turns":0.25}"#).status,
+        200
+    );
+    assert!(
+        started.elapsed() >= Duration::from_millis(150),
+        "{:?}",
+        started.elapsed()
+    );
+    server.wait_until_idle(Duration::from_secs(10));
+    assert_eq!(
+        server
+            .post("/api/sim/fault", r#"{"coil":"C","fault":"slow","delay_ms":0}"#)
+            .status,
+        200
+    );
+    let started = Instant::now();
+    assert_eq!(
+        server.post("/api/coil/step", r#"{"coil":"C","turns":-0.25}"#).status,
+        200
+    );
+    assert!(
+        started.elapsed() < Duration::from_millis(150),
+        "{:?}",
+        started.elapsed()
+    );
+
+    for (body, status, field) in [
+        (r#"{"coil":"Q","fault":"detach"}"#, 404, "coil"),
+        (r#"{"coil":"A","fault":"explode"}"#, 400, "fault"),
+        (r#"{"coil":"A","fault":"slow"}"#, 400, "delay_ms"),
+        (r#"{"coil":"A","fault":"slow","delay_ms":-5}"#, 400, "delay_ms"),
+        (r#"{"coil":"A","fault":"slow","delay_ms":60000}"#, 400, "delay_ms"),
+        (r#"{"coil":"A","fault":"detach","delay_ms":10}"#, 400, "delay_ms"),
+    ] {
+        let answer = server.post("/api/sim/fault", body);
+        assert_eq!(answer.status, status, "{body}: {}", answer.text());
+        assert_eq!(answer.json()["field"], field, "{body}: {}", answer.text());
+    }
+    assert!(
+        server.state()["coils"][0]["status"] == "zeroed",
+        "a refused fault changes nothing"
+    );
+}

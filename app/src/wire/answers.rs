@@ -32,6 +32,21 @@ pub struct StopFailure {
     pub reason: String,
 }
 
+/// `POST /api/sim/fault`: the fault that was injected.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SimFaulted {
+    pub coil: String,
+    pub fault: super::SimFault,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub delay_ms: Option<u64>,
+}
+
+/// `POST /api/sim/reset`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SimReset {
+    pub reset: bool,
+}
+
 /// `POST /api/positions/delete`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Deleted {

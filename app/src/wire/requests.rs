@@ -103,3 +103,31 @@ pub struct TrilaterateRequest {
 pub struct CoilsRequest {
     pub coils: Vec<[f64; 3]>,
 }
+
+/// A fault the simulator can inject into one coil (`POST /api/sim/fault`, `--backend sim` only).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SimFault {
+    /// Unplug the coil's board: it stops dead, turns red ("motor not detected"), every command fails.
+    Detach,
+    /// Plug it back in: the channel is reset, so the coil is not zeroed (orange) until zeroed again.
+    Attach,
+    /// The coil's next command fails (with `message`) and changes nothing.
+    FailNext,
+    /// Every command of the coil waits `delay_ms` before it is taken (a slow link); 0 ends it.
+    Slow,
+}
+
+/// `POST /api/sim/fault`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SimFaultRequest {
+    pub coil: String,
+    pub fault: SimFault,
+    /// For `slow`: the delay of every command, milliseconds (at most 10 000).
+    #[serde(default)]
+    pub delay_ms: Option<u64>,
+    /// For `fail_next`: what the failure says (default "injected failure").
+    #[serde(default)]
+    pub message: Option<String>,
+}

@@ -7,6 +7,7 @@ mod kinematics;
 mod motion;
 mod positions;
 mod robot;
+pub mod sim;
 
 pub use error::ApiError;
 pub use robot::robot_info;

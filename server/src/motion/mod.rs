@@ -9,5 +9,5 @@ mod stream;
 
 pub use cablebot_app::wire::{CoilState, CoilStatus, MotionEvent, Progress, RobotState, Started};
 pub use coils::Coil;
-pub use lock::{Busy, MotionLock};
+pub use lock::{Busy, MotionGuard, MotionLock};
 pub use service::{MotionError, MotionService};

@@ -121,6 +121,19 @@ impl MotionService {
         self.inner.coils.len()
     }
 
+    /// Holds the motion lock for a change that is not a motion (resetting the simulator): refused with
+    /// `busy` while a motion runs, and no motion starts until the guard is dropped.
+    pub fn exclusive(&self, what: &str) -> Result<MotionGuard, MotionError> {
+        Ok(self.inner.lock.try_acquire(what)?)
+    }
+
+    /// Publishes the state now (after a change behind the service's back, such as a simulator reset) and
+    /// remembers the cable lengths.
+    pub fn refresh_state(&self) -> Result<(), MotionError> {
+        monitor::publish_now(&self.inner);
+        Ok(self.remember_lengths()?)
+    }
+
     /// Emergency stop: tells every drive to stop at once and ends the running motion. Never waits for
     /// the motion lock; returns when every drive has been told.
     pub async fn stop(&self) -> Vec<(String, DriveError)> {
@@ -331,11 +344,26 @@ impl MotionService {
         self.inner.limits.max_cable_speed_m_s * coil.winch.steps_per_metre(coil.winch.home_length_m).abs()
     }
 
+    /// The platform's position, or why it is unknown, naming the first coil at fault.
     fn current_position(&self) -> Result<Vec3, MotionError> {
-        match self.state().position {
-            Some([x, y, z]) => Ok(Vec3::new(x, y, z)),
-            None => Err(not_ready("position", "is unknown: zero every coil first")),
+        let state = self.state();
+        if let Some([x, y, z]) = state.position {
+            return Ok(Vec3::new(x, y, z));
         }
+        for coil in &self.inner.coils {
+            let status = coil.drive.status();
+            if !status.attached || status.error.is_some() {
+                let message = status.error.as_deref().unwrap_or("motor not detected");
+                return Err(not_ready(&coil.name, &format!("is not ready: {message}")));
+            }
+            if !status.zeroed {
+                return Err(not_ready(
+                    &coil.name,
+                    "is not zeroed: zero it at its mark (or restore the last lengths) first",
+                ));
+            }
+        }
+        Err(not_ready("position", "is unknown: zero every coil first"))
     }
 
     /// Plans the line (which checks the workspace), takes the lock and starts streaming.

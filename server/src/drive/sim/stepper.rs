@@ -115,6 +115,32 @@ impl SimStepper {
         self.advanced().faults = faults;
     }
 
+    /// Changes the pending faults in place (one fault added, the others kept).
+    pub fn update_faults(&self, change: impl FnOnce(&mut Faults)) {
+        change(&mut self.advanced().faults);
+    }
+
+    /// The stepper as at start: attached, released, at rest with its shaft at `shaft` counts, reporting
+    /// `shaft` (zeroed), default limits, no fault. The simulated cable is wound to that count at once.
+    pub fn reset(&self, shaft: f64) {
+        let mut state = self.advanced();
+        let was_attached = state.attached;
+        state.attached = true;
+        state.engaged = false;
+        state.zeroed = true;
+        state.shaft = shaft;
+        state.velocity = 0.0;
+        state.offset = 0.0;
+        state.mode = Mode::Idle;
+        state.velocity_limit = DEFAULT_VELOCITY;
+        state.acceleration = DEFAULT_ACCELERATION;
+        state.error = None;
+        state.faults = Faults::default();
+        if !was_attached {
+            let _ = self.events.send(DriveEvent::Attached);
+        }
+    }
+
     /// Locks the state after integrating it up to now.
     fn advanced(&self) -> MutexGuard<'_, State> {
         let mut state = match self.state.lock() {

@@ -155,3 +155,22 @@ async fn the_time_scale_speeds_the_simulation_up() {
     tokio::time::sleep(Duration::from_millis(150)).await;
     assert_eq!(stepper.status().position, 10_000.0);
 }
+
+#[tokio::test]
+async fn a_reset_puts_the_stepper_back_as_at_start() {
+    let (clock, stepper) = frozen(10_000.0, 50_000.0).await;
+    stepper.move_to(3_000.0).await.unwrap();
+    clock.advance(0.2);
+    stepper.detach();
+    stepper.update_faults(|faults| faults.reply_delay = Duration::from_millis(500));
+    stepper.reset(1_000.0);
+    let status = stepper.status();
+    assert!(
+        status.attached && status.zeroed && !status.engaged && !status.moving,
+        "{status:?}"
+    );
+    assert_eq!((status.position, stepper.true_shaft()), (1_000.0, 1_000.0));
+    let started = std::time::Instant::now();
+    stepper.engage(true).await.unwrap();
+    assert!(started.elapsed() < Duration::from_millis(400), "the delay is gone");
+}

@@ -1,0 +1,116 @@
+//! Fault injection into the simulated robot (`--backend sim` only): a test and teaching aid, so that what a
+//! detached motor or a slow link does to the robot can be shown without hardware. With another backend
+//! every `/api/sim/...` route answers 404 saying so.
+
+use super::body::Body;
+use super::ApiError;
+use crate::backend::SimRobot;
+use crate::drive::DriveError;
+use crate::motion::MotionService;
+use axum::extract::State;
+use axum::http::StatusCode;
+use axum::routing::post;
+use axum::{Json, Router};
+use cablebot_app::wire::{SimFault, SimFaultRequest, SimFaulted, SimReset};
+use cablebot_shared::coil_name;
+use std::sync::Arc;
+use std::time::Duration;
+
+/// Longest reply delay a `slow` fault may ask for.
+const MAX_DELAY_MS: u64 = 10_000;
+
+#[derive(Clone)]
+struct SimState {
+    service: MotionService,
+    sim: Arc<SimRobot>,
+}
+
+/// The `/api/sim/...` routes: real ones over the simulator, or 404s that say why there are none.
+pub fn router(service: MotionService, sim: Option<Arc<SimRobot>>) -> Router {
+    match sim {
+        Some(sim) => Router::new()
+            .route("/api/sim/fault", post(fault))
+            .route("/api/sim/reset", post(reset))
+            .with_state(SimState { service, sim }),
+        None => Router::new()
+            .route("/api/sim/fault", post(not_simulated))
+            .route("/api/sim/reset", post(not_simulated)),
+    }
+}
+
+async fn not_simulated() -> ApiError {
+    ApiError::new(
+        StatusCode::NOT_FOUND,
+        "not_found",
+        None,
+        "fault injection exists only in the simulator: start the server with --backend sim",
+    )
+}
+
+async fn fault(
+    State(state): State<SimState>,
+    Body(request): Body<SimFaultRequest>,
+) -> Result<Json<SimFaulted>, ApiError> {
+    let index = (0..state.sim.steppers.len())
+        .find(|&i| request.coil.eq_ignore_ascii_case(&coil_name(i).to_string()))
+        .ok_or_else(|| {
+            let names: Vec<String> = (0..state.sim.steppers.len())
+                .map(|i| coil_name(i).to_string())
+                .collect();
+            ApiError::new(
+                StatusCode::NOT_FOUND,
+                "not_found",
+                Some("coil"),
+                format!("no coil {:?}; coils are {}", request.coil, names.join(", ")),
+            )
+        })?;
+    if request.delay_ms.is_some() && request.fault != SimFault::Slow {
+        return Err(ApiError::bad_request("delay_ms", "is only for the fault \"slow\""));
+    }
+    if request.message.is_some() && request.fault != SimFault::FailNext {
+        return Err(ApiError::bad_request("message", "is only for the fault \"fail_next\""));
+    }
+    let stepper = &state.sim.steppers[index];
+    match request.fault {
+        SimFault::Detach => stepper.detach(),
+        SimFault::Attach => stepper.attach(),
+        SimFault::FailNext => {
+            let message = request.message.clone().unwrap_or_else(|| "injected failure".into());
+            stepper.update_faults(|faults| faults.fail_next = Some(DriveError::Communication(message)));
+        }
+        SimFault::Slow => {
+            let Some(delay) = request.delay_ms else {
+                return Err(ApiError::bad_request(
+                    "delay_ms",
+                    "is needed for \"slow\": the delay of every command, in milliseconds (0 ends it)",
+                ));
+            };
+            if delay > MAX_DELAY_MS {
+                return Err(ApiError::bad_request(
+                    "delay_ms",
+                    format!("{delay} is more than {MAX_DELAY_MS} ms"),
+                ));
+            }
+            stepper.update_faults(|faults| faults.reply_delay = Duration::from_millis(delay));
+        }
+    }
+    tracing::warn!(coil = %coil_name(index), fault = ?request.fault, "simulated fault injected");
+    state.service.refresh_state()?;
+    Ok(Json(SimFaulted {
+        coil: coil_name(index).to_string(),
+        fault: request.fault,
+        delay_ms: request.delay_ms,
+    }))
+}
+
+/// The simulated robot as at start: every coil attached, no fault, the platform at home, every coil zeroed.
+async fn reset(State(state): State<SimState>) -> Result<Json<SimReset>, ApiError> {
+    let _guard = state.service.exclusive("reset the simulator")?;
+    let shafts = SimRobot::home_shafts(&state.service.design());
+    for (stepper, shaft) in state.sim.steppers.iter().zip(shafts) {
+        stepper.reset(shaft);
+    }
+    tracing::info!("simulator reset");
+    state.service.refresh_state()?;
+    Ok(Json(SimReset { reset: true }))
+}
