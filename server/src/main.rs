@@ -36,6 +36,13 @@ async fn run(args: cli::Args) -> Result<(), Box<dyn std::error::Error>> {
             let (coils, simulation) = backend::simulated(&config, &design, args.sim_time_scale);
             (coils, Some(std::sync::Arc::new(simulation)))
         }
+        backend::Backend::Phidget => {
+            let (config, design) = (config.clone(), design.clone());
+            let coils = tokio::task::spawn_blocking(move || backend::phidget(&config, &design))
+                .await
+                .map_err(|error| format!("the Phidget backend did not start: {error}"))??;
+            (coils, None)
+        }
     };
     let service = MotionService::start(coils, design, config.motion, store);
     let router = site::router(args.leptos_options(), service, simulation);

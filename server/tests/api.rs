@@ -529,3 +529,11 @@ fn injected_failures_and_slow_replies_reach_the_caller() {
         "a refused fault changes nothing"
     );
 }
+
+#[cfg(not(feature = "phidget"))]
+#[test]
+fn the_phidget_backend_of_a_build_without_it_says_how_to_get_it() {
+    let (status, stderr) = common::run_to_exit(&temp_config("no-phidget"), &["--backend", "phidget"]);
+    assert!(!status.success(), "{stderr}");
+    assert!(stderr.contains("--features phidget"), "{stderr}");
+}

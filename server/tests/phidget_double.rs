@@ -3,6 +3,8 @@
 //! positions are exact; every wait is bounded.
 #![cfg(feature = "phidget-double")]
 
+mod common;
+
 use cablebot::drive::phidget::{
     open_all, PhidgetAddress, PhidgetDrive, PhidgetOptions, FAILSAFE_EXPIRED, NOT_DETECTED,
 };
@@ -390,4 +392,78 @@ fn a_failed_open_is_retried_in_the_background() {
         status.attached && !status.zeroed && status.error.is_none(),
         "{status:?}"
     );
+}
+
+/// The whole server with `--backend phidget`, in its own process (its own copy of the double): boards are
+/// plugged in by `CABLEBOT_DOUBLE_BOARDS` before the channels open.
+#[test]
+fn the_server_runs_on_phidget_boards_and_keeps_serving_without_one_of_them() {
+    let config = common::temp_config("phidget-server");
+    let mut text = String::from("[phidget]\nopen_timeout_ms = 200\n");
+    for port in 0..4 {
+        text.push_str(&format!("[[phidget.coils]]\nserial = 610000\nhub_port = {port}\n"));
+    }
+    std::fs::write(&config, text).expect("config written");
+    let started = Instant::now();
+    let server = common::Server::start_args(
+        &config,
+        &["--backend", "phidget"],
+        &[(
+            "CABLEBOT_DOUBLE_BOARDS",
+            "610000/0/stc1005,610000/1/stc1005,610000/2/stc1005",
+        )],
+    );
+    assert!(
+        started.elapsed() < Duration::from_secs(10),
+        "started in {:?}",
+        started.elapsed()
+    );
+    let state = server.state();
+    let coils = state["coils"].as_array().expect("coils");
+    assert_eq!(coils.len(), 4, "{state}");
+    for coil in &coils[..3] {
+        assert_eq!(coil["status"], "not_zeroed", "every attach resets the zero: {coil}");
+    }
+    assert_eq!(coils[3]["status"], "error", "{state}");
+    assert_eq!(coils[3]["message"], NOT_DETECTED, "{state}");
+    assert!(state["position"].is_null(), "{state}");
+
+    // Refusals name the coil; zeroing a plugged coil works; the simulator's hooks are not there.
+    let moved = server.post("/api/move", r#"{"target":[1.4,1.4,1.0]}"#);
+    assert_eq!(
+        (moved.status, moved.json()["field"].as_str()),
+        (409, Some("A")),
+        "{}",
+        moved.text()
+    );
+    let step = server.post("/api/coil/step", r#"{"coil":"D","turns":0.5}"#);
+    assert_eq!(step.status, 409, "{}", step.text());
+    assert!(
+        step.json()["reason"]
+            .as_str()
+            .unwrap_or_default()
+            .contains(NOT_DETECTED),
+        "{}",
+        step.text()
+    );
+    assert_eq!(server.post("/api/coil/zero", r#"{"coil":"A"}"#).status, 200);
+    let deadline = Instant::now() + WAIT;
+    while server.state()["coils"][0]["status"] != "zeroed" {
+        assert!(Instant::now() < deadline, "A never zeroed: {}", server.state());
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    let sim = server.post("/api/sim/fault", r#"{"coil":"A","fault":"detach"}"#);
+    assert_eq!(sim.status, 404, "{}", sim.text());
+    assert!(
+        sim.json()["reason"]
+            .as_str()
+            .unwrap_or_default()
+            .contains("--backend sim"),
+        "{}",
+        sim.text()
+    );
+
+    assert_eq!(server.get("/api/robot").status, 200, "still serving");
+    assert_eq!(server.state()["coils"][3]["status"], "error");
+    assert!(server.terminate().success(), "SIGTERM ends the server cleanly");
 }

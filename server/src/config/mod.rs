@@ -1,9 +1,11 @@
 //! The robot's configuration file: what the server must remember across restarts.
 
 mod file;
+mod phidget;
 
 pub use cablebot_app::wire::SavedPosition;
 pub use file::{ConfigError, ConfigStore};
+pub use phidget::PhidgetConfig;
 
 use cablebot_shared::{MotionLimits, RobotDesign, SuspendedConfig, SuspendedDesign};
 use serde::{Deserialize, Serialize};
@@ -20,6 +22,8 @@ pub struct Config {
     pub motion: MotionLimits,
     /// Positions saved with "Save!", in the order they were saved.
     pub positions: Vec<SavedPosition>,
+    /// Where the stepper boards are plugged (`--backend phidget`).
+    pub phidget: PhidgetConfig,
     /// Cable lengths (metres) when the server last saw the robot, so a restart can offer to restore them.
     pub last_lengths: Option<Vec<f64>>,
 }
@@ -40,7 +44,15 @@ impl Config {
         for (i, position) in self.positions.iter().enumerate() {
             position.validate(i, design.coils().len())?;
         }
+        self.phidget.validate(design.coils().len())?;
         if let Some(lengths) = &self.last_lengths {
+            if lengths.len() != design.coils().len() {
+                return Err(format!(
+                    "last_lengths has {} entries, one per coil ({}) expected",
+                    lengths.len(),
+                    design.coils().len()
+                ));
+            }
             if let Some(bad) = lengths.iter().position(|l| !l.is_finite()) {
                 return Err(format!("last_lengths[{bad}] is not a finite number"));
             }

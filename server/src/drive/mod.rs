@@ -8,8 +8,10 @@ mod error;
 mod limited;
 #[cfg(feature = "phidget")]
 pub mod phidget;
+mod phidget_address;
 pub mod sim;
 
 pub use coil_drive::{CoilDrive, DriveEvent, DriveStatus};
 pub use error::{DriveError, DriveErrorKind};
 pub use limited::{DriveLimits, Limited};
+pub use phidget_address::PhidgetAddress;

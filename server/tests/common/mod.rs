@@ -32,15 +32,12 @@ impl Response {
 impl Server {
     /// Starts the server with `config`; simulated time runs `time_scale` times faster than wall time.
     pub fn start_with(config: &Path, time_scale: f64) -> Server {
-        let mut child = Command::new(env!("CARGO_BIN_EXE_cablebot"))
-            .args([
-                "--addr",
-                "127.0.0.1:0",
-                "--sim-time-scale",
-                &time_scale.to_string(),
-                "--config",
-            ])
-            .arg(config)
+        Self::start_args(config, &["--sim-time-scale", &time_scale.to_string()], &[])
+    }
+
+    /// Starts the server with `config`, extra flags and extra environment variables.
+    pub fn start_args(config: &Path, args: &[&str], envs: &[(&str, &str)]) -> Server {
+        let mut child = server_command(config, args, envs)
             .stdout(Stdio::piped())
             .stderr(Stdio::null())
             .spawn()
@@ -166,6 +163,56 @@ impl Drop for Server {
     fn drop(&mut self) {
         let _ = self.child.kill();
         let _ = self.child.wait();
+    }
+}
+
+/// The server binary under test: `CABLEBOT_SERVER` when set (the release build, from `make test`), else the
+/// one cargo built for these tests.
+pub fn server_binary() -> PathBuf {
+    match std::env::var_os("CABLEBOT_SERVER") {
+        Some(path) if !path.is_empty() => PathBuf::from(path),
+        _ => PathBuf::from(env!("CARGO_BIN_EXE_cablebot")),
+    }
+}
+
+/// The server's command line on a free local port with `config`, plus `args` and `envs`.
+pub fn server_command(config: &Path, args: &[&str], envs: &[(&str, &str)]) -> Command {
+    let mut command = Command::new(server_binary());
+    command
+        .args(["--addr", "127.0.0.1:0", "--config"])
+        .arg(config)
+        .args(args)
+        .envs(envs.iter().copied());
+    command
+}
+
+/// Runs the server until it exits by itself (a start that must fail); returns its status and stderr.
+pub fn run_to_exit(config: &Path, args: &[&str]) -> (ExitStatus, String) {
+    let mut child = server_command(config, args, &[])
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("the server binary starts");
+    let pipe = child.stderr.take();
+    // Read on a thread, so a server that does not exit cannot hang the test.
+    let reader = std::thread::spawn(move || {
+        let mut stderr = String::new();
+        if let Some(mut pipe) = pipe {
+            let _ = pipe.read_to_string(&mut stderr);
+        }
+        stderr
+    });
+    let deadline = Instant::now() + Duration::from_secs(20);
+    loop {
+        if let Some(status) = child.try_wait().expect("wait works") {
+            return (status, reader.join().unwrap_or_default());
+        }
+        if Instant::now() > deadline {
+            let _ = child.kill();
+            let _ = child.wait();
+            panic!("the server did not exit: {}", reader.join().unwrap_or_default());
+        }
+        std::thread::sleep(Duration::from_millis(20));
     }
 }
 

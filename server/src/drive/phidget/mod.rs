@@ -6,14 +6,13 @@
 //! the channel in the library, so the coil is not zeroed until [`CoilDrive::zero`](crate::drive::CoilDrive::zero)
 //! is called again. See `shared/docs/phidget.md` for the library's behaviour.
 
-mod address;
 mod drive;
 mod errors;
 mod state;
 mod sys;
 mod worker;
 
-pub use address::PhidgetAddress;
+pub use crate::drive::PhidgetAddress;
 pub use drive::PhidgetDrive;
 pub use errors::{FAILSAFE_EXPIRED, NOT_DETECTED};
 

@@ -1,4 +1,5 @@
-//! Where a coil's stepper is plugged: what a Phidget channel is matched on when it opens.
+//! Where a coil's stepper is plugged: what a Phidget channel is matched on when it opens. Always compiled, so
+//! a configuration file with Phidget addresses loads in any build.
 
 use serde::{Deserialize, Serialize};
 use std::fmt;
