@@ -537,3 +537,70 @@ fn the_phidget_backend_of_a_build_without_it_says_how_to_get_it() {
     assert!(!status.success(), "{stderr}");
     assert!(stderr.contains("--features phidget"), "{stderr}");
 }
+
+#[test]
+fn a_coil_that_lost_its_zero_gets_its_last_length_back() {
+    let config = temp_config("restore");
+    let server = Server::start_with(&config, 10.0);
+    assert!(server.state()["restorable"].is_null());
+    let nothing = server.post("/api/coil/restore", "{}");
+    assert_eq!(nothing.status, 409, "{}", nothing.text());
+    assert_eq!(nothing.json()["field"], "last_lengths");
+    // A motion that ends with every coil zeroed leaves the lengths in the file.
+    assert_eq!(server.post("/api/jog", r#"{"axis":"x","delta":0.1}"#).status, 200);
+    let moved = server.wait_until_idle(Duration::from_secs(10));
+    let here = position(&moved);
+    let file = std::fs::read_to_string(&config).unwrap();
+    assert!(file.contains("last_lengths"), "{file}");
+    let lengths: Vec<f64> = moved["lengths"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|l| l.as_f64().unwrap())
+        .collect();
+
+    assert_eq!(
+        server.post("/api/sim/fault", r#"{"coil":"C","fault":"detach"}"#).status,
+        200
+    );
+    assert_eq!(
+        server.post("/api/sim/fault", r#"{"coil":"C","fault":"attach"}"#).status,
+        200
+    );
+    let state = wait_for_state(&server, "restorable", |s| !s["restorable"].is_null());
+    assert_eq!(state["coils"][2]["status"], "not_zeroed", "{state}");
+    let offered: Vec<f64> = state["restorable"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|l| l.as_f64().unwrap())
+        .collect();
+    assert_eq!(offered.len(), 4);
+    for (offered, known) in offered.iter().zip(&lengths) {
+        assert!((offered - known).abs() < 1e-9, "{offered} vs {known}");
+    }
+    assert_eq!(
+        server.post("/api/coil/restore", r#"{"coils":"all"}"#).status,
+        400,
+        "no fields"
+    );
+
+    let restored = server.post("/api/coil/restore", "{}");
+    assert_eq!(restored.status, 200, "{}", restored.text());
+    assert_eq!(restored.json()["restored"], serde_json::json!(["C"]));
+    let state = server.state();
+    assert!(state["restorable"].is_null(), "{state}");
+    assert_eq!(state["coils"][2]["status"], "zeroed", "{state}");
+    assert!(
+        (state["coils"][2]["length"].as_f64().unwrap() - lengths[2]).abs() < 1e-6,
+        "{state}"
+    );
+    // The drum did not turn meanwhile, so the position is the true one again.
+    assert!(distance(position(&state), here) < 1e-5, "{state}");
+    assert!(state["residual_mm"].as_f64().unwrap() < 0.01, "{state}");
+    assert_eq!(
+        server.post("/api/coil/restore", "").status,
+        409,
+        "nothing left to restore"
+    );
+}

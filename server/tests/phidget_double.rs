@@ -467,3 +467,51 @@ fn the_server_runs_on_phidget_boards_and_keeps_serving_without_one_of_them() {
     assert_eq!(server.state()["coils"][3]["status"], "error");
     assert!(server.terminate().success(), "SIGTERM ends the server cleanly");
 }
+
+/// After a restart on real boards every coil has lost its zero; the last lengths of the file bring them back.
+#[test]
+fn a_server_restarted_on_phidget_boards_restores_the_last_lengths() {
+    let config = common::temp_config("phidget-restore");
+    let mut text = String::from("last_lengths = [2.4, 2.3, 2.35, 2.3]\n[phidget]\nopen_timeout_ms = 200\n");
+    for port in 0..4 {
+        text.push_str(&format!("[[phidget.coils]]\nserial = 620000\nhub_port = {port}\n"));
+    }
+    std::fs::write(&config, text).expect("config written");
+    let boards = (0..4)
+        .map(|port| format!("620000/{port}/stc1005"))
+        .collect::<Vec<_>>()
+        .join(",");
+    let server = common::Server::start_args(
+        &config,
+        &["--backend", "phidget"],
+        &[("CABLEBOT_DOUBLE_BOARDS", &boards)],
+    );
+    let state = server.state();
+    assert_eq!(state["restorable"], serde_json::json!([2.4, 2.3, 2.35, 2.3]), "{state}");
+    let restored = server.post("/api/coil/restore", "{}");
+    assert_eq!(restored.status, 200, "{}", restored.text());
+    assert_eq!(restored.json()["restored"], serde_json::json!(["A", "B", "C", "D"]));
+    let deadline = Instant::now() + WAIT;
+    let state = loop {
+        let state = server.state();
+        if state["coils"]
+            .as_array()
+            .is_some_and(|c| c.iter().all(|c| c["status"] == "zeroed"))
+        {
+            break state;
+        }
+        assert!(Instant::now() < deadline, "not zeroed: {state}");
+        std::thread::sleep(Duration::from_millis(20));
+    };
+    for (coil, expected) in state["coils"]
+        .as_array()
+        .expect("coils")
+        .iter()
+        .zip([2.4, 2.3, 2.35, 2.3])
+    {
+        let length = coil["length"].as_f64().expect("a length");
+        // The board counts whole 1/16 steps: within one count (≈ 0.04 mm on a 2 cm drum).
+        assert!((length - expected).abs() < 1e-4, "{coil}");
+    }
+    assert!(state["position"].is_array() && state["restorable"].is_null(), "{state}");
+}

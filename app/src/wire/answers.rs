@@ -18,6 +18,13 @@ pub struct Zeroed {
     pub status: String,
 }
 
+/// `POST /api/coil/restore`: the coils that got their last known length back, and those lengths (all coils).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Restored {
+    pub restored: Vec<String>,
+    pub lengths: Vec<f64>,
+}
+
 /// `POST /api/stop`: always `stopped`, with the coils that could not be told.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Stopped {

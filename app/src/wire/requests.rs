@@ -131,3 +131,8 @@ pub struct SimFaultRequest {
     #[serde(default)]
     pub message: Option<String>,
 }
+
+/// `POST /api/coil/restore`: no fields (`{}` or an empty body).
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RestoreRequest {}

@@ -57,6 +57,11 @@ pub struct RobotState {
     #[serde(default)]
     pub target: Option<[f64; 3]>,
     pub coils: Vec<CoilState>,
+    /// The cable lengths the server last knew (metres, A first), offered when some attached coil lost its zero
+    /// (after a restart or a re-plug): `POST /api/coil/restore` gives them back instead of a re-zero. `null`
+    /// when every attached coil is zeroed or no lengths are known.
+    #[serde(default)]
+    pub restorable: Option<Vec<f64>>,
     /// Increases with every new state, so a client can tell fresh from repeated.
     pub sequence: u64,
 }

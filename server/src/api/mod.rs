@@ -27,6 +27,7 @@ pub fn router() -> Router<MotionService> {
         .route("/api/coil/step", post(motion::step_coil))
         .route("/api/coil/run", post(motion::run_coil))
         .route("/api/coil/zero", post(motion::zero_coil))
+        .route("/api/coil/restore", post(motion::restore))
         .route("/api/positions", get(positions::list))
         .route("/api/positions/save", post(positions::save))
         .route("/api/positions/delete", post(positions::delete))

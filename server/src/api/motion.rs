@@ -6,7 +6,8 @@ use crate::motion::{MotionService, RobotState, Started};
 use axum::extract::State;
 use axum::Json;
 use cablebot_app::wire::{
-    CoilRequest, CoilRunRequest, CoilStepRequest, JogRequest, MoveRequest, RunDirection, StopFailure, Stopped, Zeroed,
+    CoilRequest, CoilRunRequest, CoilStepRequest, JogRequest, MoveRequest, RestoreRequest, Restored, RunDirection,
+    StopFailure, Stopped, Zeroed,
 };
 
 pub async fn state(State(service): State<MotionService>) -> Json<RobotState> {
@@ -56,6 +57,15 @@ pub async fn zero_coil(
         coil: request.coil.to_ascii_uppercase(),
         status: "zeroed".to_string(),
     }))
+}
+
+/// Gives the coils that lost their zero their last known lengths.
+pub async fn restore(
+    State(service): State<MotionService>,
+    Body(_request): Body<RestoreRequest>,
+) -> Result<Json<Restored>, ApiError> {
+    let (restored, lengths) = service.restore_lengths().await?;
+    Ok(Json(Restored { restored, lengths }))
 }
 
 /// Always accepted, whatever the body says: stopping must never fail on a detail.

@@ -109,6 +109,12 @@ pub(super) fn read(inner: &Inner) -> RobotState {
         }
     });
     let line = running.and_then(|running| running.line);
+    // The file is read only when a coil lost its zero, not at every tick.
+    let restorable = if coils.iter().any(|coil| coil.status == CoilStatus::NotZeroed) {
+        inner.config.get().last_lengths
+    } else {
+        None
+    };
     RobotState {
         position: solution.as_ref().map(|s| [s.position.x, s.position.y, s.position.z]),
         residual_mm: solution.as_ref().map(|s| s.residual_mm),
@@ -119,6 +125,7 @@ pub(super) fn read(inner: &Inner) -> RobotState {
         target: line.map(|(_, to)| [to.x, to.y, to.z]),
         lengths,
         coils,
+        restorable,
         sequence: 0,
     }
 }

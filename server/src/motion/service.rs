@@ -267,6 +267,46 @@ impl MotionService {
         Ok(())
     }
 
+    /// Gives every attached coil that lost its zero its last known cable length (as zeroing does with the
+    /// mark's length): after a restart or a re-plug, when the drums did not turn meanwhile, no re-zero is
+    /// needed. Returns the names of the restored coils and the lengths used.
+    pub async fn restore_lengths(&self) -> Result<(Vec<String>, Vec<f64>), MotionError> {
+        let _guard = self.inner.lock.try_acquire("restore the last cable lengths")?;
+        let Some(lengths) = self.inner.config.get().last_lengths else {
+            return Err(not_ready(
+                "last_lengths",
+                "are unknown (no motion ended with every coil zeroed yet): zero each coil at its mark",
+            ));
+        };
+        let mut orders = Vec::new();
+        for (coil, &length) in self.inner.coils.iter().zip(&lengths) {
+            let status = coil.drive.status();
+            if !status.attached || status.zeroed {
+                continue;
+            }
+            if status.moving {
+                return Err(not_ready(&coil.name, "is turning; stop it first"));
+            }
+            let count = coil
+                .winch
+                .length_to_steps(length)
+                .map_err(|error| invalid("last_lengths", error.to_string()))?;
+            orders.push((coil, count));
+        }
+        if orders.is_empty() {
+            return Err(not_ready("coils", "are all zeroed or not detected: nothing to restore"));
+        }
+        let mut restored = Vec::new();
+        for (coil, count) in orders {
+            coil.drive.zero(count).await.map_err(|error| drive_error(coil, error))?;
+            restored.push(coil.name.clone());
+        }
+        tracing::info!(coils = ?restored, ?lengths, "last cable lengths restored");
+        monitor::publish_now(&self.inner);
+        self.remember_lengths()?;
+        Ok((restored, lengths))
+    }
+
     /// Saves the current position under `name` (replacing one of the same name).
     pub fn save_position(&self, name: &str) -> Result<SavedPosition, MotionError> {
         let name = valid_name(name)?;
