@@ -19,7 +19,7 @@ CHROMIUM ?= /usr/bin/chromium
 SITE_ROOT := $(ROOT)/target/site
 SERVER := $(CARGO_TARGET_DIR)/release/cablebot
 
-.PHONY: help tools run build test fmt-check clippy unit wasm-test e2e bench clean
+.PHONY: help tools run build test fmt-check clippy unit wasm-test api-release e2e bench clean
 
 help:
 	@echo "make run    install what is missing, build, serve the simulated robot on http://localhost:8080"
@@ -72,7 +72,7 @@ run: build
 # ---- tests ----
 
 test: tools end2end/node_modules/.installed $(CHROMIUM)
-	$(MAKE) fmt-check clippy unit wasm-test build e2e
+	$(MAKE) fmt-check clippy unit wasm-test build api-release e2e
 	@echo "make test: all checks passed"
 
 fmt-check:
@@ -91,6 +91,11 @@ unit:
 wasm-test:
 	cargo build -p cablebot-shared --target wasm32-unknown-unknown
 	cargo test -p cablebot-shared --target wasm32-unknown-unknown
+
+# The JSON API's tests again, over HTTP against the release server that `build` made (the one e2e uses).
+api-release:
+	test -x $(SERVER) || { echo "no release server at $(SERVER): run make build first" >&2; exit 1; }
+	CABLEBOT_SERVER=$(SERVER) cargo test -p cablebot --test api
 
 # Playwright starts the release server on a free port and stops it afterwards, also when a test fails.
 e2e: end2end/node_modules/.installed $(CHROMIUM)

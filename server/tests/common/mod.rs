@@ -41,7 +41,7 @@ impl Server {
             .stdout(Stdio::piped())
             .stderr(Stdio::null())
             .spawn()
-            .expect("the server binary starts");
+            .unwrap_or_else(|e| panic!("cannot start the server {}: {e}", server_binary().display()));
         let stdout = child.stdout.take().expect("stdout is piped");
         let mut line = String::new();
         BufReader::new(stdout)
@@ -192,7 +192,7 @@ pub fn run_to_exit(config: &Path, args: &[&str]) -> (ExitStatus, String) {
         .stdout(Stdio::null())
         .stderr(Stdio::piped())
         .spawn()
-        .expect("the server binary starts");
+        .unwrap_or_else(|e| panic!("cannot start the server {}: {e}", server_binary().display()));
     let pipe = child.stderr.take();
     // Read on a thread, so a server that does not exit cannot hang the test.
     let reader = std::thread::spawn(move || {
