@@ -604,3 +604,30 @@ fn a_coil_that_lost_its_zero_gets_its_last_length_back() {
         "nothing left to restore"
     );
 }
+
+#[test]
+fn every_client_is_told_when_a_coil_changes_status() {
+    let server = Server::start(&temp_config("status-events"));
+    let mut events = server.events();
+    assert_eq!(
+        server.post("/api/sim/fault", r#"{"coil":"D","fault":"detach"}"#).status,
+        200
+    );
+    let deadline = Instant::now() + Duration::from_secs(5);
+    let mut line = String::new();
+    loop {
+        line.clear();
+        events.read_line(&mut line).expect("event stream");
+        if let Some(data) = line.strip_prefix("data: ") {
+            if let Ok(event) = serde_json::from_str::<Value>(data.trim()) {
+                if event["event"] == "coil_status_changed" {
+                    assert_eq!(event["coil"], "D", "{event}");
+                    assert_eq!(event["status"], "error", "{event}");
+                    assert_eq!(event["message"], "motor not detected", "{event}");
+                    break;
+                }
+            }
+        }
+        assert!(Instant::now() < deadline, "no coil_status_changed event");
+    }
+}

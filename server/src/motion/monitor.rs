@@ -19,25 +19,7 @@ pub(super) fn spawn(inner: Arc<Inner>) {
         let mut last_sent = Instant::now();
         loop {
             ticks.tick().await;
-            let previous = inner.state.borrow().clone();
-            let mut next = read(&inner);
-            for (before, after) in previous.coils.iter().zip(&next.coils) {
-                if before.status != after.status || before.message != after.message {
-                    let _ = inner.events.send(MotionEvent::CoilStatusChanged {
-                        coil: after.name.clone(),
-                        status: after.status,
-                        message: after.message.clone(),
-                    });
-                }
-            }
-            next.sequence = previous.sequence;
-            let changed = next != previous;
-            if changed || next.moving || last_sent.elapsed() >= IDLE_REFRESH {
-                // Numbered at the moment it is sent: a command may have published a state meanwhile.
-                inner.state.send_modify(|state| {
-                    next.sequence = state.sequence + 1;
-                    *state = next;
-                });
+            if publish(&inner, last_sent.elapsed() >= IDLE_REFRESH) {
                 last_sent = Instant::now();
             }
         }
@@ -47,11 +29,38 @@ pub(super) fn spawn(inner: Arc<Inner>) {
 /// Reads and publishes the state at once (after a command that changes it), so that the next request
 /// already sees the change.
 pub(super) fn publish_now(inner: &Inner) {
-    let mut next = read(inner);
-    inner.state.send_modify(|state| {
-        next.sequence = state.sequence + 1;
-        *state = next;
+    publish(inner, true);
+}
+
+/// Reads the state and publishes it if it changed, if a coil moves, or if `force`; tells clients of every
+/// coil whose status changed. Reading and publishing happen under the state's lock, so a state read before
+/// a change (the monitor's) can never replace one read after it (a command's). Returns whether it published.
+fn publish(inner: &Inner, force: bool) -> bool {
+    let mut changes = Vec::new();
+    let sent = inner.state.send_if_modified(|state| {
+        let mut next = read(inner);
+        for (before, after) in state.coils.iter().zip(&next.coils) {
+            if before.status != after.status || before.message != after.message {
+                changes.push(MotionEvent::CoilStatusChanged {
+                    coil: after.name.clone(),
+                    status: after.status,
+                    message: after.message.clone(),
+                });
+            }
+        }
+        next.sequence = state.sequence;
+        if force || next.moving || next != *state {
+            next.sequence = state.sequence + 1;
+            *state = next;
+            true
+        } else {
+            false
+        }
     });
+    for change in changes {
+        let _ = inner.events.send(change);
+    }
+    sent
 }
 
 pub(super) fn read(inner: &Inner) -> RobotState {
@@ -109,9 +118,8 @@ pub(super) fn read(inner: &Inner) -> RobotState {
         }
     });
     let line = running.and_then(|running| running.line);
-    // The file is read only when a coil lost its zero, not at every tick.
     let restorable = if coils.iter().any(|coil| coil.status == CoilStatus::NotZeroed) {
-        inner.config.get().last_lengths
+        inner.last_lengths.lock().ok().and_then(|lengths| lengths.clone())
     } else {
         None
     };

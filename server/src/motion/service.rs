@@ -58,6 +58,8 @@ pub(super) struct Inner {
     pub events: broadcast::Sender<MotionEvent>,
     /// The running motion's start, planned duration and line, for its progress and every client's preview.
     pub running: Mutex<Option<Running>>,
+    /// The configuration's `last_lengths`, kept here too so the monitor never waits for a file write.
+    pub last_lengths: Mutex<Option<Vec<f64>>>,
 }
 
 impl Inner {
@@ -77,6 +79,7 @@ impl Inner {
 impl MotionService {
     /// Takes ownership of the drives (one per coil, in config order) and starts the state monitor.
     pub fn start(coils: Vec<Coil>, design: SuspendedDesign, limits: MotionLimits, config: ConfigStore) -> Self {
+        let last_lengths = config.get().last_lengths;
         let inner = Arc::new(Inner {
             coils,
             design: RwLock::new(Arc::new(design)),
@@ -87,6 +90,7 @@ impl MotionService {
             state: watch::channel(RobotState::default()).0,
             events: broadcast::channel(256).0,
             running: Mutex::new(None),
+            last_lengths: Mutex::new(last_lengths),
         });
         // The first state is read now, so the very first request already knows where the platform is.
         inner.state.send_replace(monitor::read(&inner));

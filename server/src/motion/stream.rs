@@ -146,7 +146,12 @@ fn finish(inner: &Inner, guard: MotionGuard, what: String, outcome: Result<(), S
 pub(super) fn remember_lengths(inner: &Inner) -> Result<(), ConfigError> {
     let lengths: Option<Vec<f64>> = inner.coils.iter().map(Coil::length).collect();
     if let Some(lengths) = lengths {
-        inner.config.update(|config| config.last_lengths = Some(lengths))?;
+        inner
+            .config
+            .update(|config| config.last_lengths = Some(lengths.clone()))?;
+        if let Ok(mut known) = inner.last_lengths.lock() {
+            *known = Some(lengths);
+        }
     }
     Ok(())
 }
