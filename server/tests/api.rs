@@ -251,3 +251,383 @@ fn a_coil_is_zeroed_at_its_mark_whatever_the_truth() {
     std::thread::sleep(Duration::from_millis(100));
     assert!((server.state()["coils"][1]["length"].as_f64().unwrap() - 1.0).abs() < 1e-9);
 }
+
+#[test]
+fn the_coil_coordinates_change_at_run_time_and_survive_a_restart() {
+    let config = temp_config("coils");
+    let server = Server::start(&config);
+    // Every coil 10 cm further along x: the cables keep their lengths, so the platform is 10 cm further too.
+    let moved = r#"{"coils":[[0.1,0,2],[3.1,0,2],[3.1,3,2],[0.1,3,2]]}"#;
+    let answer = server.post("/api/robot/coils", moved);
+    assert_eq!(answer.status, 200, "{}", answer.text());
+    let expected = serde_json::json!([[0.1, 0.0, 2.0], [3.1, 0.0, 2.0], [3.1, 3.0, 2.0], [0.1, 3.0, 2.0]]);
+    assert_eq!(answer.json()["robot"]["coils"], expected);
+    assert_eq!(server.get("/api/robot").json()["robot"]["coils"], expected);
+    let state = server.state();
+    assert_eq!(state["coils"][1]["anchor"], expected[1], "{state}");
+    assert!(distance(position(&state), [1.6, 1.5, 1.0]) < 1e-6, "{state}");
+    for coil in state["coils"].as_array().unwrap() {
+        assert!(
+            (coil["length"].as_f64().unwrap() - 5.5_f64.sqrt()).abs() < 1e-6,
+            "{coil}"
+        );
+    }
+    // The new geometry is the one motions use.
+    let jog = server.post("/api/jog", r#"{"axis":"z","delta":0.02}"#);
+    assert_eq!(jog.status, 200, "{}", jog.text());
+    let state = server.wait_until_idle(Duration::from_secs(10));
+    assert!(distance(position(&state), [1.6, 1.5, 1.02]) < 1e-4, "{state}");
+    assert!(server.terminate().success());
+
+    let server = Server::start(&config);
+    assert_eq!(server.get("/api/robot").json()["robot"]["coils"], expected);
+    assert_eq!(server.state()["coils"][3]["anchor"], expected[3]);
+}
+
+#[test]
+fn bad_coil_coordinates_are_refused_naming_the_coil_and_change_nothing() {
+    let config = temp_config("bad-coils");
+    let server = Server::start(&config);
+    let robot_before = server.get("/api/robot").json();
+    let file_before = std::fs::read_to_string(&config).unwrap();
+    let cases = [
+        (r#"{"coils":[[NaN,0,2],[3,0,2],[3,3,2],[0,3,2]]}"#, "coils[0]"),
+        (r#"{"coils":[[0,0,2],[3,0,1e999],[3,3,2],[0,3,2]]}"#, "coils[1]"),
+        (r#"{"coils":[[0,0,2],[3,0,2],[3,3,2]]}"#, "coils"),
+        (r#"{"coils":[[0,0,2],[3,0,2],[3,3,2],[0,3,2],[1,1,2]]}"#, "coils"),
+        (r#"{"coils":[[0,0,2],[3,0,2],[3,3,2],[3,3,2]]}"#, "coils[3]"),
+        (r#"{"coils":[[0,0,2],[3,0,2],[3,0,1],[0,0,1]]}"#, "coils"),
+        (r#"{"coils":[[0,0,2],[1,1,2],[2,2,2],[3,3,2]]}"#, "coils"),
+        (r#"{"coils":[[0,0,2],[3,0,2],[3,3,2],[0,3,"high"]]}"#, "coils[3]"),
+        (r#"{"coils":[[0,0,2],[3,0,2],[3,3,2],[0,3]]}"#, "coils[3]"),
+        (r#"{"anchors":[]}"#, "anchors"),
+    ];
+    for (body, field) in cases {
+        let answer = server.post("/api/robot/coils", body);
+        assert_eq!(answer.status, 400, "{body}: {}", answer.text());
+        let json = answer.json();
+        let named = json["field"].as_str().unwrap_or_default();
+        assert!(
+            named.starts_with(field),
+            "{body}: field {named:?} should name {field:?}: {json}"
+        );
+        assert!(!json["reason"].as_str().unwrap_or_default().is_empty(), "{json}");
+    }
+    assert_eq!(server.get("/api/robot").json(), robot_before);
+    assert_eq!(
+        std::fs::read_to_string(&config).unwrap(),
+        file_before,
+        "the config file is untouched"
+    );
+    assert!(distance(position(&server.state()), [1.5, 1.5, 1.0]) < 1e-6);
+}
+
+#[test]
+fn the_coil_coordinates_cannot_change_while_something_moves() {
+    let server = Server::start(&temp_config("coils-busy"));
+    assert_eq!(server.post("/api/move", r#"{"target":[1.0,1.0,1.0]}"#).status, 200);
+    let answer = server.post(
+        "/api/robot/coils",
+        r#"{"coils":[[0.1,0,2],[3.1,0,2],[3.1,3,2],[0.1,3,2]]}"#,
+    );
+    assert_eq!(answer.status, 409, "{}", answer.text());
+    assert_eq!(answer.json()["error"], "busy");
+    assert_eq!(
+        server.get("/api/robot").json()["robot"]["coils"][0],
+        serde_json::json!([0.0, 0.0, 2.0])
+    );
+}
+
+#[test]
+fn every_client_sees_the_planned_line_while_a_move_runs() {
+    let server = Server::start(&temp_config("planned"));
+    assert!(server.state()["target"].is_null() && server.state()["start"].is_null());
+    let answer = server.post("/api/move", r#"{"target":[1.2,1.3,0.9]}"#);
+    assert_eq!(answer.status, 200, "{}", answer.text());
+    // Another client, which did not send the move, reads the state.
+    let deadline = Instant::now() + Duration::from_secs(2);
+    let state = loop {
+        let state = server.state();
+        if !state["target"].is_null() {
+            break state;
+        }
+        assert!(
+            Instant::now() < deadline,
+            "no target in the state during the move: {state}"
+        );
+        std::thread::sleep(Duration::from_millis(10));
+    };
+    assert!(state["motion"].as_str().unwrap().contains("move to"), "{state}");
+    let as_point = |v: &Value| -> [f64; 3] {
+        let a = v.as_array().unwrap_or_else(|| panic!("not a point: {v}"));
+        [a[0].as_f64().unwrap(), a[1].as_f64().unwrap(), a[2].as_f64().unwrap()]
+    };
+    assert!(distance(as_point(&state["target"]), [1.2, 1.3, 0.9]) < 1e-9, "{state}");
+    assert!(distance(as_point(&state["start"]), [1.5, 1.5, 1.0]) < 1e-6, "{state}");
+    // A relative move's target is the absolute point it goes to; both go away when the motion ends.
+    let state = server.wait_until_idle(Duration::from_secs(20));
+    assert!(state["target"].is_null() && state["start"].is_null(), "{state}");
+    assert_eq!(
+        server
+            .post("/api/move", r#"{"target":[0.1,0,0],"relative":true}"#)
+            .status,
+        200
+    );
+    std::thread::sleep(Duration::from_millis(100));
+    let state = server.state();
+    assert!(distance(as_point(&state["target"]), [1.3, 1.3, 0.9]) < 1e-4, "{state}");
+}
+
+/// Polls the state until `ok` holds for it, for at most two seconds.
+fn wait_for_state(server: &Server, what: &str, ok: impl Fn(&Value) -> bool) -> Value {
+    let deadline = Instant::now() + Duration::from_secs(2);
+    loop {
+        let state = server.state();
+        if ok(&state) {
+            return state;
+        }
+        assert!(Instant::now() < deadline, "timed out waiting for {what}: {state}");
+        std::thread::sleep(Duration::from_millis(10));
+    }
+}
+
+#[test]
+fn a_detached_simulated_coil_turns_red_refuses_moves_and_comes_back_not_zeroed() {
+    let server = Server::start(&temp_config("sim-detach"));
+    let answer = server.post("/api/sim/fault", r#"{"coil":"a","fault":"detach"}"#);
+    assert_eq!(answer.status, 200, "{}", answer.text());
+    assert_eq!(answer.json()["coil"], "A");
+    let state = wait_for_state(&server, "A in error", |s| s["coils"][0]["status"] == "error");
+    assert_eq!(state["coils"][0]["message"], "motor not detected", "{state}");
+    assert!(state["position"].is_null(), "{state}");
+    let refused = server.post("/api/move", r#"{"target":[1.4,1.4,1.0]}"#);
+    assert_eq!(refused.status, 409, "{}", refused.text());
+    let json = refused.json();
+    assert_eq!(
+        (json["error"].as_str(), json["field"].as_str()),
+        (Some("not_ready"), Some("A")),
+        "{json}"
+    );
+    assert!(
+        json["reason"].as_str().unwrap().contains("motor not detected"),
+        "{json}"
+    );
+    let step = server.post("/api/coil/step", r#"{"coil":"A","turns":0.5}"#);
+    assert_eq!(
+        (step.status, step.json()["field"].as_str()),
+        (409, Some("A")),
+        "{}",
+        step.text()
+    );
+
+    assert_eq!(
+        server.post("/api/sim/fault", r#"{"coil":"A","fault":"attach"}"#).status,
+        200
+    );
+    let state = wait_for_state(&server, "A not zeroed", |s| s["coils"][0]["status"] == "not_zeroed");
+    assert!(state["coils"][0]["length"].is_null(), "{state}");
+    let refused = server.post("/api/move", r#"{"target":[1.4,1.4,1.0]}"#);
+    assert_eq!(
+        (refused.status, refused.json()["field"].as_str()),
+        (409, Some("A")),
+        "{}",
+        refused.text()
+    );
+
+    assert_eq!(server.post("/api/coil/zero", r#"{"coil":"A"}"#).status, 200);
+    let state = wait_for_state(&server, "A zeroed", |s| s["coils"][0]["status"] == "zeroed");
+    assert!(
+        (state["coils"][0]["length"].as_f64().unwrap() - 1.0).abs() < 1e-9,
+        "{state}"
+    );
+
+    // The reset puts the whole simulated robot back as at start.
+    let reset = server.post("/api/sim/reset", "");
+    assert_eq!(reset.status, 200, "{}", reset.text());
+    let state = server.state();
+    assert!(distance(position(&state), [1.5, 1.5, 1.0]) < 1e-6, "{state}");
+    assert!(
+        state["coils"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .all(|c| c["status"] == "zeroed"),
+        "{state}"
+    );
+}
+
+#[test]
+fn injected_failures_and_slow_replies_reach_the_caller() {
+    let server = Server::start_with(&temp_config("sim-faults"), 10.0);
+    let fail = server.post(
+        "/api/sim/fault",
+        r#"{"coil":"B","fault":"fail_next","message":"cable snagged"}"#,
+    );
+    assert_eq!(fail.status, 200, "{}", fail.text());
+    let step = server.post("/api/coil/step", r#"{"coil":"B","turns":0.25}"#);
+    assert_eq!(step.status, 503, "{}", step.text());
+    let json = step.json();
+    assert_eq!(json["error"], "drive");
+    assert!(
+        json["reason"]
+            .as_str()
+            .unwrap()
+            .contains("coil B: communication failed: cable snagged"),
+        "{json}"
+    );
+    // Only the next command failed.
+    assert_eq!(
+        server.post("/api/coil/step", r#"{"coil":"B","turns":0.25}"#).status,
+        200
+    );
+    server.wait_until_idle(Duration::from_secs(10));
+
+    let slow = server.post("/api/sim/fault", r#"{"coil":"C","fault":"slow","delay_ms":150}"#);
+    assert_eq!(slow.status, 200, "{}", slow.text());
+    let started = Instant::now();
+    assert_eq!(
+        server.post("/api/coil/step", r#"{"coil":"C","turns":0.25}"#).status,
+        200
+    );
+    assert!(
+        started.elapsed() >= Duration::from_millis(150),
+        "{:?}",
+        started.elapsed()
+    );
+    server.wait_until_idle(Duration::from_secs(10));
+    assert_eq!(
+        server
+            .post("/api/sim/fault", r#"{"coil":"C","fault":"slow","delay_ms":0}"#)
+            .status,
+        200
+    );
+    let started = Instant::now();
+    assert_eq!(
+        server.post("/api/coil/step", r#"{"coil":"C","turns":-0.25}"#).status,
+        200
+    );
+    assert!(
+        started.elapsed() < Duration::from_millis(150),
+        "{:?}",
+        started.elapsed()
+    );
+
+    for (body, status, field) in [
+        (r#"{"coil":"Q","fault":"detach"}"#, 404, "coil"),
+        (r#"{"coil":"A","fault":"explode"}"#, 400, "fault"),
+        (r#"{"coil":"A","fault":"slow"}"#, 400, "delay_ms"),
+        (r#"{"coil":"A","fault":"slow","delay_ms":-5}"#, 400, "delay_ms"),
+        (r#"{"coil":"A","fault":"slow","delay_ms":60000}"#, 400, "delay_ms"),
+        (r#"{"coil":"A","fault":"detach","delay_ms":10}"#, 400, "delay_ms"),
+    ] {
+        let answer = server.post("/api/sim/fault", body);
+        assert_eq!(answer.status, status, "{body}: {}", answer.text());
+        assert_eq!(answer.json()["field"], field, "{body}: {}", answer.text());
+    }
+    assert!(
+        server.state()["coils"][0]["status"] == "zeroed",
+        "a refused fault changes nothing"
+    );
+}
+
+#[cfg(not(feature = "phidget"))]
+#[test]
+fn the_phidget_backend_of_a_build_without_it_says_how_to_get_it() {
+    let (status, stderr) = common::run_to_exit(&temp_config("no-phidget"), &["--backend", "phidget"]);
+    assert!(!status.success(), "{stderr}");
+    assert!(stderr.contains("--features phidget"), "{stderr}");
+}
+
+#[test]
+fn a_coil_that_lost_its_zero_gets_its_last_length_back() {
+    let config = temp_config("restore");
+    let server = Server::start_with(&config, 10.0);
+    assert!(server.state()["restorable"].is_null());
+    let nothing = server.post("/api/coil/restore", "{}");
+    assert_eq!(nothing.status, 409, "{}", nothing.text());
+    assert_eq!(nothing.json()["field"], "last_lengths");
+    // A motion that ends with every coil zeroed leaves the lengths in the file.
+    assert_eq!(server.post("/api/jog", r#"{"axis":"x","delta":0.1}"#).status, 200);
+    let moved = server.wait_until_idle(Duration::from_secs(10));
+    let here = position(&moved);
+    let file = std::fs::read_to_string(&config).unwrap();
+    assert!(file.contains("last_lengths"), "{file}");
+    let lengths: Vec<f64> = moved["lengths"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|l| l.as_f64().unwrap())
+        .collect();
+
+    assert_eq!(
+        server.post("/api/sim/fault", r#"{"coil":"C","fault":"detach"}"#).status,
+        200
+    );
+    assert_eq!(
+        server.post("/api/sim/fault", r#"{"coil":"C","fault":"attach"}"#).status,
+        200
+    );
+    let state = wait_for_state(&server, "restorable", |s| !s["restorable"].is_null());
+    assert_eq!(state["coils"][2]["status"], "not_zeroed", "{state}");
+    let offered: Vec<f64> = state["restorable"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|l| l.as_f64().unwrap())
+        .collect();
+    assert_eq!(offered.len(), 4);
+    for (offered, known) in offered.iter().zip(&lengths) {
+        assert!((offered - known).abs() < 1e-9, "{offered} vs {known}");
+    }
+    assert_eq!(
+        server.post("/api/coil/restore", r#"{"coils":"all"}"#).status,
+        400,
+        "no fields"
+    );
+
+    let restored = server.post("/api/coil/restore", "{}");
+    assert_eq!(restored.status, 200, "{}", restored.text());
+    assert_eq!(restored.json()["restored"], serde_json::json!(["C"]));
+    let state = server.state();
+    assert!(state["restorable"].is_null(), "{state}");
+    assert_eq!(state["coils"][2]["status"], "zeroed", "{state}");
+    assert!(
+        (state["coils"][2]["length"].as_f64().unwrap() - lengths[2]).abs() < 1e-6,
+        "{state}"
+    );
+    // The drum did not turn meanwhile, so the position is the true one again.
+    assert!(distance(position(&state), here) < 1e-5, "{state}");
+    assert!(state["residual_mm"].as_f64().unwrap() < 0.01, "{state}");
+    assert_eq!(
+        server.post("/api/coil/restore", "").status,
+        409,
+        "nothing left to restore"
+    );
+}
+
+#[test]
+fn every_client_is_told_when_a_coil_changes_status() {
+    let server = Server::start(&temp_config("status-events"));
+    let mut events = server.events();
+    assert_eq!(
+        server.post("/api/sim/fault", r#"{"coil":"D","fault":"detach"}"#).status,
+        200
+    );
+    let deadline = Instant::now() + Duration::from_secs(5);
+    let mut line = String::new();
+    loop {
+        line.clear();
+        events.read_line(&mut line).expect("event stream");
+        if let Some(data) = line.strip_prefix("data: ") {
+            if let Ok(event) = serde_json::from_str::<Value>(data.trim()) {
+                if event["event"] == "coil_status_changed" {
+                    assert_eq!(event["coil"], "D", "{event}");
+                    assert_eq!(event["status"], "error", "{event}");
+                    assert_eq!(event["message"], "motor not detected", "{event}");
+                    break;
+                }
+            }
+        }
+        assert!(Instant::now() < deadline, "no coil_status_changed event");
+    }
+}

@@ -18,6 +18,13 @@ pub struct Zeroed {
     pub status: String,
 }
 
+/// `POST /api/coil/restore`: the coils that got their last known length back, and those lengths (all coils).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Restored {
+    pub restored: Vec<String>,
+    pub lengths: Vec<f64>,
+}
+
 /// `POST /api/stop`: always `stopped`, with the coils that could not be told.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Stopped {
@@ -30,6 +37,21 @@ pub struct Stopped {
 pub struct StopFailure {
     pub coil: String,
     pub reason: String,
+}
+
+/// `POST /api/sim/fault`: the fault that was injected.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SimFaulted {
+    pub coil: String,
+    pub fault: super::SimFault,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub delay_ms: Option<u64>,
+}
+
+/// `POST /api/sim/reset`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SimReset {
+    pub reset: bool,
 }
 
 /// `POST /api/positions/delete`.

@@ -49,12 +49,19 @@ pub struct RobotState {
     /// What holds the motion lock, if anything.
     pub motion: Option<String>,
     pub progress: Option<Progress>,
-    /// Where the running straight-line motion started and where it goes, for the planned path.
+    /// Where the running straight-line motion started, metres; `null` when none runs.
     #[serde(default)]
     pub start: Option<[f64; 3]>,
+    /// Where the running straight-line motion goes, metres; `null` when none runs. With `start`, every
+    /// client can draw the planned path, whoever sent the move.
     #[serde(default)]
     pub target: Option<[f64; 3]>,
     pub coils: Vec<CoilState>,
+    /// The cable lengths the server last knew (metres, A first), offered when some attached coil lost its zero
+    /// (after a restart or a re-plug): `POST /api/coil/restore` gives them back instead of a re-zero. `null`
+    /// when every attached coil is zeroed or no lengths are known.
+    #[serde(default)]
+    pub restorable: Option<Vec<f64>>,
     /// Increases with every new state, so a client can tell fresh from repeated.
     pub sequence: u64,
 }

@@ -7,6 +7,7 @@ mod kinematics;
 mod motion;
 mod positions;
 mod robot;
+pub mod sim;
 
 pub use error::ApiError;
 pub use robot::robot_info;
@@ -19,12 +20,14 @@ pub fn router() -> Router<MotionService> {
     Router::new()
         .route("/api/state", get(motion::state))
         .route("/api/robot", get(robot::info))
+        .route("/api/robot/coils", post(robot::set_coils))
         .route("/api/move", post(motion::move_to))
         .route("/api/jog", post(motion::jog))
         .route("/api/stop", post(motion::stop))
         .route("/api/coil/step", post(motion::step_coil))
         .route("/api/coil/run", post(motion::run_coil))
         .route("/api/coil/zero", post(motion::zero_coil))
+        .route("/api/coil/restore", post(motion::restore))
         .route("/api/positions", get(positions::list))
         .route("/api/positions/save", post(positions::save))
         .route("/api/positions/delete", post(positions::delete))

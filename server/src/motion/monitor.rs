@@ -19,33 +19,56 @@ pub(super) fn spawn(inner: Arc<Inner>) {
         let mut last_sent = Instant::now();
         loop {
             ticks.tick().await;
-            let previous = inner.state.borrow().clone();
-            let mut next = read(&inner);
-            for (before, after) in previous.coils.iter().zip(&next.coils) {
-                if before.status != after.status || before.message != after.message {
-                    let _ = inner.events.send(MotionEvent::CoilStatusChanged {
-                        coil: after.name.clone(),
-                        status: after.status,
-                        message: after.message.clone(),
-                    });
-                }
-            }
-            next.sequence = previous.sequence;
-            let changed = next != previous;
-            if changed || next.moving || last_sent.elapsed() >= IDLE_REFRESH {
-                next.sequence = previous.sequence + 1;
-                inner.state.send_replace(next);
+            if publish(&inner, last_sent.elapsed() >= IDLE_REFRESH) {
                 last_sent = Instant::now();
             }
         }
     });
 }
 
+/// Reads and publishes the state at once (after a command that changes it), so that the next request
+/// already sees the change.
+pub(super) fn publish_now(inner: &Inner) {
+    publish(inner, true);
+}
+
+/// Reads the state and publishes it if it changed, if a coil moves, or if `force`; tells clients of every
+/// coil whose status changed. Reading and publishing happen under the state's lock, so a state read before
+/// a change (the monitor's) can never replace one read after it (a command's). Returns whether it published.
+fn publish(inner: &Inner, force: bool) -> bool {
+    let mut changes = Vec::new();
+    let sent = inner.state.send_if_modified(|state| {
+        let mut next = read(inner);
+        for (before, after) in state.coils.iter().zip(&next.coils) {
+            if before.status != after.status || before.message != after.message {
+                changes.push(MotionEvent::CoilStatusChanged {
+                    coil: after.name.clone(),
+                    status: after.status,
+                    message: after.message.clone(),
+                });
+            }
+        }
+        next.sequence = state.sequence;
+        if force || next.moving || next != *state {
+            next.sequence = state.sequence + 1;
+            *state = next;
+            true
+        } else {
+            false
+        }
+    });
+    for change in changes {
+        let _ = inner.events.send(change);
+    }
+    sent
+}
+
 pub(super) fn read(inner: &Inner) -> RobotState {
+    let design = inner.design();
     let coils: Vec<CoilState> = inner
         .coils
         .iter()
-        .zip(inner.design.coils())
+        .zip(design.coils())
         .map(|(coil, anchor)| {
             let status = coil.drive.status();
             let (state, message) = if !status.attached || status.error.is_some() {
@@ -77,33 +100,40 @@ pub(super) fn read(inner: &Inner) -> RobotState {
         .iter()
         .copied()
         .collect::<Option<Vec<f64>>>()
-        .and_then(|l| inner.design.forward(&l).ok());
-    let progress = inner.progress.lock().ok().and_then(|progress| {
-        progress.map(|(start, duration)| {
-            let elapsed = start.elapsed().as_secs_f64();
-            if duration > 0.0 {
-                Progress {
-                    fraction: (elapsed / duration).min(1.0),
-                    remaining_s: (duration - elapsed).max(0.0),
-                }
-            } else {
-                Progress {
-                    fraction: 0.0,
-                    remaining_s: 0.0,
-                }
+        .and_then(|l| design.forward(&l).ok());
+    let running = inner.running.lock().ok().and_then(|running| *running);
+    let progress = running.map(|running| {
+        let elapsed = running.started.elapsed().as_secs_f64();
+        let duration = running.duration_s;
+        if duration > 0.0 {
+            Progress {
+                fraction: (elapsed / duration).min(1.0),
+                remaining_s: (duration - elapsed).max(0.0),
             }
-        })
+        } else {
+            Progress {
+                fraction: 0.0,
+                remaining_s: 0.0,
+            }
+        }
     });
+    let line = running.and_then(|running| running.line);
+    let restorable = if coils.iter().any(|coil| coil.status == CoilStatus::NotZeroed) {
+        inner.last_lengths.lock().ok().and_then(|lengths| lengths.clone())
+    } else {
+        None
+    };
     RobotState {
         position: solution.as_ref().map(|s| [s.position.x, s.position.y, s.position.z]),
         residual_mm: solution.as_ref().map(|s| s.residual_mm),
         moving: coils.iter().any(|coil| coil.moving),
         motion: inner.lock.current(),
         progress,
-        start: None,
-        target: None,
+        start: line.map(|(from, _)| [from.x, from.y, from.z]),
+        target: line.map(|(_, to)| [to.x, to.y, to.z]),
         lengths,
         coils,
+        restorable,
         sequence: 0,
     }
 }

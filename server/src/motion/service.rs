@@ -6,7 +6,7 @@ use super::{monitor, stream, Coil, MotionEvent, MotionLock, RobotState, Started}
 use crate::config::{ConfigError, ConfigStore, SavedPosition};
 use crate::drive::DriveError;
 use cablebot_shared::{coil_name, GeometryError, LinePlan, MotionLimits, Refusal, SuspendedDesign, Vec3};
-use std::sync::{Arc, Mutex};
+use std::sync::{Arc, Mutex, RwLock};
 use std::time::Instant;
 use tokio::sync::{broadcast, watch};
 
@@ -31,12 +31,24 @@ pub enum MotionError {
 
 #[derive(Clone)]
 pub struct MotionService {
-    inner: Arc<Inner>,
+    pub(super) inner: Arc<Inner>,
+}
+
+/// What the state tells every client about the running motion.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Running {
+    pub started: Instant,
+    /// Planned duration, seconds (0 for "until stopped").
+    pub duration_s: f64,
+    /// Start and target of a straight-line motion.
+    pub line: Option<(Vec3, Vec3)>,
 }
 
 pub(super) struct Inner {
     pub coils: Vec<Coil>,
-    pub design: SuspendedDesign,
+    /// The geometry every motion and the monitor use; replaced (under the motion lock) when the coil
+    /// coordinates change. Readers clone the `Arc` and never hold the lock across an await.
+    pub design: RwLock<Arc<SuspendedDesign>>,
     pub limits: MotionLimits,
     pub config: ConfigStore,
     pub lock: MotionLock,
@@ -44,23 +56,41 @@ pub(super) struct Inner {
     pub stops: watch::Sender<u64>,
     pub state: watch::Sender<RobotState>,
     pub events: broadcast::Sender<MotionEvent>,
-    /// Start and planned duration of the running motion, for its progress.
-    pub progress: Mutex<Option<(Instant, f64)>>,
+    /// The running motion's start, planned duration and line, for its progress and every client's preview.
+    pub running: Mutex<Option<Running>>,
+    /// The configuration's `last_lengths`, kept here too so the monitor never waits for a file write.
+    pub last_lengths: Mutex<Option<Vec<f64>>>,
+}
+
+impl Inner {
+    pub fn design(&self) -> Arc<SuspendedDesign> {
+        self.design
+            .read()
+            .unwrap_or_else(|poisoned| poisoned.into_inner())
+            .clone()
+    }
+
+    /// Replaces the geometry (the caller holds the motion lock).
+    pub fn set_design(&self, design: SuspendedDesign) {
+        *self.design.write().unwrap_or_else(|poisoned| poisoned.into_inner()) = Arc::new(design);
+    }
 }
 
 impl MotionService {
     /// Takes ownership of the drives (one per coil, in config order) and starts the state monitor.
     pub fn start(coils: Vec<Coil>, design: SuspendedDesign, limits: MotionLimits, config: ConfigStore) -> Self {
+        let last_lengths = config.get().last_lengths;
         let inner = Arc::new(Inner {
             coils,
-            design,
+            design: RwLock::new(Arc::new(design)),
             limits,
             config,
             lock: MotionLock::default(),
             stops: watch::channel(0).0,
             state: watch::channel(RobotState::default()).0,
             events: broadcast::channel(256).0,
-            progress: Mutex::new(None),
+            running: Mutex::new(None),
+            last_lengths: Mutex::new(last_lengths),
         });
         // The first state is read now, so the very first request already knows where the platform is.
         inner.state.send_replace(monitor::read(&inner));
@@ -81,8 +111,9 @@ impl MotionService {
         self.inner.events.subscribe()
     }
 
-    pub fn design(&self) -> &SuspendedDesign {
-        &self.inner.design
+    /// The current geometry (it changes when the coil coordinates are edited).
+    pub fn design(&self) -> Arc<SuspendedDesign> {
+        self.inner.design()
     }
 
     pub fn config(&self) -> &ConfigStore {
@@ -92,6 +123,19 @@ impl MotionService {
     /// Number of coils.
     pub fn coil_count(&self) -> usize {
         self.inner.coils.len()
+    }
+
+    /// Holds the motion lock for a change that is not a motion (resetting the simulator): refused with
+    /// `busy` while a motion runs, and no motion starts until the guard is dropped.
+    pub fn exclusive(&self, what: &str) -> Result<MotionGuard, MotionError> {
+        Ok(self.inner.lock.try_acquire(what)?)
+    }
+
+    /// Publishes the state now (after a change behind the service's back, such as a simulator reset) and
+    /// remembers the cable lengths.
+    pub fn refresh_state(&self) -> Result<(), MotionError> {
+        monitor::publish_now(&self.inner);
+        Ok(self.remember_lengths()?)
     }
 
     /// Emergency stop: tells every drive to stop at once and ends the running motion. Never waits for
@@ -227,6 +271,46 @@ impl MotionService {
         Ok(())
     }
 
+    /// Gives every attached coil that lost its zero its last known cable length (as zeroing does with the
+    /// mark's length): after a restart or a re-plug, when the drums did not turn meanwhile, no re-zero is
+    /// needed. Returns the names of the restored coils and the lengths used.
+    pub async fn restore_lengths(&self) -> Result<(Vec<String>, Vec<f64>), MotionError> {
+        let _guard = self.inner.lock.try_acquire("restore the last cable lengths")?;
+        let Some(lengths) = self.inner.config.get().last_lengths else {
+            return Err(not_ready(
+                "last_lengths",
+                "are unknown (no motion ended with every coil zeroed yet): zero each coil at its mark",
+            ));
+        };
+        let mut orders = Vec::new();
+        for (coil, &length) in self.inner.coils.iter().zip(&lengths) {
+            let status = coil.drive.status();
+            if !status.attached || status.zeroed {
+                continue;
+            }
+            if status.moving {
+                return Err(not_ready(&coil.name, "is turning; stop it first"));
+            }
+            let count = coil
+                .winch
+                .length_to_steps(length)
+                .map_err(|error| invalid("last_lengths", error.to_string()))?;
+            orders.push((coil, count));
+        }
+        if orders.is_empty() {
+            return Err(not_ready("coils", "are all zeroed or not detected: nothing to restore"));
+        }
+        let mut restored = Vec::new();
+        for (coil, count) in orders {
+            coil.drive.zero(count).await.map_err(|error| drive_error(coil, error))?;
+            restored.push(coil.name.clone());
+        }
+        tracing::info!(coils = ?restored, ?lengths, "last cable lengths restored");
+        monitor::publish_now(&self.inner);
+        self.remember_lengths()?;
+        Ok((restored, lengths))
+    }
+
     /// Saves the current position under `name` (replacing one of the same name).
     pub fn save_position(&self, name: &str) -> Result<SavedPosition, MotionError> {
         let name = valid_name(name)?;
@@ -304,36 +388,56 @@ impl MotionService {
         self.inner.limits.max_cable_speed_m_s * coil.winch.steps_per_metre(coil.winch.home_length_m).abs()
     }
 
+    /// The platform's position, or why it is unknown, naming the first coil at fault.
     fn current_position(&self) -> Result<Vec3, MotionError> {
-        match self.state().position {
-            Some([x, y, z]) => Ok(Vec3::new(x, y, z)),
-            None => Err(not_ready("position", "is unknown: zero every coil first")),
+        let state = self.state();
+        if let Some([x, y, z]) = state.position {
+            return Ok(Vec3::new(x, y, z));
         }
+        for coil in &self.inner.coils {
+            let status = coil.drive.status();
+            if !status.attached || status.error.is_some() {
+                let message = status.error.as_deref().unwrap_or("motor not detected");
+                return Err(not_ready(&coil.name, &format!("is not ready: {message}")));
+            }
+            if !status.zeroed {
+                return Err(not_ready(
+                    &coil.name,
+                    "is not zeroed: zero it at its mark (or restore the last lengths) first",
+                ));
+            }
+        }
+        Err(not_ready("position", "is unknown: zero every coil first"))
     }
 
     /// Plans the line (which checks the workspace), takes the lock and starts streaming.
     async fn line(&self, from: Vec3, to: Vec3, what: String) -> Result<Started, MotionError> {
         let duration = {
-            let plan = LinePlan::new(&self.inner.design, &from, &to, &self.inner.limits).map_err(geometry_error)?;
+            let design = self.inner.design();
+            let plan = LinePlan::new(&*design, &from, &to, &self.inner.limits).map_err(geometry_error)?;
             plan.summary().duration_s
         };
         let guard = self.inner.lock.try_acquire(&what)?;
         let inner = self.inner.clone();
-        let started = self.started(&what, duration);
+        let started = self.started(&what, duration, Some((from, to)));
         tokio::spawn(stream::run_line(inner, guard, from, to, what));
         Ok(started)
     }
 
     /// Holds the lock until the given coils stop (or an emergency stop), then releases it.
     fn spawn_wait(&self, guard: MotionGuard, what: String, duration: f64, coils: Vec<usize>) -> Started {
-        let started = self.started(&what, duration);
+        let started = self.started(&what, duration, None);
         tokio::spawn(stream::wait_for_coils(self.inner.clone(), guard, what, coils));
         started
     }
 
-    fn started(&self, what: &str, duration: f64) -> Started {
-        if let Ok(mut progress) = self.inner.progress.lock() {
-            *progress = Some((Instant::now(), duration));
+    fn started(&self, what: &str, duration: f64, line: Option<(Vec3, Vec3)>) -> Started {
+        if let Ok(mut running) = self.inner.running.lock() {
+            *running = Some(Running {
+                started: Instant::now(),
+                duration_s: duration,
+                line,
+            });
         }
         let _ = self.inner.events.send(MotionEvent::MotionStarted {
             motion: what.into(),
@@ -350,14 +454,14 @@ impl MotionService {
     }
 }
 
-fn invalid(field: &str, reason: impl Into<String>) -> MotionError {
+pub(super) fn invalid(field: &str, reason: impl Into<String>) -> MotionError {
     MotionError::Invalid {
         field: field.into(),
         reason: reason.into(),
     }
 }
 
-fn not_ready(field: &str, reason: &str) -> MotionError {
+pub(super) fn not_ready(field: &str, reason: &str) -> MotionError {
     MotionError::NotReady {
         field: field.into(),
         reason: reason.into(),

@@ -25,7 +25,9 @@ pub(super) async fn prepare(coil: &Coil, speed: f64, limits: &MotionLimits) -> R
 /// platform stays on the line.
 pub(super) async fn run_line(inner: Arc<Inner>, guard: MotionGuard, from: Vec3, to: Vec3, what: String) {
     let mut stops = inner.stops.subscribe();
-    let outcome = match LinePlan::new(&inner.design, &from, &to, &inner.limits) {
+    // The motion lock is held: the geometry cannot change until this motion ends.
+    let design = inner.design();
+    let outcome = match LinePlan::new(&*design, &from, &to, &inner.limits) {
         Ok(plan) => stream_plan(&inner, plan, &mut stops).await,
         Err(error) => Err(error.to_string()),
     };
@@ -123,8 +125,8 @@ fn finish(inner: &Inner, guard: MotionGuard, what: String, outcome: Result<(), S
     if let Err(error) = remember_lengths(inner) {
         tracing::error!("cannot remember the cable lengths: {error}");
     }
-    if let Ok(mut progress) = inner.progress.lock() {
-        *progress = None;
+    if let Ok(mut running) = inner.running.lock() {
+        *running = None;
     }
     let event = match outcome {
         Ok(()) => MotionEvent::MotionFinished { motion: what },
@@ -144,7 +146,12 @@ fn finish(inner: &Inner, guard: MotionGuard, what: String, outcome: Result<(), S
 pub(super) fn remember_lengths(inner: &Inner) -> Result<(), ConfigError> {
     let lengths: Option<Vec<f64>> = inner.coils.iter().map(Coil::length).collect();
     if let Some(lengths) = lengths {
-        inner.config.update(|config| config.last_lengths = Some(lengths))?;
+        inner
+            .config
+            .update(|config| config.last_lengths = Some(lengths.clone()))?;
+        if let Ok(mut known) = inner.last_lengths.lock() {
+            *known = Some(lengths);
+        }
     }
     Ok(())
 }
