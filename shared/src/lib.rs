@@ -22,6 +22,7 @@ pub mod spheres;
 pub mod statics;
 pub mod suspended;
 pub mod trilateration;
+pub mod trilateration_report;
 pub mod winch;
 pub mod workspace;
 
@@ -38,6 +39,10 @@ pub use suspended::{SuspendedConfig, SuspendedDesign};
 pub use trilateration::{
     trilaterate, trilaterate_n, trilaterate_with_heights, PairResidual, TetraDistances, Trilateration,
     TrilaterationOptions,
+};
+pub use trilateration_report::{
+    coplanarity, trilateration_report, CoilSensitivity, Coplanarity, TrilaterationReport, DEFAULT_TAPE_ERROR_M,
+    MIRROR_CONVENTION,
 };
 pub use winch::{Direction, WinchModel};
 pub use workspace::{check_target, Accepted, Refusal, WorkspaceLimits};
