@@ -116,6 +116,39 @@ pub enum GeometryError {
         /// Iterations done.
         iterations: u32,
     },
+    /// Calibration: fewer poses than the unknowns need.
+    #[error(
+        "calibration needs at least {needed} poses, {given} given: record {missing} more (spread over the \
+         workspace)",
+        missing = needed - given
+    )]
+    TooFewPoses {
+        /// Poses needed.
+        needed: usize,
+        /// Poses given.
+        given: usize,
+    },
+    /// Calibration: the poses are too close together to tell the coils apart.
+    #[error(
+        "the poses are bunched together: their spread (RMS distance from their centre) is {spread_m:.3} m, \
+         at least {needed_m:.3} m is needed; add poses near the edges of the workspace and at other heights"
+    )]
+    PosesBunched {
+        /// RMS distance of the poses from their centroid (m).
+        spread_m: f64,
+        /// The least accepted spread (m).
+        needed_m: f64,
+    },
+    /// Calibration: the data leave a combination of unknowns (a gauge or a weak shape mode) undetermined.
+    #[error("the data cannot determine the robot: {mode} is free to within {uncertainty_m:.3} m (95 %); add {advice}")]
+    PoorlyDetermined {
+        /// The weak combination, e.g. `rotation about the vertical` or `coil C.z, coil D.z, offset C`.
+        mode: Cow<'static, str>,
+        /// Its 95 % uncertainty (m; infinite for a true gauge freedom).
+        uncertainty_m: f64,
+        /// What to add to the data.
+        advice: Cow<'static, str>,
+    },
     /// A target point was refused by the workspace check.
     #[error(transparent)]
     Refused(#[from] Refusal),

@@ -5,6 +5,7 @@
 //! browser. Every fallible function returns a [`GeometryError`] (or a workspace [`Refusal`]) that names
 //! the quantity and the reason.
 
+pub mod calibration;
 pub mod design;
 pub mod error;
 pub mod fk;
@@ -26,6 +27,11 @@ pub mod trilateration_report;
 pub mod winch;
 pub mod workspace;
 
+pub use calibration::{
+    calibrate, propose_poses, CalibrationData, CalibrationOptions, CalibrationPose, CalibrationReport,
+    CalibrationThresholds, CalibrationVerdict, CoilUncertainty, DrumRadiusFit, FittedValue, HeightPrior, KnownPosition,
+    PoseFit, PriorResidual, ProposedPose, TapeDistance,
+};
 pub use design::RobotDesign;
 pub use error::GeometryError;
 pub use fk::{forward_kinematics, ForwardSolution, ForwardSolver};
