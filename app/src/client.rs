@@ -48,7 +48,10 @@ async fn answer<A: DeserializeOwned>(
 ) -> Result<A, Failure> {
     let response = response.map_err(|error| Failure::Network(error.to_string()))?;
     if response.ok() {
-        response.json().await.map_err(|error| Failure::Network(error.to_string()))
+        response
+            .json()
+            .await
+            .map_err(|error| Failure::Network(error.to_string()))
     } else {
         match response.json::<ErrorBody>().await {
             Ok(body) => Err(Failure::Refused(body)),

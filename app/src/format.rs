@@ -10,6 +10,12 @@ pub fn point(p: [f64; 3]) -> String {
     format!("{:.3}, {:.3}, {:.3}", p[0], p[1], p[2])
 }
 
+/// A coordinate with millimetre precision, never `-0.000`.
+pub fn fixed3(value: f64) -> String {
+    let shown = if value.abs() < 0.0005 { 0.0 } else { value };
+    format!("{shown:.3}")
+}
+
 /// `1.2 mm`
 pub fn millimetres(value: f64) -> String {
     format!("{value:.1} mm")
@@ -34,6 +40,13 @@ mod tests {
     fn a_decimal_comma_is_a_decimal_point() {
         assert_eq!(parse_number(" 0,25 "), Some(0.25));
         assert_eq!(parse_number("-1.5"), Some(-1.5));
+    }
+
+    #[test]
+    fn a_tiny_negative_coordinate_shows_as_zero() {
+        assert_eq!(fixed3(-0.0001), "0.000");
+        assert_eq!(fixed3(-0.0), "0.000");
+        assert_eq!(fixed3(-0.25), "-0.250");
     }
 
     #[test]

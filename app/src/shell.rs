@@ -6,7 +6,7 @@ use crate::App;
 use leptos::prelude::*;
 use leptos_meta::MetaTags;
 
-/// The whole page: head with the hydration scripts, body with the first snapshot and the app.
+/// The whole page: head with the hydration scripts and the first snapshot, body with the app.
 pub fn shell(options: LeptosOptions) -> impl IntoView {
     let snapshot = snapshot_json(&use_context::<Snapshot>().unwrap_or_default());
     view! {
@@ -20,9 +20,10 @@ pub fn shell(options: LeptosOptions) -> impl IntoView {
                 <AutoReload options=options.clone() />
                 <HydrationScripts options />
                 <MetaTags />
+                // In the head: the body must hold only what the app hydrates.
+                <script type="application/json" id=SNAPSHOT_ID inner_html=snapshot></script>
             </head>
             <body>
-                <script type="application/json" id=SNAPSHOT_ID inner_html=snapshot></script>
                 <App />
             </body>
         </html>

@@ -2,6 +2,11 @@
 import { expect, test } from "@playwright/test";
 import { goHome, open, shot } from "./helpers";
 
+// Zeroing B where its mark is not leaves the simulated robot inconsistent (as on a real one): put it back.
+test.afterEach(async ({ request }) => {
+  expect((await request.post("/api/sim/reset", { data: {} })).ok()).toBeTruthy();
+});
+
 test("a coil that lost its zero is orange; run, stop and save zero make it green", async ({ page, request }, info) => {
   await goHome(request);
   // The simulator's fault injection: unplug coil B, then plug it back (it lost its count).
@@ -19,7 +24,10 @@ test("a coil that lost its zero is orange; run, stop and save zero make it green
   await page.waitForTimeout(300);
   await card.getByRole("button", { name: "Stop" }).click();
   await expect(page.locator(".moving")).toHaveCount(0, { timeout: 2_000 });
+  // The last known lengths are offered instead of a walk to the tripod; this test zeroes by hand.
+  await expect(page.locator("#restore")).toBeVisible();
   await card.getByRole("button", { name: "Save zero" }).click();
+  await expect(page.locator("#restore")).toHaveCount(0);
   await expect(card.locator(".dot")).toHaveClass(/dot-zeroed/);
   // The status block on the same page agrees.
   await expect(page.locator('#block-status tr[data-coil="B"]')).toHaveClass(/coil-zeroed/);

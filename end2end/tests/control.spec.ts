@@ -47,10 +47,10 @@ test("the preview changes while typing, before any request, and explains an unre
   await page.locator("#goto-y").fill("1.5");
   await page.locator("#goto-z").fill("1.0");
   // Home is 1.5 m across and 1 m below each coil: √(1.5² + 1.5² + 1²) = 2.345 m.
-  await expect(lengthA).toHaveText("2.345 m");
+  await expect(lengthA).toHaveText("2.345");
   await page.locator("#goto-x").fill("0.5");
   // √(0.5² + 1.5² + 1²) = 1.871 m
-  await expect(lengthA).toHaveText("1.871 m");
+  await expect(lengthA).toHaveText("1.871");
   await expect(preview.locator('tr[data-cable="A"] .steps')).not.toHaveText("");
   await expect(preview.locator(".preview-status")).toHaveAttribute("data-reachable", "true");
 

@@ -52,7 +52,10 @@ fn remembered_folded(id: &str) -> bool {
     #[cfg(feature = "hydrate")]
     {
         let storage = web_sys::window().and_then(|window| window.local_storage().ok().flatten());
-        storage.and_then(|s| s.get_item(&storage_key(id)).ok().flatten()).as_deref() == Some("1")
+        storage
+            .and_then(|s| s.get_item(&storage_key(id)).ok().flatten())
+            .as_deref()
+            == Some("1")
     }
     #[cfg(not(feature = "hydrate"))]
     {

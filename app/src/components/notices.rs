@@ -44,17 +44,32 @@ fn NoticeLine(notice: Notice) -> impl IntoView {
     let i18n = use_i18n();
     let live = use_live();
     let (class, text) = match &notice {
-        Notice::Busy { moving } => ("busy", t_string!(i18n, notice.busy, moving = moving.clone()).to_string()),
+        Notice::Busy { moving } => (
+            "busy",
+            t_string!(i18n, notice.busy, moving = moving.clone()).to_string(),
+        ),
         Notice::Unreachable { refusal, reason } => {
-            let why = refusal.as_ref().map(|r| refusal_text(i18n, r)).unwrap_or_else(|| reason.clone());
+            let why = refusal
+                .as_ref()
+                .map(|r| refusal_text(i18n, r))
+                .unwrap_or_else(|| reason.clone());
             ("refused", t_string!(i18n, notice.unreachable, reason = why).to_string())
         }
         Notice::Refused { field, reason } => {
             let field = field.clone().unwrap_or_default();
-            ("refused", t_string!(i18n, notice.refused, field = field, reason = reason.clone()).to_string())
+            (
+                "refused",
+                t_string!(i18n, notice.refused, field = field, reason = reason.clone()).to_string(),
+            )
         }
-        Notice::Failed { reason } => ("failed", t_string!(i18n, notice.failed, reason = reason.clone()).to_string()),
-        Notice::Stopped { reason } => ("stopped", t_string!(i18n, notice.stopped, reason = reason.clone()).to_string()),
+        Notice::Failed { reason } => (
+            "failed",
+            t_string!(i18n, notice.failed, reason = reason.clone()).to_string(),
+        ),
+        Notice::Stopped { reason } => (
+            "stopped",
+            t_string!(i18n, notice.stopped, reason = reason.clone()).to_string(),
+        ),
         Notice::Done { what } => ("done", what.clone()),
     };
     view! {

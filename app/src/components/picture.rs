@@ -91,7 +91,10 @@ pub fn PictureBlock() -> impl IntoView {
         let platform = live.position();
         let statics = live.robot.with(|info| info.robot.statics);
         let tensions = match (&design, platform) {
-            (Some(design), Some(p)) => design.statics(&p).ok().map(|report| report.tensions_n.as_slice().to_vec()),
+            (Some(design), Some(p)) => design
+                .statics(&p)
+                .ok()
+                .map(|report| report.tensions_n.as_slice().to_vec()),
             _ => None,
         };
         let path = live.state.with(|state| match (state.start, state.target) {

@@ -8,9 +8,7 @@ pub fn refusal_text(i18n: leptos_i18n::I18nContext<Locale>, refusal: &Refusal) -
     let f2 = |v: f64| format!("{v:.2}");
     let f3 = |v: f64| format!("{v:.3}");
     match refusal {
-        Refusal::InvalidTarget { reason } => {
-            t_string!(i18n, refusal.invalid, reason = reason.to_string()).to_string()
-        }
+        Refusal::InvalidTarget { reason } => t_string!(i18n, refusal.invalid, reason = reason.to_string()).to_string(),
         Refusal::BelowFloor { z_m, floor_m } => {
             t_string!(i18n, refusal.below_floor, z = f3(*z_m), floor = f3(*floor_m)).to_string()
         }

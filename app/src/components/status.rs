@@ -130,13 +130,17 @@ fn SaveForm() -> impl IntoView {
             }));
             return;
         }
-        live.send_then("/api/positions/save", NameRequest { name: chosen }, move |live, saved: SavedPosition| {
-            name.set(String::new());
-            live.refresh_positions();
-            live.notice.set(Some(Notice::Done {
-                what: t_string!(i18n, status.saved, name = saved.name).to_string(),
-            }));
-        });
+        live.send_then(
+            "/api/positions/save",
+            NameRequest { name: chosen },
+            move |live, saved: SavedPosition| {
+                name.set(String::new());
+                live.refresh_positions();
+                live.notice.set(Some(Notice::Done {
+                    what: t_string!(i18n, status.saved, name = saved.name).to_string(),
+                }));
+            },
+        );
     };
     view! {
         <form class="save-form" on:submit=save>

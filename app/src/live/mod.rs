@@ -49,7 +49,8 @@ impl Live {
 
     /// Current platform position, if every length is known.
     pub fn position(&self) -> Option<Vec3> {
-        self.state.with(|state| state.position.map(|[x, y, z]| Vec3::new(x, y, z)))
+        self.state
+            .with(|state| state.position.map(|[x, y, z]| Vec3::new(x, y, z)))
     }
 }
 

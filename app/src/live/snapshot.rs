@@ -21,7 +21,10 @@ pub fn initial_snapshot() -> Snapshot {
 fn read_from_page() -> Option<Snapshot> {
     #[cfg(feature = "hydrate")]
     {
-        let text = web_sys::window()?.document()?.get_element_by_id(SNAPSHOT_ID)?.text_content()?;
+        let text = web_sys::window()?
+            .document()?
+            .get_element_by_id(SNAPSHOT_ID)?
+            .text_content()?;
         serde_json::from_str(&text).ok()
     }
     #[cfg(not(feature = "hydrate"))]
@@ -30,5 +33,7 @@ fn read_from_page() -> Option<Snapshot> {
 
 /// The snapshot as JSON that is safe inside a `<script>` element.
 pub fn snapshot_json(snapshot: &Snapshot) -> String {
-    serde_json::to_string(snapshot).unwrap_or_else(|_| "{}".into()).replace("</", "<\\/")
+    serde_json::to_string(snapshot)
+        .unwrap_or_else(|_| "{}".into())
+        .replace("</", "<\\/")
 }

@@ -1,12 +1,12 @@
 //! Calibration: run each coil until its mark reaches the tripod, then "Save zero" ties the count to the
 //! mark's length (1.00 m by default).
 
-use crate::components::status::{coil_status_text, CoilDot, StatusBlock};
 use crate::components::block::Block;
+use crate::components::status::{coil_status_text, CoilDot, StatusBlock};
 use crate::format::metres;
 use crate::i18n::*;
 use crate::live::use_live;
-use crate::wire::{CoilRequest, CoilRunRequest, RunDirection};
+use crate::wire::{CoilRequest, CoilRunRequest, RestoreRequest, RunDirection};
 use leptos::prelude::*;
 use leptos_meta::Title;
 
@@ -27,9 +27,13 @@ pub fn CalibrationPage() -> impl IntoView {
 fn ZeroBlock() -> impl IntoView {
     let i18n = use_i18n();
     let live = use_live();
-    let run = move |coil: String, direction: RunDirection| live.send("/api/coil/run", CoilRunRequest { coil, direction });
+    let run =
+        move |coil: String, direction: RunDirection| live.send("/api/coil/run", CoilRunRequest { coil, direction });
     let zero = move |coil: String| live.send("/api/coil/zero", CoilRequest { coil });
-    let home = move |i: usize| live.robot.with(|info| info.robot.winches.get(i).map(|w| w.home_length_m));
+    let home = move |i: usize| {
+        live.robot
+            .with(|info| info.robot.winches.get(i).map(|w| w.home_length_m))
+    };
     let cards = move || {
         live.state.with(|state| {
             state
@@ -74,8 +78,38 @@ fn ZeroBlock() -> impl IntoView {
                 .collect_view()
         })
     };
+    let restorable = move || {
+        live.state.with(|state| {
+            state.restorable.as_ref().map(|lengths| {
+                lengths
+                    .iter()
+                    .map(|l| format!("{l:.3}"))
+                    .collect::<Vec<_>>()
+                    .join(" · ")
+            })
+        })
+    };
     view! {
         <Block id="zero" title=move || t!(i18n, calibration.title)>
+            // After a restart or a re-plug the last known lengths spare a walk to every tripod.
+            {move || {
+                restorable()
+                    .map(|lengths| {
+                        view! {
+                            <div class="restore">
+                                <p>{t!(i18n, calibration.restore_help, lengths = lengths)}</p>
+                                <button
+                                    type="button"
+                                    class="primary wide"
+                                    id="restore"
+                                    on:click=move |_| live.send("/api/coil/restore", RestoreRequest::default())
+                                >
+                                    {t!(i18n, calibration.restore)}
+                                </button>
+                            </div>
+                        }
+                    })
+            }}
             <p class="help">{t!(i18n, calibration.help)}</p>
             <ul class="zero-cards">{cards}</ul>
         </Block>

@@ -5,7 +5,7 @@ use super::lock::{Busy, MotionGuard};
 use super::{monitor, stream, Coil, MotionEvent, MotionLock, RobotState, Started};
 use crate::config::{ConfigError, ConfigStore, SavedPosition};
 use crate::drive::DriveError;
-use cablebot_shared::{coil_name, GeometryError, LinePlan, MotionLimits, Refusal, SuspendedDesign, Vec3};
+use cablebot_shared::{coil_name, GeometryError, LinePlan, MotionLimits, Refusal, RobotDesign, SuspendedDesign, Vec3};
 use std::sync::{Arc, Mutex, RwLock};
 use std::time::Instant;
 use tokio::sync::{broadcast, watch};
@@ -414,6 +414,18 @@ impl MotionService {
     async fn line(&self, from: Vec3, to: Vec3, what: String) -> Result<Started, MotionError> {
         let duration = {
             let design = self.inner.design();
+            // A start outside the workspace is not the target's fault: usually a coil was zeroed away from its
+            // mark. Say so, and how to get out (one coil at a time, or zero again).
+            if let Err(refusal) = design.check(&from) {
+                return Err(not_ready(
+                    "position",
+                    &format!(
+                        "({:.3}, {:.3}, {:.3}) m, computed from the cable lengths, is outside the workspace: {refusal}; \
+                         check the coils' zeros or move one coil at a time",
+                        from.x, from.y, from.z
+                    ),
+                ));
+            }
             let plan = LinePlan::new(&*design, &from, &to, &self.inner.limits).map_err(geometry_error)?;
             plan.summary().duration_s
         };

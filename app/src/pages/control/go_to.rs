@@ -4,7 +4,7 @@
 
 use crate::components::block::Block;
 use crate::components::refusal::refusal_text;
-use crate::format::{metres, newtons, parse_number};
+use crate::format::parse_number;
 use crate::i18n::*;
 use crate::live::use_live;
 use crate::wire::MoveRequest;
@@ -15,13 +15,21 @@ use leptos::prelude::*;
 #[derive(Clone, PartialEq)]
 enum Preview {
     /// A field is not a number.
-    NotANumber { field: &'static str },
+    NotANumber {
+        field: &'static str,
+    },
     /// Relative move while the position is unknown.
     PositionUnknown,
     /// The server's configuration is not a usable design.
     NoDesign,
-    Unreachable { target: Vec3, refusal: Refusal },
-    Reachable { target: Vec3, cables: Vec<CablePreview> },
+    Unreachable {
+        target: Vec3,
+        refusal: Refusal,
+    },
+    Reachable {
+        target: Vec3,
+        cables: Vec<CablePreview>,
+    },
 }
 
 #[derive(Clone, PartialEq)]
@@ -81,7 +89,10 @@ pub fn GoToBlock() -> impl IntoView {
             Err(refusal) => Preview::Unreachable { target, refusal },
             Ok(accepted) => {
                 let lengths = accepted.lengths_m.as_slice().to_vec();
-                let steps = design.motor_orders(&lengths).map(|s| s.as_slice().to_vec()).unwrap_or_default();
+                let steps = design
+                    .motor_orders(&lengths)
+                    .map(|s| s.as_slice().to_vec())
+                    .unwrap_or_default();
                 let current = live.state.with(|s| s.lengths.clone());
                 let cables = lengths
                     .iter()
@@ -91,7 +102,13 @@ pub fn GoToBlock() -> impl IntoView {
                         length,
                         change: current.get(i).copied().flatten().map(|now| length - now),
                         steps: steps.get(i).copied().unwrap_or_default(),
-                        tension: accepted.statics.tensions_n.as_slice().get(i).copied().unwrap_or_default(),
+                        tension: accepted
+                            .statics
+                            .tensions_n
+                            .as_slice()
+                            .get(i)
+                            .copied()
+                            .unwrap_or_default(),
                     })
                     .collect();
                 Preview::Reachable { target, cables }
@@ -110,7 +127,13 @@ pub fn GoToBlock() -> impl IntoView {
     let go = move |event: leptos::ev::SubmitEvent| {
         event.prevent_default();
         let target = fields.map(|f| f.with_untracked(|text| parse_number(text).unwrap_or(f64::NAN)));
-        live.send("/api/move", MoveRequest { target, relative: relative.get_untracked() });
+        live.send(
+            "/api/move",
+            MoveRequest {
+                target,
+                relative: relative.get_untracked(),
+            },
+        );
     };
     let can_go = move || matches!(preview.get(), Preview::Reachable { .. });
 
@@ -203,12 +226,12 @@ fn preview_view(i18n: leptos_i18n::I18nContext<Locale>, preview: Preview) -> Any
                             view! {
                                 <tr data-cable=cable.name.to_string()>
                                     <th scope="row">{cable.name.to_string()}</th>
-                                    <td class="length">{metres(cable.length)}</td>
+                                    <td class="length">{format!("{:.3}", cable.length)}</td>
                                     <td class="change">
-                                        {cable.change.map(|c| format!("{:+.1} cm", c * 100.0)).unwrap_or_default()}
+                                        {cable.change.map(|c| format!("{:+.1}", c * 100.0)).unwrap_or_default()}
                                     </td>
                                     <td class="steps">{cable.steps}</td>
-                                    <td class="tension">{newtons(cable.tension)}</td>
+                                    <td class="tension">{format!("{:.2}", cable.tension)}</td>
                                 </tr>
                             }
                         })

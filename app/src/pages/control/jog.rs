@@ -16,7 +16,13 @@ pub fn JogBlock() -> impl IntoView {
     let step_cm = RwSignal::new(5u32);
     let jog = move |axis: &'static str, sign: f64| {
         let delta = sign * f64::from(step_cm.get_untracked()) / 100.0;
-        live.send("/api/jog", JogRequest { axis: axis.into(), delta });
+        live.send(
+            "/api/jog",
+            JogRequest {
+                axis: axis.into(),
+                delta,
+            },
+        );
     };
     let button = move |axis: &'static str, sign: f64| {
         let label = format!("{}{}", if sign > 0.0 { "+" } else { "−" }, axis.to_uppercase());

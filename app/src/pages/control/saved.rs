@@ -13,7 +13,9 @@ pub fn SavedBlock() -> impl IntoView {
     let live = use_live();
     let go = move |name: String| live.send("/api/positions/go", NameRequest { name });
     let remove = move |name: String| {
-        live.send_then("/api/positions/delete", NameRequest { name }, |live, _: Deleted| live.refresh_positions())
+        live.send_then("/api/positions/delete", NameRequest { name }, |live, _: Deleted| {
+            live.refresh_positions()
+        })
     };
     let rows = move || {
         live.positions.with(|positions| {

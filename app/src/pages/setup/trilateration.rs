@@ -2,7 +2,7 @@
 //! the floor), and get their coordinates, with how well the measurements agree.
 
 use crate::components::block::Block;
-use crate::format::{millimetres, parse_number};
+use crate::format::{fixed3, millimetres, parse_number};
 use crate::i18n::*;
 use crate::live::use_live;
 use cablebot_shared::{
@@ -113,10 +113,23 @@ fn solve_typed(
             .with_untracked(|text| parse_number(text))
             .ok_or_else(|| t_string!(i18n, setup.not_a_number, field = PAIRS[i]).to_string())?;
     }
-    let typed: Vec<Option<f64>> = heights.iter().map(|h| h.with_untracked(|text| parse_number(text))).collect();
-    let blank = heights.iter().filter(|h| h.with_untracked(|text| text.trim().is_empty())).count();
+    let typed: Vec<Option<f64>> = heights
+        .iter()
+        .map(|h| h.with_untracked(|text| parse_number(text)))
+        .collect();
+    let blank = heights
+        .iter()
+        .filter(|h| h.with_untracked(|text| text.trim().is_empty()))
+        .count();
     if blank == 4 {
-        let distances = TetraDistances { ab: d[0], ac: d[1], ad: d[2], bc: d[3], bd: d[4], cd: d[5] };
+        let distances = TetraDistances {
+            ab: d[0],
+            ac: d[1],
+            ad: d[2],
+            bc: d[3],
+            bd: d[4],
+            cd: d[5],
+        };
         return trilaterate(&distances, &TrilaterationOptions::default())
             .map(|s| (s, false))
             .map_err(|error| error.to_string());
@@ -126,7 +139,9 @@ fn solve_typed(
         let name = format!("{} ({})", coil_name(i), t_string!(i18n, setup.height));
         h.push(value.ok_or_else(|| t_string!(i18n, setup.not_a_number, field = name).to_string())?);
     }
-    trilaterate_with_heights(&d, &h).map(|s| (s, true)).map_err(|error| error.to_string())
+    trilaterate_with_heights(&d, &h)
+        .map(|s| (s, true))
+        .map_err(|error| error.to_string())
 }
 
 #[component]
@@ -152,9 +167,9 @@ fn SolutionView(solution: Trilateration, with_heights: bool) -> impl IntoView {
                         view! {
                             <tr>
                                 <th scope="row">{coil_name(i).to_string()}</th>
-                                <td>{format!("{:.3}", c.x)}</td>
-                                <td>{format!("{:.3}", c.y)}</td>
-                                <td>{format!("{:.3}", c.z)}</td>
+                                <td>{fixed3(c.x)}</td>
+                                <td>{fixed3(c.y)}</td>
+                                <td>{fixed3(c.z)}</td>
                             </tr>
                         }
                     })
