@@ -91,8 +91,9 @@ test("save a position, go back to it, remove it", async ({ page, request }) => {
 
 test("the emergency stop stops a running move", async ({ page, request }, info) => {
   await open(page, "/");
-  await page.locator("#goto-x").fill("0.6");
-  await page.locator("#goto-y").fill("0.6");
+  // About 0.9 m away: some 10 s at the default 0.1 m/s.
+  await page.locator("#goto-x").fill("0.9");
+  await page.locator("#goto-y").fill("1.2");
   await page.locator("#goto-z").fill("0.5");
   await page.locator("#goto-go").click();
   await expect(page.locator(".moving")).toBeVisible();
@@ -103,7 +104,7 @@ test("the emergency stop stops a running move", async ({ page, request }, info) 
   const state = await (await request.get("/api/state")).json();
   expect(state.motion).toBeNull();
   const [x, y, z] = state.position;
-  expect(Math.hypot(x - 0.6, y - 0.6, z - 0.5), "stopped before the target").toBeGreaterThan(0.05);
+  expect(Math.hypot(x - 0.9, y - 1.2, z - 0.5), "stopped before the target").toBeGreaterThan(0.05);
   // The status shows where it stopped.
   await expectShownPosition(page, state.position, 0.003);
 });

@@ -43,41 +43,45 @@ pub fn MotionBar() -> impl IntoView {
 fn NoticeLine(notice: Notice) -> impl IntoView {
     let i18n = use_i18n();
     let live = use_live();
-    let (class, text) = match &notice {
-        Notice::Busy { moving } => (
-            "busy",
-            t_string!(i18n, notice.busy, moving = moving.clone()).to_string(),
-        ),
+    let class = match &notice {
+        Notice::Busy { .. } => "busy",
+        Notice::Unreachable { .. } | Notice::Refused { .. } => "refused",
+        Notice::Failed { .. } => "failed",
+        Notice::Stopped { .. } => "stopped",
+        Notice::Done { .. } => "done",
+    };
+    // A closure, so switching the language also translates the message on screen.
+    let text = move || describe(i18n, &notice);
+    view! {
+        <p class=format!("notice {class}") role="alert">
+            <span>{text}</span>
+            <button
+                class="dismiss"
+                aria-label=move || t_string!(i18n, notice.dismiss)
+                on:click=move |_| live.notice.set(None)
+            >
+                "×"
+            </button>
+        </p>
+    }
+}
+
+fn describe(i18n: leptos_i18n::I18nContext<Locale>, notice: &Notice) -> String {
+    match notice {
+        Notice::Busy { moving } => t_string!(i18n, notice.busy, moving = moving.clone()).to_string(),
         Notice::Unreachable { refusal, reason } => {
             let why = refusal
                 .as_ref()
                 .map(|r| refusal_text(i18n, r))
                 .unwrap_or_else(|| reason.clone());
-            ("refused", t_string!(i18n, notice.unreachable, reason = why).to_string())
+            t_string!(i18n, notice.unreachable, reason = why).to_string()
         }
         Notice::Refused { field, reason } => {
             let field = field.clone().unwrap_or_default();
-            (
-                "refused",
-                t_string!(i18n, notice.refused, field = field, reason = reason.clone()).to_string(),
-            )
+            t_string!(i18n, notice.refused, field = field, reason = reason.clone()).to_string()
         }
-        Notice::Failed { reason } => (
-            "failed",
-            t_string!(i18n, notice.failed, reason = reason.clone()).to_string(),
-        ),
-        Notice::Stopped { reason } => (
-            "stopped",
-            t_string!(i18n, notice.stopped, reason = reason.clone()).to_string(),
-        ),
-        Notice::Done { what } => ("done", what.clone()),
-    };
-    view! {
-        <p class=format!("notice {class}") role="alert">
-            <span>{text}</span>
-            <button class="dismiss" aria-label=move || t_string!(i18n, notice.dismiss) on:click=move |_| live.notice.set(None)>
-                "×"
-            </button>
-        </p>
+        Notice::Failed { reason } => t_string!(i18n, notice.failed, reason = reason.clone()).to_string(),
+        Notice::Stopped { reason } => t_string!(i18n, notice.stopped, reason = reason.clone()).to_string(),
+        Notice::Done { what } => what.clone(),
     }
 }
