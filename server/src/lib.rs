@@ -6,4 +6,5 @@ pub mod cli;
 pub mod config;
 pub mod drive;
 pub mod motion;
+pub mod session;
 pub mod site;

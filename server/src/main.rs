@@ -53,9 +53,13 @@ async fn run(args: cli::Args) -> Result<(), Box<dyn std::error::Error>> {
     // One plain line on stdout, so scripts and tests that ask for port 0 learn the real one.
     println!("cablebot listening on http://{addr}");
     tracing::info!(%addr, site_root = %args.site_root, "serving");
-    axum::serve(listener, router)
-        .with_graceful_shutdown(shutdown_signal())
-        .await?;
+    // The client's address is known to every request (the PIN attempts are limited per address).
+    axum::serve(
+        listener,
+        router.into_make_service_with_connect_info::<std::net::SocketAddr>(),
+    )
+    .with_graceful_shutdown(shutdown_signal())
+    .await?;
     tracing::info!("stopped");
     Ok(())
 }

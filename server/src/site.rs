@@ -2,6 +2,8 @@
 
 use crate::backend::SimRobot;
 use crate::motion::MotionService;
+use crate::session::access::{self, Access};
+use crate::session::Sessions;
 use axum::Router;
 use cablebot_app::wire::Snapshot;
 use cablebot_app::{shell, App};
@@ -35,7 +37,15 @@ pub fn router(options: LeptosOptions, service: MotionService, sim: Option<Arc<Si
         .fallback(leptos_axum::file_and_error_handler(shell))
         .with_state(options)
         .merge(crate::api::sim::router(service.clone(), sim))
-        .merge(crate::api::router().with_state(service))
+        .merge(crate::api::router().with_state(service.clone()))
+        // Every request is tied to a client and checked against its role before any handler runs.
+        .layer(axum::middleware::from_fn_with_state(
+            Access {
+                sessions: Sessions::default(),
+                service,
+            },
+            access::layer,
+        ))
         .layer(CompressionLayer::new())
         .layer(TraceLayer::new_for_http())
 }

@@ -5,10 +5,12 @@ mod answers;
 mod events;
 mod requests;
 mod saved_position;
+mod session;
 mod state;
 
 pub use answers::*;
 pub use events::MotionEvent;
 pub use requests::*;
 pub use saved_position::SavedPosition;
+pub use session::{ClientInfo, ClientNameRequest, HandRequest, Role, SessionInfo, UnlockRequest};
 pub use state::{CoilState, CoilStatus, Progress, RobotState};

@@ -2,15 +2,23 @@
 //! discrete motion and coil events as they happen. Browsers' `EventSource` reconnects by itself.
 
 use crate::motion::MotionService;
+use crate::session::{Client, Sessions};
 use axum::extract::State;
 use axum::response::sse::{Event, KeepAlive, Sse};
+use axum::Extension;
 use futures::stream::Stream;
 use std::convert::Infallible;
-use std::time::Duration;
+use std::time::{Duration, Instant};
 use tokio::sync::broadcast::error::RecvError;
 
-pub async fn stream(State(service): State<MotionService>) -> Sse<impl Stream<Item = Result<Event, Infallible>>> {
+pub async fn stream(
+    State(service): State<MotionService>,
+    Extension(sessions): Extension<Sessions>,
+    Extension(client): Extension<Client>,
+) -> Sse<impl Stream<Item = Result<Event, Infallible>>> {
     let mut states = service.watch_state();
+    // While its stream is open, a device counts as connected (the teacher's list of devices).
+    let mut touched = Instant::now();
     let mut events = service.events();
     let stream = async_stream::stream! {
         // The current state at once, so a new client draws the robot without waiting.
@@ -25,6 +33,10 @@ pub async fn stream(State(service): State<MotionService>) -> Sse<impl Stream<Ite
                         break;
                     }
                     let state = states.borrow_and_update().clone();
+                    if touched.elapsed() >= Duration::from_secs(1) {
+                        sessions.touch(&client.id);
+                        touched = Instant::now();
+                    }
                     if let Ok(event) = Event::default().event("state").json_data(&state) {
                         yield Ok(event);
                     }

@@ -7,6 +7,7 @@ mod kinematics;
 mod motion;
 mod positions;
 mod robot;
+mod session;
 pub mod sim;
 
 pub use error::ApiError;
@@ -36,4 +37,11 @@ pub fn router() -> Router<MotionService> {
         .route("/api/kinematics/fk", post(kinematics::forward))
         .route("/api/trilaterate", post(kinematics::trilaterate))
         .route("/api/events", get(events::stream))
+        .route("/api/session", get(session::info))
+        .route("/api/session/unlock", post(session::unlock))
+        .route("/api/session/lock", post(session::lock))
+        .route("/api/session/name", post(session::name))
+        .route("/api/session/clients", get(session::clients))
+        .route("/api/session/hand", post(session::hand))
+        .route("/api/session/take", post(session::take))
 }

@@ -26,7 +26,13 @@ pub struct Config {
     pub phidget: PhidgetConfig,
     /// Cable lengths (metres) when the server last saw the robot, so a restart can offer to restore them.
     pub last_lengths: Option<Vec<f64>>,
+    /// The teacher's PIN, stored as typed. Absent: demo mode, everyone may drive.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub teacher_pin: Option<String>,
 }
+
+/// Length bounds of the teacher PIN, in characters.
+pub const PIN_LENGTH: std::ops::RangeInclusive<usize> = 4..=64;
 
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
@@ -55,6 +61,15 @@ impl Config {
             }
             if let Some(bad) = lengths.iter().position(|l| !l.is_finite()) {
                 return Err(format!("last_lengths[{bad}] is not a finite number"));
+            }
+        }
+        if let Some(pin) = &self.teacher_pin {
+            if !PIN_LENGTH.contains(&pin.chars().count()) || pin.trim() != pin {
+                return Err(format!(
+                    "teacher_pin must have {} to {} characters, without spaces at either end",
+                    PIN_LENGTH.start(),
+                    PIN_LENGTH.end()
+                ));
             }
         }
         Ok(design)

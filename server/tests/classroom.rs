@@ -1,0 +1,328 @@
+//! The classroom over real HTTP: who may move the robot (teacher PIN, viewers, hand-off).
+// A test that meets unexpected data should panic with it; helpers outside #[test] functions too.
+#![allow(clippy::unwrap_used)]
+
+mod common;
+
+use common::{temp_config, Response, Server};
+use serde_json::Value;
+use std::time::Duration;
+
+const PIN: &str = "2468";
+
+/// A server whose configuration sets the teacher PIN.
+fn locked_server(name: &str, time_scale: f64) -> Server {
+    let config = temp_config(name);
+    std::fs::write(&config, format!("teacher_pin = \"{PIN}\"\n")).unwrap();
+    Server::start_with(&config, time_scale)
+}
+
+/// The value a response sets for cookie `name`.
+fn set_cookie(response: &Response, name: &str) -> Option<String> {
+    response
+        .head
+        .lines()
+        .filter_map(|line| {
+            line.strip_prefix("set-cookie: ")
+                .or_else(|| line.strip_prefix("Set-Cookie: "))
+        })
+        .find_map(|cookie| cookie.strip_prefix(&format!("{name}=")).map(str::to_string))
+}
+
+/// A device with its cookies, as a browser keeps them.
+struct Device<'a> {
+    server: &'a Server,
+    cookies: Vec<(String, String)>,
+}
+
+impl<'a> Device<'a> {
+    /// A new device: its first request gets it a client cookie.
+    fn new(server: &'a Server) -> Self {
+        let mut device = Device {
+            server,
+            cookies: Vec::new(),
+        };
+        let session = device.get("/api/session");
+        assert_eq!(session.status, 200, "{}", session.text());
+        assert!(
+            device.cookies.iter().any(|(name, _)| name == "cablebot_client"),
+            "{}",
+            session.head
+        );
+        device
+    }
+
+    fn send(&mut self, method: &str, path: &str, body: &str) -> Response {
+        let header = if self.cookies.is_empty() {
+            String::new()
+        } else {
+            let pairs: Vec<String> = self.cookies.iter().map(|(k, v)| format!("{k}={v}")).collect();
+            format!("Cookie: {}\r\n", pairs.join("; "))
+        };
+        let response = self.server.request(method, path, &header, body);
+        for name in ["cablebot_client", "cablebot_teacher"] {
+            if let Some(cookie) = set_cookie(&response, name) {
+                let value = cookie.split(';').next().unwrap_or_default().to_string();
+                self.cookies.retain(|(k, _)| k != name);
+                if !cookie.contains("Max-Age=0") {
+                    self.cookies.push((name.to_string(), value));
+                }
+            }
+        }
+        response
+    }
+
+    fn get(&mut self, path: &str) -> Response {
+        self.send("GET", path, "")
+    }
+
+    fn post(&mut self, path: &str, body: &str) -> Response {
+        self.send("POST", path, body)
+    }
+
+    fn id(&mut self) -> String {
+        self.get("/api/session").json()["client"].as_str().unwrap().to_string()
+    }
+
+    fn unlock(&mut self) {
+        let answer = self.post("/api/session/unlock", &format!(r#"{{"pin":"{PIN}"}}"#));
+        assert_eq!(answer.status, 200, "{}", answer.text());
+        assert_eq!(answer.json()["role"], "teacher");
+    }
+}
+
+/// Every motion endpoint with a body it would accept from someone allowed.
+const MOTIONS: [(&str, &str); 12] = [
+    ("/api/move", r#"{"target":[1.4,1.4,1.0]}"#),
+    ("/api/jog", r#"{"axis":"x","delta":0.05}"#),
+    ("/api/jog/hold", r#"{"axis":"x","direction":1}"#),
+    ("/api/coil/step", r#"{"coil":"A","turns":0.5}"#),
+    ("/api/coil/run", r#"{"coil":"A","direction":"wind"}"#),
+    ("/api/coil/zero", r#"{"coil":"A"}"#),
+    ("/api/coil/restore", "{}"),
+    ("/api/positions/save", r#"{"name":"desk"}"#),
+    ("/api/positions/go", r#"{"name":"desk"}"#),
+    ("/api/positions/delete", r#"{"name":"desk"}"#),
+    (
+        "/api/robot/coils",
+        r#"{"coils":[[0.1,0,2],[3.1,0,2],[3.1,3,2],[0.1,3,2]]}"#,
+    ),
+    ("/api/sim/fault", r#"{"coil":"A","fault":"detach"}"#),
+];
+
+fn assert_viewer(answer: &Response, what: &str) {
+    assert_eq!(answer.status, 403, "{what}: {}", answer.text());
+    let json = answer.json();
+    assert_eq!(json["error"], "viewer", "{what}: {json}");
+    assert!(!json["reason"].as_str().unwrap_or_default().is_empty(), "{json}");
+}
+
+#[test]
+fn without_a_pin_everyone_drives_and_the_session_says_demo() {
+    let server = Server::start_with(&temp_config("demo"), 4.0);
+    let mut device = Device::new(&server);
+    let session = device.get("/api/session").json();
+    assert_eq!(session["demo"], true, "{session}");
+    assert_eq!(session["role"], "demo", "{session}");
+    assert_eq!(session["may_drive"], true, "{session}");
+    let jog = device.post("/api/jog", r#"{"axis":"z","delta":0.02}"#);
+    assert_eq!(jog.status, 200, "{}", jog.text());
+    // A script without cookies drives too.
+    server.wait_until_idle(Duration::from_secs(10));
+    assert_eq!(server.post("/api/jog", r#"{"axis":"z","delta":-0.02}"#).status, 200);
+    let unlock = device.post("/api/session/unlock", r#"{"pin":"1234"}"#);
+    assert_eq!(
+        (unlock.status, unlock.json()["error"].as_str()),
+        (409, Some("demo")),
+        "{}",
+        unlock.text()
+    );
+}
+
+#[test]
+fn with_a_pin_a_viewer_moves_nothing_but_reads_everything_and_may_stop() {
+    let server = locked_server("viewer", 4.0);
+    let before = server.state();
+    let mut viewer = Device::new(&server);
+    let session = viewer.get("/api/session").json();
+    assert_eq!(
+        (session["demo"].as_bool(), session["role"].as_str()),
+        (Some(false), Some("viewer")),
+        "{session}"
+    );
+    assert_eq!(session["may_drive"], false);
+    for (path, body) in MOTIONS {
+        assert_viewer(&viewer.post(path, body), path);
+        // A script without any cookie is a viewer too.
+        assert_viewer(&server.post(path, body), path);
+    }
+    for path in [
+        "/api/sequences/save",
+        "/api/sequences/run",
+        "/api/challenge/start",
+        "/api/session/hand",
+    ] {
+        assert_viewer(&viewer.post(path, "{}"), path);
+    }
+    assert_eq!(viewer.get("/api/state").status, 200);
+    assert_eq!(viewer.get("/api/robot").status, 200);
+    assert_eq!(viewer.get("/api/positions").status, 200);
+    assert_eq!(
+        viewer.post("/api/kinematics/ik", r#"{"point":[1.5,1.5,1.0]}"#).status,
+        200
+    );
+    let stop = viewer.post("/api/stop", "");
+    assert_eq!(stop.status, 200, "{}", stop.text());
+    assert_eq!(stop.json()["stopped"], true);
+    std::thread::sleep(Duration::from_millis(100));
+    let after = server.state();
+    assert_eq!(after["position"], before["position"], "nothing moved");
+    assert_eq!(after["coils"][0]["status"], "zeroed", "no fault was injected");
+}
+
+#[test]
+fn the_pin_opens_a_teacher_session_that_drives_and_lock_ends_it() {
+    let server = locked_server("teacher", 4.0);
+    let mut teacher = Device::new(&server);
+    let answer = teacher.post("/api/session/unlock", &format!(r#"{{"pin":"{PIN}"}}"#));
+    assert_eq!(answer.status, 200, "{}", answer.text());
+    let cookie = set_cookie(&answer, "cablebot_teacher").unwrap();
+    for attribute in ["HttpOnly", "SameSite=Strict", "Path=/"] {
+        assert!(cookie.contains(attribute), "{cookie}");
+    }
+    assert_eq!(teacher.get("/api/session").json()["role"], "teacher");
+    let jog = teacher.post("/api/jog", r#"{"axis":"z","delta":0.02}"#);
+    assert_eq!(jog.status, 200, "{}", jog.text());
+    server.wait_until_idle(Duration::from_secs(10));
+    assert_eq!(teacher.post("/api/positions/save", r#"{"name":"desk"}"#).status, 200);
+    // A forged teacher cookie is nothing.
+    let forged = server.request(
+        "POST",
+        "/api/jog",
+        "Cookie: cablebot_teacher=00000000000000000000000000000000\r\n",
+        r#"{"axis":"z","delta":0.02}"#,
+    );
+    assert_viewer(&forged, "forged cookie");
+
+    let locked = teacher.post("/api/session/lock", "");
+    assert_eq!(locked.status, 200, "{}", locked.text());
+    assert!(set_cookie(&locked, "cablebot_teacher").unwrap().contains("Max-Age=0"));
+    assert_eq!(locked.json()["role"], "viewer");
+    assert_viewer(&teacher.post("/api/jog", r#"{"axis":"z","delta":0.02}"#), "after lock");
+}
+
+#[test]
+fn pin_attempts_are_limited_per_address_with_a_clear_wait() {
+    let server = locked_server("pin-limit", 1.0);
+    let mut device = Device::new(&server);
+    for attempt in 1..=5 {
+        let answer = device.post("/api/session/unlock", r#"{"pin":"0000"}"#);
+        assert_eq!(answer.status, 403, "attempt {attempt}: {}", answer.text());
+        let json = answer.json();
+        assert_eq!(
+            (json["error"].as_str(), json["field"].as_str()),
+            (Some("wrong_pin"), Some("pin")),
+            "{json}"
+        );
+    }
+    // Even the right PIN is refused now, with how long to wait.
+    let answer = device.post("/api/session/unlock", &format!(r#"{{"pin":"{PIN}"}}"#));
+    assert_eq!(answer.status, 429, "{}", answer.text());
+    let json = answer.json();
+    assert_eq!(
+        (json["error"].as_str(), json["field"].as_str()),
+        (Some("rate_limited"), Some("pin")),
+        "{json}"
+    );
+    let reason = json["reason"].as_str().unwrap();
+    let wait: u64 = reason
+        .split("wait ")
+        .nth(1)
+        .and_then(|rest| rest.split(' ').next())
+        .and_then(|n| n.parse().ok())
+        .unwrap_or_else(|| panic!("no wait in {reason:?}"));
+    assert!((50..=60).contains(&wait), "{reason}");
+    assert!(
+        answer.head.to_ascii_lowercase().contains("retry-after:"),
+        "{}",
+        answer.head
+    );
+    assert_eq!(device.get("/api/session").json()["role"], "viewer");
+    let bad = device.post("/api/session/unlock", r#"{"code":"2468"}"#);
+    assert_eq!(
+        (bad.status, bad.json()["field"].as_str()),
+        (400, Some("code")),
+        "{}",
+        bad.text()
+    );
+}
+
+#[test]
+fn handing_control_lets_exactly_that_device_move_and_taking_it_back_ends_it() {
+    let server = locked_server("hand", 4.0);
+    let mut teacher = Device::new(&server);
+    teacher.unlock();
+    let mut alice = Device::new(&server);
+    let mut bob = Device::new(&server);
+    assert_eq!(alice.post("/api/session/name", r#"{"name":"Alice"}"#).status, 200);
+    let alice_id = alice.id();
+    // The teacher sees the connected devices; a student may not list them.
+    let clients = teacher.get("/api/session/clients");
+    assert_eq!(clients.status, 200, "{}", clients.text());
+    let clients = clients.json();
+    let listed: Vec<&Value> = clients.as_array().unwrap().iter().collect();
+    assert!(listed.len() >= 3, "{clients}");
+    let entry = listed.iter().find(|c| c["id"] == alice_id.as_str()).unwrap();
+    assert_eq!(entry["name"], "Alice", "{clients}");
+    assert_eq!(entry["ip"], "127.0.0.1", "{clients}");
+    assert!(listed.iter().any(|c| c["you"] == true), "{clients}");
+    assert_viewer(&bob.get("/api/session/clients"), "student lists devices");
+    assert_viewer(
+        &alice.post("/api/session/hand", &format!(r#"{{"client":"{alice_id}"}}"#)),
+        "self-hand",
+    );
+
+    let unknown = teacher.post("/api/session/hand", r#"{"client":"c-nobody"}"#);
+    assert_eq!(
+        (unknown.status, unknown.json()["field"].as_str()),
+        (404, Some("client")),
+        "{}",
+        unknown.text()
+    );
+    let handed = teacher.post("/api/session/hand", &format!(r#"{{"client":"{alice_id}"}}"#));
+    assert_eq!(handed.status, 200, "{}", handed.text());
+    assert_eq!(handed.json()["driver"]["id"], alice_id.as_str());
+    let session = alice.get("/api/session").json();
+    assert_eq!(
+        (session["role"].as_str(), session["may_drive"].as_bool()),
+        (Some("driver"), Some(true)),
+        "{session}"
+    );
+    assert_eq!(bob.get("/api/session").json()["driver"]["name"], "Alice");
+
+    let jog = alice.post("/api/jog", r#"{"axis":"z","delta":0.02}"#);
+    assert_eq!(jog.status, 200, "{}", jog.text());
+    assert_viewer(
+        &bob.post("/api/jog", r#"{"axis":"z","delta":0.02}"#),
+        "the other student",
+    );
+    server.wait_until_idle(Duration::from_secs(10));
+    // The driver drives; setting the robot up stays the teacher's.
+    let zero = alice.post("/api/coil/zero", r#"{"coil":"A"}"#);
+    assert_eq!(
+        (zero.status, zero.json()["error"].as_str()),
+        (403, Some("teacher_only")),
+        "{}",
+        zero.text()
+    );
+
+    let taken = teacher.post("/api/session/take", "");
+    assert_eq!(taken.status, 200, "{}", taken.text());
+    assert!(taken.json()["driver"].is_null());
+    assert_viewer(
+        &alice.post("/api/jog", r#"{"axis":"z","delta":-0.02}"#),
+        "after take-back",
+    );
+    assert_eq!(alice.get("/api/session").json()["role"], "viewer");
+    assert_eq!(teacher.post("/api/jog", r#"{"axis":"z","delta":-0.02}"#).status, 200);
+}
