@@ -326,3 +326,179 @@ fn handing_control_lets_exactly_that_device_move_and_taking_it_back_ends_it() {
     assert_eq!(alice.get("/api/session").json()["role"], "viewer");
     assert_eq!(teacher.post("/api/jog", r#"{"axis":"z","delta":-0.02}"#).status, 200);
 }
+
+/// Reads the event stream until a `motion` event named `kind` arrives (at most `limit`); returns it.
+fn next_motion_event(events: &mut std::io::BufReader<std::net::TcpStream>, kind: &str, limit: Duration) -> Value {
+    use std::io::BufRead;
+    let deadline = std::time::Instant::now() + limit;
+    let mut line = String::new();
+    loop {
+        assert!(std::time::Instant::now() < deadline, "no {kind} event within {limit:?}");
+        line.clear();
+        events.read_line(&mut line).expect("event stream");
+        if let Some(data) = line.strip_prefix("data: ") {
+            if let Ok(event) = serde_json::from_str::<Value>(data.trim()) {
+                if event["event"] == kind {
+                    return event;
+                }
+            }
+        }
+    }
+}
+
+fn x_of(state: &Value) -> f64 {
+    state["position"][0]
+        .as_f64()
+        .unwrap_or_else(|| panic!("no position: {state}"))
+}
+
+#[test]
+fn hold_to_jog_goes_on_while_heartbeats_come_and_stops_within_half_a_second_when_they_stop() {
+    let server = Server::start(&temp_config("hold-heartbeat"));
+    let mut events = server.events();
+    let start = x_of(&server.state());
+    let answer = server.post("/api/jog/hold", r#"{"axis":"x","direction":1}"#);
+    assert_eq!(answer.status, 200, "{}", answer.text());
+    assert_eq!(answer.json()["motion"], "hold-to-jog x +");
+    // Heartbeats every 100 ms for 1.5 s: three times the timeout, and it keeps going.
+    let mut last_beat = std::time::Instant::now();
+    let mut last_x = start;
+    for i in 0..15 {
+        std::thread::sleep(Duration::from_millis(100));
+        let beat = server.post("/api/jog/heartbeat", "");
+        last_beat = std::time::Instant::now();
+        assert_eq!(beat.status, 200, "heartbeat {i}: {}", beat.text());
+        assert_eq!(beat.json()["holding"], true);
+        if i % 5 == 4 {
+            let state = server.state();
+            assert_eq!(state["motion"], "hold-to-jog x +", "{state}");
+            assert!(x_of(&state) > last_x, "still moving along +x: {state}");
+            last_x = x_of(&state);
+        }
+    }
+    // Then silence: the motion stops, saying why, within 500 ms of the last heartbeat plus one 20 ms tick.
+    let stopped = next_motion_event(&mut events, "motion_stopped", Duration::from_secs(3));
+    let after = last_beat.elapsed();
+    let reason = stopped["reason"].as_str().unwrap();
+    assert!(reason.starts_with("heartbeat lost"), "{stopped}");
+    let silence: f64 = reason
+        .split("for ")
+        .nth(1)
+        .and_then(|rest| rest.split(' ').next())
+        .and_then(|n| n.parse().ok())
+        .unwrap_or_else(|| panic!("no duration in {reason:?}"));
+    assert!((0.5..=0.52).contains(&silence), "{reason}");
+    // Measured here too, with room for this test's own request and reading latency on a busy machine.
+    assert!(
+        after >= Duration::from_millis(450) && after < Duration::from_millis(800),
+        "{after:?}"
+    );
+    let state = server.wait_until_idle(Duration::from_secs(2));
+    let braked_at = x_of(&state);
+    assert!(braked_at > start + 0.05, "it moved: {start} → {braked_at}");
+    std::thread::sleep(Duration::from_millis(200));
+    assert!((x_of(&server.state()) - braked_at).abs() < 1e-6, "and stands still");
+    let late = server.post("/api/jog/heartbeat", "");
+    assert_eq!(
+        (late.status, late.json()["field"].as_str()),
+        (409, Some("hold")),
+        "{}",
+        late.text()
+    );
+}
+
+#[test]
+fn a_released_hold_brakes_on_its_line_and_the_boundary_ends_one_with_its_reason() {
+    let config = temp_config("hold-release");
+    // A floor 10 cm below home, so the boundary is close.
+    std::fs::write(&config, "[robot.limits]\nfloor_z_m = 0.9\n").unwrap();
+    let server = Server::start(&config);
+    let mut events = server.events();
+    for (body, field) in [
+        (r#"{"axis":"x","direction":2}"#, "direction"),
+        (r#"{"axis":"w","direction":1}"#, "axis"),
+        (r#"{"axis":"x"}"#, "body"),
+        (r#"{"axis":"x","direction":1,"speed":2}"#, "speed"),
+    ] {
+        let answer = server.post("/api/jog/hold", body);
+        assert_eq!(
+            (answer.status, answer.json()["field"].as_str()),
+            (400, Some(field)),
+            "{body}: {}",
+            answer.text()
+        );
+    }
+    assert_eq!(
+        server.post("/api/jog/release", "").json()["released"],
+        false,
+        "nothing to release"
+    );
+
+    let before = server.state();
+    assert_eq!(
+        server.post("/api/jog/hold", r#"{"axis":"y","direction":-1}"#).status,
+        200
+    );
+    let busy = server.post("/api/move", r#"{"target":[1.4,1.4,1.0]}"#);
+    assert_eq!(
+        (busy.status, busy.json()["moving"].as_str()),
+        (409, Some("hold-to-jog y -")),
+        "{}",
+        busy.text()
+    );
+    std::thread::sleep(Duration::from_millis(150));
+    assert_eq!(server.post("/api/jog/heartbeat", "").status, 200);
+    std::thread::sleep(Duration::from_millis(150));
+    let released = server.post("/api/jog/release", "");
+    assert_eq!(released.json()["released"], true, "{}", released.text());
+    let finished = next_motion_event(&mut events, "motion_finished", Duration::from_secs(3));
+    assert_eq!(finished["motion"], "hold-to-jog y -");
+    let state = server.wait_until_idle(Duration::from_secs(2));
+    let (y0, y1) = (
+        before["position"][1].as_f64().unwrap(),
+        state["position"][1].as_f64().unwrap(),
+    );
+    assert!(y1 < y0 - 0.005, "it moved along -y: {y0} → {y1}");
+    assert!(
+        (state["position"][0].as_f64().unwrap() - 1.5).abs() < 2e-4,
+        "on its line: {state}"
+    );
+
+    // Down to the floor, heartbeats all along: it ends at the boundary and says so.
+    assert_eq!(
+        server.post("/api/jog/hold", r#"{"axis":"z","direction":-1}"#).status,
+        200
+    );
+    let stopped = loop {
+        std::thread::sleep(Duration::from_millis(100));
+        if server.post("/api/jog/heartbeat", "").status != 200 {
+            break next_motion_event(&mut events, "motion_stopped", Duration::from_secs(1));
+        }
+    };
+    let reason = stopped["reason"].as_str().unwrap();
+    assert!(
+        reason.contains("workspace boundary") && reason.contains("floor"),
+        "{stopped}"
+    );
+    let z = server.wait_until_idle(Duration::from_secs(2))["position"][2]
+        .as_f64()
+        .unwrap();
+    assert!((z - 0.9).abs() < 2e-3, "at the floor: {z}");
+    // At the boundary, holding further down is refused at once, naming the rule.
+    let refused = server.post("/api/jog/hold", r#"{"axis":"z","direction":-1}"#);
+    assert_eq!(
+        (refused.status, refused.json()["field"].as_str()),
+        (422, Some("direction")),
+        "{}",
+        refused.text()
+    );
+
+    // The emergency stop ends a hold too.
+    assert_eq!(
+        server.post("/api/jog/hold", r#"{"axis":"z","direction":1}"#).status,
+        200
+    );
+    assert_eq!(server.post("/api/stop", "").status, 200);
+    let stopped = next_motion_event(&mut events, "motion_stopped", Duration::from_secs(2));
+    assert_eq!(stopped["reason"], "emergency stop", "{stopped}");
+}

@@ -127,3 +127,17 @@ pub struct Snapshot {
     pub robot: RobotInfo,
     pub positions: Vec<super::SavedPosition>,
 }
+
+/// `POST /api/jog/heartbeat`: the hold-to-jog goes on.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Heartbeat {
+    pub holding: bool,
+    /// The running motion (`hold-to-jog x +`).
+    pub motion: String,
+}
+
+/// `POST /api/jog/release`: whether a hold-to-jog was running (it now brakes to rest on its line).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Released {
+    pub released: bool,
+}

@@ -136,3 +136,13 @@ pub struct SimFaultRequest {
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RestoreRequest {}
+
+/// `POST /api/jog/hold`: move along `axis` while the button is held (heartbeats at least every 200 ms).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct JogHoldRequest {
+    /// `x`, `y` or `z`.
+    pub axis: String,
+    /// 1 (towards +axis) or -1.
+    pub direction: i64,
+}

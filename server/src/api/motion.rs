@@ -6,8 +6,8 @@ use crate::motion::{MotionService, RobotState, Started};
 use axum::extract::State;
 use axum::Json;
 use cablebot_app::wire::{
-    CoilRequest, CoilRunRequest, CoilStepRequest, JogRequest, MoveRequest, RestoreRequest, Restored, RunDirection,
-    StopFailure, Stopped, Zeroed,
+    CoilRequest, CoilRunRequest, CoilStepRequest, Heartbeat, JogHoldRequest, JogRequest, MoveRequest, Released,
+    RestoreRequest, Restored, RunDirection, StopFailure, Stopped, Zeroed,
 };
 
 pub async fn state(State(service): State<MotionService>) -> Json<RobotState> {
@@ -28,6 +28,27 @@ pub async fn jog(
     Ok(Json(
         service.jog(&request.axis.to_ascii_lowercase(), request.delta).await?,
     ))
+}
+
+/// `POST /api/jog/hold`: moves until released, until heartbeats stop, or to the workspace boundary.
+pub async fn jog_hold(
+    State(service): State<MotionService>,
+    Body(request): Body<JogHoldRequest>,
+) -> Result<Json<Started>, ApiError> {
+    Ok(Json(service.jog_hold(&request.axis, request.direction).await?))
+}
+
+/// `POST /api/jog/heartbeat`: the button is still held.
+pub async fn jog_heartbeat(State(service): State<MotionService>) -> Result<Json<Heartbeat>, ApiError> {
+    let motion = service.jog_heartbeat()?;
+    Ok(Json(Heartbeat { holding: true, motion }))
+}
+
+/// `POST /api/jog/release`: brake smoothly; always accepted (releasing is stopping).
+pub async fn jog_release(State(service): State<MotionService>) -> Json<Released> {
+    Json(Released {
+        released: service.jog_release(),
+    })
 }
 
 pub async fn step_coil(

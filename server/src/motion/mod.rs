@@ -2,6 +2,7 @@
 
 mod coils;
 mod coordinates;
+mod hold;
 mod lock;
 mod monitor;
 mod service;
@@ -9,5 +10,6 @@ mod stream;
 
 pub use cablebot_app::wire::{CoilState, CoilStatus, MotionEvent, Progress, RobotState, Started};
 pub use coils::Coil;
+pub use hold::HEARTBEAT_TIMEOUT;
 pub use lock::{Busy, MotionGuard, MotionLock};
 pub use service::{MotionError, MotionService};

@@ -60,6 +60,8 @@ pub(super) struct Inner {
     pub running: Mutex<Option<Running>>,
     /// The configuration's `last_lengths`, kept here too so the monitor never waits for a file write.
     pub last_lengths: Mutex<Option<Vec<f64>>>,
+    /// The running hold-to-jog's heartbeat and release, if one runs.
+    pub hold: Mutex<Option<Arc<super::hold::Hold>>>,
 }
 
 impl Inner {
@@ -91,6 +93,7 @@ impl MotionService {
             events: broadcast::channel(256).0,
             running: Mutex::new(None),
             last_lengths: Mutex::new(last_lengths),
+            hold: Mutex::new(None),
         });
         // The first state is read now, so the very first request already knows where the platform is.
         inner.state.send_replace(monitor::read(&inner));
@@ -176,14 +179,7 @@ impl MotionService {
 
     /// Moves along one axis by `delta` metres.
     pub async fn jog(&self, axis: &str, delta: f64) -> Result<Started, MotionError> {
-        let index = match axis {
-            "x" => 0,
-            "y" => 1,
-            "z" => 2,
-            other => {
-                return Err(invalid("axis", format!("must be \"x\", \"y\" or \"z\", not {other:?}")));
-            }
-        };
+        let index = super::hold::axis_index(axis)?;
         if !delta.is_finite() || delta == 0.0 {
             return Err(invalid("delta", "must be a finite, non-zero number of metres"));
         }
@@ -389,7 +385,7 @@ impl MotionService {
     }
 
     /// The platform's position, or why it is unknown, naming the first coil at fault.
-    fn current_position(&self) -> Result<Vec3, MotionError> {
+    pub(super) fn current_position(&self) -> Result<Vec3, MotionError> {
         let state = self.state();
         if let Some([x, y, z]) = state.position {
             return Ok(Vec3::new(x, y, z));
@@ -431,7 +427,7 @@ impl MotionService {
         started
     }
 
-    fn started(&self, what: &str, duration: f64, line: Option<(Vec3, Vec3)>) -> Started {
+    pub(super) fn started(&self, what: &str, duration: f64, line: Option<(Vec3, Vec3)>) -> Started {
         if let Ok(mut running) = self.inner.running.lock() {
             *running = Some(Running {
                 started: Instant::now(),
@@ -496,7 +492,7 @@ fn valid_name(name: &str) -> Result<String, MotionError> {
 }
 
 /// A planner error as the user's fault: the target (unreachable) or an input.
-fn geometry_error(error: GeometryError) -> MotionError {
+pub(super) fn geometry_error(error: GeometryError) -> MotionError {
     match error {
         GeometryError::Refused(refusal) => MotionError::Unreachable {
             field: "target".into(),

@@ -20,48 +20,117 @@ pub(super) async fn prepare(coil: &Coil, speed: f64, limits: &MotionLimits) -> R
         .await
 }
 
+/// Why a motion ended before its end.
+#[derive(Debug, Clone, PartialEq)]
+pub(super) enum Halt {
+    /// The emergency stop.
+    Emergency,
+    /// A coil fault or a drive that did not answer ("coil A: motor not detected").
+    Fault(String),
+    /// The planner refused a setpoint (it checks every one).
+    Planner(String),
+    /// Anything else, in words (a lost heartbeat, the workspace boundary, an abort).
+    Other(String),
+}
+
+impl std::fmt::Display for Halt {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Halt::Emergency => f.write_str("emergency stop"),
+            Halt::Fault(reason) | Halt::Planner(reason) | Halt::Other(reason) => f.write_str(reason),
+        }
+    }
+}
+
+/// What a running line's supervisor says at every tick.
+pub(super) enum Verdict {
+    /// Keep going.
+    Go,
+    /// Brake smoothly on the line and end there (a released jog button, a pause, an abort).
+    Brake,
+    /// Stop every drive now and end with this reason (a lost heartbeat).
+    Halt(Halt),
+}
+
+/// How a line ended without a fault.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) enum LineEnd {
+    /// At its end point.
+    Arrived,
+    /// Braked on the line when the supervisor asked.
+    Braked,
+}
+
 /// Streams the straight line from `from` to `to`: at every tick each drive gets the next setpoint's
 /// count as target, with a speed that reaches it in one tick, so all cables move in step and the
 /// platform stays on the line.
 pub(super) async fn run_line(inner: Arc<Inner>, guard: MotionGuard, from: Vec3, to: Vec3, what: String) {
     let mut stops = inner.stops.subscribe();
-    // The motion lock is held: the geometry cannot change until this motion ends.
-    let design = inner.design();
-    let outcome = match LinePlan::new(&*design, &from, &to, &inner.limits) {
-        Ok(plan) => stream_plan(&inner, plan, &mut stops).await,
-        Err(error) => Err(error.to_string()),
-    };
+    let outcome = stream_line(&inner, from, to, &mut stops, &|| Verdict::Go)
+        .await
+        .map(|_| ());
     finish(&inner, guard, what, outcome);
+}
+
+/// Plans and streams one line with the current geometry (the caller holds the motion lock, so the geometry
+/// cannot change meanwhile), asking `supervise` at every tick.
+pub(super) async fn stream_line(
+    inner: &Inner,
+    from: Vec3,
+    to: Vec3,
+    stops: &mut tokio::sync::watch::Receiver<u64>,
+    supervise: &(dyn Fn() -> Verdict + Sync),
+) -> Result<LineEnd, Halt> {
+    let design = inner.design();
+    let plan = LinePlan::new(&*design, &from, &to, &inner.limits).map_err(|error| Halt::Planner(error.to_string()))?;
+    stream_plan(inner, plan, stops, supervise).await
 }
 
 async fn stream_plan(
     inner: &Inner,
-    plan: LinePlan<'_>,
+    mut plan: LinePlan<'_>,
     stops: &mut tokio::sync::watch::Receiver<u64>,
-) -> Result<(), String> {
+    supervise: &(dyn Fn() -> Verdict + Sync),
+) -> Result<LineEnd, Halt> {
     let dt = 1.0 / inner.limits.rate_hz;
+    let fault = |coil: &Coil, error: DriveError| Halt::Fault(format!("coil {}: {error}", coil.name));
     for coil in &inner.coils {
         let caps = Coil::drive_limits(&coil.winch, &inner.limits);
-        coil.drive
-            .engage(true)
-            .await
-            .map_err(|error| format!("coil {}: {error}", coil.name))?;
+        coil.drive.engage(true).await.map_err(|error| fault(coil, error))?;
         coil.drive
             .set_motion_limits(caps.max_velocity, caps.max_acceleration)
             .await
-            .map_err(|error| format!("coil {}: {error}", coil.name))?;
+            .map_err(|error| fault(coil, error))?;
     }
     let mut previous: Vec<f64> = inner.coils.iter().map(|coil| coil.drive.status().position).collect();
     let mut ticks = interval(Duration::from_secs_f64(dt));
     ticks.set_missed_tick_behavior(MissedTickBehavior::Delay);
     // The first setpoint is where the platform already is; each tick sends the next one.
-    for setpoint in plan.skip(1) {
-        let setpoint = setpoint.map_err(|error| error.to_string())?;
+    plan.next();
+    let mut end = LineEnd::Arrived;
+    loop {
         tokio::select! {
             biased;
-            _ = stops.changed() => return Err("emergency stop".into()),
+            _ = stops.changed() => return Err(Halt::Emergency),
             _ = ticks.tick() => {}
         }
+        if end == LineEnd::Arrived {
+            match supervise() {
+                Verdict::Go => {}
+                Verdict::Brake => {
+                    plan.stop();
+                    end = LineEnd::Braked;
+                }
+                Verdict::Halt(halt) => {
+                    stop_drives(inner).await;
+                    let all: Vec<usize> = (0..inner.coils.len()).collect();
+                    wait_until_still(inner, &all, stops).await?;
+                    return Err(halt);
+                }
+            }
+        }
+        let Some(setpoint) = plan.next() else { break };
+        let setpoint = setpoint.map_err(|error| Halt::Planner(error.to_string()))?;
         for ((coil, target), last) in inner
             .coils
             .iter()
@@ -75,16 +144,23 @@ async fn stream_plan(
             coil.drive
                 .set_motion_limits(speed, caps.max_acceleration)
                 .await
-                .map_err(|error| format!("coil {}: {error}", coil.name))?;
-            coil.drive
-                .move_to(target)
-                .await
-                .map_err(|error| format!("coil {}: {error}", coil.name))?;
+                .map_err(|error| fault(coil, error))?;
+            coil.drive.move_to(target).await.map_err(|error| fault(coil, error))?;
             *last = target;
         }
     }
     let all: Vec<usize> = (0..inner.coils.len()).collect();
-    wait_until_still(inner, &all, stops).await
+    wait_until_still(inner, &all, stops).await?;
+    Ok(end)
+}
+
+/// Tells every drive to stop at once (their own deceleration), without waiting for the lock.
+pub(super) async fn stop_drives(inner: &Inner) {
+    for coil in &inner.coils {
+        if let Err(error) = coil.drive.stop().await {
+            tracing::warn!(coil = %coil.name, "cannot stop: {error}");
+        }
+    }
 }
 
 /// Holds the lock while the given coils turn, until they stop by themselves or the emergency stop.
@@ -94,16 +170,16 @@ pub(super) async fn wait_for_coils(inner: Arc<Inner>, guard: MotionGuard, what: 
     finish(&inner, guard, what, outcome);
 }
 
-async fn wait_until_still(
+pub(super) async fn wait_until_still(
     inner: &Inner,
     coils: &[usize],
     stops: &mut tokio::sync::watch::Receiver<u64>,
-) -> Result<(), String> {
+) -> Result<(), Halt> {
     let mut ticks = interval(Duration::from_millis(10));
     loop {
         tokio::select! {
             biased;
-            _ = stops.changed() => return Err("emergency stop".into()),
+            _ = stops.changed() => return Err(Halt::Emergency),
             _ = ticks.tick() => {}
         }
         let statuses: Vec<_> = coils.iter().map(|&i| (i, inner.coils[i].drive.status())).collect();
@@ -112,7 +188,7 @@ async fn wait_until_still(
             .find(|(_, status)| !status.attached || status.error.is_some())
         {
             let message = status.error.clone().unwrap_or_else(|| "motor not detected".into());
-            return Err(format!("coil {}: {message}", inner.coils[*i].name));
+            return Err(Halt::Fault(format!("coil {}: {message}", inner.coils[*i].name)));
         }
         if statuses.iter().all(|(_, status)| !status.moving) {
             return Ok(());
@@ -121,7 +197,7 @@ async fn wait_until_still(
 }
 
 /// The end of every motion: lengths remembered, progress cleared, clients told, lock released (by drop).
-fn finish(inner: &Inner, guard: MotionGuard, what: String, outcome: Result<(), String>) {
+pub(super) fn finish(inner: &Inner, guard: MotionGuard, what: String, outcome: Result<(), Halt>) {
     if let Err(error) = remember_lengths(inner) {
         tracing::error!("cannot remember the cable lengths: {error}");
     }
@@ -130,7 +206,8 @@ fn finish(inner: &Inner, guard: MotionGuard, what: String, outcome: Result<(), S
     }
     let event = match outcome {
         Ok(()) => MotionEvent::MotionFinished { motion: what },
-        Err(reason) => {
+        Err(halt) => {
+            let reason = halt.to_string();
             tracing::warn!(motion = %what, %reason, "motion ended early");
             MotionEvent::MotionStopped {
                 motion: Some(what),
