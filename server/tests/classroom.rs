@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::{temp_config, Response, Server};
+use common::{next_motion_event, temp_config, Response, Server};
 use serde_json::Value;
 use std::time::Duration;
 
@@ -325,25 +325,6 @@ fn handing_control_lets_exactly_that_device_move_and_taking_it_back_ends_it() {
     );
     assert_eq!(alice.get("/api/session").json()["role"], "viewer");
     assert_eq!(teacher.post("/api/jog", r#"{"axis":"z","delta":-0.02}"#).status, 200);
-}
-
-/// Reads the event stream until a `motion` event named `kind` arrives (at most `limit`); returns it.
-fn next_motion_event(events: &mut std::io::BufReader<std::net::TcpStream>, kind: &str, limit: Duration) -> Value {
-    use std::io::BufRead;
-    let deadline = std::time::Instant::now() + limit;
-    let mut line = String::new();
-    loop {
-        assert!(std::time::Instant::now() < deadline, "no {kind} event within {limit:?}");
-        line.clear();
-        events.read_line(&mut line).expect("event stream");
-        if let Some(data) = line.strip_prefix("data: ") {
-            if let Ok(event) = serde_json::from_str::<Value>(data.trim()) {
-                if event["event"] == kind {
-                    return event;
-                }
-            }
-        }
-    }
 }
 
 fn x_of(state: &Value) -> f64 {

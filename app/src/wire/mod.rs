@@ -5,6 +5,7 @@ mod answers;
 mod events;
 mod requests;
 mod saved_position;
+mod sequence;
 mod session;
 mod state;
 
@@ -12,5 +13,8 @@ pub use answers::*;
 pub use events::MotionEvent;
 pub use requests::*;
 pub use saved_position::SavedPosition;
+pub use sequence::{
+    RepeatProgress, Sequence, SequenceCause, SequenceEnd, SequenceNameRequest, SequenceRun, SequenceStep, StepError,
+};
 pub use session::{ClientInfo, ClientNameRequest, HandRequest, Role, SessionInfo, UnlockRequest};
 pub use state::{CoilState, CoilStatus, Progress, RobotState};

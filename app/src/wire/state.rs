@@ -62,6 +62,9 @@ pub struct RobotState {
     /// when every attached coil is zeroed or no lengths are known.
     #[serde(default)]
     pub restorable: Option<Vec<f64>>,
+    /// The running sequence's progress, or how the last one ended; `null` before the first run.
+    #[serde(default)]
+    pub sequence_run: Option<super::SequenceRun>,
     /// Increases with every new state, so a client can tell fresh from repeated.
     pub sequence: u64,
 }

@@ -7,6 +7,7 @@ mod kinematics;
 mod motion;
 mod positions;
 mod robot;
+mod sequences;
 mod session;
 pub mod sim;
 
@@ -36,6 +37,13 @@ pub fn router() -> Router<MotionService> {
         .route("/api/positions/save", post(positions::save))
         .route("/api/positions/delete", post(positions::delete))
         .route("/api/positions/go", post(positions::go))
+        .route("/api/sequences", get(sequences::list))
+        .route("/api/sequences/save", post(sequences::save))
+        .route("/api/sequences/delete", post(sequences::delete))
+        .route("/api/sequences/run", post(sequences::run))
+        .route("/api/sequences/pause", post(sequences::pause))
+        .route("/api/sequences/resume", post(sequences::resume))
+        .route("/api/sequences/abort", post(sequences::abort))
         .route("/api/kinematics/ik", post(kinematics::inverse))
         .route("/api/kinematics/fk", post(kinematics::forward))
         .route("/api/trilaterate", post(kinematics::trilaterate))

@@ -159,6 +159,48 @@ mod tests {
     }
 
     #[test]
+    fn sequences_and_the_pin_are_written_and_read_back() {
+        use cablebot_app::wire::{Sequence, SequenceStep};
+        let path = temp_path("sequences");
+        let store = ConfigStore::open(&path).unwrap();
+        let sequence = Sequence {
+            name: "square".into(),
+            steps: vec![
+                SequenceStep::GoTo {
+                    target: [1.0, 1.0, 1.0],
+                },
+                SequenceStep::Repeat {
+                    times: 2,
+                    steps: vec![
+                        SequenceStep::MoveBy { delta: [0.1, 0.0, 0.0] },
+                        SequenceStep::Wait { seconds: 1.5 },
+                    ],
+                },
+                SequenceStep::GoToPosition { name: "desk".into() },
+            ],
+        };
+        store
+            .update(|config| {
+                config.sequences.push(sequence.clone());
+                config.teacher_pin = Some("2468".into());
+            })
+            .unwrap();
+        let read = ConfigStore::open(&path).unwrap().get();
+        assert_eq!(read.sequences, vec![sequence]);
+        assert_eq!(read.teacher_pin.as_deref(), Some("2468"));
+        std::fs::write(
+            &path,
+            "[[sequences]]\nname = \"s\"\nsteps = [{ kind = \"wait\", seconds = 0 }]\n",
+        )
+        .unwrap();
+        let error = ConfigStore::open(&path).unwrap_err().to_string();
+        assert!(error.contains("sequences[0].steps[0].seconds"), "{error}");
+        std::fs::write(&path, "teacher_pin = \"12\"\n").unwrap();
+        let error = ConfigStore::open(&path).unwrap_err().to_string();
+        assert!(error.contains("teacher_pin"), "{error}");
+    }
+
+    #[test]
     fn errors_name_the_key() {
         let path = temp_path("typo");
         std::fs::write(&path, "[robot]\nhome = [1.5, 1.5, 1.0]\n[motion]\nmax_sped_m_s = 0.1\n").unwrap();

@@ -3,7 +3,7 @@
 mod file;
 mod phidget;
 
-pub use cablebot_app::wire::SavedPosition;
+pub use cablebot_app::wire::{SavedPosition, Sequence};
 pub use file::{ConfigError, ConfigStore};
 pub use phidget::PhidgetConfig;
 
@@ -26,6 +26,9 @@ pub struct Config {
     pub phidget: PhidgetConfig,
     /// Cable lengths (metres) when the server last saw the robot, so a restart can offer to restore them.
     pub last_lengths: Option<Vec<f64>>,
+    /// Programmed sequences (`[[sequences]]`), in the order they were saved.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub sequences: Vec<Sequence>,
     /// The teacher's PIN, stored as typed. Absent: demo mode, everyone may drive.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub teacher_pin: Option<String>,
@@ -61,6 +64,14 @@ impl Config {
             }
             if let Some(bad) = lengths.iter().position(|l| !l.is_finite()) {
                 return Err(format!("last_lengths[{bad}] is not a finite number"));
+            }
+        }
+        for (i, sequence) in self.sequences.iter().enumerate() {
+            sequence
+                .validate()
+                .map_err(|error| format!("sequences[{i}].{}: {}", error.field, error.reason))?;
+            if self.sequences[..i].iter().any(|other| other.name == sequence.name) {
+                return Err(format!("sequences[{i}].name: {:?} is used twice", sequence.name));
             }
         }
         if let Some(pin) = &self.teacher_pin {

@@ -5,6 +5,7 @@ mod coordinates;
 mod hold;
 mod lock;
 mod monitor;
+mod sequence;
 mod service;
 mod stream;
 

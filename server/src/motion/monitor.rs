@@ -134,6 +134,7 @@ pub(super) fn read(inner: &Inner) -> RobotState {
         lengths,
         coils,
         restorable,
+        sequence_run: inner.sequence_run.lock().ok().and_then(|run| run.clone()),
         sequence: 0,
     }
 }

@@ -62,6 +62,10 @@ pub(super) struct Inner {
     pub last_lengths: Mutex<Option<Vec<f64>>>,
     /// The running hold-to-jog's heartbeat and release, if one runs.
     pub hold: Mutex<Option<Arc<super::hold::Hold>>>,
+    /// The running sequence's pause and abort, if one runs.
+    pub sequence: Mutex<Option<Arc<super::sequence::SequenceControl>>>,
+    /// The running sequence's progress, or how the last one ended (the state shows it).
+    pub sequence_run: Mutex<Option<cablebot_app::wire::SequenceRun>>,
 }
 
 impl Inner {
@@ -94,6 +98,8 @@ impl MotionService {
             running: Mutex::new(None),
             last_lengths: Mutex::new(last_lengths),
             hold: Mutex::new(None),
+            sequence: Mutex::new(None),
+            sequence_run: Mutex::new(None),
         });
         // The first state is read now, so the very first request already knows where the platform is.
         inner.state.send_replace(monitor::read(&inner));

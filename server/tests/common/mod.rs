@@ -223,3 +223,21 @@ pub fn temp_config(name: &str) -> PathBuf {
     std::fs::create_dir_all(&dir).expect("temp dir");
     dir.join("cablebot.toml")
 }
+
+/// Reads an event stream until a `motion` event named `kind` arrives (at most `limit`); returns it.
+pub fn next_motion_event(events: &mut BufReader<TcpStream>, kind: &str, limit: Duration) -> serde_json::Value {
+    let deadline = Instant::now() + limit;
+    let mut line = String::new();
+    loop {
+        assert!(Instant::now() < deadline, "no {kind} event within {limit:?}");
+        line.clear();
+        events.read_line(&mut line).expect("event stream");
+        if let Some(data) = line.strip_prefix("data: ") {
+            if let Ok(event) = serde_json::from_str::<serde_json::Value>(data.trim()) {
+                if event["event"] == kind {
+                    return event;
+                }
+            }
+        }
+    }
+}
