@@ -483,3 +483,183 @@ fn a_released_hold_brakes_on_its_line_and_the_boundary_ends_one_with_its_reason(
     let stopped = next_motion_event(&mut events, "motion_stopped", Duration::from_secs(2));
     assert_eq!(stopped["reason"], "emergency stop", "{stopped}");
 }
+
+#[test]
+fn a_challenge_is_timed_its_distance_shown_live_and_success_detected_at_rest() {
+    let server = Server::start(&temp_config("challenge-success"));
+    let mut events = server.events();
+    let start = server.post(
+        "/api/challenge/start",
+        r#"{"target":[1.5,1.5,0.95],"radius_m":0.01,"mode":"cartesian","student":"Alice"}"#,
+    );
+    assert_eq!(start.status, 200, "{}", start.text());
+    std::thread::sleep(Duration::from_millis(100));
+    let state = server.state();
+    let challenge = &state["challenge"];
+    assert_eq!(
+        (challenge["mode"].as_str(), challenge["student"].as_str()),
+        (Some("cartesian"), Some("Alice"))
+    );
+    assert!(
+        (challenge["distance_m"].as_f64().unwrap() - 0.05).abs() < 1e-6,
+        "{state}"
+    );
+    assert!(challenge["elapsed_s"].as_f64().unwrap() > 0.05, "{state}");
+    // In Cartesian mode the coil buttons and the shortcuts are off; a second challenge waits.
+    for (path, body) in [
+        ("/api/coil/step", r#"{"coil":"A","turns":0.5}"#),
+        ("/api/coil/run", r#"{"coil":"A","direction":"wind"}"#),
+        ("/api/positions/go", r#"{"name":"x"}"#),
+        ("/api/sequences/run", r#"{"name":"x"}"#),
+    ] {
+        let answer = server.post(path, body);
+        assert_eq!(
+            (answer.status, answer.json()["error"].as_str()),
+            (409, Some("challenge")),
+            "{path}: {}",
+            answer.text()
+        );
+    }
+    let again = server.post(
+        "/api/challenge/start",
+        r#"{"target":[1.4,1.5,1.0],"radius_m":0.01,"mode":"coils"}"#,
+    );
+    assert_eq!(
+        (again.status, again.json()["field"].as_str()),
+        (409, Some("challenge")),
+        "{}",
+        again.text()
+    );
+
+    // 3 cm down: 2 cm short, the challenge goes on with the new distance.
+    assert_eq!(server.post("/api/jog", r#"{"axis":"z","delta":-0.03}"#).status, 200);
+    let state = server.wait_until_idle(Duration::from_secs(5));
+    let distance = state["challenge"]["distance_m"]
+        .as_f64()
+        .unwrap_or_else(|| panic!("{state}"));
+    assert!((distance - 0.02).abs() < 2e-4, "{state}");
+    // 2 cm more: the platform passes within 1 cm while moving; success only counts once it stands still.
+    assert_eq!(server.post("/api/jog", r#"{"axis":"z","delta":-0.02}"#).status, 200);
+    let ended = next_motion_event(&mut events, "challenge_ended", Duration::from_secs(5));
+    let result = &ended["result"];
+    assert_eq!(
+        (result["success"].as_bool(), result["student"].as_str()),
+        (Some(true), Some("Alice")),
+        "{ended}"
+    );
+    assert!(
+        result["distance_m"].as_f64().unwrap() < 1e-3,
+        "detected at rest, not on the way: {ended}"
+    );
+    assert!(result["time_s"].as_f64().unwrap() > 0.5, "{ended}");
+    assert!(server.state()["challenge"].is_null());
+    let results = server.get("/api/challenge/results").json();
+    assert_eq!(results.as_array().unwrap().len(), 1, "{results}");
+    assert_eq!(results[0]["mode"], "cartesian");
+    // The controls are all back.
+    assert_eq!(server.post("/api/coil/step", r#"{"coil":"A","turns":0.1}"#).status, 200);
+}
+
+#[test]
+fn in_coils_mode_a_student_has_only_the_coil_buttons_and_a_stopped_round_is_a_failure_in_the_csv() {
+    let server = locked_server("challenge-coils", 4.0);
+    let mut teacher = Device::new(&server);
+    teacher.unlock();
+    let mut student = Device::new(&server);
+    assert_eq!(teacher.post("/api/positions/save", r#"{"name":"home"}"#).status, 200);
+    for (body, status, field) in [
+        (
+            r#"{"target":[1.4,1.5,1.0],"radius_m":0,"mode":"coils"}"#,
+            400,
+            "radius_m",
+        ),
+        (r#"{"target":[1.4,1.5,1.0],"radius_m":0.02,"mode":"feet"}"#, 400, "mode"),
+        (r#"{"target":"nowhere","radius_m":0.02,"mode":"coils"}"#, 404, "target"),
+        (
+            r#"{"target":[1.5,1.5,5.0],"radius_m":0.02,"mode":"coils"}"#,
+            422,
+            "target",
+        ),
+        (r#"{"target":"home","radius_m":0.02,"mode":"coils"}"#, 409, "target"),
+        (
+            r#"{"target":[1.4,1.5,1.0],"radius_m":0.02,"mode":"coils","time":3}"#,
+            400,
+            "time",
+        ),
+    ] {
+        let answer = teacher.post("/api/challenge/start", body);
+        assert_eq!(
+            (answer.status, answer.json()["field"].as_str()),
+            (status, Some(field)),
+            "{body}: {}",
+            answer.text()
+        );
+    }
+    assert_viewer(
+        &student.post(
+            "/api/challenge/start",
+            r#"{"target":[1.4,1.5,1.0],"radius_m":0.02,"mode":"coils"}"#,
+        ),
+        "student starts",
+    );
+    let started = teacher.post(
+        "/api/challenge/start",
+        r#"{"target":[1.4,1.5,1.0],"radius_m":0.02,"mode":"coils","student":"Smith, Bob"}"#,
+    );
+    assert_eq!(started.status, 200, "{}", started.text());
+    let student_id = student.id();
+    assert_eq!(
+        teacher
+            .post("/api/session/hand", &format!(r#"{{"client":"{student_id}"}}"#))
+            .status,
+        200
+    );
+    let jog = student.post("/api/jog", r#"{"axis":"x","delta":-0.1}"#);
+    assert_eq!(
+        (jog.status, jog.json()["error"].as_str()),
+        (409, Some("challenge")),
+        "{}",
+        jog.text()
+    );
+    assert!(
+        jog.json()["reason"].as_str().unwrap().contains("coils mode"),
+        "{}",
+        jog.text()
+    );
+    let step = student.post("/api/coil/step", r#"{"coil":"B","turns":-0.5}"#);
+    assert_eq!(step.status, 200, "{}", step.text());
+    server.wait_until_idle(Duration::from_secs(10));
+    let own = student.post("/api/challenge/stop", "");
+    assert_eq!(
+        (own.status, own.json()["error"].as_str()),
+        (403, Some("teacher_only")),
+        "{}",
+        own.text()
+    );
+    let stopped = teacher.post("/api/challenge/stop", "");
+    assert_eq!(stopped.status, 200, "{}", stopped.text());
+    assert_eq!(stopped.json()["success"], false);
+    assert_eq!(
+        teacher.post("/api/challenge/stop", "").status,
+        409,
+        "nothing left to stop"
+    );
+
+    let csv = student.get("/api/challenge/results.csv");
+    assert_eq!(csv.status, 200);
+    assert!(
+        csv.head.to_ascii_lowercase().contains("content-type: text/csv"),
+        "{}",
+        csv.head
+    );
+    let text = csv.text();
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines.len(), 2, "{text}");
+    assert_eq!(
+        lines[0],
+        "student,mode,time_s,success,distance_m,radius_m,target_x,target_y,target_z"
+    );
+    assert!(lines[1].starts_with("\"Smith, Bob\",coils,"), "{text}");
+    assert!(lines[1].contains(",false,"), "{text}");
+    assert!(lines[1].ends_with(",0.0200,1.4000,1.5000,1.0000"), "{text}");
+}

@@ -21,6 +21,10 @@ pub enum MotionEvent {
         motion: Option<String>,
         reason: String,
     },
+    /// A challenge ended: success detected by the server, or stopped by the teacher.
+    ChallengeEnded {
+        result: super::ChallengeResult,
+    },
     CoilStatusChanged {
         coil: String,
         status: super::CoilStatus,

@@ -2,6 +2,7 @@
 //! the same shapes; docs/API.md shows them.
 
 mod answers;
+mod challenge;
 mod events;
 mod requests;
 mod saved_position;
@@ -10,6 +11,7 @@ mod session;
 mod state;
 
 pub use answers::*;
+pub use challenge::{ChallengeMode, ChallengeResult, ChallengeStartRequest, ChallengeState, ChallengeTarget};
 pub use events::MotionEvent;
 pub use requests::*;
 pub use saved_position::SavedPosition;

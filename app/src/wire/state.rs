@@ -65,6 +65,9 @@ pub struct RobotState {
     /// The running sequence's progress, or how the last one ended; `null` before the first run.
     #[serde(default)]
     pub sequence_run: Option<super::SequenceRun>,
+    /// The running Pythagoras challenge, with the live distance to its target; `null` when none runs.
+    #[serde(default)]
+    pub challenge: Option<super::ChallengeState>,
     /// Increases with every new state, so a client can tell fresh from repeated.
     pub sequence: u64,
 }

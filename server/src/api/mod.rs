@@ -1,6 +1,7 @@
 //! The JSON API (`/api/...`): what the UI and student scripts call. Documented in docs/API.md.
 
 mod body;
+mod challenge;
 mod error;
 mod events;
 mod kinematics;
@@ -44,6 +45,10 @@ pub fn router() -> Router<MotionService> {
         .route("/api/sequences/pause", post(sequences::pause))
         .route("/api/sequences/resume", post(sequences::resume))
         .route("/api/sequences/abort", post(sequences::abort))
+        .route("/api/challenge/start", post(challenge::start))
+        .route("/api/challenge/stop", post(challenge::stop))
+        .route("/api/challenge/results", get(challenge::results))
+        .route("/api/challenge/results.csv", get(challenge::results_as_csv))
         .route("/api/kinematics/ik", post(kinematics::inverse))
         .route("/api/kinematics/fk", post(kinematics::forward))
         .route("/api/trilaterate", post(kinematics::trilaterate))

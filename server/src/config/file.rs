@@ -195,6 +195,16 @@ mod tests {
         .unwrap();
         let error = ConfigStore::open(&path).unwrap_err().to_string();
         assert!(error.contains("sequences[0].steps[0].seconds"), "{error}");
+        // The example of docs/CONFIG.md reads.
+        let doc = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../docs/CONFIG.md")).unwrap();
+        let example = doc
+            .split("```toml\n[[sequences]]")
+            .nth(1)
+            .and_then(|rest| rest.split("```").next())
+            .unwrap();
+        std::fs::write(&path, format!("[[sequences]]{example}")).unwrap();
+        let read = ConfigStore::open(&path).unwrap().get();
+        assert_eq!(read.sequences[0].steps.len(), 3);
         std::fs::write(&path, "teacher_pin = \"12\"\n").unwrap();
         let error = ConfigStore::open(&path).unwrap_err().to_string();
         assert!(error.contains("teacher_pin"), "{error}");

@@ -1,5 +1,6 @@
 //! The motion service: the only owner of the drives. One motion at a time; the emergency stop never waits.
 
+mod challenge;
 mod coils;
 mod coordinates;
 mod hold;
@@ -10,6 +11,7 @@ mod service;
 mod stream;
 
 pub use cablebot_app::wire::{CoilState, CoilStatus, MotionEvent, Progress, RobotState, Started};
+pub use challenge::results_csv;
 pub use coils::Coil;
 pub use hold::HEARTBEAT_TIMEOUT;
 pub use lock::{Busy, MotionGuard, MotionLock};

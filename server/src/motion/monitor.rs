@@ -39,6 +39,10 @@ fn publish(inner: &Inner, force: bool) -> bool {
     let mut changes = Vec::new();
     let sent = inner.state.send_if_modified(|state| {
         let mut next = read(inner);
+        // A challenge that succeeds with this state leaves it at once.
+        if super::challenge::detect(inner, &next) {
+            next.challenge = None;
+        }
         for (before, after) in state.coils.iter().zip(&next.coils) {
             if before.status != after.status || before.message != after.message {
                 changes.push(MotionEvent::CoilStatusChanged {
@@ -49,7 +53,8 @@ fn publish(inner: &Inner, force: bool) -> bool {
             }
         }
         next.sequence = state.sequence;
-        if force || next.moving || next != *state {
+        // A running challenge's timer and distance change all the time: its clients get every state.
+        if force || next.moving || next.challenge.is_some() || next != *state {
             next.sequence = state.sequence + 1;
             *state = next;
             true
@@ -123,8 +128,9 @@ pub(super) fn read(inner: &Inner) -> RobotState {
     } else {
         None
     };
+    let position = solution.as_ref().map(|s| [s.position.x, s.position.y, s.position.z]);
     RobotState {
-        position: solution.as_ref().map(|s| [s.position.x, s.position.y, s.position.z]),
+        position,
         residual_mm: solution.as_ref().map(|s| s.residual_mm),
         moving: coils.iter().any(|coil| coil.moving),
         motion: inner.lock.current(),
@@ -135,6 +141,7 @@ pub(super) fn read(inner: &Inner) -> RobotState {
         coils,
         restorable,
         sequence_run: inner.sequence_run.lock().ok().and_then(|run| run.clone()),
+        challenge: super::challenge::state(inner, position),
         sequence: 0,
     }
 }

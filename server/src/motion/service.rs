@@ -66,6 +66,10 @@ pub(super) struct Inner {
     pub sequence: Mutex<Option<Arc<super::sequence::SequenceControl>>>,
     /// The running sequence's progress, or how the last one ended (the state shows it).
     pub sequence_run: Mutex<Option<cablebot_app::wire::SequenceRun>>,
+    /// The running challenge, if one runs.
+    pub challenge: Mutex<Option<super::challenge::Active>>,
+    /// Every challenge round of this server session.
+    pub challenge_results: Mutex<Vec<cablebot_app::wire::ChallengeResult>>,
 }
 
 impl Inner {
@@ -100,6 +104,8 @@ impl MotionService {
             hold: Mutex::new(None),
             sequence: Mutex::new(None),
             sequence_run: Mutex::new(None),
+            challenge: Mutex::new(None),
+            challenge_results: Mutex::new(Vec::new()),
         });
         // The first state is read now, so the very first request already knows where the platform is.
         inner.state.send_replace(monitor::read(&inner));

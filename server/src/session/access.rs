@@ -11,7 +11,7 @@ use axum::http::header::SET_COOKIE;
 use axum::http::{HeaderValue, Method, StatusCode};
 use axum::middleware::Next;
 use axum::response::{IntoResponse, Response};
-use cablebot_app::wire::Role;
+use cablebot_app::wire::{ChallengeMode, Role};
 use std::net::{IpAddr, Ipv4Addr, SocketAddr};
 
 /// The client cookie lives a year.
@@ -84,7 +84,7 @@ pub fn control(path: &str) -> Option<Control> {
 }
 
 /// Why `role` may not send this request, if it may not.
-pub fn refusal(method: &Method, path: &str, role: Role, _service: &MotionService) -> Option<ApiError> {
+pub fn refusal(method: &Method, path: &str, role: Role, service: &MotionService) -> Option<ApiError> {
     let class = class(method, path);
     let allowed = match (class, role) {
         (Class::Open, _) | (_, Role::Demo | Role::Teacher) | (Class::Drive, Role::Driver) => true,
@@ -107,7 +107,32 @@ pub fn refusal(method: &Method, path: &str, role: Role, _service: &MotionService
              with the PIN) or the device the teacher hands control to may move it",
         ));
     }
+    // During a challenge the student's controls are the challenge's mode; the teacher is not bound by it.
+    if *method == Method::POST && role != Role::Teacher {
+        if let (Some(kind), Some(mode)) = (control(path), service.challenge_mode()) {
+            return challenge_refusal(mode, kind)
+                .map(|reason| ApiError::new(StatusCode::CONFLICT, "challenge", None, reason));
+        }
+    }
     None
+}
+
+/// Why a command of `kind` is off during a challenge in `mode`, if it is.
+fn challenge_refusal(mode: ChallengeMode, kind: Control) -> Option<String> {
+    match (mode, kind) {
+        (ChallengeMode::Coils, Control::Coils) | (ChallengeMode::Cartesian, Control::Cartesian) => None,
+        (ChallengeMode::Coils, Control::Cartesian) => Some(
+            "the challenge is in coils mode: only the coil buttons (step, run) count; move and jog are off until              it ends"
+                .into(),
+        ),
+        (ChallengeMode::Cartesian, Control::Coils) => Some(
+            "the challenge is in Cartesian mode: only move and jog count; the coil buttons are off until it ends"
+                .into(),
+        ),
+        (_, Control::Other) => Some(
+            "a challenge is running: going to a saved position or running a sequence is off until it ends".into(),
+        ),
+    }
 }
 
 /// The middleware: identifies the client (setting its cookie on its first request), works out its role,

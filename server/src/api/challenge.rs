@@ -1,0 +1,35 @@
+//! `/api/challenge/...`: the Pythagoras challenge's start, stop and results (kept for the server's session).
+
+use super::body::Body;
+use super::ApiError;
+use crate::motion::{results_csv, MotionService};
+use axum::extract::State;
+use axum::http::header::{CONTENT_DISPOSITION, CONTENT_TYPE};
+use axum::response::IntoResponse;
+use axum::Json;
+use cablebot_app::wire::{ChallengeResult, ChallengeStartRequest, ChallengeState};
+
+pub async fn start(
+    State(service): State<MotionService>,
+    Body(request): Body<ChallengeStartRequest>,
+) -> Result<Json<ChallengeState>, ApiError> {
+    Ok(Json(service.start_challenge(request)?))
+}
+
+pub async fn stop(State(service): State<MotionService>) -> Result<Json<ChallengeResult>, ApiError> {
+    Ok(Json(service.stop_challenge()?))
+}
+
+pub async fn results(State(service): State<MotionService>) -> Json<Vec<ChallengeResult>> {
+    Json(service.challenge_results())
+}
+
+pub async fn results_as_csv(State(service): State<MotionService>) -> impl IntoResponse {
+    (
+        [
+            (CONTENT_TYPE, "text/csv; charset=utf-8"),
+            (CONTENT_DISPOSITION, "attachment; filename=\"challenge-results.csv\""),
+        ],
+        results_csv(&service.challenge_results()),
+    )
+}

@@ -1,0 +1,277 @@
+//! The Pythagoras challenge (server side): a target, a radius and a mode; a timer; the live distance in the
+//! state; success detected by the monitor when the platform stands still within the radius with no motion
+//! running. Results are kept in memory for the server's session. Which commands a student may send during a
+//! challenge is the access layer's business (`session::access`), which asks [`MotionService::challenge_mode`].
+
+use super::service::{invalid, not_ready, Inner, MotionService};
+use super::{MotionError, MotionEvent, RobotState};
+use cablebot_app::wire::{ChallengeMode, ChallengeResult, ChallengeStartRequest, ChallengeState, ChallengeTarget};
+use cablebot_shared::{RobotDesign, Vec3};
+use std::time::Instant;
+
+/// Radius bounds, metres.
+const MIN_RADIUS_M: f64 = 0.001;
+const MAX_RADIUS_M: f64 = 1.0;
+
+/// The running challenge.
+#[derive(Debug, Clone)]
+pub(super) struct Active {
+    target: Vec3,
+    target_name: Option<String>,
+    radius_m: f64,
+    mode: ChallengeMode,
+    student: Option<String>,
+    started: Instant,
+}
+
+impl Active {
+    fn state(&self, position: Option<[f64; 3]>) -> ChallengeState {
+        ChallengeState {
+            target: [self.target.x, self.target.y, self.target.z],
+            target_name: self.target_name.clone(),
+            radius_m: self.radius_m,
+            mode: self.mode,
+            student: self.student.clone(),
+            elapsed_s: self.started.elapsed().as_secs_f64(),
+            distance_m: position.map(|p| (Vec3::new(p[0], p[1], p[2]) - self.target).norm()),
+        }
+    }
+
+    fn result(&self, state: &ChallengeState, success: bool) -> ChallengeResult {
+        ChallengeResult {
+            student: self.student.clone(),
+            mode: self.mode,
+            time_s: state.elapsed_s,
+            success,
+            target: state.target,
+            radius_m: self.radius_m,
+            distance_m: state.distance_m,
+        }
+    }
+}
+
+impl MotionService {
+    /// Starts a challenge: refused when one runs, when the target is not reachable, or when the platform is
+    /// already within the radius.
+    pub fn start_challenge(&self, request: ChallengeStartRequest) -> Result<ChallengeState, MotionError> {
+        if !request.radius_m.is_finite() || !(MIN_RADIUS_M..=MAX_RADIUS_M).contains(&request.radius_m) {
+            return Err(invalid(
+                "radius_m",
+                format!(
+                    "{} is not between {MIN_RADIUS_M} and {MAX_RADIUS_M} m",
+                    request.radius_m
+                ),
+            ));
+        }
+        let student = match request.student.as_deref().map(str::trim) {
+            Some("") | None => None,
+            Some(name) if name.chars().count() > 60 || name.chars().any(char::is_control) => {
+                return Err(invalid(
+                    "student",
+                    "must have at most 60 characters, no control characters",
+                ));
+            }
+            Some(name) => Some(name.to_string()),
+        };
+        let (target, target_name) = match request.target {
+            ChallengeTarget::Point(p) => {
+                if let Some(i) = p.iter().position(|v| !v.is_finite()) {
+                    return Err(invalid(&format!("target[{i}]"), "is not a finite number of metres"));
+                }
+                (Vec3::new(p[0], p[1], p[2]), None)
+            }
+            ChallengeTarget::Saved(name) => {
+                let saved =
+                    self.positions()
+                        .into_iter()
+                        .find(|p| p.name == name)
+                        .ok_or_else(|| MotionError::NotFound {
+                            field: "target".into(),
+                            reason: format!("no saved position is called {name:?}"),
+                        })?;
+                (saved.point(), Some(saved.name))
+            }
+        };
+        if let Err(refusal) = self.design().check(&target) {
+            return Err(MotionError::Unreachable {
+                field: "target".into(),
+                refusal,
+            });
+        }
+        let here = self.current_position()?;
+        let distance = (here - target).norm();
+        if distance <= request.radius_m {
+            return Err(not_ready(
+                "target",
+                &format!(
+                    "is only {distance:.3} m from the platform, within the radius {:.3} m: choose a target farther away",
+                    request.radius_m
+                ),
+            ));
+        }
+        let mut active = lock(&self.inner);
+        if active.is_some() {
+            return Err(not_ready("challenge", "is already running: stop it first"));
+        }
+        let challenge = Active {
+            target,
+            target_name,
+            radius_m: request.radius_m,
+            mode: request.mode,
+            student,
+            started: Instant::now(),
+        };
+        let state = challenge.state(Some([here.x, here.y, here.z]));
+        *active = Some(challenge);
+        drop(active);
+        tracing::info!(
+            mode = request.mode.as_str(),
+            ?target,
+            radius = request.radius_m,
+            "challenge started"
+        );
+        super::monitor::publish_now(&self.inner);
+        Ok(state)
+    }
+
+    /// Ends the running challenge as a failure (the teacher stopped it); returns its result.
+    pub fn stop_challenge(&self) -> Result<ChallengeResult, MotionError> {
+        let position = self.state().position;
+        let Some(active) = lock(&self.inner).take() else {
+            return Err(not_ready("challenge", "is not running"));
+        };
+        let result = active.result(&active.state(position), false);
+        record(&self.inner, result.clone());
+        super::monitor::publish_now(&self.inner);
+        Ok(result)
+    }
+
+    /// The mode of the running challenge, if one runs.
+    pub fn challenge_mode(&self) -> Option<ChallengeMode> {
+        lock(&self.inner).as_ref().map(|active| active.mode)
+    }
+
+    /// Every round of this server session, oldest first.
+    pub fn challenge_results(&self) -> Vec<ChallengeResult> {
+        self.inner
+            .challenge_results
+            .lock()
+            .unwrap_or_else(|poisoned| poisoned.into_inner())
+            .clone()
+    }
+}
+
+fn lock(inner: &Inner) -> std::sync::MutexGuard<'_, Option<Active>> {
+    inner.challenge.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
+}
+
+fn record(inner: &Inner, result: ChallengeResult) {
+    tracing::info!(
+        success = result.success,
+        time_s = result.time_s,
+        mode = result.mode.as_str(),
+        "challenge ended"
+    );
+    inner
+        .challenge_results
+        .lock()
+        .unwrap_or_else(|poisoned| poisoned.into_inner())
+        .push(result.clone());
+    let _ = inner.events.send(MotionEvent::ChallengeEnded { result });
+}
+
+/// The running challenge as the state shows it, for the position of that state.
+pub(super) fn state(inner: &Inner, position: Option<[f64; 3]>) -> Option<ChallengeState> {
+    lock(inner).as_ref().map(|active| active.state(position))
+}
+
+/// Called by the monitor with every state it reads: success when the platform stands still within the radius
+/// and no motion runs. Returns whether the challenge ended.
+pub(super) fn detect(inner: &Inner, state: &RobotState) -> bool {
+    let mut active = lock(inner);
+    let Some(challenge) = active.as_ref() else {
+        return false;
+    };
+    let now = challenge.state(state.position);
+    let arrived = now.distance_m.is_some_and(|d| d <= challenge.radius_m);
+    if !arrived || state.moving || state.motion.is_some() {
+        return false;
+    }
+    let result = challenge.result(&now, true);
+    *active = None;
+    drop(active);
+    record(inner, result);
+    true
+}
+
+/// Results as CSV: a header, then one line per round. Text fields are quoted when needed, and a field a
+/// spreadsheet would take for a formula is prefixed with `'`.
+pub fn results_csv(results: &[ChallengeResult]) -> String {
+    let mut csv = String::from("student,mode,time_s,success,distance_m,radius_m,target_x,target_y,target_z\n");
+    for r in results {
+        let distance = r.distance_m.map(|d| format!("{d:.4}")).unwrap_or_default();
+        csv.push_str(&format!(
+            "{},{},{:.2},{},{distance},{:.4},{:.4},{:.4},{:.4}\n",
+            csv_text(r.student.as_deref().unwrap_or("")),
+            r.mode.as_str(),
+            r.time_s,
+            r.success,
+            r.radius_m,
+            r.target[0],
+            r.target[1],
+            r.target[2],
+        ));
+    }
+    csv
+}
+
+fn csv_text(text: &str) -> String {
+    let text = if text.starts_with(['=', '+', '-', '@']) {
+        format!("'{text}")
+    } else {
+        text.to_string()
+    };
+    if text.contains([',', '"', '\n', '\r']) {
+        format!("\"{}\"", text.replace('"', "\"\""))
+    } else {
+        text
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn csv_quotes_what_needs_it_and_defuses_formulas() {
+        let result = ChallengeResult {
+            student: Some("Smith, \"Jo\"".into()),
+            mode: ChallengeMode::Coils,
+            time_s: 12.345,
+            success: true,
+            target: [1.0, 1.5, 0.8],
+            radius_m: 0.05,
+            distance_m: Some(0.0312),
+        };
+        let formula = ChallengeResult {
+            student: Some("=HYPERLINK(1)".into()),
+            success: false,
+            distance_m: None,
+            ..result.clone()
+        };
+        let csv = results_csv(&[result, formula]);
+        let lines: Vec<&str> = csv.lines().collect();
+        assert_eq!(
+            lines[0],
+            "student,mode,time_s,success,distance_m,radius_m,target_x,target_y,target_z"
+        );
+        assert_eq!(
+            lines[1],
+            "\"Smith, \"\"Jo\"\"\",coils,12.35,true,0.0312,0.0500,1.0000,1.5000,0.8000"
+        );
+        assert_eq!(
+            lines[2],
+            "'=HYPERLINK(1),coils,12.35,false,,0.0500,1.0000,1.5000,0.8000"
+        );
+    }
+}
