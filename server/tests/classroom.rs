@@ -316,9 +316,23 @@ fn handing_control_lets_exactly_that_device_move_and_taking_it_back_ends_it() {
         zero.text()
     );
 
+    // Taking control back ends the student's hold-to-jog: its heartbeats are refused from then on.
+    let mut events = server.events();
+    assert_eq!(
+        alice.post("/api/jog/hold", r#"{"axis":"x","direction":-1}"#).status,
+        200
+    );
+    assert_eq!(alice.post("/api/jog/heartbeat", "").status, 200);
     let taken = teacher.post("/api/session/take", "");
     assert_eq!(taken.status, 200, "{}", taken.text());
     assert!(taken.json()["driver"].is_null());
+    assert_viewer(&alice.post("/api/jog/heartbeat", ""), "heartbeat after take-back");
+    let stopped = next_motion_event(&mut events, "motion_stopped", Duration::from_secs(2));
+    assert!(
+        stopped["reason"].as_str().unwrap().starts_with("heartbeat lost"),
+        "{stopped}"
+    );
+    server.wait_until_idle(Duration::from_secs(2));
     assert_viewer(
         &alice.post("/api/jog", r#"{"axis":"z","delta":-0.02}"#),
         "after take-back",
