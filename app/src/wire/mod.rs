@@ -2,13 +2,21 @@
 //! the same shapes; docs/API.md shows them.
 
 mod answers;
+mod challenge;
 mod events;
 mod requests;
 mod saved_position;
+mod sequence;
+mod session;
 mod state;
 
 pub use answers::*;
+pub use challenge::{ChallengeMode, ChallengeResult, ChallengeStartRequest, ChallengeState, ChallengeTarget};
 pub use events::MotionEvent;
 pub use requests::*;
 pub use saved_position::SavedPosition;
+pub use sequence::{
+    RepeatProgress, Sequence, SequenceCause, SequenceEnd, SequenceNameRequest, SequenceRun, SequenceStep, StepError,
+};
+pub use session::{ClientInfo, ClientNameRequest, HandRequest, Role, SessionInfo, UnlockRequest};
 pub use state::{CoilState, CoilStatus, Progress, RobotState};

@@ -1,12 +1,15 @@
 //! The JSON API (`/api/...`): what the UI and student scripts call. Documented in docs/API.md.
 
 mod body;
+mod challenge;
 mod error;
 mod events;
 mod kinematics;
 mod motion;
 mod positions;
 mod robot;
+mod sequences;
+mod session;
 pub mod sim;
 
 pub use error::ApiError;
@@ -23,6 +26,9 @@ pub fn router() -> Router<MotionService> {
         .route("/api/robot/coils", post(robot::set_coils))
         .route("/api/move", post(motion::move_to))
         .route("/api/jog", post(motion::jog))
+        .route("/api/jog/hold", post(motion::jog_hold))
+        .route("/api/jog/heartbeat", post(motion::jog_heartbeat))
+        .route("/api/jog/release", post(motion::jog_release))
         .route("/api/stop", post(motion::stop))
         .route("/api/coil/step", post(motion::step_coil))
         .route("/api/coil/run", post(motion::run_coil))
@@ -32,8 +38,26 @@ pub fn router() -> Router<MotionService> {
         .route("/api/positions/save", post(positions::save))
         .route("/api/positions/delete", post(positions::delete))
         .route("/api/positions/go", post(positions::go))
+        .route("/api/sequences", get(sequences::list))
+        .route("/api/sequences/save", post(sequences::save))
+        .route("/api/sequences/delete", post(sequences::delete))
+        .route("/api/sequences/run", post(sequences::run))
+        .route("/api/sequences/pause", post(sequences::pause))
+        .route("/api/sequences/resume", post(sequences::resume))
+        .route("/api/sequences/abort", post(sequences::abort))
+        .route("/api/challenge/start", post(challenge::start))
+        .route("/api/challenge/stop", post(challenge::stop))
+        .route("/api/challenge/results", get(challenge::results))
+        .route("/api/challenge/results.csv", get(challenge::results_as_csv))
         .route("/api/kinematics/ik", post(kinematics::inverse))
         .route("/api/kinematics/fk", post(kinematics::forward))
         .route("/api/trilaterate", post(kinematics::trilaterate))
         .route("/api/events", get(events::stream))
+        .route("/api/session", get(session::info))
+        .route("/api/session/unlock", post(session::unlock))
+        .route("/api/session/lock", post(session::lock))
+        .route("/api/session/name", post(session::name))
+        .route("/api/session/clients", get(session::clients))
+        .route("/api/session/hand", post(session::hand))
+        .route("/api/session/take", post(session::take))
 }

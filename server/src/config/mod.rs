@@ -3,7 +3,7 @@
 mod file;
 mod phidget;
 
-pub use cablebot_app::wire::SavedPosition;
+pub use cablebot_app::wire::{SavedPosition, Sequence};
 pub use file::{ConfigError, ConfigStore};
 pub use phidget::PhidgetConfig;
 
@@ -26,7 +26,16 @@ pub struct Config {
     pub phidget: PhidgetConfig,
     /// Cable lengths (metres) when the server last saw the robot, so a restart can offer to restore them.
     pub last_lengths: Option<Vec<f64>>,
+    /// Programmed sequences (`[[sequences]]`), in the order they were saved.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub sequences: Vec<Sequence>,
+    /// The teacher's PIN, stored as typed. Absent: demo mode, everyone may drive.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub teacher_pin: Option<String>,
 }
+
+/// Length bounds of the teacher PIN, in characters.
+pub const PIN_LENGTH: std::ops::RangeInclusive<usize> = 4..=64;
 
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
@@ -55,6 +64,23 @@ impl Config {
             }
             if let Some(bad) = lengths.iter().position(|l| !l.is_finite()) {
                 return Err(format!("last_lengths[{bad}] is not a finite number"));
+            }
+        }
+        for (i, sequence) in self.sequences.iter().enumerate() {
+            sequence
+                .validate()
+                .map_err(|error| format!("sequences[{i}].{}: {}", error.field, error.reason))?;
+            if self.sequences[..i].iter().any(|other| other.name == sequence.name) {
+                return Err(format!("sequences[{i}].name: {:?} is used twice", sequence.name));
+            }
+        }
+        if let Some(pin) = &self.teacher_pin {
+            if !PIN_LENGTH.contains(&pin.chars().count()) || pin.trim() != pin {
+                return Err(format!(
+                    "teacher_pin must have {} to {} characters, without spaces at either end",
+                    PIN_LENGTH.start(),
+                    PIN_LENGTH.end()
+                ));
             }
         }
         Ok(design)

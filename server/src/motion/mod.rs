@@ -1,13 +1,18 @@
 //! The motion service: the only owner of the drives. One motion at a time; the emergency stop never waits.
 
+mod challenge;
 mod coils;
 mod coordinates;
+mod hold;
 mod lock;
 mod monitor;
+mod sequence;
 mod service;
 mod stream;
 
 pub use cablebot_app::wire::{CoilState, CoilStatus, MotionEvent, Progress, RobotState, Started};
+pub use challenge::results_csv;
 pub use coils::Coil;
+pub use hold::HEARTBEAT_TIMEOUT;
 pub use lock::{Busy, MotionGuard, MotionLock};
 pub use service::{MotionError, MotionService};
