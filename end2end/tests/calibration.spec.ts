@@ -1,6 +1,6 @@
 // Calibration: run a coil, stop it, save its zero; the colour tells the state.
 import { expect, test } from "@playwright/test";
-import { goHome, open, shot } from "./helpers";
+import { goHome, open, shot, waitUntilIdle } from "./helpers";
 
 // Zeroing B where its mark is not leaves the simulated robot inconsistent (as on a real one): put it back.
 test.afterEach(async ({ request }) => {
@@ -9,6 +9,9 @@ test.afterEach(async ({ request }) => {
 
 test("a coil that lost its zero is orange; run, stop and save zero make it green", async ({ page, request }, info) => {
   await goHome(request);
+  // A small move, so the server has lengths to remember (and to offer back below).
+  expect((await request.post("/api/jog", { data: { axis: "z", delta: -0.01 } })).ok()).toBeTruthy();
+  await waitUntilIdle(request);
   // The simulator's fault injection: unplug coil B, then plug it back (it lost its count).
   expect((await request.post("/api/sim/fault", { data: { coil: "B", fault: "detach" } })).ok()).toBeTruthy();
   await open(page, "/calibration");

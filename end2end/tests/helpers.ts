@@ -46,9 +46,18 @@ export async function waitUntilIdle(request: APIRequestContext) {
 /** Brings the platform back to the home point through the API, so each test starts from the same place. */
 export async function goHome(request: APIRequestContext) {
   await waitUntilIdle(request);
-  const answer = await request.post("/api/move", { data: { target: [1.5, 1.5, 1.0] } });
+  const home = [1.5, 1.5, 1.0];
+  const atHome = async () => {
+    const state = await (await request.get("/api/state")).json();
+    const off = Math.max(...(state.position ?? [9, 9, 9]).map((v: number, i: number) => Math.abs(v - home[i])));
+    return state.motion === null && off < 0.001;
+  };
+  // Already there: a zero-length move would only race with the next order.
+  if (await atHome()) return;
+  const answer = await request.post("/api/move", { data: { target: home } });
   expect(answer.ok(), await answer.text()).toBeTruthy();
-  await waitUntilIdle(request);
+  // The state may not show the new motion yet: wait for the platform to rest at home.
+  await expect.poll(atHome, { timeout: 30_000 }).toBe(true);
 }
 
 /** The screenshot folder for this project (phone or tablet). */

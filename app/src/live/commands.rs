@@ -15,12 +15,11 @@ impl Live {
         B: Serialize + 'static,
         A: DeserializeOwned + 'static,
     {
+        // Cleared now, not when the answer comes: what the event stream says meanwhile (e.g. "stopped") stays.
+        self.notice.set(None);
         spawn_local(async move {
             match client::post::<B, A>(path, &body).await {
-                Ok(answer) => {
-                    self.notice.set(None);
-                    done(self, answer);
-                }
+                Ok(answer) => done(self, answer),
                 Err(failure) => self.notice.set(Some(Notice::from(failure))),
             }
         });

@@ -63,13 +63,19 @@ impl Sequence {
         };
         let name = self.name.trim();
         if name.is_empty() || name.chars().count() > 60 || name != self.name {
-            return Err(error("name", "must have between 1 and 60 characters, no spaces at either end"));
+            return Err(error(
+                "name",
+                "must have between 1 and 60 characters, no spaces at either end",
+            ));
         }
         check_steps(&self.steps, "steps", false)?;
         if self.run_steps() > MAX_RUN_STEPS {
             return Err(error(
                 "steps",
-                &format!("run {} steps in all (repetitions counted), more than {MAX_RUN_STEPS}", self.run_steps()),
+                &format!(
+                    "run {} steps in all (repetitions counted), more than {MAX_RUN_STEPS}",
+                    self.run_steps()
+                ),
             ));
         }
         Ok(())
@@ -113,7 +119,10 @@ fn check_steps(steps: &[SequenceStep], field: &str, inside_repeat: bool) -> Resu
                     "delta"
                 };
                 if let Some(axis) = point.iter().position(|v| !v.is_finite()) {
-                    return Err(error(&format!("{what}[{axis}]"), "is not a finite number of metres".into()));
+                    return Err(error(
+                        &format!("{what}[{axis}]"),
+                        "is not a finite number of metres".into(),
+                    ));
                 }
             }
             SequenceStep::Wait { seconds } => {
@@ -218,7 +227,10 @@ mod tests {
             times: 2,
             steps: vec![SequenceStep::Wait { seconds: -1.0 }],
         };
-        assert_eq!(bad.validate().map_err(|e| e.field), Err("steps[1].steps[0].seconds".into()));
+        assert_eq!(
+            bad.validate().map_err(|e| e.field),
+            Err("steps[1].steps[0].seconds".into())
+        );
         bad.steps[0] = SequenceStep::GoTo {
             target: [1.0, f64::NAN, 1.0],
         };

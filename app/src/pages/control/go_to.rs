@@ -181,6 +181,16 @@ pub fn GoToBlock() -> impl IntoView {
     }
 }
 
+/// `+5.0`, `-2.3`, and `0.0` rather than `-0.0` for no change.
+fn centimetres_change(metres: f64) -> String {
+    let cm = metres * 100.0;
+    if cm.abs() < 0.05 {
+        "0.0".into()
+    } else {
+        format!("{cm:+.1}")
+    }
+}
+
 fn preview_view(i18n: leptos_i18n::I18nContext<Locale>, preview: Preview) -> AnyView {
     match preview {
         Preview::NotANumber { field } => view! {
@@ -228,7 +238,7 @@ fn preview_view(i18n: leptos_i18n::I18nContext<Locale>, preview: Preview) -> Any
                                     <th scope="row">{cable.name.to_string()}</th>
                                     <td class="length">{format!("{:.3}", cable.length)}</td>
                                     <td class="change">
-                                        {cable.change.map(|c| format!("{:+.1}", c * 100.0)).unwrap_or_default()}
+                                        {cable.change.map(centimetres_change).unwrap_or_default()}
                                     </td>
                                     <td class="steps">{cable.steps}</td>
                                     <td class="tension">{format!("{:.2}", cable.tension)}</td>
