@@ -10,10 +10,18 @@ pub fn point(p: [f64; 3]) -> String {
     format!("{:.3}, {:.3}, {:.3}", p[0], p[1], p[2])
 }
 
+/// `value` with `decimals` decimals, never `-0.00`: a rounding artefact should not read as a direction.
+pub fn fixed(value: f64, decimals: usize) -> String {
+    let text = format!("{value:.decimals$}");
+    match text.strip_prefix('-') {
+        Some(rest) if rest.chars().all(|c| c == '0' || c == '.') => rest.to_string(),
+        _ => text,
+    }
+}
+
 /// A coordinate with millimetre precision, never `-0.000`.
 pub fn fixed3(value: f64) -> String {
-    let shown = if value.abs() < 0.0005 { 0.0 } else { value };
-    format!("{shown:.3}")
+    fixed(value, 3)
 }
 
 /// `1.2 mm`
@@ -47,6 +55,8 @@ mod tests {
         assert_eq!(fixed3(-0.0001), "0.000");
         assert_eq!(fixed3(-0.0), "0.000");
         assert_eq!(fixed3(-0.25), "-0.250");
+        assert_eq!(fixed(-0.004, 2), "0.00");
+        assert_eq!(fixed(-0.006, 2), "-0.01");
     }
 
     #[test]

@@ -144,3 +144,19 @@ test("a move started on one phone is seen live on another", async ({ browser, re
   await teacher.context().close();
   await student.context().close();
 });
+
+test("the maths view shows each cable's Pythagoras with the numbers of the status block", async ({ page }, info) => {
+  await open(page, "/");
+  const maths = page.locator("#block-maths");
+  for (const cable of ["A", "B", "C", "D"]) {
+    const shown = (await page.locator(`#block-status tr[data-coil="${cable}"] .length`).textContent()) ?? "";
+    const formula = maths.locator(`#maths-lengths math[data-cable="${cable}"] .result`);
+    await expect(formula).toHaveText(shown.replace(" m", ""));
+    const steps = (await page.locator(`#block-status tr[data-coil="${cable}"] .steps`).textContent()) ?? "";
+    await expect(maths.locator(`#maths-steps math[data-cable="${cable}"] .result`)).toHaveText(steps);
+  }
+  // At rest the tensions hold the weight: Σ tᵢuᵢ = (0, 0, m·g).
+  await expect(maths.locator("#maths-equilibrium")).toContainText("(0.00, 0.00, 1.96)");
+  await maths.scrollIntoViewIfNeeded();
+  await page.screenshot({ path: shot(info.project.name, "control-maths"), fullPage: true });
+});

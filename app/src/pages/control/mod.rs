@@ -3,6 +3,7 @@
 mod coil_steps;
 mod go_to;
 mod jog;
+mod maths;
 mod saved;
 
 use crate::components::{picture::PictureBlock, status::StatusBlock};
@@ -23,6 +24,7 @@ pub fn ControlPage() -> impl IntoView {
             <jog::JogBlock />
             <coil_steps::CoilStepsBlock />
             <saved::SavedBlock />
+            <maths::MathsBlock />
         </div>
     }
 }

@@ -1,0 +1,199 @@
+//! The maths view: for the pose the robot is in now, each cable's Pythagoras with the numbers plugged in, the
+//! motor order, how well the lengths agree, and the tensions that hold the weight. Rendered as MathML.
+
+use crate::components::block::Block;
+use crate::format::fixed;
+use crate::i18n::*;
+use crate::live::use_live;
+use cablebot_shared::{coil_name, RobotDesign, Vec3, WinchModel};
+use leptos::prelude::*;
+
+/// One cable's numbers at the current pose.
+#[derive(Clone, PartialEq)]
+struct CableMaths {
+    name: char,
+    anchor: Vec3,
+    length: f64,
+    winch: WinchModel,
+    steps: f64,
+    tension: Option<f64>,
+    /// Unit vector from the platform to the coil.
+    direction: Vec3,
+}
+
+#[component]
+pub fn MathsBlock() -> impl IntoView {
+    let i18n = use_i18n();
+    let live = use_live();
+    let maths = Memo::new(move |_| {
+        let p = live.position()?;
+        let design = live.design()?;
+        let tensions = design.statics(&p).ok().map(|r| r.tensions_n.as_slice().to_vec());
+        let sigma = design.sigma_min(&p);
+        let cables = design
+            .coils()
+            .iter()
+            .zip(design.winches())
+            .enumerate()
+            .map(|(i, (anchor, winch))| {
+                let to_coil = anchor - p;
+                let length = to_coil.norm();
+                CableMaths {
+                    name: coil_name(i),
+                    anchor: *anchor,
+                    length,
+                    winch: *winch,
+                    steps: winch.length_to_steps(length).unwrap_or(f64::NAN),
+                    tension: tensions.as_ref().and_then(|t| t.get(i).copied()),
+                    direction: to_coil / length,
+                }
+            })
+            .collect::<Vec<_>>();
+        Some((p, cables, sigma))
+    });
+    let residual = move || live.state.with(|s| s.residual_mm);
+    let statics = move || live.robot.with(|info| info.robot.statics);
+
+    view! {
+        <Block id="maths" title=move || t!(i18n, maths.title)>
+            {move || match maths.get() {
+                None => view! { <p class="empty">{t!(i18n, maths.unknown)}</p> }.into_any(),
+                Some((p, cables, sigma)) => {
+                    let weight = statics().weight_n();
+                    let pull = cables
+                        .iter()
+                        .filter_map(|c| c.tension.map(|t| c.direction * t))
+                        .fold(Vec3::zeros(), |sum, f| sum + f);
+                    view! {
+                        <h3>{t!(i18n, maths.pythagoras)}</h3>
+                        <div class="formulas" id="maths-lengths">
+                            {cables.iter().map(|c| length_formula(p, c)).collect_view()}
+                        </div>
+                        <h3>{t!(i18n, maths.motor)}</h3>
+                        <div class="formulas" id="maths-steps">
+                            {cables.iter().map(motor_formula).collect_view()}
+                        </div>
+                        <h3>{t!(i18n, maths.consistency)}</h3>
+                        <p id="maths-residual">
+                            {t!(i18n, maths.residual, mm = format!("{:.1}", residual().unwrap_or(f64::NAN)))}
+                            " "
+                            {t!(i18n, maths.sigma, sigma = format!("{sigma:.2}"), mm = format!("{:.1}", 1.0 / sigma))}
+                        </p>
+                        <h3>{t!(i18n, maths.equilibrium)}</h3>
+                        <math display="block" class="formula" id="maths-equilibrium">
+                            <munder>
+                                <mo>"∑"</mo>
+                                <mi>"i"</mi>
+                            </munder>
+                            <msub>
+                                <mi>"t"</mi>
+                                <mi>"i"</mi>
+                            </msub>
+                            <msub>
+                                <mover>
+                                    <mi>"u"</mi>
+                                    <mo>"→"</mo>
+                                </mover>
+                                <mi>"i"</mi>
+                            </msub>
+                            <mo>"="</mo>
+                            <mn>{format!("({}, {}, {})", fixed(pull.x, 2), fixed(pull.y, 2), fixed(pull.z, 2))}</mn>
+                            <mtext>" N "</mtext>
+                            <mo>"≈"</mo>
+                            <mi>"m"</mi>
+                            <mi>"g"</mi>
+                            <mo>"="</mo>
+                            <mn>{format!("{weight:.2}")}</mn>
+                            <mtext>" N"</mtext>
+                        </math>
+                        <p class="hint">
+                            {cables
+                                .iter()
+                                .map(|c| {
+                                    format!(
+                                        "t{} = {}",
+                                        c.name,
+                                        c.tension.map(|t| format!("{t:.2} N")).unwrap_or_else(|| "–".into()),
+                                    )
+                                })
+                                .collect::<Vec<_>>()
+                                .join(" · ")}
+                        </p>
+                    }
+                        .into_any()
+                }
+            }}
+        </Block>
+    }
+}
+
+/// `(x − aₓ)` with the numbers, written so a negative coordinate reads `+ 0.200`, not `− −0.200`.
+fn difference(value: f64, anchor: f64) -> impl IntoView {
+    let (sign, magnitude) = if anchor < 0.0 { ("+", -anchor) } else { ("−", anchor) };
+    view! {
+        <msup>
+            <mrow>
+                <mo>"("</mo>
+                <mn>{format!("{value:.3}")}</mn>
+                <mo>{sign}</mo>
+                <mn>{format!("{magnitude:.3}")}</mn>
+                <mo>")"</mo>
+            </mrow>
+            <mn>"2"</mn>
+        </msup>
+    }
+}
+
+fn length_formula(p: Vec3, c: &CableMaths) -> impl IntoView {
+    let (cable, name) = (c.name.to_string(), c.name.to_string());
+    view! {
+        <math display="block" class="formula" data-cable=cable>
+            <msub>
+                <mi>"l"</mi>
+                <mi>{name}</mi>
+            </msub>
+            <mo>"="</mo>
+            <msqrt>
+                {difference(p.x, c.anchor.x)}
+                <mo>"+"</mo>
+                {difference(p.y, c.anchor.y)}
+                <mo>"+"</mo>
+                {difference(p.z, c.anchor.z)}
+            </msqrt>
+            <mo>"="</mo>
+            <mn class="result">{format!("{:.3}", c.length)}</mn>
+            <mtext>" m"</mtext>
+        </math>
+    }
+}
+
+fn motor_formula(c: &CableMaths) -> impl IntoView {
+    let (cable, name) = (c.name.to_string(), c.name.to_string());
+    let w = c.winch;
+    view! {
+        <math display="block" class="formula" data-cable=cable>
+            <msub>
+                <mi>"ρ"</mi>
+                <mi>{name}</mi>
+            </msub>
+            <mo>"="</mo>
+            <mfrac>
+                <mrow>
+                    <mn>{format!("{:.3}", c.length)}</mn>
+                    <mo>"−"</mo>
+                    <mn>{format!("{:.3}", w.home_length_m)}</mn>
+                </mrow>
+                <mrow>
+                    <mn>"2"</mn>
+                    <mi>"π"</mi>
+                    <mo>"·"</mo>
+                    <mn>{format!("{:.3}", w.drum_radius_m)}</mn>
+                </mrow>
+            </mfrac>
+            <mo>"·"</mo>
+            <mn>{format!("{:.0}", w.steps_per_turn)}</mn>
+            <mo>"="</mo>
+            <mn class="result">{format!("{:.0}", c.steps)}</mn>
+        </math>
+    }
+}
