@@ -1,6 +1,6 @@
 // Calibration: run a coil, stop it, save its zero; the colour tells the state.
 import { expect, test } from "@playwright/test";
-import { goHome, open, shot, waitUntilIdle } from "./helpers";
+import { goHome, open, shot } from "./helpers";
 
 // Zeroing B where its mark is not leaves the simulated robot inconsistent (as on a real one): put it back.
 test.afterEach(async ({ request }) => {
@@ -11,7 +11,12 @@ test("a coil that lost its zero is orange; run, stop and save zero make it green
   await goHome(request);
   // A small move, so the server has lengths to remember (and to offer back below).
   expect((await request.post("/api/jog", { data: { axis: "z", delta: -0.01 } })).ok()).toBeTruthy();
-  await waitUntilIdle(request);
+  await expect
+    .poll(async () => {
+      const state = await (await request.get("/api/state")).json();
+      return state.motion === null && Math.abs(state.position[2] - 0.99) < 0.001;
+    })
+    .toBe(true);
   // The simulator's fault injection: unplug coil B, then plug it back (it lost its count).
   expect((await request.post("/api/sim/fault", { data: { coil: "B", fault: "detach" } })).ok()).toBeTruthy();
   await open(page, "/calibration");
@@ -20,6 +25,8 @@ test("a coil that lost its zero is orange; run, stop and save zero make it green
   await expect(card).toContainText("motor not detected");
   expect((await request.post("/api/sim/fault", { data: { coil: "B", fault: "attach" } })).ok()).toBeTruthy();
   await expect(card.locator(".dot")).toHaveClass(/dot-not-zeroed/);
+  // The last known lengths are offered instead of a walk to the tripod; this test zeroes by hand.
+  await expect(page.locator("#restore")).toBeVisible();
   await page.screenshot({ path: shot(info.project.name, "calibration-not-zeroed"), fullPage: true });
 
   await card.getByRole("button", { name: "Unwind", exact: true }).click();
@@ -27,8 +34,6 @@ test("a coil that lost its zero is orange; run, stop and save zero make it green
   await page.waitForTimeout(300);
   await card.getByRole("button", { name: "Stop" }).click();
   await expect(page.locator(".moving")).toHaveCount(0, { timeout: 2_000 });
-  // The last known lengths are offered instead of a walk to the tripod; this test zeroes by hand.
-  await expect(page.locator("#restore")).toBeVisible();
   await card.getByRole("button", { name: "Save zero" }).click();
   await expect(page.locator("#restore")).toHaveCount(0);
   await expect(card.locator(".dot")).toHaveClass(/dot-zeroed/);
