@@ -4,7 +4,7 @@
 
 use crate::components::block::Block;
 use crate::components::refusal::refusal_text;
-use crate::format::parse_number;
+use crate::format::{fixed3, parse_number};
 use crate::i18n::*;
 use crate::live::use_live;
 use crate::wire::MoveRequest;
@@ -51,7 +51,7 @@ pub fn GoToBlock() -> impl IntoView {
         let home = live.robot.with_untracked(|info| info.robot.home);
         [home.x, home.y, home.z]
     });
-    let fields = [0, 1, 2].map(|i| RwSignal::new(format!("{:.3}", start[i])));
+    let fields = [0, 1, 2].map(|i| RwSignal::new(fixed3(start[i])));
     let relative = RwSignal::new(false);
     let switch_mode = move |checked: bool| {
         // Keep the meaning of what is typed sensible when the mode flips: absolute point ↔ zero shift.
@@ -59,7 +59,7 @@ pub fn GoToBlock() -> impl IntoView {
         for (i, field) in fields.iter().enumerate() {
             match (checked, base) {
                 (true, _) => field.set("0".into()),
-                (false, Some(p)) => field.set(format!("{:.3}", p[i])),
+                (false, Some(p)) => field.set(fixed3(p[i])),
                 (false, None) => {}
             }
         }

@@ -1,7 +1,7 @@
 //! The coil coordinates the server knows: view, edit (checked as you type), save.
 
 use crate::components::block::Block;
-use crate::format::parse_number;
+use crate::format::{fixed3, parse_number};
 use crate::i18n::*;
 use crate::live::use_live;
 use cablebot_shared::{coil_name, SuspendedDesign, Vec3};
@@ -14,7 +14,7 @@ pub fn CoordinatesBlock() -> impl IntoView {
     let initial = live.robot.with_untracked(|info| info.robot.coils.clone());
     let fields: Vec<[RwSignal<String>; 3]> = initial
         .iter()
-        .map(|c| [c.x, c.y, c.z].map(|v| RwSignal::new(format!("{v:.3}"))))
+        .map(|c| [c.x, c.y, c.z].map(|v| RwSignal::new(fixed3(v))))
         .collect();
     let fields = StoredValue::new(fields);
     // When the server's coordinates change (a save from here or from another phone), show them.
@@ -23,7 +23,7 @@ pub fn CoordinatesBlock() -> impl IntoView {
         fields.with_value(|rows| {
             for (row, coil) in rows.iter().zip(&coils) {
                 for (field, v) in row.iter().zip([coil.x, coil.y, coil.z]) {
-                    field.set(format!("{v:.3}"));
+                    field.set(fixed3(v));
                 }
             }
         });
