@@ -2,13 +2,18 @@
 //! the same shapes; docs/API.md shows them.
 
 mod answers;
+mod calibration;
 mod events;
 mod requests;
 mod saved_position;
 mod state;
 
 pub use answers::*;
+pub use calibration::*;
 pub use events::MotionEvent;
 pub use requests::*;
 pub use saved_position::SavedPosition;
 pub use state::{CoilState, CoilStatus, Progress, RobotState};
+
+/// `POST /api/trilaterate/report` answers with the geometry layer's report as it is.
+pub use cablebot_shared::TrilaterationReport;

@@ -136,3 +136,16 @@ pub struct SimFaultRequest {
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RestoreRequest {}
+
+/// `POST /api/trilaterate/report`: the six tape distances and the four coil heights, with the tape error the
+/// sensitivities are computed for.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TrilaterationReportRequest {
+    pub distances: TetraDistances,
+    /// Heights of A, B, C, D above the floor (m).
+    pub heights: Vec<f64>,
+    /// The tape error (m) the sensitivities are computed for; default ±5 mm.
+    #[serde(default)]
+    pub tape_error_m: Option<f64>,
+}

@@ -64,6 +64,9 @@ impl From<MotionError> for ApiError {
                 Some(&field),
                 format!("{field} {reason}"),
             ),
+            MotionError::Unfit { field, reason } => {
+                ApiError::new(StatusCode::UNPROCESSABLE_ENTITY, "invalid", Some(&field), reason)
+            }
             MotionError::Drive { coil, error } => ApiError::new(
                 StatusCode::SERVICE_UNAVAILABLE,
                 "drive",

@@ -8,8 +8,15 @@ use axum::http::StatusCode;
 use axum::Json;
 use cablebot_app::wire::{
     ForwardAnswer, ForwardRequest, InverseAnswer, InverseRequest, TrilaterateAnswer, TrilaterateRequest,
+    TrilaterationReport, TrilaterationReportRequest,
 };
-use cablebot_shared::{trilaterate as solve_plain, trilaterate_with_heights, RobotDesign, TrilaterationOptions, Vec3};
+use cablebot_shared::{
+    trilaterate as solve_plain, trilaterate_with_heights, trilateration_report, RobotDesign, TrilaterationOptions,
+    Vec3, DEFAULT_TAPE_ERROR_M,
+};
+
+/// Largest tape error a report is computed for (m): beyond it the first-order sensitivities mean nothing.
+const MAX_TAPE_ERROR_M: f64 = 0.5;
 
 pub async fn inverse(
     State(service): State<MotionService>,
@@ -70,4 +77,48 @@ pub async fn trilaterate(Body(request): Body<TrilaterateRequest>) -> Result<Json
         residuals_mm: solution.residuals.iter().map(|r| r.residual_m * 1000.0).collect(),
         pairs: solution.residuals.iter().map(|r| r.pair.clone()).collect(),
     }))
+}
+
+/// The trilateration with how much to trust it: per-coil sensitivity to the tape error, the coplanarity
+/// warning and the mirror convention (`POST /api/trilaterate/report`).
+pub async fn trilateration_report_route(
+    Body(request): Body<TrilaterationReportRequest>,
+) -> Result<Json<TrilaterationReport>, ApiError> {
+    let tape_error = request.tape_error_m.unwrap_or(DEFAULT_TAPE_ERROR_M);
+    if !tape_error.is_finite() || tape_error <= 0.0 || tape_error > MAX_TAPE_ERROR_M {
+        return Err(ApiError::bad_request(
+            "tape_error_m",
+            format!("{tape_error} m is not a tape error between 0 and {MAX_TAPE_ERROR_M} m"),
+        ));
+    }
+    if request.heights.len() != 4 {
+        return Err(ApiError::bad_request(
+            "heights",
+            format!(
+                "has {} entries; one height per coil (A, B, C, D) is needed",
+                request.heights.len()
+            ),
+        ));
+    }
+    if let Some(i) = request.heights.iter().position(|h| !h.is_finite()) {
+        return Err(ApiError::bad_request(
+            &format!("heights[{i}]"),
+            "is not a finite number of metres",
+        ));
+    }
+    let d = request.distances.to_pairs();
+    trilateration_report(&d, &request.heights, tape_error)
+        .map(Json)
+        .map_err(|error| {
+            let mut api = ApiError::from(error);
+            api.status = StatusCode::UNPROCESSABLE_ENTITY;
+            if let Some(field) = &api.field {
+                if field.contains("height") {
+                    api.field = Some("heights".into());
+                } else if field.contains("tape") {
+                    api.field = Some("tape_error_m".into());
+                }
+            }
+            api
+        })
 }

@@ -1,6 +1,7 @@
 //! The JSON API (`/api/...`): what the UI and student scripts call. Documented in docs/API.md.
 
 mod body;
+mod calibration;
 mod error;
 mod events;
 mod kinematics;
@@ -35,5 +36,14 @@ pub fn router() -> Router<MotionService> {
         .route("/api/kinematics/ik", post(kinematics::inverse))
         .route("/api/kinematics/fk", post(kinematics::forward))
         .route("/api/trilaterate", post(kinematics::trilaterate))
+        .route("/api/trilaterate/report", post(kinematics::trilateration_report_route))
+        .route("/api/calibration", get(calibration::session))
+        .route("/api/calibration/propose", post(calibration::propose))
+        .route("/api/calibration/record", post(calibration::record))
+        .route("/api/calibration/priors", post(calibration::priors))
+        .route("/api/calibration/fit", post(calibration::fit))
+        .route("/api/calibration/apply", post(calibration::apply))
+        .route("/api/calibration/undo", post(calibration::undo))
+        .route("/api/calibration/clear", post(calibration::clear))
         .route("/api/events", get(events::stream))
 }

@@ -7,7 +7,7 @@ pub use cablebot_app::wire::SavedPosition;
 pub use file::{ConfigError, ConfigStore};
 pub use phidget::PhidgetConfig;
 
-use cablebot_shared::{MotionLimits, RobotDesign, SuspendedConfig, SuspendedDesign};
+use cablebot_shared::{MotionLimits, RobotDesign, SuspendedConfig, SuspendedDesign, Vec3, WinchModel};
 use serde::{Deserialize, Serialize};
 
 /// Everything cablebot keeps in its TOML file. Unknown keys are refused, so a typo is reported, not ignored.
@@ -26,6 +26,24 @@ pub struct Config {
     pub phidget: PhidgetConfig,
     /// Cable lengths (metres) when the server last saw the robot, so a restart can offer to restore them.
     pub last_lengths: Option<Vec<f64>>,
+    /// The calibrations an applied self-calibration replaced, oldest first (`POST /api/calibration/undo`
+    /// restores the last one).
+    pub calibration_history: Vec<CalibrationHistoryEntry>,
+}
+
+/// Most earlier calibrations the file keeps; older ones are dropped.
+pub const MAX_CALIBRATION_HISTORY: usize = 20;
+
+/// A calibration that was replaced: the coils and winches as they were.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CalibrationHistoryEntry {
+    /// 1 for the first replaced calibration, then one more each time (no dates: the robot has no clock).
+    pub sequence: u64,
+    /// Coil exit points, A first.
+    pub coils: Vec<Vec3>,
+    /// One winch per coil.
+    pub winches: Vec<WinchModel>,
 }
 
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -56,6 +74,13 @@ impl Config {
             if let Some(bad) = lengths.iter().position(|l| !l.is_finite()) {
                 return Err(format!("last_lengths[{bad}] is not a finite number"));
             }
+        }
+        for entry in &self.calibration_history {
+            let mut robot = self.robot.clone();
+            robot.coils = entry.coils.clone();
+            robot.winches = entry.winches.clone();
+            SuspendedDesign::new(robot)
+                .map_err(|error| format!("calibration_history (sequence {}): {error}", entry.sequence))?;
         }
         Ok(design)
     }

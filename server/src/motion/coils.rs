@@ -15,6 +15,7 @@ const ACCELERATION_HEADROOM: f64 = 20.0;
 pub struct Coil {
     pub name: String,
     pub drive: Arc<dyn CoilDrive>,
+    /// The winch at start: drive limits and single-coil speeds. Lengths use the current design's winch.
     pub winch: WinchModel,
 }
 
@@ -49,12 +50,13 @@ impl Coil {
         }
     }
 
-    /// Cable length (m) from the drive's reported count, `None` before zeroing or on a fault.
-    pub fn length(&self) -> Option<f64> {
+    /// Cable length (m) from the drive's reported count through `winch` (the current design's, which a
+    /// calibration may have changed since start), `None` before zeroing or on a fault.
+    pub fn length(&self, winch: &WinchModel) -> Option<f64> {
         let status = self.drive.status();
         if !status.attached || !status.zeroed {
             return None;
         }
-        self.winch.steps_to_length(status.position).ok()
+        winch.steps_to_length(status.position).ok()
     }
 }

@@ -1,5 +1,6 @@
 //! The motion service: the only owner of the drives. One motion at a time; the emergency stop never waits.
 
+mod calibration;
 mod coils;
 mod coordinates;
 mod lock;

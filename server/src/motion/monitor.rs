@@ -69,7 +69,8 @@ pub(super) fn read(inner: &Inner) -> RobotState {
         .coils
         .iter()
         .zip(design.coils())
-        .map(|(coil, anchor)| {
+        .zip(design.winches())
+        .map(|((coil, anchor), winch)| {
             let status = coil.drive.status();
             let (state, message) = if !status.attached || status.error.is_some() {
                 (
@@ -87,7 +88,7 @@ pub(super) fn read(inner: &Inner) -> RobotState {
             CoilState {
                 name: coil.name.clone(),
                 anchor: [anchor.x, anchor.y, anchor.z],
-                length: coil.length(),
+                length: coil.length(winch),
                 steps: status.position,
                 status: state,
                 message,

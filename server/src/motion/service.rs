@@ -23,6 +23,9 @@ pub enum MotionError {
     NotFound { field: String, reason: String },
     #[error("{field}: {reason}")]
     NotReady { field: String, reason: String },
+    /// The calibration data cannot determine the robot; `reason` says what to add.
+    #[error("{field}: {reason}")]
+    Unfit { field: String, reason: String },
     #[error("coil {coil}: {error}")]
     Drive { coil: String, error: DriveError },
     #[error(transparent)]
@@ -58,6 +61,8 @@ pub(super) struct Inner {
     pub events: broadcast::Sender<MotionEvent>,
     /// The running motion's start, planned duration and line, for its progress and every client's preview.
     pub running: Mutex<Option<Running>>,
+    /// The self-calibration session (recorded poses, priors, last fit), in memory only.
+    pub calibration: Mutex<super::calibration::Session>,
     /// The configuration's `last_lengths`, kept here too so the monitor never waits for a file write.
     pub last_lengths: Mutex<Option<Vec<f64>>>,
 }
@@ -90,6 +95,7 @@ impl MotionService {
             state: watch::channel(RobotState::default()).0,
             events: broadcast::channel(256).0,
             running: Mutex::new(None),
+            calibration: Mutex::new(super::calibration::Session::default()),
             last_lengths: Mutex::new(last_lengths),
         });
         // The first state is read now, so the very first request already knows where the platform is.
@@ -282,8 +288,9 @@ impl MotionService {
                 "are unknown (no motion ended with every coil zeroed yet): zero each coil at its mark",
             ));
         };
+        let design = self.inner.design();
         let mut orders = Vec::new();
-        for (coil, &length) in self.inner.coils.iter().zip(&lengths) {
+        for ((coil, &length), winch) in self.inner.coils.iter().zip(&lengths).zip(design.winches()) {
             let status = coil.drive.status();
             if !status.attached || status.zeroed {
                 continue;
@@ -291,8 +298,7 @@ impl MotionService {
             if status.moving {
                 return Err(not_ready(&coil.name, "is turning; stop it first"));
             }
-            let count = coil
-                .winch
+            let count = winch
                 .length_to_steps(length)
                 .map_err(|error| invalid("last_lengths", error.to_string()))?;
             orders.push((coil, count));

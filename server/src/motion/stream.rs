@@ -6,7 +6,7 @@ use super::service::Inner;
 use super::{Coil, MotionEvent};
 use crate::config::ConfigError;
 use crate::drive::DriveError;
-use cablebot_shared::{LinePlan, MotionLimits, Vec3};
+use cablebot_shared::{LinePlan, MotionLimits, RobotDesign, Vec3};
 use std::sync::Arc;
 use std::time::Duration;
 use tokio::time::{interval, MissedTickBehavior};
@@ -144,7 +144,13 @@ fn finish(inner: &Inner, guard: MotionGuard, what: String, outcome: Result<(), S
 
 /// Stores the current cable lengths, so a restart can offer to restore them.
 pub(super) fn remember_lengths(inner: &Inner) -> Result<(), ConfigError> {
-    let lengths: Option<Vec<f64>> = inner.coils.iter().map(Coil::length).collect();
+    let design = inner.design();
+    let lengths: Option<Vec<f64>> = inner
+        .coils
+        .iter()
+        .zip(design.winches())
+        .map(|(coil, winch)| coil.length(winch))
+        .collect();
     if let Some(lengths) = lengths {
         inner
             .config
