@@ -28,6 +28,17 @@ pub struct Args {
     #[arg(long, env = "CABLEBOT_SIM_TIME_SCALE", default_value_t = 1.0)]
     pub sim_time_scale: f64,
 
+    /// The simulated robot's true coils differ from the configured ones by a deterministic offset of up to
+    /// this many metres per coordinate (0: they agree), so that a self-calibration has something to find.
+    /// A keeps its x and y and B its y (they fix the frame). `GET /api/sim/truth` tells where they are.
+    #[arg(
+        long,
+        env = "CABLEBOT_SIM_COIL_ERROR_M",
+        default_value_t = 0.0,
+        allow_negative_numbers = true
+    )]
+    pub sim_coil_error_m: f64,
+
     /// Folder with the built site (the WASM bundle, CSS and assets) made by `cargo leptos build`.
     #[arg(long, env = "LEPTOS_SITE_ROOT", default_value = "target/site")]
     pub site_root: String,

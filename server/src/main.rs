@@ -33,8 +33,12 @@ async fn run(args: cli::Args) -> Result<(), Box<dyn std::error::Error>> {
         .map_err(|error| format!("the configuration is not valid: {error}"))?;
     let (coils, simulation) = match args.backend {
         backend::Backend::Sim => {
-            let (coils, simulation) = backend::simulated(&config, &design, args.sim_time_scale);
-            (coils, Some(std::sync::Arc::new(simulation)))
+            let (coils, simulation) = backend::simulated(&config, &design, args.sim_time_scale, args.sim_coil_error_m)?;
+            let simulation = std::sync::Arc::new(simulation);
+            if simulation.keeps_taut {
+                backend::SimRobot::spawn_slack_keeper(simulation.clone());
+            }
+            (coils, Some(simulation))
         }
         backend::Backend::Phidget => {
             let (config, design) = (config.clone(), design.clone());

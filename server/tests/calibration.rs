@@ -227,3 +227,160 @@ fn the_calibration_session_proposes_records_and_refuses_what_cannot_determine_th
     assert_eq!(cleared["poses"].as_array().unwrap().len(), 0, "{cleared}");
     assert_eq!(cleared["priors"]["tape"].as_array().unwrap().len(), 0, "{cleared}");
 }
+
+/// A small deterministic "tape noise" in [−0.8, 0.8] mm.
+fn noise(k: usize) -> f64 {
+    let x = ((k as f64 + 1.0) * 12.9898).sin() * 43_758.545_3;
+    (x - x.floor() - 0.5) * 0.0016
+}
+
+/// Waits until the simulated winches have taken up every cable's slack (they do within 20 ms at rest).
+fn wait_taut(server: &Server) {
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(5);
+    loop {
+        let truth = server.get("/api/sim/truth").json();
+        let slack = truth["slack_mm"].as_array().unwrap().iter().map(f).fold(0.0, f64::max);
+        if slack < 0.05 {
+            return;
+        }
+        assert!(std::time::Instant::now() < deadline, "a cable stays slack: {truth}");
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+}
+
+#[test]
+fn self_calibration_on_the_simulator_finds_the_true_coils_and_undo_restores_the_old_ones() {
+    let config = temp_config("calib-e2e");
+    // A saved position 0.16 m below the configured coils: the true B and D hang lower, so it will not stay
+    // reachable.
+    std::fs::write(
+        &config,
+        "[[positions]]\nname = \"near the ceiling\"\nposition = [1.5, 1.5, 1.84]\nlengths = [2.14, 2.14, 2.14, 2.14]\n",
+    )
+    .unwrap();
+    let server = Server::start_args(&config, &["--sim-time-scale", "25", "--sim-coil-error-m", "0.03"], &[]);
+    let configured: Vec<[f64; 3]> = server.get("/api/robot").json()["robot"]["coils"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(point)
+        .collect();
+    let truth = server.get("/api/sim/truth").json();
+    let true_coils: Vec<[f64; 3]> = truth["coils"].as_array().unwrap().iter().map(point).collect();
+    let worst_before = configured
+        .iter()
+        .zip(&true_coils)
+        .map(|(a, b)| distance(*a, *b))
+        .fold(0.0, f64::max);
+    assert!(worst_before > 0.02, "the true coils differ by a few cm: {worst_before}");
+    // The platform really hangs at home; the configured geometry sees it elsewhere, with a residual.
+    assert!(distance(point(&truth["platform"]), [1.5, 1.5, 1.0]) < 1e-5, "{truth}");
+    let state = server.state();
+    assert!(distance(point(&state["position"]), [1.5, 1.5, 1.0]) > 0.005, "{state}");
+    assert!(f(&state["residual_mm"]) > 0.1, "{state}");
+
+    // The home pose with its known position, then every other proposed pose.
+    let home = server.post(
+        "/api/calibration/record",
+        r#"{"known_position": [1.5, 1.5, 1.0], "sigma_m": 0.001}"#,
+    );
+    assert_eq!(home.status, 200, "{}", home.text());
+    let proposed = server.post("/api/calibration/propose", r#"{"count": 12}"#).json();
+    for pose in proposed["poses"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|p| p["is_home"] == false)
+    {
+        let p = point(&pose["position"]);
+        let moved = server.post("/api/move", &format!(r#"{{"target":[{},{},{}]}}"#, p[0], p[1], p[2]));
+        assert_eq!(moved.status, 200, "{pose}: {}", moved.text());
+        server.wait_until_idle(std::time::Duration::from_secs(60));
+        wait_taut(&server);
+        let recorded = server.post("/api/calibration/record", "");
+        assert_eq!(recorded.status, 200, "{}", recorded.text());
+    }
+    // Priors from the true geometry with sub-millimetre noise.
+    let names = ["A", "B", "C", "D"];
+    let mut tape = Vec::new();
+    for i in 0..4 {
+        for j in i + 1..4 {
+            let d = distance(true_coils[i], true_coils[j]) + noise(tape.len());
+            tape.push(format!(
+                r#"{{"pair":"{}{}","distance_m":{d},"sigma_m":0.001}}"#,
+                names[i], names[j]
+            ));
+        }
+    }
+    let heights: Vec<String> = (0..4)
+        .map(|i| {
+            let h = true_coils[i][2] + noise(10 + i);
+            format!(r#"{{"coil":"{}","height_m":{h},"sigma_m":0.001}}"#, names[i])
+        })
+        .collect();
+    let priors = server.post(
+        "/api/calibration/priors",
+        &format!(r#"{{"tape":[{}],"heights":[{}]}}"#, tape.join(","), heights.join(",")),
+    );
+    assert_eq!(priors.status, 200, "{}", priors.text());
+
+    let fit = server.post("/api/calibration/fit", "");
+    assert_eq!(fit.status, 200, "{}", fit.text());
+    let report = fit.json();
+    assert_eq!(report["poses"].as_array().unwrap().len(), 12, "{report}");
+    assert_eq!(server.get("/api/calibration").json()["report"], report);
+    let applied = server.post("/api/calibration/apply", "");
+    assert_eq!(applied.status, 200, "{}", applied.text());
+    let applied = applied.json();
+    assert_eq!(applied["history"], 1, "{applied}");
+    let unreachable = applied["unreachable"].as_array().unwrap();
+    assert_eq!(unreachable.len(), 1, "{applied}");
+    assert_eq!(unreachable[0]["name"], "near the ceiling");
+    assert!(
+        unreachable[0]["reason"].as_str().unwrap().contains("below coil"),
+        "{applied}"
+    );
+    // Every configured coil is now within its reported 95 % figure (or 5 mm) of the true one.
+    let fitted: Vec<[f64; 3]> = applied["robot"]["robot"]["coils"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(point)
+        .collect();
+    for (i, (fitted, truth)) in fitted.iter().zip(&true_coils).enumerate() {
+        let error = distance(*fitted, *truth);
+        let figure = f(&report["coil_uncertainty"][i]["semi_axes_95_m"][0]).max(0.005);
+        assert!(
+            error <= figure,
+            "coil {}: {error} m off, figure {figure} m: {report}",
+            names[i]
+        );
+    }
+    // The configured geometry now sees the platform where it really is.
+    let state = server.wait_until_idle(std::time::Duration::from_secs(5));
+    let platform = point(&server.get("/api/sim/truth").json()["platform"]);
+    assert!(
+        distance(point(&state["position"]), platform) < 0.005,
+        "{state} vs {platform:?}"
+    );
+    assert!(f(&state["residual_mm"]) < 0.5, "{state}");
+    let file = std::fs::read_to_string(&config).unwrap();
+    assert!(file.contains("[[calibration_history]]"), "{file}");
+    // The fit was used: applying it again is refused.
+    refused(&server.post("/api/calibration/apply", ""), 409, "report");
+
+    // Undo: the configured coils are back, the history empty.
+    let undone = server.post("/api/calibration/undo", "");
+    assert_eq!(undone.status, 200, "{}", undone.text());
+    let undone = undone.json();
+    assert_eq!(undone["history"], 0, "{undone}");
+    assert_eq!(undone["unreachable"].as_array().unwrap().len(), 0, "{undone}");
+    let back: Vec<[f64; 3]> = undone["robot"]["robot"]["coils"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(point)
+        .collect();
+    assert_eq!(back, configured);
+    refused(&server.post("/api/calibration/undo", ""), 409, "calibration_history");
+}

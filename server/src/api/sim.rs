@@ -9,10 +9,10 @@ use crate::drive::DriveError;
 use crate::motion::MotionService;
 use axum::extract::State;
 use axum::http::StatusCode;
-use axum::routing::post;
+use axum::routing::{get, post};
 use axum::{Json, Router};
-use cablebot_app::wire::{SimFault, SimFaultRequest, SimFaulted, SimReset};
-use cablebot_shared::coil_name;
+use cablebot_app::wire::{SimFault, SimFaultRequest, SimFaulted, SimReset, SimTruth};
+use cablebot_shared::{coil_name, RobotDesign};
 use std::sync::Arc;
 use std::time::Duration;
 
@@ -31,10 +31,12 @@ pub fn router(service: MotionService, sim: Option<Arc<SimRobot>>) -> Router {
         Some(sim) => Router::new()
             .route("/api/sim/fault", post(fault))
             .route("/api/sim/reset", post(reset))
+            .route("/api/sim/truth", get(truth))
             .with_state(SimState { service, sim }),
         None => Router::new()
             .route("/api/sim/fault", post(not_simulated))
-            .route("/api/sim/reset", post(not_simulated)),
+            .route("/api/sim/reset", post(not_simulated))
+            .route("/api/sim/truth", get(not_simulated)),
     }
 }
 
@@ -106,11 +108,24 @@ async fn fault(
 /// The simulated robot as at start: every coil attached, no fault, the platform at home, every coil zeroed.
 async fn reset(State(state): State<SimState>) -> Result<Json<SimReset>, ApiError> {
     let _guard = state.service.exclusive("reset the simulator")?;
-    let shafts = SimRobot::home_shafts(&state.service.design());
+    let shafts = SimRobot::home_shafts(&state.sim.truth);
     for (stepper, shaft) in state.sim.steppers.iter().zip(shafts) {
         stepper.reset(shaft);
     }
     tracing::info!("simulator reset");
     state.service.refresh_state()?;
     Ok(Json(SimReset { reset: true }))
+}
+
+/// Where the simulated robot's coils and platform really are (`--sim-coil-error-m` makes them differ from
+/// what the configuration believes).
+async fn truth(State(state): State<SimState>) -> Json<SimTruth> {
+    let platform = state.sim.true_platform();
+    Json(SimTruth {
+        coils: state.sim.truth.coils().iter().map(|c| [c.x, c.y, c.z]).collect(),
+        platform: platform.as_ref().map(|s| [s.position.x, s.position.y, s.position.z]),
+        slack_mm: platform
+            .map(|s| s.spare_m.iter().map(|m| m * 1000.0).collect())
+            .unwrap_or_default(),
+    })
 }

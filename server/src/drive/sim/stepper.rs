@@ -80,6 +80,18 @@ impl SimStepper {
         self.advanced().shaft
     }
 
+    /// Turns the shaft to `shaft` at once, as a winch holding its cable taut (torque mode) does when the cable
+    /// went slack: the count follows, the zero is kept. Only while the motor is attached and at rest; returns
+    /// whether it turned.
+    pub fn take_up(&self, shaft: f64) -> bool {
+        let mut state = self.advanced();
+        if !state.attached || !matches!(state.mode, Mode::Idle) || state.velocity != 0.0 || !shaft.is_finite() {
+            return false;
+        }
+        state.shaft = shaft;
+        true
+    }
+
     /// Unplugs the board: the motor stops dead, every command fails until it is plugged in again.
     pub fn detach(&self) {
         let mut state = self.advanced();
