@@ -106,13 +106,17 @@ impl SimRobot {
     }
 
     /// With a true geometry that differs from the configured one, keeps the cables taut at rest
-    /// ([`SimRobot::take_up_slack`]) every 20 ms for as long as the server runs.
-    pub fn spawn_slack_keeper(robot: Arc<SimRobot>) {
+    /// ([`SimRobot::take_up_slack`]) every 20 ms for as long as the server runs. It holds the motion lock
+    /// for those microseconds, so it never turns a shaft under a running motion's plan.
+    pub fn spawn_slack_keeper(robot: Arc<SimRobot>, service: crate::motion::MotionService) {
         tokio::spawn(async move {
             let mut tick = tokio::time::interval(std::time::Duration::from_millis(20));
             loop {
                 tick.tick().await;
-                robot.take_up_slack();
+                // The monitor publishes the new counts within 20 ms; no file write under the lock.
+                if let Ok(_guard) = service.exclusive("take up cable slack (simulator)") {
+                    robot.take_up_slack();
+                }
             }
         });
     }

@@ -34,11 +34,7 @@ async fn run(args: cli::Args) -> Result<(), Box<dyn std::error::Error>> {
     let (coils, simulation) = match args.backend {
         backend::Backend::Sim => {
             let (coils, simulation) = backend::simulated(&config, &design, args.sim_time_scale, args.sim_coil_error_m)?;
-            let simulation = std::sync::Arc::new(simulation);
-            if simulation.keeps_taut {
-                backend::SimRobot::spawn_slack_keeper(simulation.clone());
-            }
-            (coils, Some(simulation))
+            (coils, Some(std::sync::Arc::new(simulation)))
         }
         backend::Backend::Phidget => {
             let (config, design) = (config.clone(), design.clone());
@@ -49,6 +45,9 @@ async fn run(args: cli::Args) -> Result<(), Box<dyn std::error::Error>> {
         }
     };
     let service = MotionService::start(coils, design, config.motion, store);
+    if let Some(simulation) = simulation.as_ref().filter(|s| s.keeps_taut) {
+        backend::SimRobot::spawn_slack_keeper(simulation.clone(), service.clone());
+    }
     let router = site::router(args.leptos_options(), service, simulation);
     let listener = tokio::net::TcpListener::bind(args.addr)
         .await

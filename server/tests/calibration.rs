@@ -329,6 +329,8 @@ fn self_calibration_on_the_simulator_finds_the_true_coils_and_undo_restores_the_
     let report = fit.json();
     assert_eq!(report["poses"].as_array().unwrap().len(), 12, "{report}");
     assert_eq!(server.get("/api/calibration").json()["report"], report);
+    // Exact simulated counts, priors with under 1 mm of noise: the verdict passes.
+    assert_eq!(report["verdict"]["passed"], true, "{report}");
     let applied = server.post("/api/calibration/apply", "");
     assert_eq!(applied.status, 200, "{}", applied.text());
     let applied = applied.json();
