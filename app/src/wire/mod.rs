@@ -2,6 +2,7 @@
 //! the same shapes; docs/API.md shows them.
 
 mod answers;
+mod calibration;
 mod challenge;
 mod events;
 mod requests;
@@ -11,6 +12,7 @@ mod session;
 mod state;
 
 pub use answers::*;
+pub use calibration::*;
 pub use challenge::{ChallengeMode, ChallengeResult, ChallengeStartRequest, ChallengeState, ChallengeTarget};
 pub use events::MotionEvent;
 pub use requests::*;
@@ -20,3 +22,6 @@ pub use sequence::{
 };
 pub use session::{ClientInfo, ClientNameRequest, HandRequest, Role, SessionInfo, UnlockRequest};
 pub use state::{CoilState, CoilStatus, Progress, RobotState};
+
+/// `POST /api/trilaterate/report` answers with the geometry layer's report as it is.
+pub use cablebot_shared::TrilaterationReport;

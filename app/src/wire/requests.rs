@@ -146,3 +146,16 @@ pub struct JogHoldRequest {
     /// 1 (towards +axis) or -1.
     pub direction: i64,
 }
+
+/// `POST /api/trilaterate/report`: the six tape distances and the four coil heights, with the tape error the
+/// sensitivities are computed for.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TrilaterationReportRequest {
+    pub distances: TetraDistances,
+    /// Heights of A, B, C, D above the floor (m).
+    pub heights: Vec<f64>,
+    /// The tape error (m) the sensitivities are computed for; default ±5 mm.
+    #[serde(default)]
+    pub tape_error_m: Option<f64>,
+}

@@ -7,7 +7,7 @@ pub use cablebot_app::wire::{SavedPosition, Sequence};
 pub use file::{ConfigError, ConfigStore};
 pub use phidget::PhidgetConfig;
 
-use cablebot_shared::{MotionLimits, RobotDesign, SuspendedConfig, SuspendedDesign};
+use cablebot_shared::{MotionLimits, RobotDesign, SuspendedConfig, SuspendedDesign, Vec3, WinchModel};
 use serde::{Deserialize, Serialize};
 
 /// Everything cablebot keeps in its TOML file. Unknown keys are refused, so a typo is reported, not ignored.
@@ -32,6 +32,24 @@ pub struct Config {
     /// The teacher's PIN, stored as typed. Absent: demo mode, everyone may drive.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub teacher_pin: Option<String>,
+    /// The calibrations an applied self-calibration replaced, oldest first (`POST /api/calibration/undo`
+    /// restores the last one).
+    pub calibration_history: Vec<CalibrationHistoryEntry>,
+}
+
+/// Most earlier calibrations the file keeps; older ones are dropped.
+pub const MAX_CALIBRATION_HISTORY: usize = 20;
+
+/// A calibration that was replaced: the coils and winches as they were.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CalibrationHistoryEntry {
+    /// 1 for the first replaced calibration, then one more each time (no dates: the robot has no clock).
+    pub sequence: u64,
+    /// Coil exit points, A first.
+    pub coils: Vec<Vec3>,
+    /// One winch per coil.
+    pub winches: Vec<WinchModel>,
 }
 
 /// Length bounds of the teacher PIN, in characters.
@@ -82,6 +100,13 @@ impl Config {
                     PIN_LENGTH.end()
                 ));
             }
+        }
+        for entry in &self.calibration_history {
+            let mut robot = self.robot.clone();
+            robot.coils = entry.coils.clone();
+            robot.winches = entry.winches.clone();
+            SuspendedDesign::new(robot)
+                .map_err(|error| format!("calibration_history (sequence {}): {error}", entry.sequence))?;
         }
         Ok(design)
     }

@@ -366,20 +366,20 @@ fn step_target(inner: &Inner, step: &SequenceStep, from: Vec3) -> Result<Vec3, S
 
 /// The platform's position from the drives now (not the last published state), or why it is unknown.
 fn position_now(inner: &Inner) -> Result<Vec3, String> {
+    let design = inner.design();
     let mut lengths = Vec::with_capacity(inner.coils.len());
-    for coil in &inner.coils {
+    for (coil, winch) in inner.coils.iter().zip(design.winches()) {
         let status = coil.drive.status();
         if !status.attached || status.error.is_some() {
             let message = status.error.unwrap_or_else(|| "motor not detected".into());
             return Err(format!("coil {}: {message}", coil.name));
         }
-        match coil.length() {
+        match coil.length(winch) {
             Some(length) => lengths.push(length),
             None => return Err(format!("coil {} is not zeroed", coil.name)),
         }
     }
-    let p = inner
-        .design()
+    let p = design
         .forward(&lengths)
         .map_err(|error| format!("the position is unknown: {error}"))?
         .position;
