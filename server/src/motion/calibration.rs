@@ -7,7 +7,7 @@
 //! the configuration's (a turn about the vertical and a horizontal shift: A's x, y and B's direction are
 //! what the configuration says, the fit cannot see them).
 
-use super::service::{invalid, not_ready, MotionService};
+use super::service::{invalid, not_ready, ready_status, MotionService};
 use super::{monitor, MotionError};
 use crate::config::{CalibrationHistoryEntry, MAX_CALIBRATION_HISTORY};
 use cablebot_app::wire::{
@@ -110,17 +110,7 @@ impl MotionService {
         let _guard = self.inner.lock.try_acquire("record a calibration pose")?;
         let mut counts = Vec::with_capacity(self.inner.coils.len());
         for coil in &self.inner.coils {
-            let status = coil.drive.status();
-            if !status.attached || status.error.is_some() {
-                let message = status.error.as_deref().unwrap_or("motor not detected");
-                return Err(not_ready(&coil.name, &format!("is not ready: {message}")));
-            }
-            if !status.zeroed {
-                return Err(not_ready(
-                    &coil.name,
-                    "is not zeroed: zero it at its mark (or restore the last lengths) first",
-                ));
-            }
+            let status = ready_status(coil)?;
             if status.moving {
                 return Err(not_ready(
                     &coil.name,

@@ -409,17 +409,7 @@ impl MotionService {
             return Ok(Vec3::new(x, y, z));
         }
         for coil in &self.inner.coils {
-            let status = coil.drive.status();
-            if !status.attached || status.error.is_some() {
-                let message = status.error.as_deref().unwrap_or("motor not detected");
-                return Err(not_ready(&coil.name, &format!("is not ready: {message}")));
-            }
-            if !status.zeroed {
-                return Err(not_ready(
-                    &coil.name,
-                    "is not zeroed: zero it at its mark (or restore the last lengths) first",
-                ));
-            }
+            ready_status(coil)?;
         }
         Err(not_ready("position", "is unknown: zero every coil first"))
     }
@@ -485,6 +475,22 @@ pub(super) fn invalid(field: &str, reason: impl Into<String>) -> MotionError {
         field: field.into(),
         reason: reason.into(),
     }
+}
+
+/// The coil's drive status if it is attached, fault-free and zeroed; otherwise why not, naming the coil.
+pub(super) fn ready_status(coil: &Coil) -> Result<crate::drive::DriveStatus, MotionError> {
+    let status = coil.drive.status();
+    if !status.attached || status.error.is_some() {
+        let message = status.error.as_deref().unwrap_or("motor not detected");
+        return Err(not_ready(&coil.name, &format!("is not ready: {message}")));
+    }
+    if !status.zeroed {
+        return Err(not_ready(
+            &coil.name,
+            "is not zeroed: zero it at its mark (or restore the last lengths) first",
+        ));
+    }
+    Ok(status)
 }
 
 pub(super) fn not_ready(field: &str, reason: &str) -> MotionError {

@@ -56,14 +56,7 @@ pub fn CoordinatesBlock() -> impl IntoView {
         <Block id="coordinates" title=move || t!(i18n, setup.coordinates_title)>
             <form class="coordinates" on:submit=save novalidate>
                 <table class="coordinate-table">
-                    <thead>
-                        <tr>
-                            <th scope="col">{t!(i18n, status.coil)}</th>
-                            <th scope="col">"x (m)"</th>
-                            <th scope="col">"y (m)"</th>
-                            <th scope="col">"z (m)"</th>
-                        </tr>
-                    </thead>
+                    <super::CoordinateHeader />
                     <tbody>
                         {fields
                             .get_value()

@@ -22,6 +22,22 @@ pub fn SetupPage() -> impl IntoView {
     }
 }
 
+/// The header of a table with one row per coil and its x, y, z in metres.
+#[component]
+fn CoordinateHeader() -> impl IntoView {
+    let i18n = use_i18n();
+    view! {
+        <thead>
+            <tr>
+                <th scope="col">{t!(i18n, status.coil)}</th>
+                <th scope="col">"x (m)"</th>
+                <th scope="col">"y (m)"</th>
+                <th scope="col">"z (m)"</th>
+            </tr>
+        </thead>
+    }
+}
+
 /// Sends new coil coordinates; on success the whole page (previews, picture) uses them at once.
 pub fn save_coils(live: crate::live::Live, coils: Vec<[f64; 3]>, saved_text: String) {
     live.send_then(

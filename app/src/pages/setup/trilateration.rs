@@ -150,14 +150,7 @@ fn SolutionView(solution: Trilateration, with_heights: bool) -> impl IntoView {
     let rms_mm = solution.rms_residual_m * 1000.0;
     view! {
         <table class="coordinate-table" id="tri-coils">
-            <thead>
-                <tr>
-                    <th scope="col">{t!(i18n, status.coil)}</th>
-                    <th scope="col">"x (m)"</th>
-                    <th scope="col">"y (m)"</th>
-                    <th scope="col">"z (m)"</th>
-                </tr>
-            </thead>
+            <super::CoordinateHeader />
             <tbody>
                 {solution
                     .coils
