@@ -1,39 +1,39 @@
-//! The app: language, live robot state, navigation bar, the three routes, the motion bar and the e-stop.
+//! The app: language, live robot state, navigation bar, the page of the address, the motion bar and the e-stop.
 
 use crate::components::{estop::EmergencyStop, nav::Nav, notices::MotionBar};
 use crate::i18n::*;
 use crate::live::{initial_snapshot, Live};
+use crate::page::Page;
 use crate::pages::{calibration::CalibrationPage, control::ControlPage, setup::SetupPage};
+use leptos::either::EitherOf4;
 use leptos::prelude::*;
 use leptos_meta::{provide_meta_context, Stylesheet, Title};
-use leptos_router::components::{Route, Router, Routes};
-use leptos_router::StaticSegment;
 
 #[component]
 pub fn App() -> impl IntoView {
     provide_meta_context();
     Live::provide(initial_snapshot());
+    let page = Page::current();
     // Effects run only in the browser: this flag turns true once hydration has taken over the page,
     // which tells a person (and the browser tests) that the buttons are live.
     let (hydrated, set_hydrated) = signal(false);
     Effect::new(move |_| set_hydrated.set(true));
 
     view! {
-        <I18nContextProvider>
+        <I18nContextProvider ssr_lang_header_getter=crate::language::request_languages()>
             <Stylesheet id="leptos" href="/pkg/cablebot.css" />
             <Title formatter=|page: String| format!("{page} · cablebot") />
-            <Router>
-                <Nav />
-                <MotionBar />
-                <main data-hydrated=move || hydrated.get().to_string()>
-                    <Routes fallback=|| view! { <NotFound /> }>
-                        <Route path=StaticSegment("") view=ControlPage />
-                        <Route path=StaticSegment("setup") view=SetupPage />
-                        <Route path=StaticSegment("calibration") view=CalibrationPage />
-                    </Routes>
-                </main>
-                <EmergencyStop />
-            </Router>
+            <Nav current=page />
+            <MotionBar />
+            <main data-hydrated=move || hydrated.get().to_string()>
+                {match page {
+                    Page::Control => EitherOf4::A(view! { <ControlPage /> }),
+                    Page::Setup => EitherOf4::B(view! { <SetupPage /> }),
+                    Page::Calibration => EitherOf4::C(view! { <CalibrationPage /> }),
+                    Page::NotFound => EitherOf4::D(view! { <NotFound /> }),
+                }}
+            </main>
+            <EmergencyStop />
         </I18nContextProvider>
     }
 }

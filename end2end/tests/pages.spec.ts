@@ -38,20 +38,21 @@ for (const { path, title, heading } of pages) {
   });
 }
 
-test("the navigation bar switches pages without a full reload", async ({ page }) => {
+test("the navigation bar goes to every page, each showing the status at once", async ({ page }) => {
   const errors = watchErrors(page);
   await page.goto("/");
   await waitForHydration(page);
-  // A full reload would wipe this marker; client-side navigation keeps it.
-  await page.evaluate(() => ((window as unknown as { keptAcrossNavigation: number }).keptAcrossNavigation = 42));
   const nav = page.getByRole("navigation", { name: "Pages" });
   for (const { path, title, heading } of [pages[1], pages[2], pages[0]]) {
     await nav.getByRole("link", { name: heading }).click();
     await expect(page).toHaveURL(path);
     await expect(page).toHaveTitle(title);
     await expect(page.getByRole("heading", { level: 1 })).toHaveText(heading);
+    await expect(nav.getByRole("link", { name: heading })).toHaveAttribute("aria-current", "page");
+    // Plain links: the server renders each page with the robot as it is, so the status is there before hydration.
+    await expect(page.locator("#status-position")).toContainText(/x [\d.]+ · y [\d.]+ · z [\d.]+ m/);
+    await waitForHydration(page);
   }
-  expect(await page.evaluate(() => (window as unknown as { keptAcrossNavigation?: number }).keptAcrossNavigation)).toBe(42);
   expect(errors).toEqual([]);
 });
 

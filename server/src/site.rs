@@ -4,11 +4,11 @@ use crate::backend::SimRobot;
 use crate::motion::MotionService;
 use crate::session::access::{self, Access};
 use crate::session::Sessions;
+use axum::routing::get;
 use axum::Router;
+use cablebot_app::shell;
 use cablebot_app::wire::Snapshot;
-use cablebot_app::{shell, App};
 use leptos::prelude::LeptosOptions;
-use leptos_axum::{generate_route_list, LeptosRoutes};
 use std::path::Path;
 use std::sync::Arc;
 use tower_http::compression::CompressionLayer;
@@ -17,21 +17,25 @@ use tower_http::trace::TraceLayer;
 
 /// Every route; `sim` is the simulated robot when the backend is the simulator (fault injection).
 pub fn router(options: LeptosOptions, service: MotionService, sim: Option<Arc<SimRobot>>) -> Router {
-    let routes = generate_route_list(App);
     let pkg = Path::new(options.site_root.as_ref()).join(options.site_pkg_dir.as_ref());
     let pkg_route = options.site_pkg_dir_route_base();
+    // Rendering runs reactive tasks on tokio (leptos_axum's route helpers would do this; the page routes here are
+    // plain axum ones). A second router in the same process (tests) finds it done already, which is fine.
+    let _ = any_spawner::Executor::init_tokio();
+    // Each page is rendered with the robot as it is now, so its first paint shows the status.
     let snapshot_service = service.clone();
+    let page = leptos_axum::render_app_to_stream_with_context(
+        move || leptos::prelude::provide_context(snapshot(&snapshot_service)),
+        {
+            let options = options.clone();
+            move || shell(options.clone())
+        },
+    );
+    // The app picks the page from the address (`cablebot_app::page::Page`); these are the ones it has.
     Router::new()
-        .leptos_routes_with_context(
-            &options,
-            routes,
-            // Each page is rendered with the robot as it is now, so its first paint shows the status.
-            move || leptos::prelude::provide_context(snapshot(&snapshot_service)),
-            {
-                let options = options.clone();
-                move || shell(options.clone())
-            },
-        )
+        .route("/", get(page.clone()))
+        .route("/setup", get(page.clone()))
+        .route("/calibration", get(page))
         .nest_service(pkg_route.trim_end_matches('/'), ServeDir::new(pkg))
         // Other files of the site root (favicon, images); anything else is rendered by the app as "not found".
         .fallback(leptos_axum::file_and_error_handler(shell))

@@ -4,14 +4,20 @@ use leptos::prelude::*;
 
 /// Every page is made of these. The title is a real button, so it works with a thumb, a mouse or a keyboard.
 #[component]
-pub fn Block(
+pub fn Block<T, V, C>(
     /// Names the block in the page (`block-<id>`) and in the browser's memory of folded blocks.
     id: &'static str,
     /// The heading, in the current language.
-    #[prop(into)]
-    title: ViewFn,
-    children: Children,
-) -> impl IntoView {
+    title: T,
+    // Typed, not `Children`: an erased view would compile the whole body once more for the browser.
+    children: TypedChildren<C>,
+) -> impl IntoView
+where
+    T: Fn() -> V + Send + 'static,
+    V: IntoView + 'static,
+    C: IntoView + 'static,
+{
+    let children = children.into_inner();
     let open = RwSignal::new(true);
     let body_id = format!("block-{id}-body");
     // The server renders every block open; the browser then folds those the person folded last time.
@@ -34,7 +40,7 @@ pub fn Block(
                     on:click=toggle
                 >
                     <span class="chevron" aria-hidden="true"></span>
-                    {title.run()}
+                    {title()}
                 </button>
             </h2>
             <div class="block-body" id=body_id hidden=move || !open.get()>

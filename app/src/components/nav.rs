@@ -1,13 +1,14 @@
 //! The navigation bar at the top of every page, with the language switch.
 
 use crate::i18n::*;
+use crate::page::Page;
 use leptos::prelude::*;
-use leptos_router::components::A;
 
 /// Links to the three pages (the current one gets `aria-current="page"`) and the French/English switch.
 #[component]
-pub fn Nav() -> impl IntoView {
+pub fn Nav(current: Page) -> impl IntoView {
     let i18n = use_i18n();
+    let here = move |page: Page| (page == current).then_some("page");
     let other = move || match i18n.get_locale() {
         Locale::en => Locale::fr,
         Locale::fr => Locale::en,
@@ -18,17 +19,25 @@ pub fn Nav() -> impl IntoView {
                 "cablebot"
             </a>
             <nav aria-label=move || t_string!(i18n, nav.label)>
-                <A href="/" exact=true>
+                <a href="/" aria-current=here(Page::Control)>
                     {t!(i18n, nav.control)}
-                </A>
-                <A href="/setup">{t!(i18n, nav.setup)}</A>
-                <A href="/calibration">{t!(i18n, nav.calibration)}</A>
+                </a>
+                <a href="/setup" aria-current=here(Page::Setup)>
+                    {t!(i18n, nav.setup)}
+                </a>
+                <a href="/calibration" aria-current=here(Page::Calibration)>
+                    {t!(i18n, nav.calibration)}
+                </a>
             </nav>
             <button
                 class="language"
                 lang=move || other().as_str()
                 aria-label=move || t_string!(i18n, nav.switch_language)
-                on:click=move |_| i18n.set_locale(other())
+                on:click=move |_| {
+                    let chosen = other();
+                    i18n.set_locale(chosen);
+                    crate::language::remember(chosen);
+                }
             >
                 {move || match other() {
                     Locale::en => "EN",

@@ -9,6 +9,7 @@ use crate::i18n::*;
 use crate::live::use_live;
 use crate::wire::MoveRequest;
 use cablebot_shared::{coil_name, Refusal, RobotDesign, Vec3};
+use leptos::either::EitherOf5;
 use leptos::prelude::*;
 
 /// What the typed target would do.
@@ -191,29 +192,27 @@ fn centimetres_change(metres: f64) -> String {
     }
 }
 
-fn preview_view(i18n: leptos_i18n::I18nContext<Locale>, preview: Preview) -> AnyView {
+fn preview_view(i18n: leptos_i18n::I18nContext<Locale>, preview: Preview) -> impl IntoView {
     match preview {
-        Preview::NotANumber { field } => view! {
+        Preview::NotANumber { field } => EitherOf5::A(view! {
             <p class="preview-status refused">{t!(i18n, goto.not_a_number, field = field)}</p>
-        }
-        .into_any(),
+        }),
         Preview::PositionUnknown => {
-            view! { <p class="preview-status refused">{t!(i18n, goto.position_unknown)}</p> }.into_any()
+            EitherOf5::B(view! { <p class="preview-status refused">{t!(i18n, goto.position_unknown)}</p> })
         }
-        Preview::NoDesign => view! { <p class="preview-status refused">{t!(i18n, goto.no_design)}</p> }.into_any(),
+        Preview::NoDesign => EitherOf5::C(view! { <p class="preview-status refused">{t!(i18n, goto.no_design)}</p> }),
         Preview::Unreachable { target, refusal } => {
             let why = refusal_text(i18n, &refusal);
-            view! {
+            EitherOf5::D(view! {
                 <p class="preview-status refused" data-reachable="false">
                     <strong>{t!(i18n, goto.unreachable)}</strong>
                     " "
                     {format!("({:.3}, {:.3}, {:.3}) m: ", target.x, target.y, target.z)}
                     {why}
                 </p>
-            }
-            .into_any()
+            })
         }
-        Preview::Reachable { target, cables } => view! {
+        Preview::Reachable { target, cables } => EitherOf5::E(view! {
             <p class="preview-status ok" data-reachable="true">
                 <strong>{t!(i18n, goto.reachable)}</strong>
                 " "
@@ -248,7 +247,6 @@ fn preview_view(i18n: leptos_i18n::I18nContext<Locale>, preview: Preview) -> Any
                         .collect_view()}
                 </tbody>
             </table>
-        }
-        .into_any(),
+        }),
     }
 }

@@ -6,6 +6,7 @@ use crate::format::fixed;
 use crate::i18n::*;
 use crate::live::use_live;
 use cablebot_shared::{coil_name, RobotDesign, Vec3, WinchModel};
+use leptos::either::Either;
 use leptos::prelude::*;
 
 /// One cable's numbers at the current pose.
@@ -57,14 +58,14 @@ pub fn MathsBlock() -> impl IntoView {
     view! {
         <Block id="maths" title=move || t!(i18n, maths.title)>
             {move || match maths.get() {
-                None => view! { <p class="empty">{t!(i18n, maths.unknown)}</p> }.into_any(),
+                None => Either::Left(view! { <p class="empty">{t!(i18n, maths.unknown)}</p> }),
                 Some((p, cables, sigma)) => {
                     let weight = statics().weight_n();
                     let pull = cables
                         .iter()
                         .filter_map(|c| c.tension.map(|t| c.direction * t))
                         .fold(Vec3::zeros(), |sum, f| sum + f);
-                    view! {
+                    Either::Right(view! {
                         <h3>{t!(i18n, maths.pythagoras)}</h3>
                         <div class="formulas" id="maths-lengths">
                             {cables.iter().map(|c| length_formula(p, c)).collect_view()}
@@ -119,8 +120,7 @@ pub fn MathsBlock() -> impl IntoView {
                                 .collect::<Vec<_>>()
                                 .join(" · ")}
                         </p>
-                    }
-                        .into_any()
+                    })
                 }
             }}
         </Block>

@@ -5,6 +5,7 @@ use crate::format::{fixed3, parse_number};
 use crate::i18n::*;
 use crate::live::use_live;
 use cablebot_shared::{coil_name, SuspendedDesign, Vec3};
+use leptos::either::Either;
 use leptos::prelude::*;
 
 #[component]
@@ -94,8 +95,8 @@ pub fn CoordinatesBlock() -> impl IntoView {
                 </table>
                 <p class="check-result" id="coordinates-check" aria-live="polite">
                     {move || match checked.get() {
-                        Ok(_) => view! { <span class="ok">{t!(i18n, setup.coordinates_ok)}</span> }.into_any(),
-                        Err(reason) => view! { <span class="refused">{reason}</span> }.into_any(),
+                        Ok(_) => Either::Left(view! { <span class="ok">{t!(i18n, setup.coordinates_ok)}</span> }),
+                        Err(reason) => Either::Right(view! { <span class="refused">{reason}</span> }),
                     }}
                 </p>
                 <button type="submit" class="primary wide" id="coordinates-save" disabled=move || checked.get().is_err()>

@@ -8,6 +8,7 @@ use crate::live::use_live;
 use cablebot_shared::{
     coil_name, trilaterate, trilaterate_with_heights, TetraDistances, Trilateration, TrilaterationOptions,
 };
+use leptos::either::Either;
 use leptos::prelude::*;
 
 const PAIRS: [&str; 6] = ["AB", "AC", "AD", "BC", "BD", "CD"];
@@ -85,10 +86,8 @@ pub fn TrilaterationBlock() -> impl IntoView {
                     result
                         .get()
                         .map(|outcome| match outcome {
-                            Err(reason) => view! { <p class="refused" id="tri-error">{reason}</p> }.into_any(),
-                            Ok((solution, with_heights)) => {
-                                view! { <SolutionView solution with_heights /> }.into_any()
-                            }
+                            Err(reason) => Either::Left(view! { <p class="refused" id="tri-error">{reason}</p> }),
+                            Ok((solution, with_heights)) => Either::Right(view! { <SolutionView solution with_heights /> }),
                         })
                 }}
             </div>
