@@ -47,13 +47,14 @@ async fn answer<A: DeserializeOwned>(
     response: Result<gloo_net::http::Response, gloo_net::Error>,
 ) -> Result<A, Failure> {
     let response = response.map_err(|error| Failure::Network(error.to_string()))?;
+    let text = response
+        .text()
+        .await
+        .map_err(|error| Failure::Network(error.to_string()))?;
     if response.ok() {
-        response
-            .json()
-            .await
-            .map_err(|error| Failure::Network(error.to_string()))
+        crate::json::parse(&text).map_err(Failure::Network)
     } else {
-        match response.json::<ErrorBody>().await {
+        match crate::json::parse::<ErrorBody>(&text) {
             Ok(body) => Err(Failure::Refused(body)),
             Err(_) => Err(Failure::Network(format!("HTTP {}", response.status()))),
         }

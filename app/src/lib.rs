@@ -6,6 +6,7 @@ pub mod app;
 pub mod client;
 pub mod components;
 pub mod format;
+pub mod json;
 pub mod language;
 pub mod live;
 pub mod page;

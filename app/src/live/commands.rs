@@ -27,7 +27,7 @@ impl Live {
 
     /// Posts an order whose answer needs nothing more than clearing the notice.
     pub fn send<B: Serialize + 'static>(self, path: &'static str, body: B) {
-        self.send_then::<B, serde_json::Value>(path, body, |_, _| {});
+        self.send_then::<B, serde::de::IgnoredAny>(path, body, |_, _| {});
     }
 
     /// The emergency stop: sent at once, never waits for anything else.

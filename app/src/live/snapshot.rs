@@ -25,7 +25,7 @@ fn read_from_page() -> Option<Snapshot> {
             .document()?
             .get_element_by_id(SNAPSHOT_ID)?
             .text_content()?;
-        serde_json::from_str(&text).ok()
+        crate::json::parse(&text).ok()
     }
     #[cfg(not(feature = "hydrate"))]
     None

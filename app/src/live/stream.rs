@@ -32,7 +32,7 @@ mod browser {
                 match message {
                     Ok((_, event)) => {
                         let text = event.data().as_string().unwrap_or_default();
-                        if let Ok(state) = serde_json::from_str::<RobotState>(&text) {
+                        if let Ok(state) = crate::json::parse::<RobotState>(&text) {
                             live.connected.set(true);
                             live.state.set(state);
                         }
@@ -44,7 +44,7 @@ mod browser {
         spawn_local(async move {
             while let Some(Ok((_, event))) = motions.next().await {
                 let text = event.data().as_string().unwrap_or_default();
-                match serde_json::from_str::<MotionEvent>(&text) {
+                match crate::json::parse::<MotionEvent>(&text) {
                     Ok(MotionEvent::MotionStopped { reason, .. }) => live.notice.set(Some(Notice::Stopped { reason })),
                     Ok(MotionEvent::MotionStarted { .. }) => live.notice.set(None),
                     _ => {}
