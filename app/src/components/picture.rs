@@ -1,15 +1,25 @@
 //! The live picture: the robot seen from above and from the side, with tripods, cables coloured by their
-//! computed tension, the platform, the target as a ghost and the planned path.
+//! computed tension, the platform, the target as a ghost and the planned path; after a self-calibration
+//! fit, each fitted coil with its 95 % uncertainty ellipsoid (enlarged, the factor written on the picture).
 
 use super::block::Block;
-use crate::format::newtons;
+use super::ellipse::{enlargement, shadow};
+use crate::format::{fixed, newtons};
 use crate::i18n::*;
 use crate::live::use_live;
-use cablebot_shared::{coil_name, RobotDesign, Vec3};
+use cablebot_shared::calibration::ELLIPSOID_95;
+use cablebot_shared::{coil_name, CalibrationReport, RobotDesign, Vec3};
 use leptos::prelude::*;
 
 /// SVG units per metre: centimetres keep stroke widths readable numbers.
 const SCALE: f64 = 100.0;
+
+/// How long (m, at the picture's scale) the largest enlarged semi-axis may be drawn.
+const ELLIPSE_ROOM_M: f64 = 0.3;
+
+/// A page that has a calibration fit provides it, and the picture draws its coils' uncertainty.
+#[derive(Clone, Copy)]
+pub struct UncertaintyOverlay(pub RwSignal<Option<CalibrationReport>>);
 
 #[derive(Clone, Copy, PartialEq)]
 enum Projection {
@@ -20,6 +30,14 @@ enum Projection {
 }
 
 impl Projection {
+    /// The two world coordinates this view shows, across then up.
+    fn axes(self) -> (usize, usize) {
+        match self {
+            Projection::Top => (0, 1),
+            Projection::Side => (0, 2),
+        }
+    }
+
     /// Screen coordinates (SVG y grows downwards).
     fn project(self, p: &Vec3) -> (f64, f64) {
         match self {
@@ -40,6 +58,11 @@ struct Scene {
     max_tension: f64,
     ghost: Option<Vec3>,
     path: Option<(Vec3, Vec3)>,
+    /// Fitted coils with the covariance of each (m²), drawn as 95 % ellipses.
+    fitted: Vec<(Vec3, [[f64; 3]; 3])>,
+    /// How much the ellipses are enlarged, and the words that say so.
+    enlarged: f64,
+    enlarged_label: String,
 }
 
 impl Scene {
@@ -53,6 +76,7 @@ impl Scene {
             .chain(floor)
             .chain(self.platform)
             .chain(self.ghost)
+            .chain(self.fitted.iter().map(|(c, _)| *c))
             .map(|p| projection.project(&p))
             .collect();
         let (mut x0, mut y0, mut x1, mut y1) = (f64::MAX, f64::MAX, f64::MIN, f64::MIN);
@@ -65,7 +89,12 @@ impl Scene {
         if x0 > x1 {
             return (-100.0, -100.0, 200.0, 200.0);
         }
-        let margin = 25.0;
+        // Room for the labels, and for enlarged ellipses at the edges.
+        let margin = if self.fitted.is_empty() {
+            25.0
+        } else {
+            25.0 + ELLIPSE_ROOM_M * SCALE
+        };
         (x0 - margin, y0 - margin, x1 - x0 + 2.0 * margin, y1 - y0 + 2.0 * margin)
     }
 
@@ -86,6 +115,7 @@ impl Scene {
 pub fn PictureBlock() -> impl IntoView {
     let i18n = use_i18n();
     let live = use_live();
+    let overlay = use_context::<UncertaintyOverlay>();
     let scene = Memo::new(move |_| {
         let design = live.design();
         let platform = live.position();
@@ -101,7 +131,26 @@ pub fn PictureBlock() -> impl IntoView {
             (Some(a), Some(b)) => Some((Vec3::new(a[0], a[1], a[2]), Vec3::new(b[0], b[1], b[2]))),
             _ => None,
         });
+        let fitted: Vec<(Vec3, [[f64; 3]; 3])> = overlay
+            .and_then(|o| o.0.get())
+            .map(|report| {
+                report
+                    .coils
+                    .iter()
+                    .copied()
+                    .zip(report.coil_uncertainty.iter().map(|u| u.covariance_m2))
+                    .collect()
+            })
+            .unwrap_or_default();
+        let largest = fitted
+            .iter()
+            .flat_map(|(_, c)| [Projection::Top, Projection::Side].map(|p| shadow(c, p.axes(), ELLIPSOID_95).major))
+            .fold(0.0, f64::max);
+        let enlarged = enlargement(largest, ELLIPSE_ROOM_M);
         Scene {
+            enlarged_label: t_string!(i18n, selfcal.picture_scale, factor = fixed(enlarged, 0)).to_string(),
+            fitted,
+            enlarged,
             coils: design.map(|d| d.coils().to_vec()).unwrap_or_default(),
             platform,
             tensions,
@@ -132,6 +181,15 @@ pub fn PictureBlock() -> impl IntoView {
                 {t!(i18n, picture.legend_slack)}
                 <span class="swatch ghost"></span>
                 {t!(i18n, picture.legend_ghost)}
+                <Show when=move || scene.with(|s| !s.fitted.is_empty())>
+                    <span class="swatch ellipse"></span>
+                    <span id="picture-ellipses-legend">
+                        {t!(i18n, selfcal.picture_legend)}
+                        " ("
+                        {move || scene.with(|s| s.enlarged_label.clone())}
+                        ")"
+                    </span>
+                </Show>
             </p>
         </Block>
     }
@@ -227,12 +285,57 @@ fn draw(scene: &Scene, projection: Projection) -> impl IntoView + use<> {
         let (x, y) = projection.project(&p);
         view! { <circle class="platform" cx=x cy=y r="7" /> }
     });
+    let ellipses = draw_ellipses(scene, projection);
     view! {
         {floor}
         {tripods}
+        {ellipses}
         {cables}
         {path}
         {ghost}
         {platform}
     }
+}
+
+/// Each fitted coil: a small cross where the fit puts it, and the shadow of its 95 % ellipsoid, enlarged;
+/// the enlargement is written in the view's corner.
+fn draw_ellipses(scene: &Scene, projection: Projection) -> Option<impl IntoView + use<>> {
+    if scene.fitted.is_empty() {
+        return None;
+    }
+    let k = ELLIPSOID_95 * scene.enlarged * SCALE;
+    let shapes = scene
+        .fitted
+        .iter()
+        .enumerate()
+        .map(|(i, (centre, covariance))| {
+            let (x, y) = projection.project(centre);
+            let s = shadow(covariance, projection.axes(), k);
+            // Screen y grows downwards: a counter-clockwise world angle is a negative SVG rotation.
+            let degrees = -s.angle_rad.to_degrees();
+            let real_mm = s.major / scene.enlarged / SCALE * 1000.0;
+            view! {
+                <g class="fitted" data-coil=coil_name(i).to_string()>
+                    <ellipse
+                        class="uncertainty"
+                        cx=format!("{x:.2}")
+                        cy=format!("{y:.2}")
+                        rx=format!("{:.2}", s.major.max(0.5))
+                        ry=format!("{:.2}", s.minor.max(0.5))
+                        transform=format!("rotate({degrees:.2} {x:.2} {y:.2})")
+                    >
+                        <title>{format!("{} ±{} mm (95 %)", coil_name(i), fixed(real_mm, 1))}</title>
+                    </ellipse>
+                    <path class="fitted-coil" d=format!("M{:.1} {y:.1} H{:.1} M{x:.1} {:.1} V{:.1}", x - 4.0, x + 4.0, y - 4.0, y + 4.0) />
+                </g>
+            }
+        })
+        .collect_view();
+    let (x0, y0, _, h) = scene.bounds(projection);
+    Some(view! {
+        {shapes}
+        <text class="ellipse-scale" x=x0 + 6.0 y=y0 + h - 6.0>
+            {scene.enlarged_label.clone()}
+        </text>
+    })
 }

@@ -1,7 +1,16 @@
 //! Calibration: run each coil until its mark reaches the tripod, then "Save zero" ties the count to the
-//! mark's length (1.00 m by default).
+//! mark's length (1.00 m by default). Then the guided self-calibration (issue 7): record poses, give the
+//! tape measurements, fit, apply — its four blocks live in `calibration/`.
+
+mod apply;
+mod fit;
+mod poses;
+mod priors;
+mod runner;
+mod state;
 
 use crate::components::block::Block;
+use crate::components::picture::{PictureBlock, UncertaintyOverlay};
 use crate::components::status::{coil_status_text, CoilDot, StatusBlock};
 use crate::format::metres;
 use crate::i18n::*;
@@ -13,12 +22,20 @@ use leptos_meta::Title;
 #[component]
 pub fn CalibrationPage() -> impl IntoView {
     let i18n = use_i18n();
+    let selfcal = state::SelfCal::provide();
+    // The live picture on this page draws each coil's 95 % ellipsoid after a fit.
+    provide_context(UncertaintyOverlay(selfcal.report));
     view! {
         <Title text=move || t_string!(i18n, nav.calibration) />
         <h1>{t!(i18n, nav.calibration)}</h1>
         <div class="blocks">
             <StatusBlock />
             <ZeroBlock />
+            <poses::PosesBlock />
+            <priors::PriorsBlock />
+            <fit::FitBlock />
+            <PictureBlock />
+            <apply::ApplyBlock />
         </div>
     }
 }

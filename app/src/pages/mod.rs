@@ -3,3 +3,4 @@
 pub mod calibration;
 pub mod control;
 pub mod setup;
+pub mod tape;

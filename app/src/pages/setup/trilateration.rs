@@ -1,19 +1,31 @@
 //! Trilateration: measure the six distances between the coils with a tape (and, better, their heights above
-//! the floor), and get their coordinates, with how well the measurements agree.
+//! the floor), and get their coordinates with how far to trust them — the residual of every distance, how far
+//! a tape error moves each coil, whether the distances alone could tell the heights apart, and the mirror
+//! convention. All of it is computed here in the browser by the shared geometry code.
 
+use super::super::tape::{TapeMeasurements, PAIRS};
 use crate::components::block::Block;
-use crate::format::{fixed3, millimetres, parse_number};
+use crate::format::{fixed, fixed3, millimetres, parse_number};
 use crate::i18n::*;
 use crate::live::use_live;
 use cablebot_shared::{
-    coil_name, trilaterate, trilaterate_with_heights, TetraDistances, Trilateration, TrilaterationOptions,
+    coil_name, coplanarity, trilaterate, trilateration_report, Coplanarity, TetraDistances, Trilateration,
+    TrilaterationOptions, TrilaterationReport, DEFAULT_TAPE_ERROR_M,
 };
+use leptos::either::{Either, EitherOf3};
 use leptos::prelude::*;
-
-const PAIRS: [&str; 6] = ["AB", "AC", "AD", "BC", "BD", "CD"];
 
 /// Above this rms residual the tape measurements do not describe one rigid set of coils.
 const RMS_WARNING_MM: f64 = 10.0;
+
+/// What "Solve" found.
+#[derive(Debug, Clone, PartialEq)]
+enum Solved {
+    /// Distances and heights: the least-squares layout with its honesty report.
+    WithHeights(TrilaterationReport),
+    /// Distances only: the plain 3-D solution, and whether those distances can tell the heights apart.
+    DistancesOnly(Trilateration, Option<Coplanarity>),
+}
 
 #[component]
 pub fn TrilaterationBlock() -> impl IntoView {
@@ -21,15 +33,32 @@ pub fn TrilaterationBlock() -> impl IntoView {
     let live = use_live();
     let distances = PAIRS.map(|_| RwSignal::new(String::new()));
     let heights = [0; 4].map(|_| RwSignal::new(String::new()));
-    let result = RwSignal::new(None::<Result<(Trilateration, bool), String>>);
+    let tape_error_mm = RwSignal::new(fixed(DEFAULT_TAPE_ERROR_M * 1000.0, 0));
+    let result = RwSignal::new(None::<Result<Solved, String>>);
+    // What this browser measured last time comes back, so a page reload does not lose the tape work.
+    Effect::new(move |_| {
+        if let Some(typed) = TapeMeasurements::recall() {
+            for (k, signal) in distances.iter().enumerate() {
+                signal.set(typed.distance(k));
+            }
+            for (i, signal) in heights.iter().enumerate() {
+                signal.set(typed.height(i));
+            }
+        }
+    });
 
     let solve = move |event: leptos::ev::SubmitEvent| {
         event.prevent_default();
-        result.set(Some(solve_typed(i18n, &distances, &heights)));
+        TapeMeasurements {
+            distances: distances.iter().map(|s| s.get_untracked()).collect(),
+            heights: heights.iter().map(|s| s.get_untracked()).collect(),
+        }
+        .remember();
+        result.set(Some(solve_typed(i18n, &distances, &heights, tape_error_mm)));
     };
     let save = move |_| {
-        if let Some(Ok((solution, true))) = result.get_untracked() {
-            let coils = solution.coils.iter().map(|c| [c.x, c.y, c.z]).collect();
+        if let Some(Ok(Solved::WithHeights(report))) = result.get_untracked() {
+            let coils = report.solution.coils.iter().map(|c| [c.x, c.y, c.z]).collect();
             super::save_coils(live, coils, t_string!(i18n, setup.coils_saved).to_string());
         }
     };
@@ -76,6 +105,17 @@ pub fn TrilaterationBlock() -> impl IntoView {
                             .collect_view()}
                     </div>
                 </fieldset>
+                <div class="tape-error">
+                    <label for="tri-tape-error">{t!(i18n, trilat_report.tape_error)}</label>
+                    <input
+                        id="tri-tape-error"
+                        type="text"
+                        inputmode="decimal"
+                        autocomplete="off"
+                        prop:value=move || tape_error_mm.get()
+                        on:input=move |event| tape_error_mm.set(event_target_value(&event))
+                    />
+                </div>
                 <button type="submit" class="primary wide" id="tri-solve">
                     {t!(i18n, setup.solve)}
                 </button>
@@ -85,14 +125,12 @@ pub fn TrilaterationBlock() -> impl IntoView {
                     result
                         .get()
                         .map(|outcome| match outcome {
-                            Err(reason) => view! { <p class="refused" id="tri-error">{reason}</p> }.into_any(),
-                            Ok((solution, with_heights)) => {
-                                view! { <SolutionView solution with_heights /> }.into_any()
-                            }
+                            Err(reason) => Either::Left(view! { <p class="refused" id="tri-error">{reason}</p> }),
+                            Ok(solved) => Either::Right(view! { <SolvedView solved /> }),
                         })
                 }}
             </div>
-            <Show when=move || matches!(result.get(), Some(Ok((_, true))))>
+            <Show when=move || matches!(result.get(), Some(Ok(Solved::WithHeights(_))))>
                 <button type="button" class="primary wide" id="tri-save" on:click=save>
                     {t!(i18n, setup.use_coordinates)}
                 </button>
@@ -101,22 +139,25 @@ pub fn TrilaterationBlock() -> impl IntoView {
     }
 }
 
-/// Solves what was typed: heights all given → the robust solution; none → the plain one; some → an error.
+/// Solves what was typed: heights all given → the least-squares solution and its report; none → the plain
+/// one; some → an error naming the first missing height.
 fn solve_typed(
     i18n: leptos_i18n::I18nContext<Locale>,
     distances: &[RwSignal<String>; 6],
     heights: &[RwSignal<String>; 4],
-) -> Result<(Trilateration, bool), String> {
+    tape_error_mm: RwSignal<String>,
+) -> Result<Solved, String> {
     let mut d = [0.0; 6];
     for (i, signal) in distances.iter().enumerate() {
         d[i] = signal
             .with_untracked(|text| parse_number(text))
             .ok_or_else(|| t_string!(i18n, setup.not_a_number, field = PAIRS[i]).to_string())?;
     }
-    let typed: Vec<Option<f64>> = heights
-        .iter()
-        .map(|h| h.with_untracked(|text| parse_number(text)))
-        .collect();
+    let tape_error_m = tape_error_mm
+        .with_untracked(|text| parse_number(text))
+        .filter(|mm| *mm > 0.0 && *mm <= 500.0)
+        .ok_or_else(|| t_string!(i18n, trilat_report.bad_tape_error).to_string())?
+        / 1000.0;
     let blank = heights
         .iter()
         .filter(|h| h.with_untracked(|text| text.trim().is_empty()))
@@ -130,22 +171,47 @@ fn solve_typed(
             bd: d[4],
             cd: d[5],
         };
-        return trilaterate(&distances, &TrilaterationOptions::default())
-            .map(|s| (s, false))
-            .map_err(|error| error.to_string());
+        let solution = trilaterate(&distances, &TrilaterationOptions::default()).map_err(|error| error.to_string())?;
+        return Ok(Solved::DistancesOnly(solution, coplanarity(&d, tape_error_m).ok()));
     }
     let mut h = Vec::new();
-    for (i, value) in typed.into_iter().enumerate() {
+    for (i, signal) in heights.iter().enumerate() {
         let name = format!("{} ({})", coil_name(i), t_string!(i18n, setup.height));
-        h.push(value.ok_or_else(|| t_string!(i18n, setup.not_a_number, field = name).to_string())?);
+        h.push(
+            signal
+                .with_untracked(|text| parse_number(text))
+                .ok_or_else(|| t_string!(i18n, setup.not_a_number, field = name).to_string())?,
+        );
     }
-    trilaterate_with_heights(&d, &h)
-        .map(|s| (s, true))
+    trilateration_report(&d, &h, tape_error_m)
+        .map(Solved::WithHeights)
         .map_err(|error| error.to_string())
 }
 
 #[component]
-fn SolutionView(solution: Trilateration, with_heights: bool) -> impl IntoView {
+fn SolvedView(solved: Solved) -> impl IntoView {
+    let i18n = use_i18n();
+    let (solution, report, flat) = match solved {
+        Solved::WithHeights(report) => (report.solution.clone(), Some(report.clone()), Some(report.coplanarity)),
+        Solved::DistancesOnly(solution, flat) => (solution, None, flat),
+    };
+    let with_heights = report.is_some();
+    view! {
+        <SolutionView solution />
+        {report.map(|report| view! { <SensitivityView report /> })}
+        {flat.map(|flat| view! { <CoplanarityView flat with_heights /> })}
+        <p class="convention" id="tri-convention">
+            <strong>{t!(i18n, trilat_report.convention_title)}</strong>
+            " "
+            {t!(i18n, trilat_report.convention)}
+            {(!with_heights).then(|| view! { " " {t!(i18n, trilat_report.convention_no_heights)} })}
+        </p>
+        {(!with_heights).then(|| view! { <p class="hint">{t!(i18n, setup.heights_needed_to_save)}</p> })}
+    }
+}
+
+#[component]
+fn SolutionView(solution: Trilateration) -> impl IntoView {
     let i18n = use_i18n();
     let rms_mm = solution.rms_residual_m * 1000.0;
     view! {
@@ -169,18 +235,112 @@ fn SolutionView(solution: Trilateration, with_heights: bool) -> impl IntoView {
                     .collect_view()}
             </tbody>
         </table>
-        <p class="residuals" class:warn={rms_mm > RMS_WARNING_MM}>
+        <p class="residuals" id="tri-residuals" class:warn={rms_mm > RMS_WARNING_MM}>
             {t!(i18n, setup.residuals)}
             " "
             {solution
                 .residuals
                 .iter()
-                .map(|r| format!("{} {:+.1} mm", r.pair, r.residual_m * 1000.0))
+                .map(|r| format!("{} {} mm", r.pair, fixed(r.residual_m * 1000.0, 1)))
                 .collect::<Vec<_>>()
                 .join(" · ")}
             " — rms "
             {millimetres(rms_mm)}
         </p>
-        {(!with_heights).then(|| view! { <p class="hint">{t!(i18n, setup.heights_needed_to_save)}</p> })}
+    }
+}
+
+/// How far a tape error moves each coil: one sentence per coil, and the whole table on demand.
+#[component]
+fn SensitivityView(report: TrilaterationReport) -> impl IntoView {
+    let i18n = use_i18n();
+    let error_mm = fixed(report.tape_error_m * 1000.0, 1)
+        .trim_end_matches(".0")
+        .to_string();
+    let sentences = report
+        .sensitivity
+        .iter()
+        .map(|s| {
+            let coil = s.coil.to_string();
+            let text = match &s.worst_pair {
+                Some(pair) => Either::Left(t!(
+                    i18n,
+                    trilat_report.sensitivity,
+                    error = error_mm.clone(),
+                    pair = pair.clone(),
+                    coil = coil.clone(),
+                    moved = fixed(s.worst_displacement_m * 1000.0, 1),
+                    all = fixed(s.all_distances_bound_m * 1000.0, 1)
+                )),
+                None => Either::Right(t!(i18n, trilat_report.frame_coil, coil = coil.clone())),
+            };
+            view! { <li data-coil=coil>{text}</li> }
+        })
+        .collect_view();
+    let rows = report
+        .sensitivity
+        .iter()
+        .map(|s| {
+            view! {
+                <tr>
+                    <th scope="row">{s.coil.to_string()}</th>
+                    {s.per_distance_m.iter().map(|m| view! { <td>{fixed(m * 1000.0, 1)}</td> }).collect_view()}
+                </tr>
+            }
+        })
+        .collect_view();
+    view! {
+        <h3 class="sub">{t!(i18n, trilat_report.sensitivity_title)}</h3>
+        <ul class="sensitivity" id="tri-sensitivity">{sentences}</ul>
+        <details class="sensitivity-table">
+            <summary>{t!(i18n, trilat_report.per_distance, error = error_mm.clone())}</summary>
+            <table>
+                <thead>
+                    <tr>
+                        <th scope="col">{t!(i18n, status.coil)}</th>
+                        {PAIRS.map(|p| view! { <th scope="col">{p}</th> })}
+                    </tr>
+                </thead>
+                <tbody>{rows}</tbody>
+            </table>
+        </details>
+    }
+}
+
+/// Whether the six distances alone could tell the coils' heights apart.
+#[component]
+fn CoplanarityView(flat: Coplanarity, with_heights: bool) -> impl IntoView {
+    let i18n = use_i18n();
+    let coils = flat.coils.clone();
+    let volume = fixed(flat.relative_volume, 3);
+    let noise = fixed(flat.noise_relative_volume, 3);
+    let text = match (flat.distances_cannot_tell_heights, with_heights) {
+        (true, true) => EitherOf3::A(t!(
+            i18n,
+            trilat_report.coplanar_measured,
+            coils = coils,
+            volume = volume,
+            noise = noise
+        )),
+        (true, false) => EitherOf3::B(t!(
+            i18n,
+            trilat_report.coplanar_warning,
+            coils = coils,
+            volume = volume,
+            noise = noise
+        )),
+        (false, _) => EitherOf3::C(t!(
+            i18n,
+            trilat_report.not_coplanar,
+            coils = coils,
+            volume = volume,
+            noise = noise
+        )),
+    };
+    let warn = flat.distances_cannot_tell_heights && !with_heights;
+    view! {
+        <p class="coplanarity" id="tri-coplanarity" class:warn=warn class:flat=flat.distances_cannot_tell_heights>
+            {text}
+        </p>
     }
 }

@@ -1,0 +1,155 @@
+//! What the four self-calibration blocks share on this page: the server's session, the proposed poses, the
+//! last fit (kept after it is applied, for the picture's ellipses), the fit's refusal and the running "go and
+//! record".
+
+use crate::client::{self, Failure};
+use crate::wire::{Applied, CalibrationSession, ErrorBody, RecordedPose};
+use cablebot_shared::{CalibrationReport, ProposedPose, Vec3};
+use leptos::prelude::*;
+
+/// How far (m) a recorded pose may lie from a proposed one and still count as it: the platform ends a move
+/// within millimetres of its target, the proposed poses lie tens of centimetres apart.
+const SAME_POSE_M: f64 = 0.03;
+
+/// What "go and record" is doing.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub enum Run {
+    #[default]
+    Idle,
+    /// Moving to proposed pose `pose` (index in the proposal); `done` of `total` in a "run all".
+    Moving { pose: usize, done: usize, total: usize },
+    /// Waiting for the platform to settle, then recording.
+    Recording { pose: usize, done: usize, total: usize },
+}
+
+impl Run {
+    pub fn busy(&self) -> bool {
+        *self != Run::Idle
+    }
+
+    /// The proposed pose being visited, if any.
+    pub fn pose(&self) -> Option<usize> {
+        match self {
+            Run::Idle => None,
+            Run::Moving { pose, .. } | Run::Recording { pose, .. } => Some(*pose),
+        }
+    }
+}
+
+/// The typed priors (step 2), shared with the fit (step 3), which sends them before fitting.
+#[derive(Clone, Copy)]
+pub struct PriorsForm {
+    /// One text per pair AB, AC, AD, BC, BD, CD (m).
+    pub distances: [RwSignal<String>; 6],
+    /// One text per coil, A first (m above the floor).
+    pub heights: [RwSignal<String>; 4],
+    /// σ of a tape distance and of a height (mm).
+    pub tape_sigma_mm: RwSignal<String>,
+    pub height_sigma_mm: RwSignal<String>,
+}
+
+#[derive(Clone, Copy)]
+pub struct SelfCal {
+    /// The server's session as last read or changed from here.
+    pub session: RwSignal<CalibrationSession>,
+    /// The session has been read from the server.
+    pub loaded: RwSignal<bool>,
+    pub proposed: RwSignal<Vec<ProposedPose>>,
+    /// The last fit: the server's until the data change, and still shown after it is applied.
+    pub report: RwSignal<Option<CalibrationReport>>,
+    /// Why the last fit was refused (what to add).
+    pub refusal: RwSignal<Option<ErrorBody>>,
+    /// The last apply or undo: the saved positions it left unreachable.
+    pub applied: RwSignal<Option<Applied>>,
+    pub run: RwSignal<Run>,
+    /// Set by "Stop the run": the run ends after the current pose.
+    pub cancel: RwSignal<bool>,
+    pub priors: PriorsForm,
+}
+
+impl SelfCal {
+    /// Makes the context for this page and, in the browser, reads the server's session.
+    pub fn provide() -> Self {
+        let text = || RwSignal::new(String::new());
+        let selfcal = Self {
+            session: RwSignal::new(CalibrationSession::default()),
+            loaded: RwSignal::new(false),
+            proposed: RwSignal::new(Vec::new()),
+            report: RwSignal::new(None),
+            refusal: RwSignal::new(None),
+            applied: RwSignal::new(None),
+            run: RwSignal::new(Run::Idle),
+            cancel: RwSignal::new(false),
+            priors: PriorsForm {
+                distances: [0; 6].map(|_| text()),
+                heights: [0; 4].map(|_| text()),
+                tape_sigma_mm: RwSignal::new("1".into()),
+                height_sigma_mm: RwSignal::new("1".into()),
+            },
+        };
+        provide_context(selfcal);
+        Effect::new(move |_| selfcal.reload());
+        selfcal
+    }
+
+    /// Reads the session again from the server.
+    pub fn reload(self) {
+        leptos::task::spawn_local(async move {
+            if let Ok(session) = client::get::<CalibrationSession>("/api/calibration").await {
+                if session.report.is_some() {
+                    self.report.set(session.report.clone());
+                }
+                self.session.set(session);
+                self.loaded.set(true);
+            }
+        });
+    }
+
+    /// A pose was recorded: the server dropped its fit (the data changed).
+    pub fn add_pose(self, pose: RecordedPose) {
+        self.session.update(|s| {
+            s.poses.push(pose);
+            s.report = None;
+        });
+        self.refusal.set(None);
+        self.applied.set(None);
+    }
+
+    /// The recorded pose that stands for proposed pose `k`, if one does.
+    pub fn recorded_for(self, k: usize) -> Option<usize> {
+        let proposed = self.proposed.with(|p| p.get(k).copied())?;
+        self.session.with(|s| {
+            s.poses
+                .iter()
+                .find(|pose| matches_proposed(pose, &proposed))
+                .map(|pose| pose.number)
+        })
+    }
+}
+
+/// Whether a recorded pose is the proposed one: the home by its known position, the others by where the
+/// platform was recorded.
+fn matches_proposed(pose: &RecordedPose, proposed: &ProposedPose) -> bool {
+    let near = |p: [f64; 3], tolerance: f64| (Vec3::new(p[0], p[1], p[2]) - proposed.position).norm() <= tolerance;
+    if proposed.is_home {
+        pose.known_position.is_some_and(|k| near(k, 0.001))
+    } else {
+        pose.known_position.is_none() && pose.position.is_some_and(|p| near(p, SAME_POSE_M))
+    }
+}
+
+pub fn use_selfcal() -> SelfCal {
+    expect_context::<SelfCal>()
+}
+
+/// A refusal worth showing inside a block rather than as the page's notice: the fit's "what to add".
+pub fn refusal_body(failure: &Failure) -> Option<ErrorBody> {
+    match failure {
+        Failure::Refused(body)
+            if body.error == "invalid" && matches!(body.field.as_deref(), Some("poses" | "priors")) =>
+        {
+            Some(body.clone())
+        }
+        _ => None,
+    }
+}
