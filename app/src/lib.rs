@@ -1,4 +1,6 @@
 //! cablebot's web layer: the Leptos app rendered on the server and hydrated in the browser.
+// Leptos views are nested types; the self-calibration blocks nest deeper than rustc's default of 128.
+#![recursion_limit = "256"]
 
 pub mod app;
 pub mod client;

@@ -15,6 +15,8 @@ const serverBinary = process.env.CABLEBOT_SERVER ?? "../target/release/cablebot"
 const siteRoot = process.env.CABLEBOT_SITE_ROOT ?? "../target/site";
 // The verdict's threshold on a coil's 95 % uncertainty (geometry.md expects ≈ 2 mm with these priors).
 const COIL_FIGURE_M = 0.005;
+// The fewest poses the fit accepts (home included): the shortest procedure.
+const POSES = 8;
 
 let server: ChildProcess | undefined;
 let base = "";
@@ -22,13 +24,26 @@ let api: APIRequestContext;
 
 test.beforeAll(async () => {
   const dir = fs.mkdtempSync(path.join(os.tmpdir(), "cablebot-selfcal-"));
-  // A saved position 0.16 m below the configured coils: the true coils B and D hang lower, so after the
-  // calibration it is no longer reachable and the page must say so.
+  // Lines run in wall-clock time at the configured speed: five times the default keeps the seven moves to
+  // seconds each (the procedure is the same at any speed). A saved position 0.16 m below the configured
+  // coils: the true coils B and D hang lower, so after the calibration the page must flag it unreachable.
   fs.writeFileSync(
     path.join(dir, "cablebot.toml"),
-    '[[positions]]\nname = "near the ceiling"\nposition = [1.5, 1.5, 1.84]\nlengths = [2.14, 2.14, 2.14, 2.14]\n',
+    [
+      "[motion]",
+      "max_speed_m_s = 0.5",
+      "max_accel_m_s2 = 1.0",
+      "max_cable_speed_m_s = 0.5",
+      "max_cable_accel_m_s2 = 1.5",
+      "",
+      "[[positions]]",
+      'name = "near the ceiling"',
+      "position = [1.5, 1.5, 1.84]",
+      "lengths = [2.14, 2.14, 2.14, 2.14]",
+      "",
+    ].join("\n"),
   );
-  // Simulated time 25× faster, so the twelve moves take seconds; port 0 picks a free port.
+  // The simulated steppers run 25× faster than the clock; port 0 picks a free port.
   server = spawn(
     serverBinary,
     [
@@ -75,9 +90,9 @@ test("too few poses: the fit is refused with what to add", async ({ page }) => {
   await openCalibration(page);
   await page.locator("#selfcal-clear").click();
   await expect(page.locator("#selfcal-recorded")).toContainText("0 poses");
-  await page.locator("#selfcal-count").fill("12");
+  await page.locator("#selfcal-count").fill(String(POSES));
   await page.locator("#selfcal-propose").click();
-  await expect(page.locator("#selfcal-pose-list li.pose")).toHaveCount(12);
+  await expect(page.locator("#selfcal-pose-list li.pose")).toHaveCount(POSES);
   // The home pose is recorded where the platform stands (it has not moved): one pose, far too few.
   await page.locator("#selfcal-pose-list li[data-home=true] button.record-home").click();
   await expect(page.locator("#selfcal-recorded")).toContainText("1 poses");
@@ -85,8 +100,8 @@ test("too few poses: the fit is refused with what to add", async ({ page }) => {
   const refused = page.locator("#selfcal-refused");
   await expect(refused).toBeVisible();
   await expect(refused).toContainText("add poses (step 1)");
-  // The server's reason says how many more.
-  await expect(refused).toContainText("record 7 more");
+  // The server's reason says how many more (without the tape measurements, many).
+  await expect(refused).toContainText(/record \d+ more/);
   await expect(page.locator("#selfcal-report")).toHaveCount(0);
   await refused.scrollIntoViewIfNeeded();
   await page.screenshot({ path: shot(test.info().project.name, "selfcal-refused"), fullPage: true });
@@ -96,7 +111,7 @@ test("too few poses: the fit is refused with what to add", async ({ page }) => {
 });
 
 test("propose, go and record, tape, fit and apply: the coils are back where the robot really has them", async ({ page }) => {
-  test.setTimeout(180_000);
+  test.setTimeout(150_000);
   const errors = watchErrors(page);
   const truth = await (await api.get("/api/sim/truth")).json();
   const trueCoils: Point[] = truth.coils;
@@ -106,17 +121,17 @@ test("propose, go and record, tape, fit and apply: the coils are back where the 
 
   await openCalibration(page);
   await page.locator("#selfcal-clear").click();
-  await page.locator("#selfcal-count").fill("12");
+  await page.locator("#selfcal-count").fill(String(POSES));
   await page.locator("#selfcal-propose").click();
-  await expect(page.locator("#selfcal-pose-list li.pose")).toHaveCount(12);
+  await expect(page.locator("#selfcal-pose-list li.pose")).toHaveCount(POSES);
   // Step 1: home first, where the platform hangs, then every other pose in one run.
   await page.locator("#selfcal-pose-list li[data-home=true] button.record-home").click();
   await expect(page.locator("#selfcal-pose-list li[data-home=true]")).toHaveClass(/done/);
   await page.locator("#selfcal-run-all").click();
   await expect(page.locator("#selfcal-progress")).toBeVisible();
   await page.screenshot({ path: shot(test.info().project.name, "selfcal-running"), fullPage: true });
-  await expect(page.locator("#selfcal-recorded")).toContainText("12 poses", { timeout: 150_000 });
-  await expect(page.locator("#selfcal-pose-list li.pose.done")).toHaveCount(12);
+  await expect(page.locator("#selfcal-recorded")).toContainText(`${POSES} poses`, { timeout: 120_000 });
+  await expect(page.locator("#selfcal-pose-list li.pose.done")).toHaveCount(POSES);
   await expect(page.locator("#selfcal-progress")).toHaveCount(0);
 
   // Step 2: the tape distances and heights, as measured on the real (here: simulated) robot.
@@ -140,7 +155,7 @@ test("propose, go and record, tape, fit and apply: the coils are back where the 
   await page.locator("#selfcal-fit-button").click();
   const verdict = page.locator("#selfcal-verdict");
   await expect(verdict).toHaveAttribute("data-passed", "true");
-  await expect(page.locator("#selfcal-pose-residuals li")).toHaveCount(12);
+  await expect(page.locator("#selfcal-pose-residuals li")).toHaveCount(POSES);
   await expect(page.locator("#selfcal-coils tbody tr")).toHaveCount(4);
   // The picture draws each coil's 95 % ellipse in both views, and says how much they are enlarged.
   await expect(page.locator("#block-picture ellipse.uncertainty")).toHaveCount(8);

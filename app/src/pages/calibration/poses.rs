@@ -15,6 +15,9 @@ use leptos::prelude::*;
 /// Poses proposed unless the teacher asks for another number: enough, with tape distances, heights and the
 /// home point, for a verdict that passes on a classroom robot.
 const DEFAULT_COUNT: usize = 12;
+/// σ of the home point (mm) unless the teacher says otherwise: a platform set on a marked spot with care.
+/// The cable zeros are known about as well as this (1 mm keeps them within the verdict's 3 mm at 95 %).
+const HOME_SIGMA_MM: f64 = 1.0;
 
 #[component]
 pub fn PosesBlock() -> impl IntoView {
@@ -40,7 +43,10 @@ pub fn PosesBlock() -> impl IntoView {
                 count: n,
                 min_sigma: None,
             },
-            move |_, answer: Proposed| selfcal.proposed.set(answer.poses),
+            move |_, answer: Proposed| {
+                selfcal.visited.set(Vec::new());
+                selfcal.proposed.set(answer.poses);
+            },
         );
     };
     let clear = move |_| {
@@ -54,6 +60,7 @@ pub fn PosesBlock() -> impl IntoView {
                 });
                 selfcal.report.set(None);
                 selfcal.refusal.set(None);
+                selfcal.visited.set(Vec::new());
                 live.notice.set(Some(Notice::Done {
                     what: t_string!(i18n, selfcal.cleared).to_string(),
                 }));
@@ -140,7 +147,22 @@ fn PoseRow(k: usize, pose: cablebot_shared::ProposedPose) -> impl IntoView {
     let p = pose.position;
     let where_ = format!("{}, {}, {}", fixed3(p.x), fixed3(p.y), fixed3(p.z));
     let home = pose.is_home;
-    let record_home = move |_| record_here(live, selfcal, Some(([p.x, p.y, p.z], None)));
+    // How precisely the platform sits on the home point: it sets how well the cable zeros are known.
+    let home_sigma_mm = RwSignal::new(HOME_SIGMA_MM.to_string());
+    let home_error = RwSignal::new(None::<String>);
+    let record_home = move |_| {
+        let Some(sigma) = home_sigma_mm
+            .with_untracked(|t| parse_number(t))
+            .filter(|s| *s > 0.0 && *s <= 1000.0)
+        else {
+            home_error.set(Some(
+                t_string!(i18n, selfcal.bad_sigma, field = t_string!(i18n, selfcal.home_pose)).to_string(),
+            ));
+            return;
+        };
+        home_error.set(None);
+        record_here(live, selfcal, Some(([p.x, p.y, p.z], Some(sigma / 1000.0))));
+    };
     view! {
         <li class="pose" class:done=move || recorded().is_some() class:current=current data-pose=k.to_string() data-home=home.to_string()>
             <div class="what">
@@ -154,6 +176,20 @@ fn PoseRow(k: usize, pose: cablebot_shared::ProposedPose) -> impl IntoView {
                 <span class="where">{where_} " m · σ " {fixed(pose.sigma_min, 2)}</span>
                 {home.then(|| view! { <span class="hint">{t!(i18n, selfcal.home_help)}</span> })}
             </div>
+            {home.then(|| view! {
+                <div class="home-sigma">
+                    <label for="selfcal-home-sigma">{t!(i18n, selfcal.home_sigma)}</label>
+                    <input
+                        id="selfcal-home-sigma"
+                        type="text"
+                        inputmode="decimal"
+                        autocomplete="off"
+                        prop:value=move || home_sigma_mm.get()
+                        on:input=move |event| home_sigma_mm.set(event_target_value(&event))
+                    />
+                </div>
+                {move || home_error.get().map(|e| view! { <p class="refused">{e}</p> })}
+            })}
             {move || match recorded() {
                 Some(number) => EitherOf3::A(view! { <span class="ok recorded">"✓ " {t!(i18n, selfcal.recorded_as, number = number)}</span> }),
                 None if home => EitherOf3::B(view! {

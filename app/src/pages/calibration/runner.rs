@@ -13,8 +13,10 @@ use leptos::prelude::*;
 const SETTLE_MS: u64 = 500;
 /// How often the state is read while waiting for a move to end.
 const POLL_MS: u64 = 150;
-/// How far (m) the platform may end from the pose and still be recorded: further means it was stopped.
-const ARRIVED_M: f64 = 0.03;
+/// How far (m) the computed position may end from the pose and still be recorded. Not tight: with wrong
+/// coil coordinates (the reason to calibrate) the winches take up a slack cable at rest, and near the coils
+/// that moves the computed position by centimetres. A stopped motion is told by the stream's notice.
+const ARRIVED_M: f64 = 0.25;
 
 type I18n = leptos_i18n::I18nContext<Locale>;
 
@@ -104,22 +106,24 @@ async fn visit(
         return Err(Interrupted::Refused);
     }
     let state = wait_until_still().await.ok_or(Interrupted::Refused)?;
+    // The stream's "stopped" event may come just after the state: let the platform settle first.
+    pause(SETTLE_MS).await;
+    if matches!(live.notice.get_untracked(), Some(Notice::Stopped { .. })) {
+        return Err(Interrupted::Stopped);
+    }
     let arrived = state.position.is_some_and(|p| {
         let d: f64 = p.iter().zip(target).map(|(a, b)| (a - b).powi(2)).sum();
         d.sqrt() <= ARRIVED_M
     });
     if !arrived {
-        // The stream's "stopped" notice says why; without one, say where it ended.
-        if live.notice.get_untracked().is_none() {
-            live.notice.set(Some(Notice::Stopped {
-                reason: t_string!(i18n, selfcal.not_arrived, target = crate::format::point(target)).to_string(),
-            }));
-        }
+        live.notice.set(Some(Notice::Stopped {
+            reason: t_string!(i18n, selfcal.not_arrived, target = crate::format::point(target)).to_string(),
+        }));
         return Err(Interrupted::Stopped);
     }
     selfcal.run.set(Run::Recording { pose, done, total });
-    pause(SETTLE_MS).await;
     let recorded = record(live, &RecordRequest::default()).await?;
+    selfcal.visited.update(|v| v.push((pose, recorded.number)));
     selfcal.add_pose(recorded);
     Ok(())
 }

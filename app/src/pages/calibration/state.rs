@@ -7,9 +7,10 @@ use crate::wire::{Applied, CalibrationSession, ErrorBody, RecordedPose};
 use cablebot_shared::{CalibrationReport, ProposedPose, Vec3};
 use leptos::prelude::*;
 
-/// How far (m) a recorded pose may lie from a proposed one and still count as it: the platform ends a move
-/// within millimetres of its target, the proposed poses lie tens of centimetres apart.
-const SAME_POSE_M: f64 = 0.03;
+/// How far (m) a recorded pose may lie from a proposed one and still count as it, when this page did not
+/// record it itself (after a reload): a miscalibrated robot's computed position ends centimetres from the
+/// target, the proposed poses lie tens of centimetres apart.
+const SAME_POSE_M: f64 = 0.1;
 
 /// What "go and record" is doing.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -55,6 +56,8 @@ pub struct SelfCal {
     /// The session has been read from the server.
     pub loaded: RwSignal<bool>,
     pub proposed: RwSignal<Vec<ProposedPose>>,
+    /// Proposed poses recorded from this page: (index in the proposal, recorded pose number).
+    pub visited: RwSignal<Vec<(usize, usize)>>,
     /// The last fit: the server's until the data change, and still shown after it is applied.
     pub report: RwSignal<Option<CalibrationReport>>,
     /// Why the last fit was refused (what to add).
@@ -75,6 +78,7 @@ impl SelfCal {
             session: RwSignal::new(CalibrationSession::default()),
             loaded: RwSignal::new(false),
             proposed: RwSignal::new(Vec::new()),
+            visited: RwSignal::new(Vec::new()),
             report: RwSignal::new(None),
             refusal: RwSignal::new(None),
             applied: RwSignal::new(None),
@@ -118,10 +122,13 @@ impl SelfCal {
     /// The recorded pose that stands for proposed pose `k`, if one does.
     pub fn recorded_for(self, k: usize) -> Option<usize> {
         let proposed = self.proposed.with(|p| p.get(k).copied())?;
+        let visited = self
+            .visited
+            .with(|v| v.iter().find(|(pose, _)| *pose == k).map(|(_, number)| *number));
         self.session.with(|s| {
             s.poses
                 .iter()
-                .find(|pose| matches_proposed(pose, &proposed))
+                .find(|pose| Some(pose.number) == visited || matches_proposed(pose, &proposed))
                 .map(|pose| pose.number)
         })
     }
