@@ -9,6 +9,7 @@ pub mod format;
 pub mod live;
 pub mod pages;
 pub mod shell;
+pub mod text;
 pub mod wire;
 
 // The translations (locales/en.json, locales/fr.json): build.rs generates the `i18n` module.

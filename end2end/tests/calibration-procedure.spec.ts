@@ -107,7 +107,8 @@ test("too few poses: the fit is refused with what to add", async ({ page }) => {
   await page.screenshot({ path: shot(test.info().project.name, "selfcal-refused"), fullPage: true });
   await page.locator("#selfcal-clear").click();
   await expect(page.locator("#selfcal-recorded")).toContainText("0 poses");
-  expect(errors).toEqual([]);
+  // The browser logs the refused request itself; nothing else may go wrong.
+  expect(errors.filter((e) => !e.includes("status of 422"))).toEqual([]);
 });
 
 test("propose, go and record, tape, fit and apply: the coils are back where the robot really has them", async ({ page }) => {

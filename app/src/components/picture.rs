@@ -7,6 +7,7 @@ use super::ellipse::{enlargement, shadow};
 use crate::format::{fixed, newtons};
 use crate::i18n::*;
 use crate::live::use_live;
+use crate::text::text;
 use cablebot_shared::calibration::ELLIPSOID_95;
 use cablebot_shared::{coil_name, CalibrationReport, RobotDesign, Vec3};
 use leptos::prelude::*;
@@ -161,30 +162,30 @@ pub fn PictureBlock() -> impl IntoView {
         }
     });
     view! {
-        <Block id="picture" title=move || t!(i18n, picture.title)>
+        <Block id="picture" title=move || text(i18n, |l| td_string!(l, picture.title))>
             <div class="picture">
                 <figure>
                     <RobotView scene projection=Projection::Top />
-                    <figcaption>{t!(i18n, picture.top)}</figcaption>
+                    <figcaption>{text(i18n, |l| td_string!(l, picture.top))}</figcaption>
                 </figure>
                 <figure>
                     <RobotView scene projection=Projection::Side />
-                    <figcaption>{t!(i18n, picture.side)}</figcaption>
+                    <figcaption>{text(i18n, |l| td_string!(l, picture.side))}</figcaption>
                 </figure>
             </div>
             <p class="legend">
                 <span class="swatch light"></span>
-                {t!(i18n, picture.legend_light)}
+                {text(i18n, |l| td_string!(l, picture.legend_light))}
                 <span class="swatch heavy"></span>
-                {t!(i18n, picture.legend_heavy)}
+                {text(i18n, |l| td_string!(l, picture.legend_heavy))}
                 <span class="swatch slack"></span>
-                {t!(i18n, picture.legend_slack)}
+                {text(i18n, |l| td_string!(l, picture.legend_slack))}
                 <span class="swatch ghost"></span>
-                {t!(i18n, picture.legend_ghost)}
+                {text(i18n, |l| td_string!(l, picture.legend_ghost))}
                 <Show when=move || scene.with(|s| !s.fitted.is_empty())>
                     <span class="swatch ellipse"></span>
                     <span id="picture-ellipses-legend">
-                        {t!(i18n, selfcal.picture_legend)}
+                        {text(i18n, |l| td_string!(l, selfcal.picture_legend))}
                         " ("
                         {move || scene.with(|s| s.enlarged_label.clone())}
                         ")"

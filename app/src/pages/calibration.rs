@@ -22,7 +22,7 @@ use leptos_meta::Title;
 #[component]
 pub fn CalibrationPage() -> impl IntoView {
     let i18n = use_i18n();
-    let selfcal = state::SelfCal::provide();
+    let selfcal = state::SelfCal::provide(use_live());
     // The live picture on this page draws each coil's 95 % ellipsoid after a fit.
     provide_context(UncertaintyOverlay(selfcal.report));
     view! {

@@ -6,6 +6,7 @@ use crate::components::block::Block;
 use crate::format::point;
 use crate::i18n::*;
 use crate::live::{use_live, Notice};
+use crate::text::{text, text_with};
 use crate::wire::Applied;
 use leptos::either::Either;
 use leptos::prelude::*;
@@ -42,13 +43,13 @@ pub fn ApplyBlock() -> impl IntoView {
     let can_apply = move || selfcal.session.with(|s| s.report.is_some()) && !selfcal.run.with(Run::busy);
     let history = move || selfcal.session.with(|s| s.history);
     view! {
-        <Block id="selfcal-apply" title=move || t!(i18n, selfcal.apply_title)>
-            <p class="help">{t!(i18n, selfcal.apply_help)}</p>
+        <Block id="selfcal-apply" title=move || text(i18n, |l| td_string!(l, selfcal.apply_title))>
+            <p class="help">{text(i18n, |l| td_string!(l, selfcal.apply_help))}</p>
             <Show when=move || selfcal.report.with(|r| r.as_ref().is_some_and(|r| !r.verdict.passed)) && can_apply()>
-                <p class="warn-text" id="selfcal-apply-warning">{t!(i18n, selfcal.apply_failed_verdict)}</p>
+                <p class="warn-text" id="selfcal-apply-warning">{text(i18n, |l| td_string!(l, selfcal.apply_failed_verdict))}</p>
             </Show>
             <button type="button" class="primary wide" id="selfcal-apply-button" disabled=move || !can_apply() on:click=apply>
-                {t!(i18n, selfcal.apply)}
+                {text(i18n, |l| td_string!(l, selfcal.apply))}
             </button>
             <button
                 type="button"
@@ -57,9 +58,9 @@ pub fn ApplyBlock() -> impl IntoView {
                 disabled=move || history() == 0 || selfcal.run.with(Run::busy)
                 on:click=undo
             >
-                {t!(i18n, selfcal.undo)}
+                {text(i18n, |l| td_string!(l, selfcal.undo))}
             </button>
-            <p class="hint" id="selfcal-history">{move || t!(i18n, selfcal.history, count = history())}</p>
+            <p class="hint" id="selfcal-history">{text_with(move || t_string!(i18n, selfcal.history, count = history()).to_string())}</p>
             {move || selfcal.applied.get().map(|applied| view! { <Unreachable applied /> })}
         </Block>
     }
@@ -70,7 +71,9 @@ pub fn ApplyBlock() -> impl IntoView {
 fn Unreachable(applied: Applied) -> impl IntoView {
     let i18n = use_i18n();
     if applied.unreachable.is_empty() {
-        return Either::Left(view! { <p class="ok" id="selfcal-reachable">{t!(i18n, selfcal.all_reachable)}</p> });
+        return Either::Left(
+            view! { <p class="ok" id="selfcal-reachable">{text(i18n, |l| td_string!(l, selfcal.all_reachable))}</p> },
+        );
     }
     let rows = applied
         .unreachable
@@ -90,7 +93,7 @@ fn Unreachable(applied: Applied) -> impl IntoView {
         .collect_view();
     Either::Right(view! {
         <div class="unreachable" id="selfcal-unreachable" role="alert">
-            <p><strong>{t!(i18n, selfcal.unreachable)}</strong></p>
+            <p><strong>{text(i18n, |l| td_string!(l, selfcal.unreachable))}</strong></p>
             <ul>{rows}</ul>
         </div>
     })

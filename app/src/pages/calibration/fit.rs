@@ -9,10 +9,10 @@ use crate::components::block::Block;
 use crate::format::{fixed, fixed3};
 use crate::i18n::*;
 use crate::live::{use_live, Notice};
+use crate::text::{text, text_with, ErrorLine, Pick};
 use crate::wire::{ErrorBody, FitRequest};
 use cablebot_shared::calibration::report::INTERVAL_95;
 use cablebot_shared::{coil_name, CalibrationReport, CalibrationVerdict, DrumRadiusFit};
-use leptos::either::{Either, EitherOf3};
 use leptos::prelude::*;
 
 const RADIUS_FITS: [DrumRadiusFit; 3] = [DrumRadiusFit::Fixed, DrumRadiusFit::Shared, DrumRadiusFit::PerWinch];
@@ -53,6 +53,9 @@ pub fn FitBlock() -> impl IntoView {
                     selfcal.refusal.set(None);
                     selfcal.applied.set(None);
                     selfcal.session.update(|s| s.report = Some(report.clone()));
+                    selfcal
+                        .fitted_from
+                        .set(live.robot.with_untracked(|info| info.robot.coils.clone()));
                     selfcal.report.set(Some(report));
                 }
                 Err(failure) => match refusal_body(&failure) {
@@ -65,18 +68,19 @@ pub fn FitBlock() -> impl IntoView {
     };
 
     view! {
-        <Block id="selfcal-fit" title=move || t!(i18n, selfcal.fit_title)>
-            <p class="help">{t!(i18n, selfcal.fit_help)}</p>
+        <Block id="selfcal-fit" title=move || text(i18n, |l| td_string!(l, selfcal.fit_title))>
+            <p class="help">{text(i18n, |l| td_string!(l, selfcal.fit_help))}</p>
             <fieldset class="choices" id="selfcal-radius">
-                <legend>{t!(i18n, selfcal.radius)}</legend>
+                <legend>{text(i18n, |l| td_string!(l, selfcal.radius))}</legend>
                 {RADIUS_FITS
                     .into_iter()
                     .map(|choice| {
-                        let label = move || match choice {
-                            DrumRadiusFit::Fixed => EitherOf3::A(t!(i18n, selfcal.radius_fixed)),
-                            DrumRadiusFit::Shared => EitherOf3::B(t!(i18n, selfcal.radius_shared)),
-                            DrumRadiusFit::PerWinch => EitherOf3::C(t!(i18n, selfcal.radius_per_winch)),
+                        let pick: Pick = match choice {
+                            DrumRadiusFit::Fixed => |l| td_string!(l, selfcal.radius_fixed),
+                            DrumRadiusFit::Shared => |l| td_string!(l, selfcal.radius_shared),
+                            DrumRadiusFit::PerWinch => |l| td_string!(l, selfcal.radius_per_winch),
                         };
+                        let label = text(i18n, pick);
                         let value = serde_json::to_value(choice).ok().and_then(|v| v.as_str().map(String::from)).unwrap_or_default();
                         view! {
                             <label class="check" class:selected=move || radius.get() == choice>
@@ -93,7 +97,7 @@ pub fn FitBlock() -> impl IntoView {
                     })
                     .collect_view()}
             </fieldset>
-            {move || form_error.get().map(|e| view! { <p class="refused">{e}</p> })}
+            <ErrorLine error=form_error />
             <button
                 type="button"
                 class="primary wide"
@@ -101,7 +105,7 @@ pub fn FitBlock() -> impl IntoView {
                 disabled=move || fitting.get() || selfcal.run.with(Run::busy)
                 on:click=fit
             >
-                {t!(i18n, selfcal.fit)}
+                {text(i18n, |l| td_string!(l, selfcal.fit))}
             </button>
             {move || selfcal.refusal.get().map(|body| view! { <RefusalView body /> })}
             {move || {
@@ -121,11 +125,12 @@ pub fn FitBlock() -> impl IntoView {
 #[component]
 fn RefusalView(body: ErrorBody) -> impl IntoView {
     let i18n = use_i18n();
-    let lead = if body.field.as_deref() == Some("priors") {
-        Either::Left(t!(i18n, selfcal.refused_priors))
+    let lead: Pick = if body.field.as_deref() == Some("priors") {
+        |l| td_string!(l, selfcal.refused_priors)
     } else {
-        Either::Right(t!(i18n, selfcal.refused_poses))
+        |l| td_string!(l, selfcal.refused_poses)
     };
+    let lead = text(i18n, lead);
     view! {
         <div class="fit-refused" id="selfcal-refused" role="alert">
             <p><strong>{lead}</strong></p>
@@ -137,8 +142,7 @@ fn RefusalView(body: ErrorBody) -> impl IntoView {
 #[component]
 fn ReportView(report: CalibrationReport, stale: bool) -> impl IntoView {
     let i18n = use_i18n();
-    let live = use_live();
-    let configured = live.robot.with_untracked(|info| info.robot.coils.clone());
+    let configured = use_selfcal().fitted_from.get_untracked();
     let coils = report
         .coils
         .iter()
@@ -178,36 +182,36 @@ fn ReportView(report: CalibrationReport, stale: bool) -> impl IntoView {
             }
         })
         .collect_view();
-    let radius_header =
-        (!report.drum_radii.is_empty()).then(|| view! { <th scope="col">{t!(i18n, selfcal.radius_column)}</th> });
+    let radius_header = (!report.drum_radii.is_empty())
+        .then(|| view! { <th scope="col">{text(i18n, |l| td_string!(l, selfcal.radius_column))}</th> });
     view! {
         <div class="fit-report" id="selfcal-report">
-            {stale.then(|| view! { <p class="hint stale">{t!(i18n, selfcal.stale)}</p> })}
+            {stale.then(|| view! { <p class="hint stale">{text(i18n, |l| td_string!(l, selfcal.stale))}</p> })}
             <VerdictView verdict=report.verdict.clone() />
-            <h3 class="sub">{t!(i18n, selfcal.coils_title)}</h3>
+            <h3 class="sub">{text(i18n, |l| td_string!(l, selfcal.coils_title))}</h3>
             <div class="table-scroll">
                 <table class="fit-coils" id="selfcal-coils">
                     <thead>
                         <tr>
-                            <th scope="col">{t!(i18n, status.coil)}</th>
+                            <th scope="col">{text(i18n, |l| td_string!(l, status.coil))}</th>
                             <th scope="col">"x (m)"</th>
                             <th scope="col">"y (m)"</th>
                             <th scope="col">"z (m)"</th>
-                            <th scope="col">{t!(i18n, selfcal.moved)}</th>
-                            <th scope="col">{t!(i18n, selfcal.u95)}</th>
+                            <th scope="col">{text(i18n, |l| td_string!(l, selfcal.moved))}</th>
+                            <th scope="col">{text(i18n, |l| td_string!(l, selfcal.u95))}</th>
                         </tr>
                     </thead>
                     <tbody>{coils}</tbody>
                 </table>
             </div>
-            <p class="hint">{t!(i18n, selfcal.coils_hint)}</p>
-            <h3 class="sub">{t!(i18n, selfcal.offsets_title)}</h3>
+            <p class="hint">{text(i18n, |l| td_string!(l, selfcal.coils_hint))}</p>
+            <h3 class="sub">{text(i18n, |l| td_string!(l, selfcal.offsets_title))}</h3>
             <table class="fit-offsets">
                 <thead>
                     <tr>
-                        <th scope="col">{t!(i18n, status.coil)}</th>
-                        <th scope="col">{t!(i18n, selfcal.offset)}</th>
-                        <th scope="col">{t!(i18n, selfcal.offset_95)}</th>
+                        <th scope="col">{text(i18n, |l| td_string!(l, status.coil))}</th>
+                        <th scope="col">{text(i18n, |l| td_string!(l, selfcal.offset))}</th>
+                        <th scope="col">{text(i18n, |l| td_string!(l, selfcal.offset_95))}</th>
                         {radius_header}
                     </tr>
                 </thead>
@@ -215,13 +219,12 @@ fn ReportView(report: CalibrationReport, stale: bool) -> impl IntoView {
             </table>
             <PoseResiduals report=report.clone() />
             <p class="hint">
-                {t!(
-                    i18n,
-                    selfcal.fit_figures,
-                    chi2 = fixed(report.chi2_per_dof, 2),
-                    iterations = report.iterations,
-                    rms = fixed(report.rms_mm, 2)
-                )}
+                {
+                    let (chi2, iterations, rms) = (fixed(report.chi2_per_dof, 2), report.iterations, fixed(report.rms_mm, 2));
+                    text_with(move || {
+                        t_string!(i18n, selfcal.fit_figures, chi2 = chi2.clone(), iterations = iterations, rms = rms.clone()).to_string()
+                    })
+                }
             </p>
         </div>
     }
@@ -233,19 +236,22 @@ fn VerdictView(verdict: CalibrationVerdict) -> impl IntoView {
     let i18n = use_i18n();
     let v = &verdict;
     let rows = view! {
-        {verdict_row(t!(i18n, selfcal.verdict_coil), v.worst_coil_95_mm, v.coil_95_threshold_mm)}
-        {verdict_row(t!(i18n, selfcal.verdict_offset), v.worst_offset_95_mm, v.offset_95_threshold_mm)}
-        {verdict_row(t!(i18n, selfcal.verdict_rms), v.rms_mm, v.rms_threshold_mm)}
-        {verdict_row(t!(i18n, selfcal.verdict_worst), v.worst_residual_mm, v.residual_threshold_mm)}
+        {verdict_row(text(i18n, |l| td_string!(l, selfcal.verdict_coil)), v.worst_coil_95_mm, v.coil_95_threshold_mm)}
+        {verdict_row(text(i18n, |l| td_string!(l, selfcal.verdict_offset)), v.worst_offset_95_mm, v.offset_95_threshold_mm)}
+        {verdict_row(text(i18n, |l| td_string!(l, selfcal.verdict_rms)), v.rms_mm, v.rms_threshold_mm)}
+        {verdict_row(text(i18n, |l| td_string!(l, selfcal.verdict_worst)), v.worst_residual_mm, v.residual_threshold_mm)}
     };
     view! {
         <div class="verdict" class:passed=verdict.passed id="selfcal-verdict" data-passed=verdict.passed.to_string()>
             <p class="verdict-line">
-                {if verdict.passed {
-                    Either::Left(t!(i18n, selfcal.passed))
-                } else {
-                    Either::Right(t!(i18n, selfcal.failed))
-                }}
+                {
+                    let line: Pick = if verdict.passed {
+                        |l| td_string!(l, selfcal.passed)
+                    } else {
+                        |l| td_string!(l, selfcal.failed)
+                    };
+                    text(i18n, line)
+                }
             </p>
             <table>
                 <tbody>{rows}</tbody>
@@ -289,8 +295,11 @@ fn PoseResiduals(report: CalibrationReport) -> impl IntoView {
         })
         .collect_view();
     view! {
-        <h3 class="sub">{t!(i18n, selfcal.residuals_title)}</h3>
-        <p class="hint">{t!(i18n, selfcal.residuals_help, threshold = fixed(threshold, 1))}</p>
+        <h3 class="sub">{text(i18n, |l| td_string!(l, selfcal.residuals_title))}</h3>
+        <p class="hint">{
+            let threshold = fixed(threshold, 1);
+            text_with(move || t_string!(i18n, selfcal.residuals_help, threshold = threshold.clone()).to_string())
+        }</p>
         <ol class="pose-residuals" id="selfcal-pose-residuals">{rows}</ol>
     }
 }

@@ -7,6 +7,7 @@ use crate::components::block::Block;
 use crate::format::{fixed, fixed3, parse_number, point};
 use crate::i18n::*;
 use crate::live::{use_live, Notice};
+use crate::text::{text, text_with, ErrorLine};
 use crate::wire::{CalibrationSession, Cleared, ProposeRequest, Proposed};
 use cablebot_shared::calibration::MIN_POSES;
 use leptos::either::{Either, EitherOf3};
@@ -78,11 +79,11 @@ pub fn PosesBlock() -> impl IntoView {
     let recorded = move || selfcal.session.with(|s| s.poses.len());
 
     view! {
-        <Block id="selfcal-poses" title=move || t!(i18n, selfcal.poses_title)>
-            <p class="help">{t!(i18n, selfcal.intro)}</p>
-            <p class="help">{t!(i18n, selfcal.poses_help)}</p>
+        <Block id="selfcal-poses" title=move || text(i18n, |l| td_string!(l, selfcal.poses_title))>
+            <p class="help">{text(i18n, |l| td_string!(l, selfcal.intro))}</p>
+            <p class="help">{text(i18n, |l| td_string!(l, selfcal.poses_help))}</p>
             <form class="propose" on:submit=propose novalidate>
-                <label for="selfcal-count">{t!(i18n, selfcal.count)}</label>
+                <label for="selfcal-count">{text(i18n, |l| td_string!(l, selfcal.count))}</label>
                 <input
                     id="selfcal-count"
                     type="text"
@@ -92,10 +93,10 @@ pub fn PosesBlock() -> impl IntoView {
                     on:input=move |event| count.set(event_target_value(&event))
                 />
                 <button type="submit" class="primary" id="selfcal-propose" disabled=busy>
-                    {t!(i18n, selfcal.propose)}
+                    {text(i18n, |l| td_string!(l, selfcal.propose))}
                 </button>
             </form>
-            {move || count_error.get().map(|e| view! { <p class="refused">{e}</p> })}
+            <ErrorLine error=count_error />
             <ol class="pose-list" id="selfcal-pose-list">
                 {move || {
                     selfcal
@@ -117,19 +118,19 @@ pub fn PosesBlock() -> impl IntoView {
                             disabled=move || left() == 0
                             on:click=move |_| run_all(i18n, live, selfcal)
                         >
-                            {move || t!(i18n, selfcal.run_all, left = left())}
+                            {text_with(move || t_string!(i18n, selfcal.run_all, left = left()).to_string())}
                         </button>
                     }),
                     running => Either::Right(view! { <RunProgress running /> }),
                 }}
             </Show>
             <p class="recorded-count" id="selfcal-recorded" class:enough={move || recorded() >= MIN_POSES}>
-                {move || t!(i18n, selfcal.recorded, count = recorded(), least = MIN_POSES)}
+                {text_with(move || t_string!(i18n, selfcal.recorded, count = recorded(), least = MIN_POSES).to_string())}
             </p>
             <RecordedList />
             <OwnPose />
             <button type="button" class="wide" id="selfcal-clear" on:click=clear disabled=busy>
-                {t!(i18n, selfcal.clear)}
+                {text(i18n, |l| td_string!(l, selfcal.clear))}
             </button>
         </Block>
     }
@@ -167,18 +168,22 @@ fn PoseRow(k: usize, pose: cablebot_shared::ProposedPose) -> impl IntoView {
         <li class="pose" class:done=move || recorded().is_some() class:current=current data-pose=k.to_string() data-home=home.to_string()>
             <div class="what">
                 <strong>
-                    {if home {
-                        Either::Left(t!(i18n, selfcal.home_pose))
-                    } else {
-                        Either::Right(t!(i18n, selfcal.pose, number = k + 1))
-                    }}
+                    {text_with(move || {
+                        if home {
+                            t_string!(i18n, selfcal.home_pose).to_string()
+                        } else {
+                            t_string!(i18n, selfcal.pose, number = k + 1).to_string()
+                        }
+                    })}
                 </strong>
-                <span class="where">{where_} " m · σ " {fixed(pose.sigma_min, 2)}</span>
-                {home.then(|| view! { <span class="hint">{t!(i18n, selfcal.home_help)}</span> })}
+                <span class="where">
+                    {where_} " m · " {text(i18n, |l| td_string!(l, selfcal.conditioning))} " " {fixed(pose.sigma_min, 2)}
+                </span>
+                {home.then(|| view! { <span class="hint">{text(i18n, |l| td_string!(l, selfcal.home_help))}</span> })}
             </div>
             {home.then(|| view! {
-                <div class="home-sigma">
-                    <label for="selfcal-home-sigma">{t!(i18n, selfcal.home_sigma)}</label>
+                <div class="home-sigma" class:recorded={move || recorded().is_some()}>
+                    <label for="selfcal-home-sigma">{text(i18n, |l| td_string!(l, selfcal.home_sigma))}</label>
                     <input
                         id="selfcal-home-sigma"
                         type="text"
@@ -188,18 +193,20 @@ fn PoseRow(k: usize, pose: cablebot_shared::ProposedPose) -> impl IntoView {
                         on:input=move |event| home_sigma_mm.set(event_target_value(&event))
                     />
                 </div>
-                {move || home_error.get().map(|e| view! { <p class="refused">{e}</p> })}
+                <ErrorLine error=home_error />
             })}
             {move || match recorded() {
-                Some(number) => EitherOf3::A(view! { <span class="ok recorded">"✓ " {t!(i18n, selfcal.recorded_as, number = number)}</span> }),
+                Some(number) => EitherOf3::A(view! { <span class="ok recorded">"✓ " {text_with(move || t_string!(i18n, selfcal.recorded_as, number = number).to_string())}</span> }),
                 None if home => EitherOf3::B(view! {
                     <button type="button" class="record-home" disabled=busy on:click=record_home>
-                        {t!(i18n, selfcal.record_home)}
+                        {text(i18n, |l| td_string!(l, selfcal.record_home))}
                     </button>
                 }),
                 None => EitherOf3::C(view! {
                     <button type="button" class="go-record" disabled=busy on:click=move |_| go_and_record(i18n, live, selfcal, k)>
-                        {move || if current() { Either::Left(t!(i18n, selfcal.going)) } else { Either::Right(t!(i18n, selfcal.go_record)) }}
+                        {text_with(move || {
+                            if current() { t_string!(i18n, selfcal.going) } else { t_string!(i18n, selfcal.go_record) }.to_string()
+                        })}
                     </button>
                 }),
             }}
@@ -221,13 +228,14 @@ fn RunProgress(running: Run) -> impl IntoView {
     view! {
         <div class="run-progress" id="selfcal-progress" role="status">
             <p>
-                {if recording {
-                    Either::Left(t!(i18n, selfcal.recording, number = pose + 1))
-                } else {
-                    Either::Right(t!(i18n, selfcal.moving_to, number = pose + 1))
-                }}
-                " · "
-                {t!(i18n, selfcal.progress, done = done, total = total)}
+                {text_with(move || {
+                    let what = if recording {
+                        t_string!(i18n, selfcal.recording, number = pose + 1).to_string()
+                    } else {
+                        t_string!(i18n, selfcal.moving_to, number = pose + 1).to_string()
+                    };
+                    format!("{what} · {}", t_string!(i18n, selfcal.progress, done = done, total = total))
+                })}
             </p>
             <progress max="100" value=format!("{percent:.0}")></progress>
             <button
@@ -237,7 +245,7 @@ fn RunProgress(running: Run) -> impl IntoView {
                 disabled=move || selfcal.cancel.get()
                 on:click=move |_| selfcal.cancel.set(true)
             >
-                {t!(i18n, selfcal.stop_after)}
+                {text(i18n, |l| td_string!(l, selfcal.stop_after))}
             </button>
         </div>
     }
@@ -251,7 +259,7 @@ fn RecordedList() -> impl IntoView {
     view! {
         <Show when=move || selfcal.session.with(|s| !s.poses.is_empty())>
             <details class="recorded-list">
-                <summary>{t!(i18n, selfcal.recorded_list)}</summary>
+                <summary>{text(i18n, |l| td_string!(l, selfcal.recorded_list))}</summary>
                 <ul>
                     {move || {
                         selfcal
@@ -267,7 +275,7 @@ fn RecordedList() -> impl IntoView {
                                         <strong>{format!("#{}", pose.number)}</strong>
                                         " "
                                         {at}
-                                        {known.map(|k| view! { " · " {t!(i18n, selfcal.known_at, position = k)} })}
+                                        {known.map(|k| view! { " · " {text_with(move || t_string!(i18n, selfcal.known_at, position = k.clone()).to_string())} })}
                                     </li>
                                 }
                             })
@@ -317,8 +325,8 @@ fn OwnPose() -> impl IntoView {
     };
     view! {
         <details class="own-pose">
-            <summary>{t!(i18n, selfcal.own_title)}</summary>
-            <p class="help">{t!(i18n, selfcal.own_help)}</p>
+            <summary>{text(i18n, |l| td_string!(l, selfcal.own_title))}</summary>
+            <p class="help">{text(i18n, |l| td_string!(l, selfcal.own_help))}</p>
             <form on:submit=record novalidate>
                 <div class="pairs">
                     {["x", "y", "z"]
@@ -349,9 +357,9 @@ fn OwnPose() -> impl IntoView {
                         on:input=move |event| sigma_mm.set(event_target_value(&event))
                     />
                 </div>
-                {move || error.get().map(|e| view! { <p class="refused">{e}</p> })}
+                <ErrorLine error=error />
                 <button type="submit" class="wide" id="selfcal-record-here" disabled=move || selfcal.run.with(Run::busy)>
-                    {t!(i18n, selfcal.record_here)}
+                    {text(i18n, |l| td_string!(l, selfcal.record_here))}
                 </button>
             </form>
         </details>

@@ -9,6 +9,7 @@ use crate::components::block::Block;
 use crate::format::{fixed, parse_number};
 use crate::i18n::*;
 use crate::live::{use_live, Live, Notice};
+use crate::text::{text, ErrorLine};
 use crate::wire::{HeightPriorEntry, Priors, PriorsRequest, TapePrior};
 use cablebot_shared::coil_name;
 use leptos::prelude::*;
@@ -73,14 +74,14 @@ pub fn PriorsBlock() -> impl IntoView {
         }
     };
     view! {
-        <Block id="selfcal-priors" title=move || t!(i18n, selfcal.priors_title)>
-            <p class="help">{t!(i18n, selfcal.priors_help)}</p>
+        <Block id="selfcal-priors" title=move || text(i18n, |l| td_string!(l, selfcal.priors_title))>
+            <p class="help">{text(i18n, |l| td_string!(l, selfcal.priors_help))}</p>
             <Show when=move || from_setup.get()>
-                <p class="hint" id="selfcal-priors-from-setup">{t!(i18n, selfcal.priors_from_setup)}</p>
+                <p class="hint" id="selfcal-priors-from-setup">{text(i18n, |l| td_string!(l, selfcal.priors_from_setup))}</p>
             </Show>
             <form class="priors" on:submit=save novalidate>
                 <fieldset>
-                    <legend>{t!(i18n, setup.distances)}</legend>
+                    <legend>{text(i18n, |l| td_string!(l, setup.distances))}</legend>
                     <div class="pairs">
                         {PAIRS
                             .into_iter()
@@ -91,7 +92,7 @@ pub fn PriorsBlock() -> impl IntoView {
                     </div>
                 </fieldset>
                 <fieldset>
-                    <legend>{t!(i18n, selfcal.heights)}</legend>
+                    <legend>{text(i18n, |l| td_string!(l, selfcal.heights))}</legend>
                     <div class="pairs">
                         {form
                             .heights
@@ -105,9 +106,9 @@ pub fn PriorsBlock() -> impl IntoView {
                         {field("prior-height-sigma".into(), "σ (mm)".into(), form.height_sigma_mm)}
                     </div>
                 </fieldset>
-                {move || error.get().map(|e| view! { <p class="refused" id="selfcal-priors-error">{e}</p> })}
+                <ErrorLine error />
                 <button type="submit" class="primary wide" id="selfcal-save-priors">
-                    {t!(i18n, selfcal.save_priors)}
+                    {text(i18n, |l| td_string!(l, selfcal.save_priors))}
                 </button>
             </form>
         </Block>

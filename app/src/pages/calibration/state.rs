@@ -3,6 +3,7 @@
 //! record".
 
 use crate::client::{self, Failure};
+use crate::live::Live;
 use crate::wire::{Applied, CalibrationSession, ErrorBody, RecordedPose};
 use cablebot_shared::{CalibrationReport, ProposedPose, Vec3};
 use leptos::prelude::*;
@@ -60,6 +61,8 @@ pub struct SelfCal {
     pub visited: RwSignal<Vec<(usize, usize)>>,
     /// The last fit: the server's until the data change, and still shown after it is applied.
     pub report: RwSignal<Option<CalibrationReport>>,
+    /// The coils in use when that fit was made: what its "change" is measured from, also after apply.
+    pub fitted_from: RwSignal<Vec<Vec3>>,
     /// Why the last fit was refused (what to add).
     pub refusal: RwSignal<Option<ErrorBody>>,
     /// The last apply or undo: the saved positions it left unreachable.
@@ -72,7 +75,7 @@ pub struct SelfCal {
 
 impl SelfCal {
     /// Makes the context for this page and, in the browser, reads the server's session.
-    pub fn provide() -> Self {
+    pub fn provide(live: Live) -> Self {
         let text = || RwSignal::new(String::new());
         let selfcal = Self {
             session: RwSignal::new(CalibrationSession::default()),
@@ -80,6 +83,7 @@ impl SelfCal {
             proposed: RwSignal::new(Vec::new()),
             visited: RwSignal::new(Vec::new()),
             report: RwSignal::new(None),
+            fitted_from: RwSignal::new(Vec::new()),
             refusal: RwSignal::new(None),
             applied: RwSignal::new(None),
             run: RwSignal::new(Run::Idle),
@@ -92,15 +96,18 @@ impl SelfCal {
             },
         };
         provide_context(selfcal);
-        Effect::new(move |_| selfcal.reload());
+        Effect::new(move |_| selfcal.reload(live));
         selfcal
     }
 
     /// Reads the session again from the server.
-    pub fn reload(self) {
+    pub fn reload(self, live: Live) {
         leptos::task::spawn_local(async move {
             if let Ok(session) = client::get::<CalibrationSession>("/api/calibration").await {
                 if session.report.is_some() {
+                    // The server keeps a fit only until the calibration it was made for changes.
+                    self.fitted_from
+                        .set(live.robot.with_untracked(|info| info.robot.coils.clone()));
                     self.report.set(session.report.clone());
                 }
                 self.session.set(session);

@@ -8,11 +8,12 @@ use crate::components::block::Block;
 use crate::format::{fixed, fixed3, millimetres, parse_number};
 use crate::i18n::*;
 use crate::live::use_live;
+use crate::text::{text, text_with};
 use cablebot_shared::{
     coil_name, coplanarity, trilaterate, trilateration_report, Coplanarity, TetraDistances, Trilateration,
     TrilaterationOptions, TrilaterationReport, DEFAULT_TAPE_ERROR_M,
 };
-use leptos::either::{Either, EitherOf3};
+use leptos::either::Either;
 use leptos::prelude::*;
 
 /// Above this rms residual the tape measurements do not describe one rigid set of coils.
@@ -78,11 +79,11 @@ pub fn TrilaterationBlock() -> impl IntoView {
     };
 
     view! {
-        <Block id="trilateration" title=move || t!(i18n, setup.trilateration_title)>
-            <p class="help">{t!(i18n, setup.trilateration_help)}</p>
+        <Block id="trilateration" title=move || text(i18n, |l| td_string!(l, setup.trilateration_title))>
+            <p class="help">{text(i18n, |l| td_string!(l, setup.trilateration_help))}</p>
             <form class="trilateration" on:submit=solve novalidate>
                 <fieldset>
-                    <legend>{t!(i18n, setup.distances)}</legend>
+                    <legend>{text(i18n, |l| td_string!(l, setup.distances))}</legend>
                     <div class="pairs">
                         {PAIRS
                             .into_iter()
@@ -92,8 +93,8 @@ pub fn TrilaterationBlock() -> impl IntoView {
                     </div>
                 </fieldset>
                 <fieldset>
-                    <legend>{t!(i18n, setup.heights)}</legend>
-                    <p class="help">{t!(i18n, setup.heights_why)}</p>
+                    <legend>{text(i18n, |l| td_string!(l, setup.heights))}</legend>
+                    <p class="help">{text(i18n, |l| td_string!(l, setup.heights_why))}</p>
                     <div class="pairs">
                         {heights
                             .into_iter()
@@ -106,7 +107,7 @@ pub fn TrilaterationBlock() -> impl IntoView {
                     </div>
                 </fieldset>
                 <div class="tape-error">
-                    <label for="tri-tape-error">{t!(i18n, trilat_report.tape_error)}</label>
+                    <label for="tri-tape-error">{text(i18n, |l| td_string!(l, trilat_report.tape_error))}</label>
                     <input
                         id="tri-tape-error"
                         type="text"
@@ -117,7 +118,7 @@ pub fn TrilaterationBlock() -> impl IntoView {
                     />
                 </div>
                 <button type="submit" class="primary wide" id="tri-solve">
-                    {t!(i18n, setup.solve)}
+                    {text(i18n, |l| td_string!(l, setup.solve))}
                 </button>
             </form>
             <div class="tri-result" id="tri-result" aria-live="polite">
@@ -132,7 +133,7 @@ pub fn TrilaterationBlock() -> impl IntoView {
             </div>
             <Show when=move || matches!(result.get(), Some(Ok(Solved::WithHeights(_))))>
                 <button type="button" class="primary wide" id="tri-save" on:click=save>
-                    {t!(i18n, setup.use_coordinates)}
+                    {text(i18n, |l| td_string!(l, setup.use_coordinates))}
                 </button>
             </Show>
         </Block>
@@ -201,12 +202,12 @@ fn SolvedView(solved: Solved) -> impl IntoView {
         {report.map(|report| view! { <SensitivityView report /> })}
         {flat.map(|flat| view! { <CoplanarityView flat with_heights /> })}
         <p class="convention" id="tri-convention">
-            <strong>{t!(i18n, trilat_report.convention_title)}</strong>
+            <strong>{text(i18n, |l| td_string!(l, trilat_report.convention_title))}</strong>
             " "
-            {t!(i18n, trilat_report.convention)}
-            {(!with_heights).then(|| view! { " " {t!(i18n, trilat_report.convention_no_heights)} })}
+            {text(i18n, |l| td_string!(l, trilat_report.convention))}
+            {(!with_heights).then(|| view! { " " {text(i18n, |l| td_string!(l, trilat_report.convention_no_heights))} })}
         </p>
-        {(!with_heights).then(|| view! { <p class="hint">{t!(i18n, setup.heights_needed_to_save)}</p> })}
+        {(!with_heights).then(|| view! { <p class="hint">{text(i18n, |l| td_string!(l, setup.heights_needed_to_save))}</p> })}
     }
 }
 
@@ -236,7 +237,7 @@ fn SolutionView(solution: Trilateration) -> impl IntoView {
             </tbody>
         </table>
         <p class="residuals" id="tri-residuals" class:warn={rms_mm > RMS_WARNING_MM}>
-            {t!(i18n, setup.residuals)}
+            {text(i18n, |l| td_string!(l, setup.residuals))}
             " "
             {solution
                 .residuals
@@ -262,19 +263,26 @@ fn SensitivityView(report: TrilaterationReport) -> impl IntoView {
         .iter()
         .map(|s| {
             let coil = s.coil.to_string();
-            let text = match &s.worst_pair {
-                Some(pair) => Either::Left(t!(
+            let (pair, moved, all) = (
+                s.worst_pair.clone(),
+                fixed(s.worst_displacement_m * 1000.0, 1),
+                fixed(s.all_distances_bound_m * 1000.0, 1),
+            );
+            let (error, name) = (error_mm.clone(), coil.clone());
+            let sentence = text_with(move || match &pair {
+                Some(pair) => t_string!(
                     i18n,
                     trilat_report.sensitivity,
-                    error = error_mm.clone(),
+                    error = error.clone(),
                     pair = pair.clone(),
-                    coil = coil.clone(),
-                    moved = fixed(s.worst_displacement_m * 1000.0, 1),
-                    all = fixed(s.all_distances_bound_m * 1000.0, 1)
-                )),
-                None => Either::Right(t!(i18n, trilat_report.frame_coil, coil = coil.clone())),
-            };
-            view! { <li data-coil=coil>{text}</li> }
+                    coil = name.clone(),
+                    moved = moved.clone(),
+                    all = all.clone()
+                )
+                .to_string(),
+                None => t_string!(i18n, trilat_report.frame_coil, coil = name.clone()).to_string(),
+            });
+            view! { <li data-coil=coil>{sentence}</li> }
         })
         .collect_view();
     let rows = report
@@ -290,14 +298,19 @@ fn SensitivityView(report: TrilaterationReport) -> impl IntoView {
         })
         .collect_view();
     view! {
-        <h3 class="sub">{t!(i18n, trilat_report.sensitivity_title)}</h3>
+        <h3 class="sub">{text(i18n, |l| td_string!(l, trilat_report.sensitivity_title))}</h3>
         <ul class="sensitivity" id="tri-sensitivity">{sentences}</ul>
         <details class="sensitivity-table">
-            <summary>{t!(i18n, trilat_report.per_distance, error = error_mm.clone())}</summary>
+            <summary>
+                {
+                    let error = error_mm.clone();
+                    text_with(move || t_string!(i18n, trilat_report.per_distance, error = error.clone()).to_string())
+                }
+            </summary>
             <table>
                 <thead>
                     <tr>
-                        <th scope="col">{t!(i18n, status.coil)}</th>
+                        <th scope="col">{text(i18n, |l| td_string!(l, status.coil))}</th>
                         {PAIRS.map(|p| view! { <th scope="col">{p}</th> })}
                     </tr>
                 </thead>
@@ -314,33 +327,40 @@ fn CoplanarityView(flat: Coplanarity, with_heights: bool) -> impl IntoView {
     let coils = flat.coils.clone();
     let volume = fixed(flat.relative_volume, 3);
     let noise = fixed(flat.noise_relative_volume, 3);
-    let text = match (flat.distances_cannot_tell_heights, with_heights) {
-        (true, true) => EitherOf3::A(t!(
-            i18n,
-            trilat_report.coplanar_measured,
-            coils = coils,
-            volume = volume,
-            noise = noise
-        )),
-        (true, false) => EitherOf3::B(t!(
-            i18n,
-            trilat_report.coplanar_warning,
-            coils = coils,
-            volume = volume,
-            noise = noise
-        )),
-        (false, _) => EitherOf3::C(t!(
-            i18n,
-            trilat_report.not_coplanar,
-            coils = coils,
-            volume = volume,
-            noise = noise
-        )),
-    };
+    let case = (flat.distances_cannot_tell_heights, with_heights);
+    let sentence = text_with(move || {
+        let (coils, volume, noise) = (coils.clone(), volume.clone(), noise.clone());
+        match case {
+            (true, true) => t_string!(
+                i18n,
+                trilat_report.coplanar_measured,
+                coils = coils,
+                volume = volume,
+                noise = noise
+            )
+            .to_string(),
+            (true, false) => t_string!(
+                i18n,
+                trilat_report.coplanar_warning,
+                coils = coils,
+                volume = volume,
+                noise = noise
+            )
+            .to_string(),
+            (false, _) => t_string!(
+                i18n,
+                trilat_report.not_coplanar,
+                coils = coils,
+                volume = volume,
+                noise = noise
+            )
+            .to_string(),
+        }
+    });
     let warn = flat.distances_cannot_tell_heights && !with_heights;
     view! {
         <p class="coplanarity" id="tri-coplanarity" class:warn=warn class:flat=flat.distances_cannot_tell_heights>
-            {text}
+            {sentence}
         </p>
     }
 }
