@@ -88,7 +88,7 @@ pub struct ForwardAnswer {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct TrilaterateAnswer {
     pub coils: Vec<[f64; 3]>,
-    /// measured − fitted per distance, AB AC AD BC BD CD, millimetres.
+    /// fitted − measured per distance, AB AC AD BC BD CD, millimetres.
     pub residuals_mm: Vec<f64>,
     pub pairs: Vec<String>,
 }

@@ -167,3 +167,52 @@ pub fn refusal_body(failure: &Failure) -> Option<ErrorBody> {
         _ => None,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn recorded(position: Option<[f64; 3]>, known: Option<[f64; 3]>) -> RecordedPose {
+        RecordedPose {
+            number: 1,
+            counts: vec![0.0; 4],
+            position,
+            known_position: known,
+            sigma_m: known.map(|_| 0.001),
+        }
+    }
+
+    fn proposed(x: f64, y: f64, z: f64, is_home: bool) -> ProposedPose {
+        ProposedPose {
+            position: Vec3::new(x, y, z),
+            sigma_min: 0.5,
+            is_home,
+        }
+    }
+
+    #[test]
+    fn the_home_pose_is_the_one_recorded_with_its_known_position() {
+        let home = proposed(1.5, 1.5, 1.0, true);
+        assert!(matches_proposed(
+            &recorded(Some([1.52, 1.49, 1.01]), Some([1.5, 1.5, 1.0])),
+            &home
+        ));
+        // Recorded there without saying it was home: not the home pose.
+        assert!(!matches_proposed(&recorded(Some([1.5, 1.5, 1.0]), None), &home));
+        assert!(!matches_proposed(&recorded(None, Some([1.0, 1.5, 1.0])), &home));
+    }
+
+    #[test]
+    fn another_pose_is_matched_by_where_the_platform_was_recorded() {
+        let pose = proposed(2.7, 0.9, 1.625, false);
+        // A miscalibrated robot's computed position ends centimetres from the target.
+        assert!(matches_proposed(&recorded(Some([2.68, 0.91, 1.653]), None), &pose));
+        assert!(!matches_proposed(&recorded(Some([2.5, 0.9, 1.625]), None), &pose));
+        assert!(!matches_proposed(&recorded(None, None), &pose));
+        // A known position belongs to the teacher's own pose.
+        assert!(!matches_proposed(
+            &recorded(Some([2.7, 0.9, 1.625]), Some([2.7, 0.9, 1.625])),
+            &pose
+        ));
+    }
+}
