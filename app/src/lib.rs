@@ -12,6 +12,7 @@ pub mod live;
 pub mod page;
 pub mod pages;
 pub mod shell;
+pub mod text;
 pub mod wire;
 
 // The translations (locales/en.json, locales/fr.json): build.rs generates the `i18n` module.
