@@ -160,25 +160,11 @@ impl MotionService {
     }
 
     /// Emergency stop: tells every drive to stop at once and ends the running motion. Never waits for
-    /// the motion lock; returns when every drive has been told.
+    /// the motion lock; returns when every drive has taken the stop, or after [`stream::STOP_WAIT`] naming
+    /// the drives that did not (a hung link cannot hold the answer back).
     pub async fn stop(&self) -> Vec<(String, DriveError)> {
         self.inner.stops.send_modify(|generation| *generation += 1);
-        let orders: Vec<_> = self
-            .inner
-            .coils
-            .iter()
-            .map(|coil| {
-                let drive = coil.drive.clone();
-                let name = coil.name.clone();
-                tokio::spawn(async move { (name, drive.stop().await) })
-            })
-            .collect();
-        let mut failures = Vec::new();
-        for order in orders {
-            if let Ok((name, Err(error))) = order.await {
-                failures.push((name, error));
-            }
-        }
+        let failures = stream::stop_drives(&self.inner).await;
         let _ = self.inner.events.send(MotionEvent::MotionStopped {
             motion: self.inner.lock.current(),
             reason: "emergency stop".into(),

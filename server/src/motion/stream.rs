@@ -7,9 +7,32 @@ use super::{Coil, MotionEvent};
 use crate::config::ConfigError;
 use crate::drive::DriveError;
 use cablebot_shared::{LinePlan, MotionLimits, RobotDesign, Vec3};
+use std::future::Future;
 use std::sync::Arc;
 use std::time::Duration;
 use tokio::time::{interval, MissedTickBehavior};
+
+/// Longest a drive may take to accept one order while a line streams (five setpoint periods at 50 Hz). A
+/// drive slower than that cannot follow the line: the others would run ahead of it and pull the platform off
+/// its path, so the motion ends, naming the coil, and every drive is told to stop.
+pub const COMMAND_DEADLINE: Duration = Duration::from_millis(100);
+/// How long stopping waits for each drive to take its stop before it goes on (the order stays on its way).
+pub const STOP_WAIT: Duration = Duration::from_millis(250);
+
+/// One order to a drive during a line, refused as a fault if the drive does not take it within
+/// [`COMMAND_DEADLINE`].
+async fn order(coil: &Coil, command: impl Future<Output = Result<(), DriveError>>) -> Result<(), Halt> {
+    match tokio::time::timeout(COMMAND_DEADLINE, command).await {
+        Ok(Ok(())) => Ok(()),
+        Ok(Err(error)) => Err(Halt::Fault(format!("coil {}: {error}", coil.name))),
+        Err(_) => Err(Halt::Fault(format!(
+            "coil {}: the drive did not answer within {} ms (a slow or broken link): the cables cannot stay in \
+             step",
+            coil.name,
+            COMMAND_DEADLINE.as_millis()
+        ))),
+    }
+}
 
 /// Engages a coil and sets its speed (counts/s) and the drive's acceleration cap for a move.
 pub(super) async fn prepare(coil: &Coil, speed: f64, limits: &MotionLimits) -> Result<(), DriveError> {
@@ -83,7 +106,35 @@ pub(super) async fn stream_line(
 ) -> Result<LineEnd, Halt> {
     let design = inner.design();
     let plan = LinePlan::new(&*design, &from, &to, &inner.limits).map_err(|error| Halt::Planner(error.to_string()))?;
-    stream_plan(inner, plan, stops, supervise).await
+    let outcome = stream_plan(inner, plan, stops, supervise).await;
+    if outcome.is_err() {
+        // However the line ended early (a fault, a refused setpoint, the emergency stop, a lost heartbeat), no
+        // drive may go on to the setpoint it was last sent. After an emergency stop this tells them again: a
+        // setpoint sent at the very moment of the stop may have crossed it.
+        stop_drives(inner).await;
+        settle(inner).await;
+    }
+    outcome
+}
+
+/// Longest wait for braking drives to come to rest after a motion ended early.
+const SETTLE_LIMIT: Duration = Duration::from_secs(2);
+
+/// Waits (holding the lock) until no drive turns any more, or [`SETTLE_LIMIT`]: the lengths a motion
+/// remembers at its end must be where the cables came to rest, not where they were while braking.
+pub(super) async fn settle(inner: &Inner) {
+    let deadline = tokio::time::Instant::now() + SETTLE_LIMIT;
+    let mut ticks = interval(Duration::from_millis(5));
+    while tokio::time::Instant::now() < deadline {
+        ticks.tick().await;
+        if inner.coils.iter().all(|coil| !coil.drive.status().moving) {
+            return;
+        }
+    }
+    tracing::warn!(
+        "a drive still turns {} s after the motion ended",
+        SETTLE_LIMIT.as_secs()
+    );
 }
 
 async fn stream_plan(
@@ -93,14 +144,14 @@ async fn stream_plan(
     supervise: &(dyn Fn() -> Verdict + Sync),
 ) -> Result<LineEnd, Halt> {
     let dt = 1.0 / inner.limits.rate_hz;
-    let fault = |coil: &Coil, error: DriveError| Halt::Fault(format!("coil {}: {error}", coil.name));
     for coil in &inner.coils {
         let caps = Coil::drive_limits(&coil.winch, &inner.limits);
-        coil.drive.engage(true).await.map_err(|error| fault(coil, error))?;
-        coil.drive
-            .set_motion_limits(caps.max_velocity, caps.max_acceleration)
-            .await
-            .map_err(|error| fault(coil, error))?;
+        order(coil, coil.drive.engage(true)).await?;
+        order(
+            coil,
+            coil.drive.set_motion_limits(caps.max_velocity, caps.max_acceleration),
+        )
+        .await?;
     }
     let mut previous: Vec<f64> = inner.coils.iter().map(|coil| coil.drive.status().position).collect();
     let mut ticks = interval(Duration::from_secs_f64(dt));
@@ -141,11 +192,8 @@ async fn stream_plan(
             let caps = Coil::drive_limits(&coil.winch, &inner.limits);
             // 10 % above the speed that covers this tick's step, so the drive never falls behind.
             let speed = ((target - *last).abs() / dt * 1.1).clamp(1.0, caps.max_velocity);
-            coil.drive
-                .set_motion_limits(speed, caps.max_acceleration)
-                .await
-                .map_err(|error| fault(coil, error))?;
-            coil.drive.move_to(target).await.map_err(|error| fault(coil, error))?;
+            order(coil, coil.drive.set_motion_limits(speed, caps.max_acceleration)).await?;
+            order(coil, coil.drive.move_to(target)).await?;
             *last = target;
         }
     }
@@ -154,19 +202,43 @@ async fn stream_plan(
     Ok(end)
 }
 
-/// Tells every drive to stop at once (their own deceleration), without waiting for the lock.
-pub(super) async fn stop_drives(inner: &Inner) {
-    for coil in &inner.coils {
-        if let Err(error) = coil.drive.stop().await {
-            tracing::warn!(coil = %coil.name, "cannot stop: {error}");
-        }
+/// Tells every drive to stop at once (their own deceleration), without waiting for the lock: all orders go
+/// out together, so a slow drive delays no other. Waits for each at most [`STOP_WAIT`]; an order not taken by
+/// then stays on its way (one deadline for all). Returns the coils whose drive refused the stop or did not take it in time.
+pub(super) async fn stop_drives(inner: &Inner) -> Vec<(String, DriveError)> {
+    let orders: Vec<_> = inner
+        .coils
+        .iter()
+        .map(|coil| {
+            let (drive, name) = (coil.drive.clone(), coil.name.clone());
+            (name, tokio::spawn(async move { drive.stop().await }))
+        })
+        .collect();
+    let deadline = tokio::time::Instant::now() + STOP_WAIT;
+    let mut failures = Vec::new();
+    for (name, order) in orders {
+        let failure = match tokio::time::timeout_at(deadline, order).await {
+            Ok(Ok(Ok(()))) => continue,
+            Ok(Ok(Err(error))) => error,
+            Ok(Err(join)) => DriveError::Communication(format!("the stop order failed: {join}")),
+            Err(_) => DriveError::Communication(format!(
+                "the drive did not take the stop within {} ms; the order is still on its way",
+                STOP_WAIT.as_millis()
+            )),
+        };
+        tracing::warn!(coil = %name, "cannot stop: {failure}");
+        failures.push((name, failure));
     }
+    failures
 }
 
 /// Holds the lock while the given coils turn, until they stop by themselves or the emergency stop.
 pub(super) async fn wait_for_coils(inner: Arc<Inner>, guard: MotionGuard, what: String, coils: Vec<usize>) {
     let mut stops = inner.stops.subscribe();
     let outcome = wait_until_still(&inner, &coils, &mut stops).await;
+    if outcome.is_err() {
+        settle(&inner).await;
+    }
     finish(&inner, guard, what, outcome);
 }
 

@@ -102,6 +102,35 @@ impl Server {
         self.request("POST", path, "", body)
     }
 
+    /// POSTs and returns the status, or `None` if the server is gone before it answered (killed).
+    pub fn try_post(&self, path: &str, body: &str) -> Option<u16> {
+        let mut stream = TcpStream::connect(&self.addr).ok()?;
+        stream.set_read_timeout(Some(Duration::from_secs(20))).ok()?;
+        write!(
+            stream,
+            "POST {path} HTTP/1.1\r\nHost: {}\r\nConnection: close\r\nContent-Type: application/json\r\n\
+             Content-Length: {}\r\n\r\n{body}",
+            self.addr,
+            body.len()
+        )
+        .ok()?;
+        let mut raw = Vec::new();
+        stream.read_to_end(&mut raw).ok()?;
+        let head = String::from_utf8_lossy(&raw);
+        head.starts_with("HTTP/1.1 ")
+            .then(|| head.split(' ').nth(1)?.parse().ok())
+            .flatten()
+    }
+
+    /// SIGKILL now, without waiting (a crash: nothing runs after it). `Drop` reaps the process.
+    pub fn kill(&self) {
+        let status = Command::new("kill")
+            .args(["-KILL", &self.child.id().to_string()])
+            .status()
+            .expect("kill runs");
+        assert!(status.success());
+    }
+
     pub fn state(&self) -> serde_json::Value {
         self.get("/api/state").json()
     }
