@@ -29,6 +29,10 @@ impl ConfigStore {
     /// Reads and validates the file; creates it with the documented defaults if it does not exist yet.
     pub fn open(path: &Path) -> Result<Self, ConfigError> {
         let shown = path.display().to_string();
+        let removed = remove_stale_temporary_files(path);
+        if removed > 0 {
+            tracing::info!(path = %shown, removed, "removed the temporary files of writes a crash interrupted");
+        }
         let config = match std::fs::read_to_string(path) {
             Ok(text) => {
                 let config: Config = toml::from_str(&text).map_err(|source| ConfigError::Parse {
@@ -97,7 +101,12 @@ fn write_atomically(path: &Path, config: &Config) -> Result<(), ConfigError> {
         _ => PathBuf::from("."),
     };
     std::fs::create_dir_all(&folder).map_err(|error| fail(error.to_string()))?;
-    let mut file = tempfile::NamedTempFile::new_in(&folder).map_err(|error| fail(error.to_string()))?;
+    let (prefix, suffix) = temporary_name(path);
+    let mut file = tempfile::Builder::new()
+        .prefix(&prefix)
+        .suffix(suffix)
+        .tempfile_in(&folder)
+        .map_err(|error| fail(error.to_string()))?;
     file.write_all(HEADER.as_bytes())
         .map_err(|error| fail(error.to_string()))?;
     file.write_all(text.as_bytes())
@@ -109,6 +118,37 @@ fn write_atomically(path: &Path, config: &Config) -> Result<(), ConfigError> {
         let _ = dir.sync_all();
     }
     Ok(())
+}
+
+/// The temporary file of a write is `.<file name>.<random>.tmp` beside the file: a crash (power cut, kill -9)
+/// in the middle of a write leaves it behind, and its name tells the next start that it may go.
+fn temporary_name(path: &Path) -> (String, &'static str) {
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    (format!(".{name}."), ".tmp")
+}
+
+/// Removes the temporary files that interrupted writes of this configuration left; returns how many.
+fn remove_stale_temporary_files(path: &Path) -> usize {
+    let (prefix, suffix) = temporary_name(path);
+    let folder = match path.parent() {
+        Some(parent) if !parent.as_os_str().is_empty() => parent,
+        _ => Path::new("."),
+    };
+    let Ok(entries) = std::fs::read_dir(folder) else {
+        return 0;
+    };
+    entries
+        .flatten()
+        .filter(|entry| {
+            let name = entry.file_name().to_string_lossy().into_owned();
+            name.len() > prefix.len() + suffix.len() && name.starts_with(&prefix) && name.ends_with(suffix)
+        })
+        .filter(|entry| entry.file_type().is_ok_and(|kind| kind.is_file()))
+        .filter(|entry| std::fs::remove_file(entry.path()).is_ok())
+        .count()
 }
 
 const HEADER: &str = "# cablebot configuration: metres, z up, coils A, B, C, D counter-clockwise seen from above.\n\
@@ -208,6 +248,25 @@ mod tests {
         std::fs::write(&path, "teacher_pin = \"12\"\n").unwrap();
         let error = ConfigStore::open(&path).unwrap_err().to_string();
         assert!(error.contains("teacher_pin"), "{error}");
+    }
+
+    #[test]
+    fn temporary_files_left_by_an_interrupted_write_go_at_the_next_start() {
+        let path = temp_path("stale");
+        let folder = path.parent().unwrap();
+        std::fs::write(folder.join(".cablebot.toml.a1B2c3.tmp"), "robot = [").unwrap();
+        std::fs::write(folder.join(".other.toml.a1B2c3.tmp"), "not ours").unwrap();
+        std::fs::write(folder.join("notes.tmp"), "not ours either").unwrap();
+        let store = ConfigStore::open(&path).unwrap();
+        store
+            .update(|config| config.last_lengths = Some(vec![1.0, 2.0, 3.0, 4.0]))
+            .unwrap();
+        let mut names: Vec<String> = std::fs::read_dir(folder)
+            .unwrap()
+            .map(|entry| entry.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        names.sort();
+        assert_eq!(names, [".other.toml.a1B2c3.tmp", "cablebot.toml", "notes.tmp"]);
     }
 
     #[test]

@@ -1,0 +1,213 @@
+//! The server killed (SIGKILL) 100 times while clients change the configuration as fast as it answers: after
+//! every kill the file loads, and every change that was acknowledged to a client is in it.
+//!
+//! Four clients write at once: two replace a sequence of their own (its wait holds a counter), one moves
+//! coil D's height by a micrometre each time, one saves new positions. Each waits for an answer before its next
+//! change, so after a kill the file must hold each client's last acknowledged change, or the one that was on
+//! its way (written, but killed before it could answer). `CABLEBOT_KILL_ROUNDS` sets the number of rounds.
+// A test that meets unexpected data should panic with it; helpers outside #[test] functions too.
+#![allow(clippy::unwrap_used)]
+
+mod common;
+
+use cablebot::config::{Config, ConfigStore};
+use cablebot_app::wire::SequenceStep;
+use common::{temp_config, Server};
+use std::collections::BTreeSet;
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::Mutex;
+use std::time::{Duration, Instant};
+
+/// What one client knows: the value of its last acknowledged change, and of the one on its way.
+#[derive(Debug, Default, Clone, Copy)]
+struct Writer {
+    acknowledged: Option<u64>,
+    in_flight: Option<u64>,
+}
+
+impl Writer {
+    /// Whether `found` (what the file holds for this client) is the last acknowledged value or the one that
+    /// was on its way.
+    fn accepts(&self, found: Option<u64>) -> bool {
+        found == self.acknowledged || (found.is_some() && found == self.in_flight)
+    }
+}
+
+fn sequence_body(name: &str, value: u64) -> String {
+    format!(r#"{{"name":"{name}","steps":[{{"kind":"wait","seconds":{value}}}]}}"#)
+}
+
+fn sequence_value(config: &Config, name: &str) -> Option<u64> {
+    let sequence = config.sequences.iter().find(|s| s.name == name)?;
+    match sequence.steps.first()? {
+        SequenceStep::Wait { seconds } => Some(*seconds as u64),
+        _ => None,
+    }
+}
+
+/// Coil D's height for the counter `value`: 2 m plus `value` micrometres (at most a few mm in this test).
+fn coil_height(value: u64) -> f64 {
+    2.0 + value as f64 * 1e-6
+}
+
+fn coils_body(value: u64) -> String {
+    format!(r#"{{"coils":[[0,0,2],[3,0,2],[3,3,2],[0,3,{}]]}}"#, coil_height(value))
+}
+
+fn coils_value(config: &Config) -> Option<u64> {
+    let z = config.robot.coils.get(3)?.z;
+    Some(((z - 2.0) / 1e-6).round() as u64)
+}
+
+/// One client: sends the change for each next counter value until the server is gone or `stop` is set.
+fn write_until_killed(
+    server: &Server,
+    counter: &AtomicU64,
+    writer: &Mutex<Writer>,
+    stop: &AtomicBool,
+    path: &str,
+    body: impl Fn(u64) -> String,
+) {
+    while !stop.load(Ordering::SeqCst) {
+        let value = counter.fetch_add(1, Ordering::SeqCst);
+        writer.lock().unwrap().in_flight = Some(value);
+        let Some(status) = server.try_post(path, &body(value)) else {
+            return; // The server is gone: the change stays "on its way".
+        };
+        assert_eq!(status, 200, "{path} {}", body(value));
+        let mut known = writer.lock().unwrap();
+        known.acknowledged = Some(value);
+        known.in_flight = None;
+    }
+}
+
+#[test]
+fn every_acknowledged_change_survives_a_hundred_kills_during_saves() {
+    let rounds: usize = std::env::var("CABLEBOT_KILL_ROUNDS")
+        .ok()
+        .and_then(|n| n.parse().ok())
+        .unwrap_or(100);
+    let config = temp_config("crash-save");
+    let counter = AtomicU64::new(1);
+    let writers: [Mutex<Writer>; 3] = Default::default();
+    let mut saved_positions: BTreeSet<String> = BTreeSet::new();
+    let mut leftovers = 0;
+    let started = Instant::now();
+    // Kill after 20 to 140 ms of writing, a different moment each round (a fixed sequence, so runs agree).
+    let mut dice: u64 = 0x2545_F491_4F6C_DD1D;
+    for round in 0..rounds {
+        let server = Server::start_with(&config, 10.0);
+        let stop = AtomicBool::new(false);
+        let positions = Mutex::new((Vec::<String>::new(), None::<String>));
+        let (server_ref, counter_ref, stop_ref, positions_ref) = (&server, &counter, &stop, &positions);
+        std::thread::scope(|scope| {
+            for (name, writer) in ["first", "second"].into_iter().zip(&writers) {
+                scope.spawn(move || {
+                    write_until_killed(
+                        server_ref,
+                        counter_ref,
+                        writer,
+                        stop_ref,
+                        "/api/sequences/save",
+                        |value| sequence_body(name, value),
+                    )
+                });
+            }
+            let coils_writer = &writers[2];
+            scope.spawn(move || {
+                write_until_killed(
+                    server_ref,
+                    counter_ref,
+                    coils_writer,
+                    stop_ref,
+                    "/api/robot/coils",
+                    coils_body,
+                )
+            });
+            scope.spawn(move || {
+                for k in 0..5 {
+                    if stop_ref.load(Ordering::SeqCst) {
+                        return;
+                    }
+                    let name = format!("round {round} #{k}");
+                    positions_ref.lock().unwrap().1 = Some(name.clone());
+                    let body = format!(r#"{{"name":"{name}"}}"#);
+                    let Some(status) = server_ref.try_post("/api/positions/save", &body) else {
+                        return;
+                    };
+                    assert_eq!(status, 200, "{body}");
+                    let mut known = positions_ref.lock().unwrap();
+                    known.0.push(name);
+                    known.1 = None;
+                }
+            });
+            dice ^= dice << 13;
+            dice ^= dice >> 7;
+            dice ^= dice << 17;
+            std::thread::sleep(Duration::from_millis(20 + dice % 120));
+            server_ref.kill();
+            stop_ref.store(true, Ordering::SeqCst);
+        });
+        drop(server);
+
+        let folder = config.parent().unwrap();
+        let others = || {
+            std::fs::read_dir(folder)
+                .unwrap()
+                .filter(|entry| entry.as_ref().unwrap().file_name() != "cablebot.toml")
+                .count()
+        };
+        leftovers += others();
+        let loaded = ConfigStore::open(&config)
+            .unwrap_or_else(|error| panic!("round {round}: the file does not load after the kill: {error}"))
+            .get();
+        assert_eq!(
+            others(),
+            0,
+            "round {round}: loading removes what interrupted writes left"
+        );
+        let found = [
+            sequence_value(&loaded, "first"),
+            sequence_value(&loaded, "second"),
+            coils_value(&loaded),
+        ];
+        for ((what, writer), found) in ["sequence first", "sequence second", "coil D"]
+            .iter()
+            .zip(&writers)
+            .zip(found)
+        {
+            let mut writer = writer.lock().unwrap();
+            assert!(
+                writer.accepts(found),
+                "round {round}: {what} holds {found:?}, {writer:?}"
+            );
+            // The change that was on its way is in the file or not; from now on the file's value is the one.
+            *writer = Writer {
+                acknowledged: found,
+                in_flight: None,
+            };
+        }
+        let (acknowledged, in_flight) = positions.into_inner().unwrap();
+        saved_positions.extend(acknowledged);
+        let in_file: BTreeSet<String> = loaded.positions.iter().map(|p| p.name.clone()).collect();
+        let lost: Vec<&String> = saved_positions.difference(&in_file).collect();
+        assert!(lost.is_empty(), "round {round}: acknowledged positions lost: {lost:?}");
+        let extra: Vec<&String> = in_file
+            .difference(&saved_positions)
+            .filter(|name| Some(*name) != in_flight.as_ref())
+            .collect();
+        assert!(extra.is_empty(), "round {round}: positions never sent: {extra:?}");
+        // The one that was on its way is in the file or not; from now on it counts as saved if it is.
+        saved_positions = in_file;
+    }
+    let changes = counter.load(Ordering::SeqCst) - 1 + saved_positions.len() as u64;
+    eprintln!(
+        "{rounds} kills in {:.1} s; {changes} changes sent; {} positions kept; {leftovers} temporary files of interrupted writes removed",
+        started.elapsed().as_secs_f64(),
+        saved_positions.len()
+    );
+    assert!(
+        saved_positions.len() >= rounds,
+        "too few saves reached the server to prove anything"
+    );
+}
