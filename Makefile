@@ -19,12 +19,13 @@ CHROMIUM ?= /usr/bin/chromium
 SITE_ROOT := $(ROOT)/target/site
 SERVER := $(CARGO_TARGET_DIR)/release/cablebot
 
-.PHONY: help tools run build test fmt-check clippy unit wasm-test api-release e2e bench clean
+.PHONY: help tools run build test fmt-check clippy unit wasm-test api-release e2e bench bench-geometry bench-fk \
+        bench-load test-kill clean
 
 help:
 	@echo "make run    install what is missing, build, serve the simulated robot on http://localhost:8080"
 	@echo "make test   install what is missing, then format, lint, unit, wasm, build and browser tests"
-	@echo "make bench  benchmarks (figures go to docs/PERFORMANCE.md)"
+	@echo "make bench  benchmarks (figures go to docs/PERFORMANCE.md): geometry, FK side by side, load"
 
 # ---- tools: each step checks first and does nothing when the right version is there ----
 
@@ -103,8 +104,27 @@ e2e: end2end/node_modules/.installed $(CHROMIUM)
 	  CABLEBOT_PORT=$$(python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])') \
 	  npx playwright test
 
-bench:
+bench: bench-geometry bench-fk bench-load
+
+bench-geometry:
 	cargo bench -p cablebot-shared -- --warm-up-time 1 --measurement-time 3
+
+# numpy and scipy from PyPI into tools/venv, at the versions of benches/requirements.txt.
+VENV := $(TOOLS)/venv
+$(VENV)/.installed: benches/requirements.txt
+	test -x $(VENV)/bin/python || python3 -m venv $(VENV)
+	$(VENV)/bin/pip install --quiet --disable-pip-version-check -r benches/requirements.txt
+	@touch $@
+
+# The `shared` forward kinematics against scipy's least_squares and the three-cable closed form.
+bench-fk: $(VENV)/.installed
+	cargo build --release -p cablebot-benches --bin fk_batch
+	$(VENV)/bin/python benches/fk_side_by_side.py --fk-batch $(CARGO_TARGET_DIR)/release/fk_batch
+
+# 40 clients on the event stream and 10 mixed commands per second for 60 s against the release server.
+bench-load: build
+	cargo build --release -p cablebot-benches --bin loadgen
+	$(CARGO_TARGET_DIR)/release/loadgen --server $(SERVER) --clients 40 --rate 10 --seconds 60
 
 clean:
 	cargo clean
