@@ -412,7 +412,7 @@ fn a_released_hold_brakes_on_its_line_and_the_boundary_ends_one_with_its_reason(
     for (body, field) in [
         (r#"{"axis":"x","direction":2}"#, "direction"),
         (r#"{"axis":"w","direction":1}"#, "axis"),
-        (r#"{"axis":"x"}"#, "body"),
+        (r#"{"axis":"x"}"#, "direction"),
         (r#"{"axis":"x","direction":1,"speed":2}"#, "speed"),
     ] {
         let answer = server.post("/api/jog/hold", body);

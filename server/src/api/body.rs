@@ -31,9 +31,8 @@ impl<S: Send + Sync, T: DeserializeOwned> FromRequest<S> for Body<T> {
         };
         let mut deserializer = serde_json::Deserializer::from_slice(bytes);
         let value = serde_path_to_error::deserialize(&mut deserializer).map_err(|error| {
-            let path = error.path().to_string();
-            let field = if path == "." { "body".to_string() } else { path };
-            ApiError::bad_request(&field, clean_reason(&error.inner().to_string()))
+            let reason = clean_reason(&error.inner().to_string());
+            ApiError::bad_request(&field_of(&error.path().to_string(), &reason), reason)
         })?;
         deserializer
             .end()
@@ -42,10 +41,42 @@ impl<S: Send + Sync, T: DeserializeOwned> FromRequest<S> for Body<T> {
     }
 }
 
+/// The field an error is about: serde's path, and for a missing field the field itself (serde stops at the
+/// object that lacks it: `missing field `seconds`` at `steps[0]` is `steps[0].seconds`).
+fn field_of(path: &str, reason: &str) -> String {
+    let missing = reason
+        .strip_prefix("missing field `")
+        .and_then(|rest| rest.split('`').next());
+    match (path, missing) {
+        // "?": the body ended before any field (`{`).
+        ("." | "?", Some(name)) => name.to_string(),
+        ("." | "?", None) => "body".to_string(),
+        (path, Some(name)) => format!("{path}.{name}"),
+        (path, None) => path.to_string(),
+    }
+}
+
 /// serde's messages end with "at line 1 column 12", which says nothing to a student; keep the rest.
 fn clean_reason(message: &str) -> String {
     match message.rfind(" at line ") {
         Some(cut) => message[..cut].to_string(),
         None => message.to_string(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::field_of;
+
+    #[test]
+    fn a_missing_field_is_named_with_its_path() {
+        assert_eq!(field_of(".", "missing field `target`"), "target");
+        assert_eq!(field_of("steps[0]", "missing field `seconds`"), "steps[0].seconds");
+        assert_eq!(
+            field_of("target[1]", "invalid type: string \"x\", expected f64"),
+            "target[1]"
+        );
+        assert_eq!(field_of(".", "expected value"), "body");
+        assert_eq!(field_of("?", "EOF while parsing an object"), "body");
     }
 }

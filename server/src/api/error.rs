@@ -85,9 +85,25 @@ impl From<cablebot_shared::GeometryError> for ApiError {
         ApiError::new(
             StatusCode::UNPROCESSABLE_ENTITY,
             "invalid",
-            Some(geometry_field(&error)),
+            Some(&api_field(geometry_field(&error))),
             error.to_string(),
         )
+    }
+}
+
+/// The geometry names one cable's length or one tape distance in words (`length C`, `distance AB`); the API
+/// names the request's field (`lengths[2]`, `distances.ab`).
+fn api_field(field: &str) -> String {
+    if let Some(&[letter]) = field.strip_prefix("length ").map(str::as_bytes) {
+        if letter.is_ascii_uppercase() {
+            return format!("lengths[{}]", letter - b'A');
+        }
+    }
+    match field.strip_prefix("distance ") {
+        Some(pair) if pair.len() == 2 && pair.bytes().all(|b| b.is_ascii_uppercase()) => {
+            format!("distances.{}", pair.to_ascii_lowercase())
+        }
+        _ => field.to_string(),
     }
 }
 
@@ -107,5 +123,19 @@ fn geometry_field(error: &cablebot_shared::GeometryError) -> &str {
 impl IntoResponse for ApiError {
     fn into_response(self) -> Response {
         (self.status, Json(self)).into_response()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::api_field;
+
+    #[test]
+    fn a_cable_named_in_words_is_the_requests_lengths_entry() {
+        assert_eq!(api_field("length A"), "lengths[0]");
+        assert_eq!(api_field("length D"), "lengths[3]");
+        assert_eq!(api_field("distances"), "distances");
+        assert_eq!(api_field("length of AB"), "length of AB");
+        assert_eq!(api_field("distance AB"), "distances.ab");
     }
 }

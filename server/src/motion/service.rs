@@ -190,7 +190,17 @@ impl MotionService {
         let from = self.current_position()?;
         let mut to = from;
         to[index] += delta;
-        self.line(from, to, format!("jog {axis} {delta:+.3} m")).await
+        // The target is the request's delta: a refusal names it.
+        self.line(from, to, format!("jog {axis} {delta:+.3} m"))
+            .await
+            .map_err(|error| match error {
+                MotionError::Unreachable { refusal, .. } => MotionError::Unreachable {
+                    field: "delta".into(),
+                    refusal,
+                },
+                MotionError::Invalid { reason, .. } => invalid("delta", reason),
+                other => other,
+            })
     }
 
     /// Goes to a saved position, by name.
