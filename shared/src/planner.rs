@@ -49,12 +49,13 @@ impl Default for MotionLimits {
 impl MotionLimits {
     /// Every figure finite and > 0.
     pub fn validate(&self) -> Result<(), GeometryError> {
-        positive("speed limit", self.max_speed_m_s)?;
-        positive("acceleration limit", self.max_accel_m_s2)?;
-        positive("cable speed limit", self.max_cable_speed_m_s)?;
-        positive("cable acceleration limit", self.max_cable_accel_m_s2)?;
-        positive("line tolerance", self.line_tolerance_m)?;
-        positive("setpoint rate", self.rate_hz)?;
+        // Named as in the configuration's [motion] table, which is where a bad value comes from.
+        positive("max_speed_m_s", self.max_speed_m_s)?;
+        positive("max_accel_m_s2", self.max_accel_m_s2)?;
+        positive("max_cable_speed_m_s", self.max_cable_speed_m_s)?;
+        positive("max_cable_accel_m_s2", self.max_cable_accel_m_s2)?;
+        positive("line_tolerance_m", self.line_tolerance_m)?;
+        positive("rate_hz", self.rate_hz)?;
         Ok(())
     }
 }

@@ -15,8 +15,10 @@ use crate::error::GeometryError;
 use crate::mds;
 use crate::point::{coil_name, vec3, Vec3, COORD_LIMIT_M, MAX_COILS};
 
-/// The six distances between four coils, in metres.
+/// The six distances between four coils, in metres. Unknown keys are refused (a typo is reported, not
+/// ignored).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct TetraDistances {
     /// |AB|
     pub ab: f64,
