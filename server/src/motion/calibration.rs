@@ -14,6 +14,7 @@ use cablebot_app::wire::{
     FitRequest, HeightPriorEntry, Priors, PriorsRequest, RecordRequest, RecordedPose, TapePrior, UnreachablePosition,
 };
 use cablebot_shared::calibration::{DEFAULT_MIN_SIGMA, MIN_POSES};
+use cablebot_shared::point::COORD_LIMIT_M;
 use cablebot_shared::{
     calibrate, coil_name, propose_poses, CalibrationData, CalibrationOptions, CalibrationPose, CalibrationReport,
     GeometryError, HeightPrior, KnownPosition, ProposedPose, RobotDesign, SuspendedDesign, TapeDistance, Vec3,
@@ -86,10 +87,10 @@ impl MotionService {
         let known = match request.known_position {
             Some(p) => {
                 for (i, v) in p.iter().enumerate() {
-                    if !v.is_finite() {
+                    if !v.is_finite() || v.abs() > COORD_LIMIT_M {
                         return Err(invalid(
                             &format!("known_position[{i}]"),
-                            "is not a finite number of metres",
+                            format!("{v} is not a number of metres within ±{COORD_LIMIT_M}"),
                         ));
                     }
                 }
@@ -158,7 +159,7 @@ impl MotionService {
                 ));
             }
             seen.push((from, to));
-            check_positive(&format!("{field}.distance_m"), tape.distance_m)?;
+            check_distance(&format!("{field}.distance_m"), tape.distance_m)?;
             let sigma = check_sigma(
                 &format!("{field}.sigma_m"),
                 tape.sigma_m.unwrap_or(DEFAULT_PRIOR_SIGMA_M),
@@ -183,10 +184,10 @@ impl MotionService {
                     format!("coil {} is given twice", coil_name(coil)),
                 ));
             }
-            if !height.height_m.is_finite() {
+            if !height.height_m.is_finite() || height.height_m.abs() > COORD_LIMIT_M {
                 return Err(invalid(
                     &format!("{field}.height_m"),
-                    "is not a finite number of metres",
+                    format!("{} is not a number of metres within ±{COORD_LIMIT_M}", height.height_m),
                 ));
             }
             let sigma = check_sigma(
@@ -420,9 +421,13 @@ fn pair_indices(pair: &str, n: usize) -> Option<(usize, usize)> {
     (i != j).then_some((i.min(j), i.max(j)))
 }
 
-fn check_positive(field: &str, value: f64) -> Result<f64, MotionError> {
-    if !value.is_finite() || value <= 0.0 {
-        return Err(invalid(field, format!("{value} is not a positive number of metres")));
+/// A tape distance: positive, and no farther than the geometry's coordinates reach.
+fn check_distance(field: &str, value: f64) -> Result<f64, MotionError> {
+    if !value.is_finite() || value <= 0.0 || value > COORD_LIMIT_M {
+        return Err(invalid(
+            field,
+            format!("{value} is not a positive number of metres up to {COORD_LIMIT_M}"),
+        ));
     }
     Ok(value)
 }
