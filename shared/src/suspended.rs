@@ -87,7 +87,7 @@ impl SuspendedDesign {
             });
         }
         if !lim.floor_z_m.is_finite() {
-            return Err(GeometryError::non_finite("floor height"));
+            return Err(GeometryError::non_finite("limits.floor_z_m (the floor height)"));
         }
         finite_point(["home.x", "home.y", "home.z"], &config.home)?;
         Ok(Self { config, fk })
