@@ -24,6 +24,7 @@ pub fn Nav() -> impl IntoView {
                 <A href="/setup">{t!(i18n, nav.setup)}</A>
                 <A href="/calibration">{t!(i18n, nav.calibration)}</A>
             </nav>
+            <super::session::RoleBadge />
             <button
                 class="language"
                 lang=move || other().as_str()
