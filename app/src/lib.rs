@@ -1,5 +1,8 @@
 //! cablebot's web layer: the Leptos app rendered on the server and hydrated in the browser.
 
+// Deeply nested views (blocks of forms of `Show`s) have deep types; the release build needs more than 128.
+#![recursion_limit = "256"]
+
 pub mod app;
 pub mod client;
 pub mod components;
