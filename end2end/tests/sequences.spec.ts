@@ -68,8 +68,7 @@ test("write, save, run with progress, pause, resume and abort a sequence", async
   await block.locator("#sequence-save").click();
   await expect(block.locator("#sequence-error")).toContainText("steps[3].target");
   await expect(steps.nth(3).locator('input[name="z"]')).toHaveAttribute("aria-invalid", "true");
-  await block.locator("#sequence-editor").scrollIntoViewIfNeeded();
-  await page.screenshot({ path: shot(info.project.name, "sequence-editor-error"), fullPage: true });
+  await block.locator("#sequence-editor").screenshot({ path: shot(info.project.name, "sequence-editor-error") });
   await steps.nth(3).locator("button.remove").click();
   await expect(steps).toHaveCount(3);
 
@@ -116,7 +115,7 @@ test("write, save, run with progress, pause, resume and abort a sequence", async
   await runAndWaitFor(page, name, "running");
   await page.locator("#estop").click();
   await expect(run).toHaveAttribute("data-cause", "emergency_stop");
-  await expect(block.locator("#sequence-ended")).toContainText("Stopped by the emergency stop — emergency stop");
+  await expect(block.locator("#sequence-ended")).toHaveText("Stopped by the emergency stop");
   await run.scrollIntoViewIfNeeded();
   await page.screenshot({ path: shot(info.project.name, "sequence-preempted"), fullPage: false });
 

@@ -23,7 +23,8 @@ pub fn SessionBlock() -> impl IntoView {
             <p class="session-role" id="session-role" data-role=move || role_name(role())>
                 {move || role_sentence(i18n, role())}
             </p>
-            <Show when=move || role().is_some_and(|r| r != Role::Demo)>
+            // The driver reads it in its own role sentence; demo mode has no driver.
+            <Show when=move || matches!(role(), Some(Role::Teacher | Role::Viewer))>
                 <p class="session-driver" id="session-driver">
                     {move || {
                         live.session
@@ -58,7 +59,7 @@ pub fn SessionBlock() -> impl IntoView {
     }
 }
 
-/// The role in a few letters, next to the navigation, on every page.
+/// The role next to the navigation, on every page: an icon, and the word where there is room.
 #[component]
 pub fn RoleBadge() -> impl IntoView {
     let i18n = use_i18n();
@@ -66,20 +67,35 @@ pub fn RoleBadge() -> impl IntoView {
     let role = move || live.role();
     view! {
         <Show when=move || role().is_some()>
-            <a
+            <span
                 class=move || format!("role-badge role-{}", role_name(role()))
                 id="role-badge"
-                href="/#block-session"
+                role="status"
                 title=move || role_sentence(i18n, role())
             >
-                {move || match role() {
-                    Some(Role::Demo) => t_string!(i18n, session.badge_demo),
-                    Some(Role::Teacher) => t_string!(i18n, session.badge_teacher),
-                    Some(Role::Driver) => t_string!(i18n, session.badge_driver),
-                    _ => t_string!(i18n, session.badge_viewer),
-                }}
-            </a>
+                <svg class="role-icon" viewBox="0 0 24 24" aria-hidden="true">
+                    <path d=move || role_icon(role()) />
+                </svg>
+                <span class="role-word">
+                    {move || match role() {
+                        Some(Role::Demo) => t_string!(i18n, session.badge_demo),
+                        Some(Role::Teacher) => t_string!(i18n, session.badge_teacher),
+                        Some(Role::Driver) => t_string!(i18n, session.badge_driver),
+                        _ => t_string!(i18n, session.badge_viewer),
+                    }}
+                </span>
+            </span>
         </Show>
+    }
+}
+
+/// Line drawings: an open padlock (demo), a key (teacher), a steering wheel (driver), an eye (viewer).
+fn role_icon(role: Option<Role>) -> &'static str {
+    match role {
+        Some(Role::Demo) => "M6 11h12v9H6zM9 11V7a3 3 0 0 1 6 0",
+        Some(Role::Teacher) => "M3 12a4 4 0 1 0 8 0a4 4 0 1 0-8 0M11 12h10M18 12v3M15 12v2",
+        Some(Role::Driver) => "M3 12a9 9 0 1 0 18 0a9 9 0 1 0-18 0M3 12h18M12 12v9",
+        _ => "M2 12s4-6 10-6 10 6 10 6-4 6-10 6S2 12 2 12zM10 12a2 2 0 1 0 4 0a2 2 0 1 0-4 0",
     }
 }
 

@@ -35,6 +35,8 @@ pub struct Slice {
     pub values: Vec<Option<f64>>,
     /// Smallest and largest value over the reachable cells.
     pub range: Option<(f64, f64)>,
+    /// The coils seen from above, metres.
+    pub coils: Vec<[f64; 2]>,
 }
 
 /// The slice at height `z` over the coils' footprint (the reachable area lies inside it).
@@ -71,6 +73,7 @@ pub fn slice(design: &dyn RobotDesign, z: f64, measure: Measure) -> Slice {
         cell_y,
         values,
         range,
+        coils: coils.iter().map(|c| [c.x, c.y]).collect(),
     }
 }
 
@@ -222,6 +225,31 @@ fn MapView(slice: Slice, platform: Memo<Option<[f64; 3]>>, target: Memo<Option<(
             }
         })
         .collect_view();
+    // The coils stand at the corners of the map: they say which way is which.
+    let coils = slice
+        .coils
+        .iter()
+        .enumerate()
+        .map(|(i, &[x, y])| {
+            let (cx, cy) = (x * SCALE, -y * SCALE);
+            let label_x = if x > slice.x0 + span * slice.cell_x / 2.0 {
+                cx - 14.0
+            } else {
+                cx + 4.0
+            };
+            let label_y = if y > slice.y0 + span * slice.cell_y / 2.0 {
+                cy + 16.0
+            } else {
+                cy - 5.0
+            };
+            view! {
+                <circle class="coil" cx=cx cy=cy r="4" />
+                <text class="coil-label" x=label_x y=label_y>
+                    {cablebot_shared::coil_name(i).to_string()}
+                </text>
+            }
+        })
+        .collect_view();
     let marker = move || {
         platform.get().map(|[x, y, _]| {
             view! { <circle class="platform" id="workspace-platform" cx=x * SCALE cy=-y * SCALE r="6" /> }
@@ -252,6 +280,7 @@ fn MapView(slice: Slice, platform: Memo<Option<[f64; 3]>>, target: Memo<Option<(
             aria-label=move || t_string!(i18n, workspace.title)
         >
             <g class="cells">{cells}</g>
+            {coils}
             {goal}
             {marker}
         </svg>

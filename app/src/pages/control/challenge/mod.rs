@@ -182,6 +182,15 @@ fn LastResult(result: ChallengeResult) -> impl IntoView {
     }
 }
 
+/// The mode in one word, for the table and the chart.
+pub fn mode_word(i18n: leptos_i18n::I18nContext<Locale>, mode: ChallengeMode) -> String {
+    match mode {
+        ChallengeMode::Coils => t_string!(i18n, challenge.mode_coils_short),
+        ChallengeMode::Cartesian => t_string!(i18n, challenge.mode_cartesian_short),
+    }
+    .to_string()
+}
+
 pub fn mode_label(i18n: leptos_i18n::I18nContext<Locale>, mode: ChallengeMode) -> String {
     match mode {
         ChallengeMode::Coils => t_string!(i18n, challenge.mode_coils),

@@ -1,7 +1,7 @@
 //! The rounds of this server session: a table, a chart comparing the two modes (how many made it, how long
 //! the successful ones took), and the CSV file.
 
-use super::mode_label;
+use super::mode_word;
 use crate::format::fixed;
 use crate::i18n::*;
 use crate::wire::{ChallengeMode, ChallengeResult};
@@ -61,7 +61,7 @@ pub fn Results(results: RwSignal<Vec<ChallengeResult>>) -> impl IntoView {
                         <tr data-mode=mode.as_str() data-success=success.to_string()>
                             <td>{i + 1}</td>
                             <td>{r.student.clone().unwrap_or_else(|| "–".into())}</td>
-                            <td class="mode">{move || mode_label(i18n, mode)}</td>
+                            <td class="mode">{move || mode_word(i18n, mode)}</td>
                             <td class="time">{fixed(r.time_s, 1)}</td>
                             <td class="success">
                                 {move || {
@@ -136,7 +136,7 @@ fn Chart(summaries: Memo<[ModeSummary; 2]>) -> impl IntoView {
                     let height = (BAR_BOTTOM - BAR_TOP) * fraction.clamp(0.0, 1.0);
                     let x = left + 20.0 + i as f64 * 60.0;
                     let y = BAR_BOTTOM - height;
-                    let name = mode_label(i18n, mode);
+                    let name = mode_word(i18n, mode);
                     view! {
                         <rect
                             class=format!("bar bar-{}", mode.as_str())

@@ -129,11 +129,13 @@ fn RunProgress() -> impl IntoView {
             let what = progress_text(i18n, &run);
             let ended = run.ended.clone().map(|end| {
                 let said = cause_text(i18n, end.cause);
+                // The emergency stop's reason only repeats its name; the others say which step and why.
+                let detailed = !matches!(end.cause, SequenceCause::Finished | SequenceCause::EmergencyStop);
                 let finished = end.cause == SequenceCause::Finished;
                 view! {
                     <p class="sequence-ended" class:preempted=!finished id="sequence-ended">
                         <strong>{said}</strong>
-                        {(!finished).then(|| format!(" — {}", end.reason))}
+                        {detailed.then(|| format!(" — {}", end.reason))}
                     </p>
                 }
             });
