@@ -1,8 +1,6 @@
 //! cablebot's web layer: the Leptos app rendered on the server and hydrated in the browser.
 // Typed (not erased) views nest deeply; the compiler needs more room to lay them out.
 #![recursion_limit = "256"]
-// Deeply nested views (blocks of forms of `Show`s) have deep types; the release build needs more than 128.
-#![recursion_limit = "256"]
 
 pub mod app;
 pub mod client;
