@@ -19,10 +19,15 @@ pub enum ConfigError {
 }
 
 /// The configuration in memory and on disk, always the same: every change is written before it counts.
+///
+/// Readers never wait for the disk: a write (which flushes to disk and can take hundreds of milliseconds on a
+/// busy machine) holds only `writing`, which orders the writers; `current` is held for a copy or a swap.
+/// Every request reads the configuration (the access layer looks for the PIN), the emergency stop too.
 #[derive(Debug, Clone)]
 pub struct ConfigStore {
     path: PathBuf,
     current: Arc<Mutex<Config>>,
+    writing: Arc<Mutex<()>>,
 }
 
 impl ConfigStore {
@@ -56,6 +61,7 @@ impl ConfigStore {
         Ok(Self {
             path: path.to_path_buf(),
             current: Arc::new(Mutex::new(config)),
+            writing: Arc::new(Mutex::new(())),
         })
     }
 
@@ -74,19 +80,31 @@ impl ConfigStore {
     /// Applies a change, validates it and writes it to disk; only then does it count. On any error the
     /// file and the memory keep the previous configuration.
     pub fn update(&self, change: impl FnOnce(&mut Config)) -> Result<Config, ConfigError> {
-        let mut current = self.current.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+        let _writing = self.writing.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+        let current = self.get();
         let mut next = current.clone();
         change(&mut next);
-        if next == *current {
+        if next == current {
             return Ok(next);
         }
         next.validate().map_err(|error| ConfigError::Invalid {
             path: self.path.display().to_string(),
             reason: error,
         })?;
-        write_atomically(&self.path, &next)?;
-        *current = next.clone();
+        off_the_workers(|| write_atomically(&self.path, &next))?;
+        *self.current.lock().unwrap_or_else(|poisoned| poisoned.into_inner()) = next.clone();
         Ok(next)
+    }
+}
+
+/// Runs a blocking file write so that it holds up no other task: on tokio's multi-threaded runtime the worker
+/// hands its other tasks over first (`block_in_place`); elsewhere (a test, a blocking thread) it just runs.
+fn off_the_workers<T>(write: impl FnOnce() -> T) -> T {
+    match tokio::runtime::Handle::try_current() {
+        Ok(handle) if handle.runtime_flavor() == tokio::runtime::RuntimeFlavor::MultiThread => {
+            tokio::task::block_in_place(write)
+        }
+        _ => write(),
     }
 }
 
@@ -248,6 +266,25 @@ mod tests {
         std::fs::write(&path, "teacher_pin = \"12\"\n").unwrap();
         let error = ConfigStore::open(&path).unwrap_err().to_string();
         assert!(error.contains("teacher_pin"), "{error}");
+    }
+
+    #[test]
+    fn reading_never_waits_for_a_change_being_written() {
+        let path = temp_path("readers");
+        let store = ConfigStore::open(&path).unwrap();
+        let (sender, answer) = std::sync::mpsc::channel();
+        store
+            .update(|config| {
+                // A reader on another thread while this change is being made (and then written).
+                let reader = store.clone();
+                let sender = sender.clone();
+                std::thread::spawn(move || sender.send(reader.get().last_lengths).unwrap());
+                let read = answer.recv_timeout(std::time::Duration::from_secs(5));
+                assert_eq!(read, Ok(None), "the reader saw the old configuration at once");
+                config.last_lengths = Some(vec![1.0, 2.0, 3.0, 4.0]);
+            })
+            .unwrap();
+        assert_eq!(store.get().last_lengths, Some(vec![1.0, 2.0, 3.0, 4.0]));
     }
 
     #[test]
