@@ -295,15 +295,18 @@ fn other_type(like: &Value, pick: usize, text: &str, number: f64) -> Value {
     others[pick % others.len()].clone()
 }
 
-/// Whether the field an answer names is the mutated path or encloses it (`steps[1]` for
-/// `steps[1].times`), but more than the whole body.
+/// Whether `inner` is a path inside `outer` (`steps[1].times` inside `steps[1]`).
+fn within(inner: &str, outer: &str) -> bool {
+    inner.starts_with(outer) && matches!(inner.as_bytes().get(outer.len()), Some(b'.') | Some(b'['))
+}
+
+/// Whether the field an answer names is the mutated path, encloses it (`steps[1]` for `steps[1].times`, but
+/// not the whole body), or lies inside it (`steps[3][0]` when a step became an array).
 fn names_path(expected: &str) -> impl Fn(&str) -> bool + '_ {
     move |field: &str| {
         field == expected
-            || (field != "body"
-                && !field.is_empty()
-                && expected.starts_with(field)
-                && matches!(expected.as_bytes().get(field.len()), Some(b'.') | Some(b'[')))
+            || within(field, expected)
+            || (field != "body" && !field.is_empty() && within(expected, field))
     }
 }
 
@@ -663,7 +666,12 @@ fn names_key(message: &str, key: &str) -> bool {
         }
     }
     let message_words = message.replace('-', " ");
-    message.contains(key) || words.split('_').all(|word| message_words.contains(word))
+    // One-letter parts (the `z` of `floor_z_m`) are left out: "floor height" names it.
+    message.contains(key)
+        || words
+            .split('_')
+            .filter(|word| word.len() > 1)
+            .all(|word| message_words.contains(word))
 }
 
 proptest! {
