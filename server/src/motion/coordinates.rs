@@ -21,11 +21,12 @@ impl MotionService {
     pub async fn set_coils(&self, coils: &[[f64; 3]]) -> Result<(), MotionError> {
         let inner = &self.inner;
         let points = check_points(coils, inner.coils.len())?;
+        let mut robot = inner.config.get().robot;
+        check_above_floor(&points, robot.limits.floor_z_m)?;
         let _guard = inner.lock.try_acquire("change the coil coordinates")?;
         if let Some(coil) = inner.coils.iter().find(|coil| coil.drive.status().moving) {
             return Err(not_ready(&coil.name, "is turning; stop it first"));
         }
-        let mut robot = inner.config.get().robot;
         robot.coils = points;
         let design = SuspendedDesign::new(robot.clone()).map_err(layout_error)?;
         inner.config.update(|config| config.robot = robot)?;
@@ -83,6 +84,22 @@ fn check_points(coils: &[[f64; 3]], expected: usize) -> Result<Vec<Vec3>, Motion
     Ok(points)
 }
 
+/// A cable leaves its coil downwards to the platform: a coil at or below the floor holds nothing up (usually
+/// a height typed with the wrong sign, or in centimetres from the ceiling).
+fn check_above_floor(points: &[Vec3], floor_z_m: f64) -> Result<(), MotionError> {
+    match points.iter().position(|p| p.z <= floor_z_m) {
+        Some(i) => Err(invalid(
+            &format!("coils[{i}]"),
+            format!(
+                "coil {} is at z = {:.3} m, not above the floor at {floor_z_m:.3} m: the platform hangs below the coils",
+                coil_name(i),
+                points[i].z
+            ),
+        )),
+        None => Ok(()),
+    }
+}
+
 /// The largest triangle the coils make seen from above (m²).
 fn footprint(points: &[Vec3]) -> f64 {
     let mut best = 0.0_f64;
@@ -135,6 +152,18 @@ mod tests {
         assert_eq!(field(check_points(&duplicate, 4)), "coils[3]");
         let wall = [[0.0, 0.0, 2.0], [3.0, 0.0, 2.0], [3.0, 0.0, 1.0], [0.0, 0.0, 1.0]];
         assert_eq!(field(check_points(&wall, 4)), "coils");
+    }
+
+    #[test]
+    fn a_coil_on_or_below_the_floor_is_refused_naming_it() {
+        let points = check_points(&SQUARE, 4).unwrap();
+        assert!(check_above_floor(&points, 0.0).is_ok());
+        let mut low = SQUARE;
+        low[1][2] = -2.0;
+        let points = check_points(&low, 4).unwrap();
+        assert!(
+            matches!(check_above_floor(&points, 0.0), Err(MotionError::Invalid { ref field, .. }) if field == "coils[1]")
+        );
     }
 
     #[test]
