@@ -402,10 +402,10 @@ proptest! {
     }
 }
 
-/// Names that are no coil of a four-coil robot.
+/// Names that are no coil of a four-coil robot, even trimmed and in capitals (the priors accept " b").
 fn not_a_coil() -> impl Strategy<Value = String> {
     "[A-Za-z0-9 ]{0,4}".prop_filter("not a coil", |s| {
-        !["A", "B", "C", "D", "a", "b", "c", "d"].contains(&s.as_str())
+        !["A", "B", "C", "D"].contains(&s.trim().to_ascii_uppercase().as_str())
     })
 }
 
@@ -535,7 +535,8 @@ fn semantically_bad() -> impl Strategy<Value = (&'static str, Value, String)> {
             coils[i][2] += offset;
             case("/api/robot/coils", json!({"coils": coils}), &format!("coils[{i}]"))
         }),
-        (0..4usize, far()).prop_map(move |(i, v)| {
+        // On or below the floor, or beyond the geometry's ±1e6 m.
+        (0..4usize, prop_oneof![-1e300..=0.0f64, 1.0001e6..1e300f64]).prop_map(move |(i, v)| {
             let mut coils = [[0.0, 0.0, 2.0], [3.0, 0.0, 2.0], [3.0, 3.0, 2.0], [0.0, 3.0, 2.0]];
             coils[i][2] = v;
             case("/api/robot/coils", json!({"coils": coils}), "coils")
