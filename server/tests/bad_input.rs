@@ -297,15 +297,18 @@ fn other_type(like: &Value, pick: usize, text: &str, number: f64) -> Value {
     others[pick % others.len()].clone()
 }
 
-/// Whether the field an answer names is the mutated path or encloses it (`steps[1]` for
-/// `steps[1].times`), but more than the whole body.
+/// Whether `inner` is a path inside `outer` (`steps[1].times` inside `steps[1]`).
+fn within(inner: &str, outer: &str) -> bool {
+    inner.starts_with(outer) && matches!(inner.as_bytes().get(outer.len()), Some(b'.') | Some(b'['))
+}
+
+/// Whether the field an answer names is the mutated path, encloses it (`steps[1]` for `steps[1].times`, but
+/// not the whole body), or lies inside it (`steps[3][0]` when a step became an array).
 fn names_path(expected: &str) -> impl Fn(&str) -> bool + '_ {
     move |field: &str| {
         field == expected
-            || (field != "body"
-                && !field.is_empty()
-                && expected.starts_with(field)
-                && matches!(expected.as_bytes().get(field.len()), Some(b'.') | Some(b'[')))
+            || within(field, expected)
+            || (field != "body" && !field.is_empty() && within(expected, field))
     }
 }
 
@@ -401,10 +404,10 @@ proptest! {
     }
 }
 
-/// Names that are no coil of a four-coil robot.
+/// Names that are no coil of a four-coil robot, even trimmed and in capitals (the priors accept " b").
 fn not_a_coil() -> impl Strategy<Value = String> {
     "[A-Za-z0-9 ]{0,4}".prop_filter("not a coil", |s| {
-        !["A", "B", "C", "D", "a", "b", "c", "d"].contains(&s.as_str())
+        !["A", "B", "C", "D"].contains(&s.trim().to_ascii_uppercase().as_str())
     })
 }
 
@@ -534,7 +537,8 @@ fn semantically_bad() -> impl Strategy<Value = (&'static str, Value, String)> {
             coils[i][2] += offset;
             case("/api/robot/coils", json!({"coils": coils}), &format!("coils[{i}]"))
         }),
-        (0..4usize, far()).prop_map(move |(i, v)| {
+        // On or below the floor, or beyond the geometry's ±1e6 m.
+        (0..4usize, prop_oneof![-1e300..=0.0f64, 1.0001e6..1e300f64]).prop_map(move |(i, v)| {
             let mut coils = [[0.0, 0.0, 2.0], [3.0, 0.0, 2.0], [3.0, 3.0, 2.0], [0.0, 3.0, 2.0]];
             coils[i][2] = v;
             case("/api/robot/coils", json!({"coils": coils}), "coils")
@@ -667,7 +671,12 @@ fn names_key(message: &str, key: &str) -> bool {
         }
     }
     let message_words = message.replace('-', " ");
-    message.contains(key) || words.split('_').all(|word| message_words.contains(word))
+    // One-letter parts (the `z` of `floor_z_m`) are left out: "floor height" names it.
+    message.contains(key)
+        || words
+            .split('_')
+            .filter(|word| word.len() > 1)
+            .all(|word| message_words.contains(word))
 }
 
 proptest! {
