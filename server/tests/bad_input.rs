@@ -279,17 +279,19 @@ fn other_type(like: &Value, pick: usize, text: &str, number: f64) -> Value {
     let candidates = [
         json!(text),
         json!(number),
-        json!(pick % 2 == 0),
+        json!(pick.is_multiple_of(2)),
         json!({ "zz": number }),
         json!([text]),
     ];
-    let differs = |v: &&Value| match (like, v) {
-        (Value::String(_), Value::String(_))
-        | (Value::Number(_), Value::Number(_))
-        | (Value::Bool(_), Value::Bool(_))
-        | (Value::Object(_), Value::Object(_))
-        | (Value::Array(_), Value::Array(_)) => false,
-        _ => true,
+    let differs = |v: &&Value| {
+        !matches!(
+            (like, v),
+            (Value::String(_), Value::String(_))
+                | (Value::Number(_), Value::Number(_))
+                | (Value::Bool(_), Value::Bool(_))
+                | (Value::Object(_), Value::Object(_))
+                | (Value::Array(_), Value::Array(_))
+        )
     };
     let others: Vec<&Value> = candidates.iter().filter(differs).collect();
     others[pick % others.len()].clone()
@@ -624,13 +626,15 @@ proptest! {
 
 /// The default configuration as the server writes it, with a saved position, a sequence and last lengths.
 fn valid_toml() -> String {
-    let mut config = Config::default();
-    config.last_lengths = Some(vec![2.345; 4]);
-    config.positions.push(cablebot::config::SavedPosition {
-        name: "desk".into(),
-        position: [1.5, 1.5, 1.0],
-        lengths: vec![2.345; 4],
-    });
+    let config = Config {
+        last_lengths: Some(vec![2.345; 4]),
+        positions: vec![cablebot::config::SavedPosition {
+            name: "desk".into(),
+            position: [1.5, 1.5, 1.0],
+            lengths: vec![2.345; 4],
+        }],
+        ..Config::default()
+    };
     toml::to_string(&config).unwrap()
         + "\n[[sequences]]\nname = \"square\"\nsteps = [{ kind = \"wait\", seconds = 1.0 }, { kind = \"go_to\", target = [1.2, 1.2, 1.0] }]\n"
 }
