@@ -203,8 +203,8 @@ async fn stream_plan(
 }
 
 /// Tells every drive to stop at once (their own deceleration), without waiting for the lock: all orders go
-/// out together, so a slow drive delays no other. Waits for each at most [`STOP_WAIT`]; an order not taken by
-/// then stays on its way (one deadline for all). Returns the coils whose drive refused the stop or did not take it in time.
+/// out together, so a slow drive delays no other. Waits at most [`STOP_WAIT`] in all; an order not taken by
+/// then stays on its way. Returns the coils whose drive refused the stop or did not take it in time.
 pub(super) async fn stop_drives(inner: &Inner) -> Vec<(String, DriveError)> {
     let orders: Vec<_> = inner
         .coils
