@@ -20,7 +20,7 @@ SITE_ROOT := $(ROOT)/target/site
 SERVER := $(CARGO_TARGET_DIR)/release/cablebot
 
 .PHONY: help tools run build test fmt-check clippy unit wasm-test api-release e2e bench bench-geometry bench-fk \
-        bench-load test-kill clean
+        bench-load clean
 
 help:
 	@echo "make run    install what is missing, build, serve the simulated robot on http://localhost:8080"
