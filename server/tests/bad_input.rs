@@ -626,15 +626,15 @@ proptest! {
 
 /// The default configuration as the server writes it, with a saved position, a sequence and last lengths.
 fn valid_toml() -> String {
-    let mut config = Config {
+    let config = Config {
         last_lengths: Some(vec![2.345; 4]),
+        positions: vec![cablebot::config::SavedPosition {
+            name: "desk".into(),
+            position: [1.5, 1.5, 1.0],
+            lengths: vec![2.345; 4],
+        }],
         ..Config::default()
     };
-    config.positions.push(cablebot::config::SavedPosition {
-        name: "desk".into(),
-        position: [1.5, 1.5, 1.0],
-        lengths: vec![2.345; 4],
-    });
     toml::to_string(&config).unwrap()
         + "\n[[sequences]]\nname = \"square\"\nsteps = [{ kind = \"wait\", seconds = 1.0 }, { kind = \"go_to\", target = [1.2, 1.2, 1.0] }]\n"
 }

@@ -9,7 +9,7 @@ pub fn Block<T, V, C>(
     id: &'static str,
     /// The heading, in the current language.
     title: T,
-    // Typed, not `Children`: an erased view would compile the whole body once more for the browser.
+    // Typed, not `Children`: in the browser an erased view would compile the whole body once more.
     children: TypedChildren<C>,
 ) -> impl IntoView
 where
@@ -18,6 +18,10 @@ where
     C: IntoView + 'static,
 {
     let children = children.into_inner();
+    // On the server the body is erased after all: every page's typed tree inside one type made the server crate
+    // take 24 GB to compile. The HTML is the same either way, so the browser hydrates it with its typed view.
+    #[cfg(feature = "ssr")]
+    let children = move || children().into_any();
     let open = RwSignal::new(true);
     let body_id = format!("block-{id}-body");
     // The server renders every block open; the browser then folds those the person folded last time.
