@@ -98,10 +98,11 @@ api-release:
 	test -x $(SERVER) || { echo "no release server at $(SERVER): run make build first" >&2; exit 1; }
 	CABLEBOT_SERVER=$(SERVER) cargo test -p cablebot --test api
 
-# Playwright starts the release server on a free port and stops it afterwards, also when a test fails.
+# Playwright starts the release servers on free ports (the demo one and, on the next two, two with a teacher PIN)
+# and stops them afterwards, also when a test fails.
 e2e: end2end/node_modules/.installed $(CHROMIUM)
 	cd end2end && CABLEBOT_SERVER=$(SERVER) CABLEBOT_SITE_ROOT=$(SITE_ROOT) CHROMIUM=$(CHROMIUM) \
-	  CABLEBOT_PORT=$$(python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])') \
+	  CABLEBOT_PORT=$$(python3 $(CURDIR)/end2end/free_ports.py 3) \
 	  npx playwright test
 
 bench: bench-geometry bench-fk bench-load

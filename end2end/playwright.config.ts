@@ -1,15 +1,27 @@
-// Playwright drives Debian's Chromium (never a downloaded browser) against the release server,
-// which it starts on the port `make e2e` picked and stops when the run ends, pass or fail.
+// Playwright drives Debian's Chromium (never a downloaded browser) against the release server, which it starts
+// on the port `make e2e` picked (and the two next ones, with a teacher PIN) and stops when the run ends.
 import { defineConfig } from "@playwright/test";
 import * as fs from "node:fs";
 import * as os from "node:os";
 import * as path from "node:path";
+import { LIMIT_PORT, PIN_PORT, PORT, TEACHER_PIN } from "./tests/helpers";
 
-const port = Number(process.env.CABLEBOT_PORT ?? 18080);
+const port = PORT;
 const server = process.env.CABLEBOT_SERVER ?? "../target/release/cablebot";
 const siteRoot = process.env.CABLEBOT_SITE_ROOT ?? "../target/site";
 // Each run gets its own configuration file, so tests never touch a real robot's settings.
 const configDir = fs.mkdtempSync(path.join(os.tmpdir(), "cablebot-e2e-"));
+for (const name of ["pin", "limit"]) {
+  fs.writeFileSync(path.join(configDir, `${name}.toml`), `teacher_pin = "${TEACHER_PIN}"\n`);
+}
+const serve = (at: number, config: string) => ({
+  command: `${server} --addr 127.0.0.1:${at} --site-root ${siteRoot} --config ${configDir}/${config}`,
+  url: `http://127.0.0.1:${at}/`,
+  reuseExistingServer: false,
+  timeout: 60_000,
+  stdout: "ignore" as const,
+  stderr: "pipe" as const,
+});
 
 export default defineConfig({
   testDir: "./tests",
@@ -39,12 +51,5 @@ export default defineConfig({
     { name: "phone", use: { viewport: { width: 360, height: 740 }, hasTouch: true, isMobile: true } },
     { name: "tablet", use: { viewport: { width: 1024, height: 768 }, hasTouch: true } },
   ],
-  webServer: {
-    command: `${server} --addr 127.0.0.1:${port} --site-root ${siteRoot} --config ${configDir}/cablebot.toml`,
-    url: `http://127.0.0.1:${port}/`,
-    reuseExistingServer: false,
-    timeout: 60_000,
-    stdout: "ignore",
-    stderr: "pipe",
-  },
+  webServer: [serve(port, "cablebot.toml"), serve(PIN_PORT, "pin.toml"), serve(LIMIT_PORT, "limit.toml")],
 });

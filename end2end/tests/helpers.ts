@@ -1,6 +1,16 @@
 // What every UI test needs: open a page ready to use, read the status block, wait for the robot to rest.
 import { expect, type APIRequestContext, type Page } from "@playwright/test";
 
+/** The demo server (no teacher PIN): every spec but the session one. */
+export const PORT = Number(process.env.CABLEBOT_PORT ?? 18080);
+/** Two more servers with a teacher PIN (session.spec.ts): one for the classroom, and one whose PIN attempts a
+ * test exhausts on purpose (the limit counts per address, and every test browser comes from 127.0.0.1). */
+export const PIN_PORT = PORT + 1;
+export const LIMIT_PORT = PORT + 2;
+export const TEACHER_PIN = "2468";
+export const PIN_URL = `http://127.0.0.1:${PIN_PORT}`;
+export const LIMIT_URL = `http://127.0.0.1:${LIMIT_PORT}`;
+
 /** Collects console errors and uncaught exceptions, which must stay empty. */
 export function watchErrors(page: Page): string[] {
   const errors: string[] = [];

@@ -7,4 +7,6 @@ pub mod nav;
 pub mod notices;
 pub mod picture;
 pub mod refusal;
+pub mod session;
 pub mod status;
+pub mod workspace_map;

@@ -29,6 +29,7 @@ pub fn Nav(current: Page) -> impl IntoView {
                     {t!(i18n, nav.calibration)}
                 </a>
             </nav>
+            <super::session::RoleBadge />
             <button
                 class="language"
                 lang=move || other().as_str()

@@ -113,7 +113,11 @@ impl Scene {
 }
 
 #[component]
-pub fn PictureBlock() -> impl IntoView {
+pub fn PictureBlock(
+    /// Called with (x, y) in metres when the top view is tapped (e.g. to pick a challenge's target).
+    #[prop(optional)]
+    on_top_click: Option<Callback<[f64; 2]>>,
+) -> impl IntoView {
     let i18n = use_i18n();
     let live = use_live();
     let overlay = use_context::<UncertaintyOverlay>();
@@ -165,11 +169,11 @@ pub fn PictureBlock() -> impl IntoView {
         <Block id="picture" title=move || text(i18n, |l| td_string!(l, picture.title))>
             <div class="picture">
                 <figure>
-                    <RobotView scene projection=Projection::Top />
+                    <RobotView scene projection=Projection::Top on_click=on_top_click />
                     <figcaption>{text(i18n, |l| td_string!(l, picture.top))}</figcaption>
                 </figure>
                 <figure>
-                    <RobotView scene projection=Projection::Side />
+                    <RobotView scene projection=Projection::Side on_click=None />
                     <figcaption>{text(i18n, |l| td_string!(l, picture.side))}</figcaption>
                 </figure>
             </div>
@@ -197,7 +201,7 @@ pub fn PictureBlock() -> impl IntoView {
 }
 
 #[component]
-fn RobotView(scene: Memo<Scene>, projection: Projection) -> impl IntoView {
+fn RobotView(scene: Memo<Scene>, projection: Projection, on_click: Option<Callback<[f64; 2]>>) -> impl IntoView {
     let view_box = move || {
         let (x, y, w, h) = scene.with(|s| s.bounds(projection));
         format!("{x:.1} {y:.1} {w:.1} {h:.1}")
@@ -207,9 +211,49 @@ fn RobotView(scene: Memo<Scene>, projection: Projection) -> impl IntoView {
         Projection::Side => "robot-view side",
     };
     view! {
-        <svg class=class viewBox=view_box role="img" preserveAspectRatio="xMidYMid meet">
+        <svg
+            class=class
+            class:pickable=on_click.is_some()
+            viewBox=view_box
+            role="img"
+            preserveAspectRatio="xMidYMid meet"
+            on:click=move |event| {
+                if let Some(callback) = on_click {
+                    let bounds = scene.with_untracked(|s| s.bounds(projection));
+                    if let Some((x, y)) = clicked_point(&event, bounds) {
+                        callback.run([x / SCALE, -y / SCALE]);
+                    }
+                }
+            }
+        >
             {move || scene.with(|s| draw(s, projection))}
         </svg>
+    }
+}
+
+/// The drawing's coordinates under a click, from the view box and the element's size on screen
+/// (`xMidYMid meet`: the drawing is scaled to fit and centred).
+fn clicked_point(event: &leptos::ev::MouseEvent, (bx, by, bw, bh): (f64, f64, f64, f64)) -> Option<(f64, f64)> {
+    #[cfg(feature = "hydrate")]
+    {
+        use wasm_bindgen::JsCast;
+        let element = event.current_target()?.dyn_into::<web_sys::Element>().ok()?;
+        let rect = element.get_bounding_client_rect();
+        let scale = (rect.width() / bw).min(rect.height() / bh);
+        if !(scale.is_finite() && scale > 0.0) {
+            return None;
+        }
+        let left = rect.left() + (rect.width() - bw * scale) / 2.0;
+        let top = rect.top() + (rect.height() - bh * scale) / 2.0;
+        Some((
+            bx + (f64::from(event.client_x()) - left) / scale,
+            by + (f64::from(event.client_y()) - top) / scale,
+        ))
+    }
+    #[cfg(not(feature = "hydrate"))]
+    {
+        let _ = (event, bx, by, bw, bh);
+        None
     }
 }
 

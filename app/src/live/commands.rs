@@ -20,7 +20,15 @@ impl Live {
         spawn_local(async move {
             match client::post::<B, A>(path, &body).await {
                 Ok(answer) => done(self, answer),
-                Err(failure) => self.notice.set(Some(Notice::from(failure))),
+                Err(failure) => {
+                    // Refused for who this device is: the hand-off may have changed, ask again.
+                    if let client::Failure::Refused(body) = &failure {
+                        if matches!(body.error.as_str(), "viewer" | "teacher_only") {
+                            self.refresh_session();
+                        }
+                    }
+                    self.notice.set(Some(Notice::from(failure)))
+                }
             }
         });
     }

@@ -3,13 +3,15 @@
 
 mod commands;
 mod notice;
+mod session;
 pub mod snapshot;
 mod stream;
 
 pub use notice::Notice;
+pub use session::{ControlKind, Lock};
 pub use snapshot::initial_snapshot;
 
-use crate::wire::{RobotInfo, RobotState, SavedPosition, Snapshot};
+use crate::wire::{RobotInfo, RobotState, SavedPosition, SessionInfo, Snapshot};
 use cablebot_shared::{SuspendedDesign, Vec3};
 use leptos::prelude::*;
 
@@ -24,6 +26,8 @@ pub struct Live {
     pub notice: RwSignal<Option<Notice>>,
     /// The target typed in "Go to", drawn as a ghost before it is sent.
     pub ghost: RwSignal<Option<Vec3>>,
+    /// Who this device is for the server (demo, teacher, driver, viewer); `None` until it answered.
+    pub session: RwSignal<Option<SessionInfo>>,
 }
 
 impl Live {
@@ -36,9 +40,11 @@ impl Live {
             connected: RwSignal::new(false),
             notice: RwSignal::new(None),
             ghost: RwSignal::new(None),
+            session: RwSignal::new(None),
         };
         provide_context(live);
         stream::follow(live);
+        session::follow(live);
         live
     }
 

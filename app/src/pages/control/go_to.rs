@@ -4,9 +4,10 @@
 
 use crate::components::block::Block;
 use crate::components::refusal::refusal_text;
+use crate::components::session::LockNote;
 use crate::format::{fixed3, parse_number};
 use crate::i18n::*;
-use crate::live::use_live;
+use crate::live::{use_live, ControlKind};
 use crate::wire::MoveRequest;
 use cablebot_shared::{coil_name, Refusal, RobotDesign, Vec3};
 use leptos::either::EitherOf5;
@@ -136,7 +137,8 @@ pub fn GoToBlock() -> impl IntoView {
             },
         );
     };
-    let can_go = move || matches!(preview.get(), Preview::Reachable { .. });
+    let can_go =
+        move || matches!(preview.get(), Preview::Reachable { .. }) && live.lock(ControlKind::Cartesian).is_none();
 
     view! {
         <Block id="goto" title=move || t!(i18n, goto.title)>
@@ -174,7 +176,14 @@ pub fn GoToBlock() -> impl IntoView {
                 <div class="preview" id="goto-preview" aria-live="polite">
                     {move || preview_view(i18n, preview.get())}
                 </div>
-                <button type="submit" class="primary wide" id="goto-go" disabled=move || !can_go()>
+                <LockNote kind=ControlKind::Cartesian />
+                <button
+                    type="submit"
+                    class="primary wide"
+                    id="goto-go"
+                    disabled=move || !can_go()
+                    hidden=move || live.hidden_by_challenge(ControlKind::Cartesian)
+                >
                     {t!(i18n, goto.go)}
                 </button>
             </form>

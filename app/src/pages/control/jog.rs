@@ -1,8 +1,11 @@
-//! Jog: nudge the platform along one axis by a chosen step (1, 5 or 10 cm).
+//! Jog: nudge the platform along one axis by a chosen step (1, 5 or 10 cm), or hold a button to move while
+//! it is held (hold-to-jog).
 
+use super::hold::Hold;
 use crate::components::block::Block;
+use crate::components::session::LockNote;
 use crate::i18n::*;
-use crate::live::use_live;
+use crate::live::{use_live, ControlKind};
 use crate::wire::JogRequest;
 use leptos::prelude::*;
 
@@ -24,14 +27,52 @@ pub fn JogBlock() -> impl IntoView {
             },
         );
     };
+    let hold_mode = RwSignal::new(false);
+    let hold = Hold::new(live);
+    let locked = move || live.lock(ControlKind::Cartesian).is_some();
     let button = move |axis: &'static str, sign: f64| {
         let label = format!("{}{}", if sign > 0.0 { "+" } else { "−" }, axis.to_uppercase());
+        let direction = if sign > 0.0 { 1 } else { -1 };
+        let press = move || {
+            if hold_mode.get_untracked() {
+                hold.press(axis, direction)
+            }
+        };
+        let release = move || hold.release();
         view! {
             <button
                 type="button"
                 class="jog"
+                class:held=move || hold.held.get() == Some((axis, direction))
                 id=format!("jog-{}{axis}", if sign > 0.0 { "plus-" } else { "minus-" })
-                on:click=move |_| jog(axis, sign)
+                disabled=locked
+                on:click=move |_| {
+                    if !hold_mode.get_untracked() {
+                        jog(axis, sign)
+                    }
+                }
+                on:pointerdown=move |event| {
+                    if hold_mode.get_untracked() {
+                        // No text selection, no scrolling, no long-press menu while the finger holds it.
+                        event.prevent_default();
+                        press()
+                    }
+                }
+                on:pointerup=move |_| release()
+                on:pointercancel=move |_| release()
+                on:pointerleave=move |_| release()
+                on:contextmenu=move |event| {
+                    if hold_mode.get_untracked() {
+                        event.prevent_default()
+                    }
+                }
+                on:keydown=move |event| {
+                    if !event.repeat() && (event.key() == " " || event.key() == "Enter") && hold_mode.get_untracked() {
+                        event.prevent_default();
+                        press()
+                    }
+                }
+                on:keyup=move |_| release()
             >
                 {label}
             </button>
@@ -39,33 +80,51 @@ pub fn JogBlock() -> impl IntoView {
     };
     view! {
         <Block id="jog" title=move || t!(i18n, jog.title)>
-            <fieldset class="segmented">
-                <legend>{t!(i18n, jog.step)}</legend>
-                {STEPS_CM
-                    .into_iter()
-                    .map(|cm| {
-                        view! {
-                            <label class:selected=move || step_cm.get() == cm>
-                                <input
-                                    type="radio"
-                                    name="jog-step"
-                                    value=cm.to_string()
-                                    prop:checked=move || step_cm.get() == cm
-                                    on:change=move |_| step_cm.set(cm)
-                                />
-                                {format!("{cm} cm")}
-                            </label>
+            <LockNote kind=ControlKind::Cartesian />
+            <div class="controls" hidden=move || live.hidden_by_challenge(ControlKind::Cartesian)>
+                <label class="check">
+                    <input
+                        type="checkbox"
+                        id="jog-hold"
+                        prop:checked=move || hold_mode.get()
+                        on:change=move |event| {
+                            hold.release();
+                            hold_mode.set(event_target_checked(&event));
                         }
-                    })
-                    .collect_view()}
-            </fieldset>
-            <div class="jog-pad">
-                {button("x", -1.0)}
-                {button("x", 1.0)}
-                {button("y", -1.0)}
-                {button("y", 1.0)}
-                {button("z", -1.0)}
-                {button("z", 1.0)}
+                    />
+                    {t!(i18n, hold.toggle)}
+                </label>
+                <fieldset class="segmented" hidden=move || hold_mode.get()>
+                    <legend>{t!(i18n, jog.step)}</legend>
+                    {STEPS_CM
+                        .into_iter()
+                        .map(|cm| {
+                            view! {
+                                <label class:selected=move || step_cm.get() == cm>
+                                    <input
+                                        type="radio"
+                                        name="jog-step"
+                                        value=cm.to_string()
+                                        prop:checked=move || step_cm.get() == cm
+                                        on:change=move |_| step_cm.set(cm)
+                                    />
+                                    {format!("{cm} cm")}
+                                </label>
+                            }
+                        })
+                        .collect_view()}
+                </fieldset>
+                <Show when=move || hold_mode.get()>
+                    <p class="hint">{t!(i18n, hold.hint)}</p>
+                </Show>
+                <div class="jog-pad" class:hold=move || hold_mode.get()>
+                    {button("x", -1.0)}
+                    {button("x", 1.0)}
+                    {button("y", -1.0)}
+                    {button("y", 1.0)}
+                    {button("z", -1.0)}
+                    {button("z", 1.0)}
+                </div>
             </div>
         </Block>
     }

@@ -1,12 +1,18 @@
-//! Control: move the platform — go to a point, jog an axis, turn one coil, revisit saved positions.
+//! Control: move the platform — go to a point, jog an axis (or hold to move), turn one coil, revisit saved
+//! positions, run sequences — and the classroom: who drives, the Pythagoras challenge, the workspace map.
 
+mod challenge;
 mod coil_steps;
 mod go_to;
+mod hold;
 mod jog;
 mod maths;
 mod saved;
+mod sequences;
 
-use crate::components::{picture::PictureBlock, status::StatusBlock};
+use crate::components::{
+    picture::PictureBlock, session::SessionBlock, status::StatusBlock, workspace_map::WorkspaceMapBlock,
+};
 use crate::i18n::*;
 use leptos::prelude::*;
 use leptos_meta::Title;
@@ -14,16 +20,23 @@ use leptos_meta::Title;
 #[component]
 pub fn ControlPage() -> impl IntoView {
     let i18n = use_i18n();
+    // A tap on the picture's top view, for the challenge's target.
+    let picked = RwSignal::new(None::<[f64; 2]>);
+    let on_top_click = Callback::new(move |point: [f64; 2]| picked.set(Some(point)));
     view! {
         <Title text=move || t_string!(i18n, nav.control) />
         <h1>{t!(i18n, nav.control)}</h1>
         <div class="blocks">
             <StatusBlock />
-            <PictureBlock />
+            <SessionBlock />
+            <PictureBlock on_top_click />
+            <challenge::ChallengeBlock picked />
             <go_to::GoToBlock />
             <jog::JogBlock />
             <coil_steps::CoilStepsBlock />
             <saved::SavedBlock />
+            <sequences::SequencesBlock />
+            <WorkspaceMapBlock />
             <maths::MathsBlock />
         </div>
     }

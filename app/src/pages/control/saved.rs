@@ -3,7 +3,7 @@
 use crate::components::block::Block;
 use crate::format::point;
 use crate::i18n::*;
-use crate::live::use_live;
+use crate::live::{use_live, ControlKind};
 use crate::wire::{Deleted, NameRequest};
 use leptos::prelude::*;
 
@@ -27,10 +27,20 @@ pub fn SavedBlock() -> impl IntoView {
                         <li class="saved" data-name=saved.name.clone()>
                             <span class="name">{saved.name.clone()}</span>
                             <span class="where">{point(saved.position)} " m"</span>
-                            <button type="button" class="go primary" on:click=move |_| go(for_go.clone())>
+                            <button
+                                type="button"
+                                class="go primary"
+                                disabled=move || live.lock(ControlKind::Other).is_some()
+                                on:click=move |_| go(for_go.clone())
+                            >
                                 {t!(i18n, saved.go)}
                             </button>
-                            <button type="button" class="remove" on:click=move |_| remove(for_remove.clone())>
+                            <button
+                                type="button"
+                                class="remove"
+                                disabled=move || !live.may_set_up()
+                                on:click=move |_| remove(for_remove.clone())
+                            >
                                 {t!(i18n, saved.remove)}
                             </button>
                         </li>

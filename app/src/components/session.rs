@@ -1,0 +1,433 @@
+//! Who drives: demo mode, or this device's role (teacher, driver, viewer); the teacher's PIN, the device's
+//! name, and for the teacher the connected devices to hand control to and take it back from.
+
+use super::block::Block;
+use crate::client::{self, Failure};
+use crate::i18n::*;
+use crate::live::{use_live, ControlKind, Live, Lock, Notice};
+use crate::wire::{ChallengeMode, ClientInfo, ClientNameRequest, HandRequest, Role, SessionInfo, UnlockRequest};
+use leptos::either::EitherOf3;
+use leptos::prelude::*;
+use leptos::task::spawn_local;
+
+/// How often the teacher's list of devices is read again.
+const DEVICES_POLL_MS: u64 = 2000;
+
+#[component]
+pub fn SessionBlock() -> impl IntoView {
+    let i18n = use_i18n();
+    let live = use_live();
+    let role = move || live.role();
+    view! {
+        <Block id="session" title=move || t!(i18n, session.title)>
+            <p class="session-role" id="session-role" data-role=move || role_name(role())>
+                {move || role_sentence(i18n, role())}
+            </p>
+            // The driver reads it in its own role sentence; demo mode has no driver.
+            <Show when=move || matches!(role(), Some(Role::Teacher | Role::Viewer))>
+                <p class="session-driver" id="session-driver">
+                    {move || {
+                        live.session
+                            .with(|s| s.as_ref().and_then(|s| s.driver.clone()))
+                            .map(|driver| {
+                                t_string!(i18n, session.driver_now, name = device_label(&driver)).to_string()
+                            })
+                            .unwrap_or_else(|| t_string!(i18n, session.no_driver).to_string())
+                    }}
+                </p>
+            </Show>
+            <Show when=move || role() == Some(Role::Viewer)>
+                <PinForm />
+            </Show>
+            <Show when=move || role() == Some(Role::Teacher)>
+                <button
+                    type="button"
+                    class="wide"
+                    id="session-lock"
+                    on:click=move |_| {
+                        live.send_then("/api/session/lock", serde_json::json!({}), |live, info: SessionInfo| {
+                            live.session.set(Some(info))
+                        })
+                    }
+                >
+                    {t!(i18n, session.lock)}
+                </button>
+                <Devices />
+            </Show>
+            <NameForm />
+        </Block>
+    }
+}
+
+/// The role next to the navigation, on every page: an icon, and the word where there is room.
+#[component]
+pub fn RoleBadge() -> impl IntoView {
+    let i18n = use_i18n();
+    let live = use_live();
+    let role = move || live.role();
+    view! {
+        <Show when=move || role().is_some()>
+            <span
+                class=move || format!("role-badge role-{}", role_name(role()))
+                id="role-badge"
+                role="status"
+                title=move || role_sentence(i18n, role())
+            >
+                <svg class="role-icon" viewBox="0 0 24 24" aria-hidden="true">
+                    <path d=move || role_icon(role()) />
+                </svg>
+                <span class="role-word">
+                    {move || match role() {
+                        Some(Role::Demo) => t_string!(i18n, session.badge_demo),
+                        Some(Role::Teacher) => t_string!(i18n, session.badge_teacher),
+                        Some(Role::Driver) => t_string!(i18n, session.badge_driver),
+                        _ => t_string!(i18n, session.badge_viewer),
+                    }}
+                </span>
+            </span>
+        </Show>
+    }
+}
+
+/// Line drawings: an open padlock (demo), a key (teacher), a steering wheel (driver), an eye (viewer).
+fn role_icon(role: Option<Role>) -> &'static str {
+    match role {
+        Some(Role::Demo) => "M6 11h12v9H6zM9 11V7a3 3 0 0 1 6 0",
+        Some(Role::Teacher) => "M3 12a4 4 0 1 0 8 0a4 4 0 1 0-8 0M11 12h10M18 12v3M15 12v2",
+        Some(Role::Driver) => "M3 12a9 9 0 1 0 18 0a9 9 0 1 0-18 0M3 12h18M12 12v9",
+        _ => "M2 12s4-6 10-6 10 6 10 6-4 6-10 6S2 12 2 12zM10 12a2 2 0 1 0 4 0a2 2 0 1 0-4 0",
+    }
+}
+
+/// Why the controls of `kind` are off for this device, or nothing when they are on.
+#[component]
+pub fn LockNote(kind: ControlKind) -> impl IntoView {
+    let i18n = use_i18n();
+    let live = use_live();
+    // A memo: the state comes 50 times a second during a challenge, the lock changes rarely.
+    let lock = Memo::new(move |_| live.lock(kind));
+    move || {
+        lock.get().map(|lock| {
+            let text = move || match lock {
+                Lock::Viewer => t_string!(i18n, session.locked_viewer),
+                Lock::Challenge(ChallengeMode::Coils) => t_string!(i18n, session.locked_challenge_coils),
+                Lock::Challenge(ChallengeMode::Cartesian) => t_string!(i18n, session.locked_challenge_cartesian),
+            };
+            view! { <p class="lock-note" data-lock=lock_name(lock)>{text}</p> }
+        })
+    }
+}
+
+fn lock_name(lock: Lock) -> &'static str {
+    match lock {
+        Lock::Viewer => "viewer",
+        Lock::Challenge(_) => "challenge",
+    }
+}
+
+fn role_name(role: Option<Role>) -> &'static str {
+    match role {
+        None => "unknown",
+        Some(Role::Demo) => "demo",
+        Some(Role::Teacher) => "teacher",
+        Some(Role::Driver) => "driver",
+        Some(Role::Viewer) => "viewer",
+    }
+}
+
+fn role_sentence(i18n: leptos_i18n::I18nContext<Locale>, role: Option<Role>) -> String {
+    match role {
+        None => t_string!(i18n, session.checking),
+        Some(Role::Demo) => t_string!(i18n, session.demo),
+        Some(Role::Teacher) => t_string!(i18n, session.role_teacher),
+        Some(Role::Driver) => t_string!(i18n, session.role_driver),
+        Some(Role::Viewer) => t_string!(i18n, session.role_viewer),
+    }
+    .to_string()
+}
+
+/// A device as the teacher sees it: its name, or its id when it gave none.
+fn device_label(device: &ClientInfo) -> String {
+    device.name.clone().unwrap_or_else(|| device.id.clone())
+}
+
+/// The first whole number in the server's sentence ("wait 42 s", "4 attempts left").
+fn first_number(text: &str) -> Option<u64> {
+    let digits: String = text
+        .chars()
+        .skip_while(|c| !c.is_ascii_digit())
+        .take_while(char::is_ascii_digit)
+        .collect();
+    digits.parse().ok()
+}
+
+/// What the last unlock attempt said.
+#[derive(Clone, PartialEq)]
+enum PinMessage {
+    Empty,
+    Wrong { left: Option<u64>, reason: String },
+    Other(String),
+}
+
+/// The PIN, typed on the phone's number pad; wrong attempts say how many are left, the limit how long to wait.
+#[component]
+fn PinForm() -> impl IntoView {
+    let i18n = use_i18n();
+    let live = use_live();
+    let pin = RwSignal::new(String::new());
+    let message = RwSignal::new(None::<PinMessage>);
+    // Seconds still to wait after too many wrong PINs; counted down here, the server counts too.
+    let wait_s = RwSignal::new(0u64);
+    let countdown = StoredValue::new(None::<IntervalHandle>);
+    let start_countdown = move |seconds: u64| {
+        wait_s.set(seconds);
+        if let Some(handle) = countdown.get_value() {
+            handle.clear();
+        }
+        let tick = move || {
+            wait_s.update(|s| *s = s.saturating_sub(1));
+            if wait_s.get_untracked() == 0 {
+                if let Some(handle) = countdown.get_value() {
+                    handle.clear();
+                }
+            }
+        };
+        countdown.set_value(set_interval_with_handle(tick, std::time::Duration::from_secs(1)).ok());
+    };
+    on_cleanup(move || {
+        if let Some(handle) = countdown.get_value() {
+            handle.clear();
+        }
+    });
+    let unlock = move |event: leptos::ev::SubmitEvent| {
+        event.prevent_default();
+        let typed = pin.get_untracked().trim().to_string();
+        if typed.is_empty() {
+            message.set(Some(PinMessage::Empty));
+            return;
+        }
+        message.set(None);
+        spawn_local(async move {
+            match client::post::<_, SessionInfo>("/api/session/unlock", &UnlockRequest { pin: typed }).await {
+                Ok(info) => {
+                    pin.set(String::new());
+                    live.session.set(Some(info));
+                }
+                Err(Failure::Refused(body)) if body.error == "rate_limited" => {
+                    message.set(None);
+                    start_countdown(first_number(&body.reason).unwrap_or(60));
+                }
+                Err(Failure::Refused(body)) if body.error == "wrong_pin" => {
+                    pin.set(String::new());
+                    message.set(Some(PinMessage::Wrong {
+                        left: first_number(&body.reason),
+                        reason: body.reason,
+                    }));
+                }
+                Err(Failure::Refused(body)) => message.set(Some(PinMessage::Other(body.reason))),
+                Err(Failure::Network(reason)) => message.set(Some(PinMessage::Other(reason))),
+            }
+        });
+    };
+    let message_text = move || {
+        message.get().map(|m| match m {
+            PinMessage::Empty => t_string!(i18n, session.pin_empty).to_string(),
+            PinMessage::Wrong { left: Some(left), .. } => t_string!(i18n, session.wrong_pin, left = left).to_string(),
+            PinMessage::Wrong { reason, .. } | PinMessage::Other(reason) => reason,
+        })
+    };
+    view! {
+        <form class="pin-form" id="pin-form" on:submit=unlock novalidate>
+            <label for="session-pin">{t!(i18n, session.pin_label)}</label>
+            <div class="inline-form">
+                <input
+                    id="session-pin"
+                    type="password"
+                    inputmode="numeric"
+                    autocomplete="off"
+                    maxlength="64"
+                    prop:value=move || pin.get()
+                    on:input=move |event| pin.set(event_target_value(&event))
+                />
+                <button type="submit" class="primary" id="session-unlock" disabled=move || { wait_s.get() > 0 }>
+                    {t!(i18n, session.unlock)}
+                </button>
+            </div>
+            <Show when=move || { wait_s.get() > 0 }>
+                <p class="pin-message limited" id="pin-wait" role="alert">
+                    {move || t_string!(i18n, session.rate_limited, seconds = wait_s.get()).to_string()}
+                </p>
+            </Show>
+            {move || {
+                message_text()
+                    .map(|text| view! { <p class="pin-message" id="pin-message" role="alert">{text}</p> })
+            }}
+        </form>
+    }
+}
+
+/// "Alice": how this device appears in the teacher's list.
+#[component]
+fn NameForm() -> impl IntoView {
+    let i18n = use_i18n();
+    let live = use_live();
+    let name = RwSignal::new(String::new());
+    // Filled in once the server says what this device is called.
+    Effect::new(move |_| {
+        if let Some(known) = live.session.with(|s| s.as_ref().and_then(|s| s.name.clone())) {
+            if name.get_untracked().is_empty() {
+                name.set(known);
+            }
+        }
+    });
+    let save = move |event: leptos::ev::SubmitEvent| {
+        event.prevent_default();
+        let chosen = name.get_untracked().trim().to_string();
+        if chosen.is_empty() {
+            live.notice.set(Some(Notice::Refused {
+                field: Some("name".into()),
+                reason: t_string!(i18n, session.name_needed).to_string(),
+            }));
+            return;
+        }
+        live.send_then(
+            "/api/session/name",
+            ClientNameRequest { name: chosen },
+            move |live: Live, info: SessionInfo| {
+                let what = t_string!(i18n, session.name_saved, name = info.name.clone().unwrap_or_default());
+                live.notice.set(Some(Notice::Done { what: what.to_string() }));
+                live.session.set(Some(info));
+            },
+        );
+    };
+    view! {
+        <form class="name-form" on:submit=save novalidate>
+            <label for="session-name">{t!(i18n, session.name_label)}</label>
+            <div class="inline-form">
+                <input
+                    id="session-name"
+                    type="text"
+                    autocomplete="off"
+                    maxlength="40"
+                    prop:value=move || name.get()
+                    on:input=move |event| name.set(event_target_value(&event))
+                />
+                <button type="submit" id="session-name-save">
+                    {t!(i18n, session.name_save)}
+                </button>
+            </div>
+        </form>
+    }
+}
+
+/// The teacher's list of connected devices, each with "Hand control" (or "Take back" for the driver).
+#[component]
+fn Devices() -> impl IntoView {
+    let i18n = use_i18n();
+    let live = use_live();
+    let devices = RwSignal::new(Vec::<ClientInfo>::new());
+    let refresh = move || {
+        spawn_local(async move {
+            if let Ok(list) = client::get::<Vec<ClientInfo>>("/api/session/clients").await {
+                devices.set(list);
+            }
+        })
+    };
+    Effect::new(move |_| {
+        refresh();
+        if let Ok(handle) = set_interval_with_handle(refresh, std::time::Duration::from_millis(DEVICES_POLL_MS)) {
+            on_cleanup(move || handle.clear());
+        }
+    });
+    let driver_id = move || {
+        live.session
+            .with(|s| s.as_ref().and_then(|s| s.driver.as_ref().map(|d| d.id.clone())))
+    };
+    let hand = move |id: String| {
+        live.send_then(
+            "/api/session/hand",
+            HandRequest { client: id },
+            move |live, info: SessionInfo| {
+                live.session.set(Some(info));
+                refresh();
+            },
+        )
+    };
+    let take = move || {
+        live.send_then(
+            "/api/session/take",
+            serde_json::json!({}),
+            move |live, info: SessionInfo| {
+                live.session.set(Some(info));
+                refresh();
+            },
+        )
+    };
+    let rows = move || {
+        let driver = driver_id();
+        devices.with(|list| {
+            list.iter()
+                .filter(|device| !device.you)
+                .map(|device| {
+                    let id = device.id.clone();
+                    let is_driver = driver.as_deref() == Some(device.id.as_str());
+                    // Another teacher device drives anyway: nothing to hand it.
+                    let action = if is_driver {
+                        EitherOf3::A(view! {
+                            <button type="button" class="take" on:click=move |_| take()>
+                                {t!(i18n, session.take)}
+                            </button>
+                        })
+                    } else if device.role == Role::Teacher {
+                        EitherOf3::B(view! { <span class="hint">{t!(i18n, session.badge_teacher)}</span> })
+                    } else {
+                        EitherOf3::C(view! {
+                            <button type="button" class="hand primary" on:click=move |_| hand(id.clone())>
+                                {t!(i18n, session.hand)}
+                            </button>
+                        })
+                    };
+                    let seen = format!("{:.0}", device.last_seen_s);
+                    view! {
+                        <li class="device" class:driver=is_driver data-id=device.id.clone() data-name=device.name.clone().unwrap_or_default()>
+                            <span class="name">{device_label(device)}</span>
+                            <span class="where">
+                                {device.ip.clone()} " · " {t!(i18n, session.seen, seconds = seen)}
+                            </span>
+                            {action}
+                        </li>
+                    }
+                })
+                .collect_view()
+        })
+    };
+    view! {
+        <h3 class="devices-title">{t!(i18n, session.devices)}</h3>
+        <Show
+            when=move || devices.with(|list| list.iter().any(|d| !d.you))
+            fallback=move || view! { <p class="empty">{t!(i18n, session.no_devices)}</p> }
+        >
+            <ul class="device-list" id="device-list">{rows}</ul>
+        </Show>
+        <Show when=move || driver_id().is_some()>
+            <button type="button" class="wide" id="session-take" on:click=move |_| take()>
+                {t!(i18n, session.take)}
+            </button>
+        </Show>
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::first_number;
+
+    #[test]
+    fn the_wait_and_the_attempts_left_are_read_from_the_servers_sentence() {
+        assert_eq!(
+            first_number("too many wrong PINs from this address: wait 42 s before trying again"),
+            Some(42)
+        );
+        assert_eq!(first_number("wrong PIN; 4 attempts left this minute"), Some(4));
+        assert_eq!(first_number("no number"), None);
+    }
+}

@@ -1,0 +1,485 @@
+//! The sequence editor: a name and a list of steps (go to a saved or an absolute point, a shift, a wait, a
+//! repeat block), each with its fields; add, remove, move up and down; saved to the server's configuration.
+//! A bad field is named next to the step and marked, whether this page or the server found it.
+
+use super::draft::{sequence_of, Draft, FieldError, Kind, Reason};
+use crate::client::{self, Failure};
+use crate::components::refusal::refusal_text;
+use crate::i18n::*;
+use crate::live::{use_live, Notice};
+use crate::wire::Sequence;
+use leptos::prelude::*;
+use leptos::task::spawn_local;
+
+/// What the editor holds; the block loads a stored sequence into it with [`Editor::load`].
+#[derive(Clone, Copy)]
+pub struct Editor {
+    pub name: RwSignal<String>,
+    pub steps: RwSignal<Vec<Draft>>,
+    pub error: RwSignal<Option<FieldError>>,
+    next_id: StoredValue<u64>,
+    /// Steps added by a click are owned by the editor, not by whatever runs the click.
+    owner: StoredValue<Option<Owner>>,
+}
+
+impl Editor {
+    pub fn new() -> Self {
+        Self {
+            name: RwSignal::new(String::new()),
+            steps: RwSignal::new(Vec::new()),
+            error: RwSignal::new(None),
+            next_id: StoredValue::new(0),
+            owner: StoredValue::new(Owner::current()),
+        }
+    }
+
+    fn in_owner<T>(self, make: impl FnOnce() -> T) -> T {
+        match self.owner.get_value() {
+            Some(owner) => owner.with(make),
+            None => make(),
+        }
+    }
+
+    fn new_id(self) -> u64 {
+        self.next_id.update_value(|id| *id += 1);
+        self.next_id.get_value()
+    }
+
+    fn new_step(self, kind: Kind) -> Draft {
+        self.in_owner(|| Draft::new(self.new_id(), kind))
+    }
+
+    /// Puts a stored sequence in the editor, to change it or to save it under another name.
+    pub fn load(self, sequence: &Sequence) {
+        let drafts = self.in_owner(|| {
+            let mut next = move || self.new_id();
+            sequence
+                .steps
+                .iter()
+                .map(|step| Draft::from_step(step, &mut next))
+                .collect()
+        });
+        self.name.set(sequence.name.clone());
+        self.steps.set(drafts);
+        self.error.set(None);
+    }
+
+    pub fn clear(self) {
+        self.name.set(String::new());
+        self.steps.set(Vec::new());
+        self.error.set(None);
+    }
+}
+
+/// Moves the step `id` of `list` by `by` places (−1 up, +1 down), if it can.
+fn shift(list: RwSignal<Vec<Draft>>, id: u64, by: isize) {
+    list.update(|steps| {
+        if let Some(i) = steps.iter().position(|d| d.id == id) {
+            let j = i as isize + by;
+            if j >= 0 && (j as usize) < steps.len() {
+                steps.swap(i, j as usize);
+            }
+        }
+    });
+}
+
+fn remove(list: RwSignal<Vec<Draft>>, id: u64) {
+    list.update(|steps| steps.retain(|d| d.id != id));
+}
+
+#[component]
+pub fn SequenceEditor(editor: Editor, on_saved: Callback<Sequence>) -> impl IntoView {
+    let i18n = use_i18n();
+    let live = use_live();
+    let add_kind = RwSignal::new(Kind::MoveBy);
+    let save = move |event: leptos::ev::SubmitEvent| {
+        event.prevent_default();
+        let sequence = match sequence_of(&editor.name.get_untracked(), &editor.steps.get_untracked()) {
+            Ok(sequence) => sequence,
+            Err(error) => {
+                editor.error.set(Some(error));
+                return;
+            }
+        };
+        editor.error.set(None);
+        spawn_local(async move {
+            match client::post::<_, Sequence>("/api/sequences/save", &sequence).await {
+                Ok(saved) => {
+                    let what = t_string!(i18n, sequence.saved, name = saved.name.clone()).to_string();
+                    live.notice.set(Some(Notice::Done { what }));
+                    on_saved.run(saved);
+                }
+                Err(Failure::Refused(body)) => {
+                    let reason = body
+                        .refusal
+                        .as_ref()
+                        .map(|r| refusal_text(i18n, r))
+                        .unwrap_or(body.reason);
+                    editor.error.set(Some(FieldError {
+                        field: body.field.unwrap_or_default(),
+                        reason: Reason::Said(reason),
+                    }));
+                }
+                Err(failure) => live.notice.set(Some(Notice::from(failure))),
+            }
+        });
+    };
+    let name_invalid = move || editor.error.with(|e| e.as_ref().is_some_and(|e| e.field == "name"));
+    view! {
+        <form class="sequence-editor" id="sequence-editor" on:submit=save novalidate>
+            <h3>{t!(i18n, sequence.editor)}</h3>
+            <label for="sequence-name">{t!(i18n, sequence.name)}</label>
+            <input
+                id="sequence-name"
+                type="text"
+                autocomplete="off"
+                maxlength="60"
+                aria-invalid=move || name_invalid().to_string()
+                prop:value=move || editor.name.get()
+                on:input=move |event| editor.name.set(event_target_value(&event))
+            />
+            <Show
+                when=move || editor.steps.with(|s| !s.is_empty())
+                fallback=move || view! { <p class="empty">{t!(i18n, sequence.no_steps)}</p> }
+            >
+                <ol class="steps" id="sequence-steps">
+                    <For each=move || editor.steps.get() key=|draft| draft.id let:draft>
+                        <StepRow editor draft />
+                    </For>
+                </ol>
+            </Show>
+            <AddStep editor list=editor.steps kind=add_kind allow_repeat=true id="sequence-add" />
+            {move || {
+                editor
+                    .error
+                    .get()
+                    .map(|error| {
+                        view! {
+                            <p class="field-error" id="sequence-error" role="alert">
+                                {error_text(i18n, &error)}
+                            </p>
+                        }
+                    })
+            }}
+            <div class="editor-actions">
+                <button type="submit" class="primary" id="sequence-save" disabled=move || !live.may_set_up()>
+                    {t!(i18n, sequence.save)}
+                </button>
+                <button type="button" id="sequence-new" on:click=move |_| editor.clear()>
+                    {t!(i18n, sequence.new_sequence)}
+                </button>
+            </div>
+        </form>
+    }
+}
+
+/// "steps[1].seconds: is not a number", in the page's language where the words are the page's own.
+pub fn error_text(i18n: leptos_i18n::I18nContext<Locale>, error: &FieldError) -> String {
+    let reason = match &error.reason {
+        Reason::NotANumber => t_string!(i18n, sequence.not_a_number).to_string(),
+        Reason::NotAWholeNumber => t_string!(i18n, sequence.not_a_whole_number).to_string(),
+        Reason::Said(reason) => reason.clone(),
+    };
+    if error.field.is_empty() {
+        reason
+    } else {
+        format!("{}: {reason}", error.field)
+    }
+}
+
+/// A kind to add and the button that adds it at the end of `list`.
+#[component]
+fn AddStep(
+    editor: Editor,
+    list: RwSignal<Vec<Draft>>,
+    kind: RwSignal<Kind>,
+    allow_repeat: bool,
+    #[prop(into)] id: String,
+) -> impl IntoView {
+    let i18n = use_i18n();
+    let add = move |_| {
+        let draft = editor.new_step(kind.get_untracked());
+        list.update(|steps| steps.push(draft));
+    };
+    let kind_id = format!("{id}-kind");
+    view! {
+        <div class="add-step">
+            <label class="visually-hidden" for=kind_id.clone()>
+                {t!(i18n, sequence.kind)}
+            </label>
+            <KindSelect id=kind_id kind allow_repeat />
+            <button type="button" id=id.clone() on:click=add>
+                {t!(i18n, sequence.add)}
+            </button>
+        </div>
+    }
+}
+
+#[component]
+fn KindSelect(#[prop(into)] id: String, kind: RwSignal<Kind>, allow_repeat: bool) -> impl IntoView {
+    let i18n = use_i18n();
+    let options = Kind::ALL
+        .into_iter()
+        .filter(|k| allow_repeat || *k != Kind::Repeat)
+        .map(|k| {
+            view! {
+                <option value=k.as_str() selected=move || kind.get() == k>
+                    {move || kind_label(i18n, k)}
+                </option>
+            }
+        })
+        .collect_view();
+    view! {
+        <select
+            id=id
+            name="kind"
+            prop:value=move || kind.get().as_str()
+            on:change=move |event| {
+                if let Some(chosen) = Kind::parse(&event_target_value(&event)) {
+                    kind.set(chosen)
+                }
+            }
+        >
+            {options}
+        </select>
+    }
+}
+
+pub fn kind_label(i18n: leptos_i18n::I18nContext<Locale>, kind: Kind) -> String {
+    match kind {
+        Kind::GoToPosition => t_string!(i18n, sequence.kind_go_to_position),
+        Kind::GoTo => t_string!(i18n, sequence.kind_go_to),
+        Kind::MoveBy => t_string!(i18n, sequence.kind_move_by),
+        Kind::Wait => t_string!(i18n, sequence.kind_wait),
+        Kind::Repeat => t_string!(i18n, sequence.kind_repeat),
+    }
+    .to_string()
+}
+
+/// Where a step sits: its list, its place in it, and its name in the API (`steps[1]`, `steps[1].steps[0]`).
+#[derive(Clone, Copy)]
+struct Place {
+    list: RwSignal<Vec<Draft>>,
+    index: Memo<usize>,
+    prefix: Memo<String>,
+}
+
+impl Place {
+    fn new(list: RwSignal<Vec<Draft>>, id: u64, parent: Option<Memo<String>>) -> Self {
+        let index = Memo::new(move |_| list.with(|steps| steps.iter().position(|d| d.id == id).unwrap_or(0)));
+        let prefix = Memo::new(move |_| match parent {
+            Some(parent) => format!("{}.steps[{}]", parent.get(), index.get()),
+            None => format!("steps[{}]", index.get()),
+        });
+        Self { list, index, prefix }
+    }
+}
+
+/// A top-level step: its kind, its fields, up / down / remove; a repeat block holds a list of plain steps.
+#[component]
+fn StepRow(editor: Editor, draft: Draft) -> impl IntoView {
+    let place = Place::new(editor.steps, draft.id, None);
+    let error = editor.error;
+    let own_error = move || error.with(|e| e.as_ref().filter(|e| e.is_in_step(&place.prefix.get())).cloned());
+    let add_kind = RwSignal::new(Kind::MoveBy);
+    view! {
+        <li
+            class="step"
+            class:invalid=move || own_error().is_some()
+            data-kind=move || draft.kind.get().as_str()
+            data-field=move || place.prefix.get()
+        >
+            <RowHead draft place allow_repeat=true />
+            <StepFields draft prefix=place.prefix error />
+            <div class="repeat-body" hidden=move || draft.kind.get() != Kind::Repeat>
+                <ol class="steps inner">
+                    <For each=move || draft.inner.get() key=|inner| inner.id let:inner>
+                        <InnerRow editor draft=inner list=draft.inner parent=place.prefix />
+                    </For>
+                </ol>
+                <AddStep editor list=draft.inner kind=add_kind allow_repeat=false id=format!("step-{}-add", draft.id) />
+            </div>
+            <StepError error prefix=place.prefix />
+        </li>
+    }
+}
+
+/// A step inside a repeat block: the same row without a block of its own (a repeat holds no repeat).
+#[component]
+fn InnerRow(editor: Editor, draft: Draft, list: RwSignal<Vec<Draft>>, parent: Memo<String>) -> impl IntoView {
+    let place = Place::new(list, draft.id, Some(parent));
+    let error = editor.error;
+    view! {
+        <li
+            class="step"
+            class:invalid=move || error.with(|e| e.as_ref().is_some_and(|e| e.is_in_step(&place.prefix.get())))
+            data-kind=move || draft.kind.get().as_str()
+            data-field=move || place.prefix.get()
+        >
+            <RowHead draft place allow_repeat=false />
+            <StepFields draft prefix=place.prefix error />
+            <StepError error prefix=place.prefix />
+        </li>
+    }
+}
+
+/// The error of this step (not of a step inside it), under its fields.
+#[component]
+fn StepError(error: RwSignal<Option<FieldError>>, prefix: Memo<String>) -> impl IntoView {
+    let i18n = use_i18n();
+    move || {
+        error
+            .with(|e| e.as_ref().filter(|e| e.is_in_step(&prefix.get())).cloned())
+            .map(|e| view! { <p class="field-error step-error">{error_text(i18n, &e)}</p> })
+    }
+}
+
+/// The step's number, its kind, and up / down / remove.
+#[component]
+fn RowHead(draft: Draft, place: Place, allow_repeat: bool) -> impl IntoView {
+    let i18n = use_i18n();
+    let id = draft.id;
+    let Place { list, index, .. } = place;
+    let count = move || list.with(Vec::len);
+    let select_id = format!("step-{id}-kind");
+    view! {
+        <div class="step-head">
+            <span class="step-number">{move || index.get() + 1}</span>
+            <label class="visually-hidden" for=select_id.clone()>
+                {t!(i18n, sequence.kind)}
+            </label>
+            <KindSelect id=select_id kind=draft.kind allow_repeat />
+            <button
+                type="button"
+                class="icon up"
+                aria-label=move || t_string!(i18n, sequence.up)
+                disabled=move || index.get() == 0
+                on:click=move |_| shift(list, id, -1)
+            >
+                "↑"
+            </button>
+            <button
+                type="button"
+                class="icon down"
+                aria-label=move || t_string!(i18n, sequence.down)
+                disabled=move || { index.get() + 1 >= count() }
+                on:click=move |_| shift(list, id, 1)
+            >
+                "↓"
+            </button>
+            <button
+                type="button"
+                class="icon remove"
+                aria-label=move || t_string!(i18n, sequence.remove)
+                on:click=move |_| remove(list, id)
+            >
+                "×"
+            </button>
+        </div>
+    }
+}
+
+/// The fields of one step; those of the other kinds stay in the page, hidden, keeping what was typed.
+#[component]
+fn StepFields(draft: Draft, prefix: Memo<String>, error: RwSignal<Option<FieldError>>) -> impl IntoView {
+    let i18n = use_i18n();
+    let live = use_live();
+    let kind = draft.kind;
+    let invalid = move |what: String| move || error.with(|e| e.as_ref().is_some_and(|e| e.names(&what))).to_string();
+    let field = move |what: &str| format!("{}.{what}", prefix.get());
+    let positions = move || {
+        let chosen = draft.name.get();
+        let mut names: Vec<String> = live.positions.with(|p| p.iter().map(|p| p.name.clone()).collect());
+        if !chosen.is_empty() && !names.contains(&chosen) {
+            names.push(chosen.clone());
+        }
+        names
+            .into_iter()
+            .map(|name| {
+                let selected = name == chosen;
+                view! {
+                    <option value=name.clone() selected=selected>
+                        {name.clone()}
+                    </option>
+                }
+            })
+            .collect_view()
+    };
+    // A new "go to a saved position" step takes the first saved position, so it is never empty by surprise.
+    Effect::new(move |_| {
+        if kind.get() == Kind::GoToPosition && draft.name.get_untracked().is_empty() {
+            if let Some(first) = live.positions.with(|p| p.first().map(|p| p.name.clone())) {
+                draft.name.set(first);
+            }
+        }
+    });
+    let xyz = ["x", "y", "z"]
+        .into_iter()
+        .enumerate()
+        .map(|(k, axis)| {
+            let label = move || match kind.get() {
+                Kind::MoveBy => format!("d{axis} (m)"),
+                _ => format!("{axis} (m)"),
+            };
+            view! {
+                <label>
+                    <span>{label}</span>
+                    <input
+                        type="text"
+                        inputmode="decimal"
+                        autocomplete="off"
+                        name=axis
+                        aria-invalid=move || invalid(field(&format!("{}[{k}]", kind.get().point_field())))()
+                        prop:value=move || draft.xyz[k].get()
+                        on:input=move |event| draft.xyz[k].set(event_target_value(&event))
+                    />
+                </label>
+            }
+        })
+        .collect_view();
+    view! {
+        <div class="step-fields">
+            <label class="wide-field" hidden=move || kind.get() != Kind::GoToPosition>
+                <span>{t!(i18n, sequence.position)}</span>
+                <select
+                    name="position"
+                    aria-invalid=move || invalid(field("name"))()
+                    prop:value=move || draft.name.get()
+                    on:change=move |event| draft.name.set(event_target_value(&event))
+                >
+                    {positions}
+                </select>
+            </label>
+            <Show when=move || kind.get() == Kind::GoToPosition && live.positions.with(Vec::is_empty)>
+                <p class="hint">{t!(i18n, sequence.no_positions)}</p>
+            </Show>
+            <div class="step-xyz" hidden=move || !matches!(kind.get(), Kind::GoTo | Kind::MoveBy)>
+                {xyz}
+            </div>
+            <label hidden=move || kind.get() != Kind::Wait>
+                <span>{t!(i18n, sequence.seconds)}</span>
+                <input
+                    type="text"
+                    inputmode="decimal"
+                    autocomplete="off"
+                    name="seconds"
+                    aria-invalid=move || invalid(field("seconds"))()
+                    prop:value=move || draft.seconds.get()
+                    on:input=move |event| draft.seconds.set(event_target_value(&event))
+                />
+            </label>
+            <label hidden=move || kind.get() != Kind::Repeat>
+                <span>{t!(i18n, sequence.times)}</span>
+                <input
+                    type="text"
+                    inputmode="numeric"
+                    autocomplete="off"
+                    name="times"
+                    aria-invalid=move || invalid(field("times"))()
+                    prop:value=move || draft.times.get()
+                    on:input=move |event| draft.times.set(event_target_value(&event))
+                />
+            </label>
+        </div>
+    }
+}

@@ -1,0 +1,138 @@
+// The Pythagoras challenge from the UI: a round with the coil buttons only and one with the Cartesian
+// controls, success detected by the server, a round ended without success; the table, the chart, the CSV.
+import { expect, test, type APIRequestContext, type Page } from "@playwright/test";
+import { goHome, open, shot, waitUntilIdle, watchErrors } from "./helpers";
+
+/** Where one half-turn of coil A (winding) takes the platform from home, by the server's forward kinematics:
+ * a target the coil buttons reach exactly. */
+async function afterOneHalfTurnOfA(request: APIRequestContext): Promise<number[]> {
+  await goHome(request);
+  const state = await (await request.get("/api/state")).json();
+  const robot = await (await request.get("/api/robot")).json();
+  const lengths = [...state.lengths];
+  lengths[0] -= Math.PI * robot.robot.winches[0].drum_radius_m;
+  const answer = await request.post("/api/kinematics/fk", { data: { lengths } });
+  expect(answer.ok(), await answer.text()).toBeTruthy();
+  return (await answer.json()).position;
+}
+
+/** Unwinds coil A by the half-turn the student wound: back at home by the same lengths. (A straight-line move
+ * right after a coil step leaves the simulated coil crawling to its target: see the report.) */
+async function unwindA(request: APIRequestContext) {
+  await waitUntilIdle(request);
+  const answer = await request.post("/api/coil/step", { data: { coil: "A", turns: -0.5 } });
+  expect(answer.ok(), await answer.text()).toBeTruthy();
+  await waitUntilIdle(request);
+  await expect.poll(async () => (await (await request.get("/api/state")).json()).moving).toBe(false);
+}
+
+async function startRound(page: Page, target: number[], mode: "coils" | "cartesian", student: string) {
+  const setup = page.locator("#challenge-setup");
+  await setup.locator('input[name="challenge-source"][value="point"]').check({ force: true });
+  for (const [i, axis] of ["x", "y", "z"].entries()) {
+    await setup.locator(`#challenge-${axis}`).fill(target[i].toFixed(3));
+  }
+  await setup.locator("#challenge-radius").fill("2");
+  await setup.locator("#challenge-student").fill(student);
+  await setup.locator(`#challenge-mode input[value="${mode}"]`).check({ force: true });
+  await setup.locator("#challenge-start").click();
+  await expect(page.locator("#challenge-live")).toBeVisible();
+}
+
+test("a round in each mode, success detected; the table, the chart and the CSV show them", async ({ page, request }, info) => {
+  const errors = watchErrors(page);
+  const target = await afterOneHalfTurnOfA(request);
+  const before = (await (await request.get("/api/challenge/results")).json()).length;
+  await open(page, "/");
+  const block = page.locator("#block-challenge");
+
+  // A tap on the picture's top view fills x and y (the middle of the view is about the middle of the robot).
+  const top = page.locator("#block-picture svg.robot-view.top");
+  await top.scrollIntoViewIfNeeded();
+  await top.click();
+  await expect
+    .poll(async () => Math.abs(Number(await page.locator("#challenge-x").inputValue()) - 1.5))
+    .toBeLessThan(0.3);
+  await block.scrollIntoViewIfNeeded();
+  await page.screenshot({ path: shot(info.project.name, "challenge-setup"), fullPage: false });
+
+  // Round 1: coil buttons only.
+  await startRound(page, target, "coils", "Ada");
+  await expect(page.locator("#block-jog .lock-note")).toContainText("coil buttons only");
+  await expect(page.locator("#jog-plus-x")).toBeHidden();
+  await expect(page.locator("#goto-go")).toBeHidden();
+  await expect(block.locator(".challenge-about")).toHaveAttribute("data-mode", "coils");
+  const distance = Number(((await block.locator("#challenge-distance").textContent()) ?? "").replace(" m", ""));
+  expect(distance).toBeGreaterThan(0.02);
+  const t0 = Number(((await block.locator("#challenge-timer").textContent()) ?? "").replace(" s", ""));
+  await expect
+    .poll(async () => Number(((await block.locator("#challenge-timer").textContent()) ?? "").replace(" s", "")))
+    .toBeGreaterThan(t0);
+  await block.scrollIntoViewIfNeeded();
+  await page.screenshot({ path: shot(info.project.name, "challenge-running"), fullPage: false });
+  await page.locator('#block-coils li[data-coil="A"] button.wind').click();
+  await expect(block.locator("#challenge-last")).toContainText("Ada: Success in", { timeout: 20_000 });
+  await expect(block.locator("#challenge-last")).toHaveClass(/success/);
+  await expect(page.locator("#jog-plus-x")).toBeVisible();
+
+  // Round 2: Cartesian controls only, 10 cm along x from home.
+  await unwindA(request);
+  await goHome(request);
+  await startRound(page, [1.6, 1.5, 1.0], "cartesian", "Bo");
+  await expect(page.locator("#block-coils .lock-note")).toContainText("Go to and Jog only");
+  await expect(page.locator("#block-coils ul.coil-steps")).toBeHidden();
+  await page.locator("#block-jog").getByText("10 cm").click();
+  await page.locator("#jog-plus-x").click();
+  await expect(block.locator("#challenge-last")).toContainText("Bo: Success in", { timeout: 20_000 });
+
+  // Round 3: ended by the teacher before the target is reached — a failure.
+  await goHome(request);
+  await startRound(page, [1.5, 1.8, 1.0], "cartesian", "Cy");
+  await block.locator("#challenge-stop").click();
+  await expect(block.locator("#challenge-last")).toContainText("Cy: Round ended");
+
+  const rows = block.locator("#challenge-results tbody tr");
+  await expect(rows).toHaveCount(before + 3);
+  await expect(rows.nth(before)).toHaveAttribute("data-mode", "coils");
+  await expect(rows.nth(before)).toHaveAttribute("data-success", "true");
+  await expect(rows.nth(before + 1)).toHaveAttribute("data-mode", "cartesian");
+  await expect(rows.nth(before + 1)).toHaveAttribute("data-success", "true");
+  await expect(rows.nth(before + 2)).toHaveAttribute("data-success", "false");
+  await expect(rows.nth(before + 2)).toContainText("Cy");
+
+  // The chart: one success-rate bar and one median-time bar per mode, with their figures.
+  const chart = block.locator("#challenge-chart");
+  await expect(chart.locator("rect.bar-coils")).toHaveCount(2);
+  await expect(chart.locator("rect.bar-cartesian")).toHaveCount(2);
+  const results = await (await request.get("/api/challenge/results")).json();
+  const cartesian = results.filter((r: { mode: string }) => r.mode === "cartesian");
+  const rate = (100 * cartesian.filter((r: { success: boolean }) => r.success).length) / cartesian.length;
+  await expect(chart).toContainText(`${rate.toFixed(0)} %`);
+  await chart.scrollIntoViewIfNeeded();
+  await page.screenshot({ path: shot(info.project.name, "challenge-results"), fullPage: false });
+
+  // The CSV link gives the same rounds.
+  const href = await block.locator("#challenge-csv").getAttribute("href");
+  const csv = await (await request.get(href!)).text();
+  const lines = csv.trim().split("\n");
+  expect(lines[0]).toBe("student,mode,time_s,success,distance_m,radius_m,target_x,target_y,target_z");
+  expect(lines).toHaveLength(before + 4);
+  expect(lines[before + 1]).toMatch(/^Ada,coils,[\d.]+,true,/);
+  expect(lines[before + 2]).toMatch(/^Bo,cartesian,[\d.]+,true,/);
+  expect(lines[before + 3]).toMatch(/^Cy,cartesian,[\d.]+,false,/);
+  expect(errors).toEqual([]);
+});
+
+test("a target out of reach is refused before the start, naming the field", async ({ page, request }) => {
+  await goHome(request);
+  await open(page, "/");
+  const setup = page.locator("#challenge-setup");
+  await setup.locator("#challenge-z").fill("-1");
+  await expect(setup.locator("#challenge-preview")).toContainText("cannot be reached");
+  await setup.locator("#challenge-start").click();
+  await expect(setup.locator("#challenge-error")).toContainText("target");
+  await setup.locator("#challenge-z").fill("abc");
+  await setup.locator("#challenge-start").click();
+  await expect(setup.locator("#challenge-error")).toContainText("z is not a number");
+  expect((await (await request.get("/api/state")).json()).challenge).toBeNull();
+});
