@@ -82,6 +82,30 @@ fn a_move_reaches_its_target_along_the_line() {
 }
 
 #[test]
+fn a_move_after_one_coil_was_wound_alone_ends_at_its_target() {
+    // Winding one coil by itself leaves four lengths that no single point fits: the line then starts from the
+    // best-fit point, and that coil's drive is half a turn away from the line's first setpoint. It must catch
+    // up while the line runs, not crawl there after the last setpoint (it used to take minutes).
+    let server = Server::start(&temp_config("wound-then-move"));
+    let step = server.post("/api/coil/step", r#"{"coil":"A","turns":0.5}"#);
+    assert_eq!(step.status, 200, "{}", step.text());
+    let wound = server.wait_until_idle(Duration::from_secs(10));
+    assert!(wound["residual_mm"].as_f64().unwrap() > 1.0, "one coil off: {wound}");
+    let answer = server.post("/api/move", r#"{"target":[1.5,1.5,1.0]}"#);
+    assert_eq!(answer.status, 200, "{}", answer.text());
+    let planned = answer.json()["duration_s"].as_f64().unwrap();
+    let started = Instant::now();
+    let state = server.wait_until_idle(Duration::from_secs(20));
+    assert!(
+        started.elapsed().as_secs_f64() < planned + 3.0,
+        "took {:.1} s for a {planned:.1} s line",
+        started.elapsed().as_secs_f64()
+    );
+    assert!(distance(position(&state), [1.5, 1.5, 1.0]) < 1e-3, "{state}");
+    assert!(state["residual_mm"].as_f64().unwrap() < 0.1, "{state}");
+}
+
+#[test]
 fn of_many_simultaneous_moves_exactly_one_runs_and_the_rest_are_told_busy() {
     let server = Server::start(&temp_config("busy"));
     let answers: Vec<(u16, Value)> = std::thread::scope(|scope| {

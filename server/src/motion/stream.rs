@@ -153,7 +153,6 @@ async fn stream_plan(
         )
         .await?;
     }
-    let mut previous: Vec<f64> = inner.coils.iter().map(|coil| coil.drive.status().position).collect();
     let mut ticks = interval(Duration::from_secs_f64(dt));
     ticks.set_missed_tick_behavior(MissedTickBehavior::Delay);
     // The first setpoint is where the platform already is; each tick sends the next one.
@@ -182,19 +181,16 @@ async fn stream_plan(
         }
         let Some(setpoint) = plan.next() else { break };
         let setpoint = setpoint.map_err(|error| Halt::Planner(error.to_string()))?;
-        for ((coil, target), last) in inner
-            .coils
-            .iter()
-            .zip(setpoint.motor_steps.iter())
-            .zip(previous.iter_mut())
-        {
+        for (coil, target) in inner.coils.iter().zip(setpoint.motor_steps.iter()) {
             let target = *target as f64;
             let caps = Coil::drive_limits(&coil.winch, &inner.limits);
-            // 10 % above the speed that covers this tick's step, so the drive never falls behind.
-            let speed = ((target - *last).abs() / dt * 1.1).clamp(1.0, caps.max_velocity);
+            // 10 % above the speed that takes the drive from where it is now to this setpoint in one tick, so
+            // it never falls behind. From where it is, not from the last setpoint: a drive that starts off the
+            // line (a coil wound alone before) catches up during the line instead of crawling after its end.
+            let at = coil.drive.status().position;
+            let speed = ((target - at).abs() / dt * 1.1).clamp(1.0, caps.max_velocity);
             order(coil, coil.drive.set_motion_limits(speed, caps.max_acceleration)).await?;
             order(coil, coil.drive.move_to(target)).await?;
-            *last = target;
         }
     }
     let all: Vec<usize> = (0..inner.coils.len()).collect();
