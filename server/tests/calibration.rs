@@ -160,7 +160,8 @@ fn the_calibration_session_proposes_records_and_refuses_what_cannot_determine_th
     let home = home.json();
     assert_eq!(home["number"], 1);
     assert_eq!(home["counts"].as_array().unwrap().len(), 4);
-    assert_eq!(f(&home["sigma_m"]), 0.002);
+    // The default σ of a known position: 1 mm, tight enough for the verdict's cable-zero threshold.
+    assert_eq!(f(&home["sigma_m"]), 0.001);
     assert!(distance(point(&home["position"]), [1.5, 1.5, 1.0]) < 1e-6, "{home}");
     let fault = server.post("/api/sim/fault", r#"{"coil": "C", "fault": "detach"}"#);
     assert_eq!(fault.status, 200, "{}", fault.text());
@@ -279,11 +280,8 @@ fn self_calibration_on_the_simulator_finds_the_true_coils_and_undo_restores_the_
     assert!(distance(point(&state["position"]), [1.5, 1.5, 1.0]) > 0.005, "{state}");
     assert!(f(&state["residual_mm"]) > 0.1, "{state}");
 
-    // The home pose with its known position, then every other proposed pose.
-    let home = server.post(
-        "/api/calibration/record",
-        r#"{"known_position": [1.5, 1.5, 1.0], "sigma_m": 0.001}"#,
-    );
+    // The home pose with its known position at the default σ, then every other proposed pose.
+    let home = server.post("/api/calibration/record", r#"{"known_position": [1.5, 1.5, 1.0]}"#);
     assert_eq!(home.status, 200, "{}", home.text());
     let proposed = server.post("/api/calibration/propose", r#"{"count": 12}"#).json();
     for pose in proposed["poses"]
