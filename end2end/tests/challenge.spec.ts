@@ -16,16 +16,6 @@ async function afterOneHalfTurnOfA(request: APIRequestContext): Promise<number[]
   return (await answer.json()).position;
 }
 
-/** Unwinds coil A by the half-turn the student wound: back at home by the same lengths. (A straight-line move
- * right after a coil step leaves the simulated coil crawling to its target: see the report.) */
-async function unwindA(request: APIRequestContext) {
-  await waitUntilIdle(request);
-  const answer = await request.post("/api/coil/step", { data: { coil: "A", turns: -0.5 } });
-  expect(answer.ok(), await answer.text()).toBeTruthy();
-  await waitUntilIdle(request);
-  await expect.poll(async () => (await (await request.get("/api/state")).json()).moving).toBe(false);
-}
-
 async function startRound(page: Page, target: number[], mode: "coils" | "cartesian", student: string) {
   const setup = page.locator("#challenge-setup");
   await setup.locator('input[name="challenge-source"][value="point"]').check({ force: true });
@@ -58,6 +48,8 @@ test("a round in each mode, success detected; the table, the chart and the CSV s
 
   // Round 1: coil buttons only.
   await startRound(page, target, "coils", "Ada");
+  // The picture shows the target as the circle of its success radius, in both views, while the round runs.
+  await expect(page.locator("#block-picture circle.goal")).toHaveCount(2);
   await expect(page.locator("#block-jog .lock-note")).toContainText("coil buttons only");
   await expect(page.locator("#jog-plus-x")).toBeHidden();
   await expect(page.locator("#goto-go")).toBeHidden();
@@ -73,10 +65,10 @@ test("a round in each mode, success detected; the table, the chart and the CSV s
   await page.locator('#block-coils li[data-coil="A"] button.wind').click();
   await expect(block.locator("#challenge-last")).toContainText("Ada: Success in", { timeout: 20_000 });
   await expect(block.locator("#challenge-last")).toHaveClass(/success/);
+  await expect(page.locator("#block-picture circle.goal")).toHaveCount(0);
   await expect(page.locator("#jog-plus-x")).toBeVisible();
 
-  // Round 2: Cartesian controls only, 10 cm along x from home.
-  await unwindA(request);
+  // Round 2: Cartesian controls only, 10 cm along x from home (a straight move home after a coil step).
   await goHome(request);
   await startRound(page, [1.6, 1.5, 1.0], "cartesian", "Bo");
   await expect(page.locator("#block-coils .lock-note")).toContainText("Go to and Jog only");

@@ -48,6 +48,28 @@ test("a viewer sees the robot live but cannot move it; STOP works", async ({ pag
   expect(errors).toEqual([]);
 });
 
+test("a viewer's Setup and Calibration buttons are greyed with the reason; STOP stays", async ({ page }, info) => {
+  const errors = watchErrors(page);
+  await open(page, "/calibration");
+  await expect(page.locator('.lock-note[data-lock="teacher-only"]')).toContainText("Only the teacher", {
+    timeout: 6_000,
+  });
+  const card = page.locator('#block-zero li[data-coil="A"]');
+  for (const selector of ["button.wind", "button.unwind", "button.zero"]) {
+    await expect(card.locator(selector)).toBeDisabled();
+  }
+  await expect(card.locator("button.stop")).toBeEnabled();
+  await expect(page.locator("#selfcal-propose")).toBeDisabled();
+  await expect(page.locator("#save-position")).toBeDisabled();
+  await expect(page.locator("#estop")).toBeEnabled();
+  await page.screenshot({ path: shot(info.project.name, "calibration-viewer"), fullPage: false });
+
+  await open(page, "/setup");
+  await expect(page.locator('.lock-note[data-lock="teacher-only"]')).toBeVisible({ timeout: 6_000 });
+  await expect(page.locator("#coordinates-save")).toBeDisabled();
+  expect(errors).toEqual([]);
+});
+
 test("the teacher unlocks, hands control to a named student device, and takes it back", async ({ browser }, info) => {
   const teacher = await (await browser.newContext({ baseURL: PIN_URL })).newPage();
   const student = await (await browser.newContext({ baseURL: PIN_URL })).newPage();

@@ -247,16 +247,24 @@ fn the_event_stream_sends_the_state_often_during_a_move() {
     let mut events = server.events();
     assert_eq!(server.post("/api/jog", r#"{"axis":"x","delta":0.1}"#).status, 200);
     let started = Instant::now();
-    let (mut states, mut line) = (0, String::new());
+    let (mut states, mut on_the_line, mut line) = (0, 0, String::new());
     while started.elapsed() < Duration::from_millis(500) {
         line.clear();
         events.read_line(&mut line).expect("event stream");
         if line.starts_with("event: state") {
             states += 1;
         }
+        // Every state while the line runs says the robot moves, also between two setpoints.
+        if let Some(Ok(state)) = line.strip_prefix("data: ").map(serde_json::from_str::<Value>) {
+            if !state["target"].is_null() {
+                on_the_line += 1;
+                assert_eq!(state["moving"], true, "{state}");
+            }
+        }
     }
     // ≥ 20 per second promised during motion.
     assert!(states >= 10, "{states} states in 0.5 s");
+    assert!(on_the_line >= 10, "{on_the_line} states on the line in 0.5 s");
 }
 
 #[test]

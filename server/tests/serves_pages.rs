@@ -16,7 +16,8 @@ fn pages_are_rendered_on_the_server_with_the_navigation_bar() {
             html.contains(&format!("<title>{title} · cablebot</title>")),
             "{path}: {html}"
         );
-        assert!(html.contains(&format!("<h1>{title}</h1>")), "{path}");
+        // The heading's text may be followed by a hydration marker (`<h1>Control<!></h1>`).
+        assert!(html.contains(&format!("<h1>{title}<")), "{path}");
         for link in [r#"href="/""#, r#"href="/setup""#, r#"href="/calibration""#] {
             assert!(html.contains(link), "{path} lacks the nav link {link}");
         }

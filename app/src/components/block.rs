@@ -17,11 +17,8 @@ where
     V: IntoView + 'static,
     C: IntoView + 'static,
 {
+    // The server erases every view type anyway (`--cfg erase_components` in .cargo/config.toml).
     let children = children.into_inner();
-    // On the server the body is erased after all: every page's typed tree inside one type made the server crate
-    // take 24 GB to compile. The HTML is the same either way, so the browser hydrates it with its typed view.
-    #[cfg(feature = "ssr")]
-    let children = move || children().into_any();
     let open = RwSignal::new(true);
     let body_id = format!("block-{id}-body");
     // The server renders every block open; the browser then folds those the person folded last time.

@@ -58,6 +58,8 @@ struct Scene {
     min_tension: f64,
     max_tension: f64,
     ghost: Option<Vec3>,
+    /// The running challenge's target and its success radius (m): the circle students must reach.
+    goal: Option<(Vec3, f64)>,
     path: Option<(Vec3, Vec3)>,
     /// Fitted coils with the covariance of each (m²), drawn as 95 % ellipses.
     fitted: Vec<(Vec3, [[f64; 3]; 3])>,
@@ -77,6 +79,7 @@ impl Scene {
             .chain(floor)
             .chain(self.platform)
             .chain(self.ghost)
+            .chain(self.goal.map(|(target, _)| target))
             .chain(self.fitted.iter().map(|(c, _)| *c))
             .map(|p| projection.project(&p))
             .collect();
@@ -162,6 +165,12 @@ pub fn PictureBlock(
             min_tension: statics.min_tension_n,
             max_tension: statics.max_tension_n,
             ghost: live.ghost.get(),
+            goal: live.state.with(|state| {
+                state
+                    .challenge
+                    .as_ref()
+                    .map(|c| (Vec3::new(c.target[0], c.target[1], c.target[2]), c.radius_m))
+            }),
             path,
         }
     });
@@ -326,6 +335,14 @@ fn draw(scene: &Scene, projection: Projection) -> impl IntoView + use<> {
             <circle class="ghost" cx=gx cy=gy r="7" />
         }
     });
+    // A sphere of the success radius seen from any side is a circle of that radius.
+    let goal = scene.goal.map(|(target, radius)| {
+        let (x, y) = projection.project(&target);
+        view! {
+            <circle class="goal" cx=x cy=y r=(radius * SCALE).max(4.0) />
+            <path class="goal-mark" d=format!("M{} {y}h8M{x} {}v8", x - 4.0, y - 4.0) />
+        }
+    });
     let platform = scene.platform.map(|p| {
         let (x, y) = projection.project(&p);
         view! { <circle class="platform" cx=x cy=y r="7" /> }
@@ -338,6 +355,7 @@ fn draw(scene: &Scene, projection: Projection) -> impl IntoView + use<> {
         {cables}
         {path}
         {ghost}
+        {goal}
         {platform}
     }
 }

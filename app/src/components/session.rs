@@ -118,6 +118,20 @@ pub fn LockNote(kind: ControlKind) -> impl IntoView {
     }
 }
 
+/// On Setup and Calibration, for a device that may not change them (a viewer, or the student who drives):
+/// why their buttons are off. The server refuses those requests anyway.
+#[component]
+pub fn TeacherOnlyNote() -> impl IntoView {
+    let i18n = use_i18n();
+    let live = use_live();
+    let shown = Memo::new(move |_| !live.may_set_up());
+    move || {
+        shown.get().then(|| {
+            view! { <p class="lock-note" data-lock="teacher-only">{move || t_string!(i18n, session.teacher_only)}</p> }
+        })
+    }
+}
+
 fn lock_name(lock: Lock) -> &'static str {
     match lock {
         Lock::Viewer => "viewer",

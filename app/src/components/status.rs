@@ -156,7 +156,8 @@ fn SaveForm() -> impl IntoView {
                 prop:value=move || name.get()
                 on:input=move |event| name.set(event_target_value(&event))
             />
-            <button type="submit" class="primary">
+            // Saving a position is the teacher's (the server refuses the others).
+            <button type="submit" class="primary" id="save-position" disabled=move || !live.may_set_up()>
                 {t!(i18n, status.save)}
             </button>
         </form>

@@ -11,10 +11,11 @@ mod state;
 
 use crate::components::block::Block;
 use crate::components::picture::{PictureBlock, UncertaintyOverlay};
+use crate::components::session::TeacherOnlyNote;
 use crate::components::status::{coil_status_text, CoilDot, StatusBlock};
 use crate::format::metres;
 use crate::i18n::*;
-use crate::live::use_live;
+use crate::live::{use_live, ControlKind};
 use crate::wire::{CoilRequest, CoilRunRequest, RestoreRequest, RunDirection};
 use leptos::prelude::*;
 use leptos_meta::Title;
@@ -28,6 +29,7 @@ pub fn CalibrationPage() -> impl IntoView {
     view! {
         <Title text=move || t_string!(i18n, nav.calibration) />
         <h1>{t!(i18n, nav.calibration)}</h1>
+        <TeacherOnlyNote />
         <div class="blocks">
             <StatusBlock />
             <ZeroBlock />
@@ -47,6 +49,9 @@ fn ZeroBlock() -> impl IntoView {
     let run =
         move |coil: String, direction: RunDirection| live.send("/api/coil/run", CoilRunRequest { coil, direction });
     let zero = move |coil: String| live.send("/api/coil/zero", CoilRequest { coil });
+    // Running a coil is the driver's too; saving its zero and restoring lengths are the teacher's.
+    let may_not_run = move || live.lock(ControlKind::Coils).is_some();
+    let may_not_set_up = move || !live.may_set_up();
     let home = move |i: usize| {
         live.robot
             .with(|info| info.robot.winches.get(i).map(|w| w.home_length_m))
@@ -73,16 +78,16 @@ fn ZeroBlock() -> impl IntoView {
                             </p>
                             {coil.message.clone().map(|m| view! { <p class="message">{m}</p> })}
                             <div class="zero-buttons">
-                                <button type="button" class="wind" on:click=move |_| run(wind.clone(), RunDirection::Wind)>
+                                <button type="button" class="wind" disabled=may_not_run on:click=move |_| run(wind.clone(), RunDirection::Wind)>
                                     {t!(i18n, calibration.wind)}
                                 </button>
-                                <button type="button" class="unwind" on:click=move |_| run(unwind.clone(), RunDirection::Unwind)>
+                                <button type="button" class="unwind" disabled=may_not_run on:click=move |_| run(unwind.clone(), RunDirection::Unwind)>
                                     {t!(i18n, calibration.unwind)}
                                 </button>
                                 <button type="button" class="stop" on:click=move |_| live.stop()>
                                     {t!(i18n, calibration.stop)}
                                 </button>
-                                <button type="button" class="zero primary" on:click=move |_| zero(zeroing.clone())>
+                                <button type="button" class="zero primary" disabled=may_not_set_up on:click=move |_| zero(zeroing.clone())>
                                     {t!(i18n, calibration.save_zero)}
                                 </button>
                             </div>
@@ -119,6 +124,7 @@ fn ZeroBlock() -> impl IntoView {
                                     type="button"
                                     class="primary wide"
                                     id="restore"
+                                    disabled=may_not_set_up
                                     on:click=move |_| live.send("/api/coil/restore", RestoreRequest::default())
                                 >
                                     {t!(i18n, calibration.restore)}

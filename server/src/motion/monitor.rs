@@ -133,7 +133,9 @@ pub(super) fn read(inner: &Inner) -> RobotState {
     RobotState {
         position,
         residual_mm: solution.as_ref().map(|s| s.residual_mm),
-        moving: coils.iter().any(|coil| coil.moving),
+        // While a line streams the platform is moving, even in the instant a drive has reached one setpoint
+        // before the next arrives (clients would see it flicker to false otherwise).
+        moving: line.is_some() || coils.iter().any(|coil| coil.moving),
         motion: inner.lock.current(),
         progress,
         start: line.map(|(from, _)| [from.x, from.y, from.z]),

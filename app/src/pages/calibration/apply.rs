@@ -44,6 +44,8 @@ pub fn ApplyBlock() -> impl IntoView {
     let history = move || selfcal.session.with(|s| s.history);
     view! {
         <Block id="selfcal-apply" title=move || text(i18n, |l| td_string!(l, selfcal.apply_title))>
+            // Every order here is the teacher's: the server refuses the others, the page says so and greys it.
+            <fieldset class="teacher-only" disabled=move || !live.may_set_up()>
             <p class="help">{text(i18n, |l| td_string!(l, selfcal.apply_help))}</p>
             <Show when=move || selfcal.report.with(|r| r.as_ref().is_some_and(|r| !r.verdict.passed)) && can_apply()>
                 <p class="warn-text" id="selfcal-apply-warning">{text(i18n, |l| td_string!(l, selfcal.apply_failed_verdict))}</p>
@@ -62,6 +64,7 @@ pub fn ApplyBlock() -> impl IntoView {
             </button>
             <p class="hint" id="selfcal-history">{text_with(move || t_string!(i18n, selfcal.history, count = history()).to_string())}</p>
             {move || selfcal.applied.get().map(|applied| view! { <Unreachable applied /> })}
+            </fieldset>
         </Block>
     }
 }

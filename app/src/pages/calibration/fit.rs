@@ -69,6 +69,8 @@ pub fn FitBlock() -> impl IntoView {
 
     view! {
         <Block id="selfcal-fit" title=move || text(i18n, |l| td_string!(l, selfcal.fit_title))>
+            // Every order here is the teacher's: the server refuses the others, the page says so and greys it.
+            <fieldset class="teacher-only" disabled=move || !live.may_set_up()>
             <p class="help">{text(i18n, |l| td_string!(l, selfcal.fit_help))}</p>
             <fieldset class="choices" id="selfcal-radius">
                 <legend>{text(i18n, |l| td_string!(l, selfcal.radius))}</legend>
@@ -117,6 +119,7 @@ pub fn FitBlock() -> impl IntoView {
                         view! { <ReportView report stale /> }
                     })
             }}
+            </fieldset>
         </Block>
     }
 }

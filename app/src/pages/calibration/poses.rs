@@ -80,6 +80,8 @@ pub fn PosesBlock() -> impl IntoView {
 
     view! {
         <Block id="selfcal-poses" title=move || text(i18n, |l| td_string!(l, selfcal.poses_title))>
+            // Every order here is the teacher's: the server refuses the others, the page says so and greys it.
+            <fieldset class="teacher-only" disabled=move || !live.may_set_up()>
             <p class="help">{text(i18n, |l| td_string!(l, selfcal.intro))}</p>
             <p class="help">{text(i18n, |l| td_string!(l, selfcal.poses_help))}</p>
             <form class="propose" on:submit=propose novalidate>
@@ -132,6 +134,7 @@ pub fn PosesBlock() -> impl IntoView {
             <button type="button" class="wide" id="selfcal-clear" on:click=clear disabled=busy>
                 {text(i18n, |l| td_string!(l, selfcal.clear))}
             </button>
+            </fieldset>
         </Block>
     }
 }

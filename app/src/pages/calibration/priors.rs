@@ -75,6 +75,8 @@ pub fn PriorsBlock() -> impl IntoView {
     };
     view! {
         <Block id="selfcal-priors" title=move || text(i18n, |l| td_string!(l, selfcal.priors_title))>
+            // Every order here is the teacher's: the server refuses the others, the page says so and greys it.
+            <fieldset class="teacher-only" disabled=move || !live.may_set_up()>
             <p class="help">{text(i18n, |l| td_string!(l, selfcal.priors_help))}</p>
             <Show when=move || from_setup.get()>
                 <p class="hint" id="selfcal-priors-from-setup">{text(i18n, |l| td_string!(l, selfcal.priors_from_setup))}</p>
@@ -111,6 +113,7 @@ pub fn PriorsBlock() -> impl IntoView {
                     {text(i18n, |l| td_string!(l, selfcal.save_priors))}
                 </button>
             </form>
+            </fieldset>
         </Block>
     }
 }

@@ -99,7 +99,7 @@ pub fn CoordinatesBlock() -> impl IntoView {
                         Err(reason) => Either::Right(view! { <span class="refused">{reason}</span> }),
                     }}
                 </p>
-                <button type="submit" class="primary wide" id="coordinates-save" disabled=move || checked.get().is_err()>
+                <button type="submit" class="primary wide" id="coordinates-save" disabled=move || checked.get().is_err() || !live.may_set_up()>
                     {t!(i18n, setup.save_coordinates)}
                 </button>
             </form>

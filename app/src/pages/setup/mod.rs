@@ -3,6 +3,7 @@
 mod coordinates;
 mod trilateration;
 
+use crate::components::session::TeacherOnlyNote;
 use crate::components::status::StatusBlock;
 use crate::i18n::*;
 use leptos::prelude::*;
@@ -14,6 +15,7 @@ pub fn SetupPage() -> impl IntoView {
     view! {
         <Title text=move || t_string!(i18n, nav.setup) />
         <h1>{t!(i18n, nav.setup)}</h1>
+        <TeacherOnlyNote />
         <div class="blocks">
             <StatusBlock />
             <coordinates::CoordinatesBlock />

@@ -132,7 +132,7 @@ pub fn TrilaterationBlock() -> impl IntoView {
                 }}
             </div>
             <Show when=move || matches!(result.get(), Some(Ok(Solved::WithHeights(_))))>
-                <button type="button" class="primary wide" id="tri-save" on:click=save>
+                <button type="button" class="primary wide" id="tri-save" disabled=move || !live.may_set_up() on:click=save>
                     {text(i18n, |l| td_string!(l, setup.use_coordinates))}
                 </button>
             </Show>
