@@ -213,7 +213,9 @@ mod tests {
 
     #[test]
     fn a_stored_sequence_comes_back_the_same_through_its_draft() {
-        let _owner = Owner::new();
+        // The drafts hold signals: they need a reactive owner (an arena of their own in the test).
+        let owner = Owner::new();
+        owner.set();
         let stored = Sequence {
             name: "square".into(),
             steps: vec![
@@ -239,7 +241,9 @@ mod tests {
 
     #[test]
     fn a_field_that_is_not_a_number_is_named_like_the_server_names_it() {
-        let _owner = Owner::new();
+        // The drafts hold signals: they need a reactive owner (an arena of their own in the test).
+        let owner = Owner::new();
+        owner.set();
         let mut next = ids();
         let repeat = Draft::new(next(), Kind::Repeat);
         let wait = Draft::new(next(), Kind::Wait);
