@@ -1,6 +1,7 @@
 //! Reusable pieces of the pages.
 
 pub mod block;
+pub mod decimal_input;
 pub mod ellipse;
 pub mod estop;
 pub mod nav;

@@ -4,6 +4,7 @@
 use super::runner::{go_and_record, record_here, run_all};
 use super::state::{use_selfcal, Run};
 use crate::components::block::Block;
+use crate::components::decimal_input::DecimalInput;
 use crate::format::{fixed, fixed3, parse_number, point};
 use crate::i18n::*;
 use crate::live::{use_live, Notice};
@@ -187,14 +188,7 @@ fn PoseRow(k: usize, pose: cablebot_shared::ProposedPose) -> impl IntoView {
             {home.then(|| view! {
                 <div class="home-sigma" class:recorded={move || recorded().is_some()}>
                     <label for="selfcal-home-sigma">{text(i18n, |l| td_string!(l, selfcal.home_sigma))}</label>
-                    <input
-                        id="selfcal-home-sigma"
-                        type="text"
-                        inputmode="decimal"
-                        autocomplete="off"
-                        prop:value=move || home_sigma_mm.get()
-                        on:input=move |event| home_sigma_mm.set(event_target_value(&event))
-                    />
+                    <DecimalInput value={home_sigma_mm} {..} id="selfcal-home-sigma" />
                 </div>
                 <ErrorLine error=home_error />
             })}
@@ -339,26 +333,12 @@ fn OwnPose() -> impl IntoView {
                             let id = format!("selfcal-own-{axis}");
                             view! {
                                 <label for=id.clone()>{format!("{axis} (m)")}</label>
-                                <input
-                                    id=id
-                                    type="text"
-                                    inputmode="decimal"
-                                    autocomplete="off"
-                                    prop:value=move || signal.get()
-                                    on:input=move |event| signal.set(event_target_value(&event))
-                                />
+                                <DecimalInput value={signal} {..} id=id />
                             }
                         })
                         .collect_view()}
                     <label for="selfcal-own-sigma">"σ (mm)"</label>
-                    <input
-                        id="selfcal-own-sigma"
-                        type="text"
-                        inputmode="decimal"
-                        autocomplete="off"
-                        prop:value=move || sigma_mm.get()
-                        on:input=move |event| sigma_mm.set(event_target_value(&event))
-                    />
+                    <DecimalInput value={sigma_mm} {..} id="selfcal-own-sigma" />
                 </div>
                 <ErrorLine error=error />
                 <button type="submit" class="wide" id="selfcal-record-here" disabled=move || selfcal.run.with(Run::busy)>

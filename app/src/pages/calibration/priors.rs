@@ -6,6 +6,7 @@ use super::super::tape::{TapeMeasurements, PAIRS};
 use super::state::{use_selfcal, PriorsForm, SelfCal};
 use crate::client::{self, Failure};
 use crate::components::block::Block;
+use crate::components::decimal_input::DecimalInput;
 use crate::format::{fixed, parse_number};
 use crate::i18n::*;
 use crate::live::{use_live, Live, Notice};
@@ -63,14 +64,7 @@ pub fn PriorsBlock() -> impl IntoView {
     let field = move |id: String, label: String, signal: RwSignal<String>| {
         view! {
             <label for=id.clone()>{label}</label>
-            <input
-                id=id
-                type="text"
-                inputmode="decimal"
-                autocomplete="off"
-                prop:value=move || signal.get()
-                on:input=move |event| signal.set(event_target_value(&event))
-            />
+            <DecimalInput value={signal} {..} id=id />
         }
     };
     view! {

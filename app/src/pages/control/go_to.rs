@@ -3,6 +3,7 @@
 //! the point can be reached. Nothing is sent until Go.
 
 use crate::components::block::Block;
+use crate::components::decimal_input::DecimalInput;
 use crate::components::refusal::refusal_text;
 use crate::components::session::LockNote;
 use crate::format::{fixed3, parse_number};
@@ -151,15 +152,7 @@ pub fn GoToBlock() -> impl IntoView {
                             let id = format!("goto-{name}");
                             view! {
                                 <label for=id.clone()>{name} " (m)"</label>
-                                <input
-                                    id=id
-                                    name=name
-                                    type="text"
-                                    inputmode="decimal"
-                                    autocomplete="off"
-                                    prop:value=move || fields[i].get()
-                                    on:input=move |event| fields[i].set(event_target_value(&event))
-                                />
+                                <DecimalInput value={fields[i]} {..} id=id name=name />
                             }
                         })
                         .collect_view()}

@@ -1,6 +1,7 @@
 //! The coil coordinates the server knows: view, edit (checked as you type), save.
 
 use crate::components::block::Block;
+use crate::components::decimal_input::DecimalInput;
 use crate::format::{fixed3, parse_number};
 use crate::i18n::*;
 use crate::live::use_live;
@@ -75,14 +76,7 @@ pub fn CoordinatesBlock() -> impl IntoView {
                                                 let axis = ["x", "y", "z"][k];
                                                 view! {
                                                     <td>
-                                                        <input
-                                                            type="text"
-                                                            inputmode="decimal"
-                                                            id=format!("coil-{name}-{axis}")
-                                                            aria-label=format!("{name} {axis}")
-                                                            prop:value=move || field.get()
-                                                            on:input=move |event| field.set(event_target_value(&event))
-                                                        />
+                                                        <DecimalInput value={field} {..} id=format!("coil-{name}-{axis}") aria-label=format!("{name} {axis}") />
                                                     </td>
                                                 }
                                             })

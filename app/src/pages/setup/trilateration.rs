@@ -5,6 +5,7 @@
 
 use super::super::tape::{TapeMeasurements, PAIRS};
 use crate::components::block::Block;
+use crate::components::decimal_input::DecimalInput;
 use crate::format::{fixed, fixed3, millimetres, parse_number};
 use crate::i18n::*;
 use crate::live::use_live;
@@ -67,14 +68,7 @@ pub fn TrilaterationBlock() -> impl IntoView {
     let input = move |id: String, label: String, signal: RwSignal<String>| {
         view! {
             <label for=id.clone()>{label}</label>
-            <input
-                id=id
-                type="text"
-                inputmode="decimal"
-                autocomplete="off"
-                prop:value=move || signal.get()
-                on:input=move |event| signal.set(event_target_value(&event))
-            />
+            <DecimalInput value={signal} {..} id=id />
         }
     };
 
@@ -108,14 +102,7 @@ pub fn TrilaterationBlock() -> impl IntoView {
                 </fieldset>
                 <div class="tape-error">
                     <label for="tri-tape-error">{text(i18n, |l| td_string!(l, trilat_report.tape_error))}</label>
-                    <input
-                        id="tri-tape-error"
-                        type="text"
-                        inputmode="decimal"
-                        autocomplete="off"
-                        prop:value=move || tape_error_mm.get()
-                        on:input=move |event| tape_error_mm.set(event_target_value(&event))
-                    />
+                    <DecimalInput value={tape_error_mm} {..} id="tri-tape-error" />
                 </div>
                 <button type="submit" class="primary wide" id="tri-solve">
                     {text(i18n, |l| td_string!(l, setup.solve))}

@@ -3,6 +3,7 @@
 
 use super::mode_label;
 use crate::client::{self, Failure};
+use crate::components::decimal_input::DecimalInput;
 use crate::components::refusal::refusal_text;
 use crate::format::{fixed, fixed3, parse_number};
 use crate::i18n::*;
@@ -196,14 +197,7 @@ pub fn SetupForm(picked: RwSignal<Option<[f64; 2]>>) -> impl IntoView {
                         let id = format!("challenge-{axis}");
                         view! {
                             <label for=id.clone()>{axis} " (m)"</label>
-                            <input
-                                id=id
-                                type="text"
-                                inputmode="decimal"
-                                autocomplete="off"
-                                prop:value=move || xyz[i].get()
-                                on:input=move |event| xyz[i].set(event_target_value(&event))
-                            />
+                            <DecimalInput value={xyz[i]} {..} id=id />
                         }
                     })
                     .collect_view()}
@@ -223,14 +217,7 @@ pub fn SetupForm(picked: RwSignal<Option<[f64; 2]>>) -> impl IntoView {
             </div>
             <div class="xyz">
                 <label for="challenge-radius">{t!(i18n, challenge.radius)}</label>
-                <input
-                    id="challenge-radius"
-                    type="text"
-                    inputmode="decimal"
-                    autocomplete="off"
-                    prop:value=move || radius_cm.get()
-                    on:input=move |event| radius_cm.set(event_target_value(&event))
-                />
+                <DecimalInput value={radius_cm} {..} id="challenge-radius" />
                 <label for="challenge-student">{t!(i18n, challenge.student)}</label>
                 <input
                     id="challenge-student"

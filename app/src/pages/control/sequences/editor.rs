@@ -4,6 +4,7 @@
 
 use super::draft::{sequence_of, Draft, FieldError, Kind, Reason};
 use crate::client::{self, Failure};
+use crate::components::decimal_input::DecimalInput;
 use crate::components::refusal::refusal_text;
 use crate::i18n::*;
 use crate::live::{use_live, Notice};
@@ -424,15 +425,7 @@ fn StepFields(draft: Draft, prefix: Memo<String>, error: RwSignal<Option<FieldEr
             view! {
                 <label>
                     <span>{label}</span>
-                    <input
-                        type="text"
-                        inputmode="decimal"
-                        autocomplete="off"
-                        name=axis
-                        aria-invalid=move || invalid(field(&format!("{}[{k}]", kind.get().point_field())))()
-                        prop:value=move || draft.xyz[k].get()
-                        on:input=move |event| draft.xyz[k].set(event_target_value(&event))
-                    />
+                    <DecimalInput value={draft.xyz[k]} {..} name=axis aria-invalid=move || invalid(field(&format!("{}[{k}]", kind.get().point_field())))() />
                 </label>
             }
         })
@@ -458,15 +451,7 @@ fn StepFields(draft: Draft, prefix: Memo<String>, error: RwSignal<Option<FieldEr
             </div>
             <label hidden=move || kind.get() != Kind::Wait>
                 <span>{t!(i18n, sequence.seconds)}</span>
-                <input
-                    type="text"
-                    inputmode="decimal"
-                    autocomplete="off"
-                    name="seconds"
-                    aria-invalid=move || invalid(field("seconds"))()
-                    prop:value=move || draft.seconds.get()
-                    on:input=move |event| draft.seconds.set(event_target_value(&event))
-                />
+                <DecimalInput value={draft.seconds} {..} name="seconds" aria-invalid=move || invalid(field("seconds"))() />
             </label>
             <label hidden=move || kind.get() != Kind::Repeat>
                 <span>{t!(i18n, sequence.times)}</span>
