@@ -1,7 +1,4 @@
 //! cablebot's web layer: the Leptos app rendered on the server and hydrated in the browser.
-// Typed (not erased) views nest deeply; the compiler needs more room to lay them out.
-#![recursion_limit = "256"]
-
 pub mod app;
 pub mod client;
 pub mod components;
