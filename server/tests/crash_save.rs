@@ -1,7 +1,8 @@
 //! The server killed (SIGKILL) 100 times while clients change the configuration as fast as it answers: after
 //! every kill the file loads, and every change that was acknowledged to a client is in it.
 //!
-//! Four clients write at once: two replace a sequence of their own (its wait holds a counter), one moves
+//! Each round, the kill comes 0 to 120 ms after the first change the server acknowledged. Four clients write
+//! at once: two replace a sequence of their own (its wait holds a counter), one moves
 //! coil D's height by a micrometre each time, one saves new positions. Each waits for an answer before its next
 //! change, so after a kill the file must hold each client's last acknowledged change, or the one that was on
 //! its way (written, but killed before it could answer). `CABLEBOT_KILL_ROUNDS` sets the number of rounds.
@@ -93,12 +94,13 @@ fn every_acknowledged_change_survives_a_hundred_kills_during_saves() {
     let mut saved_positions: BTreeSet<String> = BTreeSet::new();
     let mut leftovers = 0;
     let started = Instant::now();
-    // Kill after 20 to 140 ms of writing, a different moment each round (a fixed sequence, so runs agree).
+    // A different moment of the kill each round (a fixed sequence, so runs agree).
     let mut dice: u64 = 0x2545_F491_4F6C_DD1D;
     for round in 0..rounds {
         let server = Server::start_with(&config, 10.0);
         let stop = AtomicBool::new(false);
         let positions = Mutex::new((Vec::<String>::new(), None::<String>));
+        let at_start: Vec<Option<u64>> = writers.iter().map(|w| w.lock().unwrap().acknowledged).collect();
         let (server_ref, counter_ref, stop_ref, positions_ref) = (&server, &counter, &stop, &positions);
         std::thread::scope(|scope| {
             for (name, writer) in ["first", "second"].into_iter().zip(&writers) {
@@ -141,14 +143,32 @@ fn every_acknowledged_change_survives_a_hundred_kills_during_saves() {
                     known.1 = None;
                 }
             });
+            // The kill comes while the clients write: 0 to 120 ms after the round's first acknowledged change
+            // (a write flushed to a busy disk can take a few hundred ms).
+            let deadline = Instant::now() + Duration::from_secs(10);
+            while writers
+                .iter()
+                .zip(&at_start)
+                .all(|(w, s)| w.lock().unwrap().acknowledged == *s)
+                && positions_ref.lock().unwrap().0.is_empty()
+                && Instant::now() < deadline
+            {
+                std::thread::sleep(Duration::from_millis(1));
+            }
             dice ^= dice << 13;
             dice ^= dice >> 7;
             dice ^= dice << 17;
-            std::thread::sleep(Duration::from_millis(20 + dice % 120));
+            std::thread::sleep(Duration::from_millis(dice % 120));
             server_ref.kill();
             stop_ref.store(true, Ordering::SeqCst);
         });
         drop(server);
+        let acknowledged = writers
+            .iter()
+            .zip(&at_start)
+            .any(|(w, s)| w.lock().unwrap().acknowledged != *s)
+            || !positions.lock().unwrap().0.is_empty();
+        assert!(acknowledged, "round {round}: no change was acknowledged within 10 s");
 
         let folder = config.parent().unwrap();
         let others = || {
@@ -205,9 +225,5 @@ fn every_acknowledged_change_survives_a_hundred_kills_during_saves() {
         "{rounds} kills in {:.1} s; {changes} changes sent; {} positions kept; {leftovers} temporary files of interrupted writes removed",
         started.elapsed().as_secs_f64(),
         saved_positions.len()
-    );
-    assert!(
-        saved_positions.len() >= rounds,
-        "too few saves reached the server to prove anything"
     );
 }
