@@ -50,6 +50,7 @@ test("a round in each mode, success detected; the table, the chart and the CSV s
   await startRound(page, target, "coils", "Ada");
   // The picture shows the target as the circle of its success radius, in both views, while the round runs.
   await expect(page.locator("#block-picture circle.goal")).toHaveCount(2);
+  await expect(page.locator("#block-picture .legend .swatch.goal")).toBeVisible();
   await expect(page.locator("#block-jog .lock-note")).toContainText("coil buttons only");
   await expect(page.locator("#jog-plus-x")).toBeHidden();
   await expect(page.locator("#goto-go")).toBeHidden();

@@ -195,6 +195,10 @@ pub fn PictureBlock(
                 {text(i18n, |l| td_string!(l, picture.legend_slack))}
                 <span class="swatch ghost"></span>
                 {text(i18n, |l| td_string!(l, picture.legend_ghost))}
+                <Show when=move || scene.with(|s| s.goal.is_some())>
+                    <span class="swatch goal"></span>
+                    {text(i18n, |l| td_string!(l, picture.legend_goal))}
+                </Show>
                 <Show when=move || scene.with(|s| !s.fitted.is_empty())>
                     <span class="swatch ellipse"></span>
                     <span id="picture-ellipses-legend">
