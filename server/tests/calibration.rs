@@ -235,13 +235,14 @@ fn noise(k: usize) -> f64 {
     (x - x.floor() - 0.5) * 0.0016
 }
 
-/// Waits until the simulated winches have taken up every cable's slack (they do within 20 ms at rest).
+/// Waits until the simulated winches have taken up every cable's slack (they do within 20 ms at rest) and the
+/// take-up no longer holds the motion lock.
 fn wait_taut(server: &Server) {
     let deadline = std::time::Instant::now() + std::time::Duration::from_secs(5);
     loop {
         let truth = server.get("/api/sim/truth").json();
         let slack = truth["slack_mm"].as_array().unwrap().iter().map(f).fold(0.0, f64::max);
-        if slack < 0.05 {
+        if slack < 0.05 && server.state()["motion"].is_null() {
             return;
         }
         assert!(std::time::Instant::now() < deadline, "a cable stays slack: {truth}");
@@ -253,10 +254,11 @@ fn wait_taut(server: &Server) {
 fn self_calibration_on_the_simulator_finds_the_true_coils_and_undo_restores_the_old_ones() {
     let config = temp_config("calib-e2e");
     // A saved position 0.16 m below the configured coils: the true B and D hang lower, so it will not stay
-    // reachable.
+    // reachable. The motion limits four times the defaults: the poses are what is tested, not the trip between.
     std::fs::write(
         &config,
-        "[[positions]]\nname = \"near the ceiling\"\nposition = [1.5, 1.5, 1.84]\nlengths = [2.14, 2.14, 2.14, 2.14]\n",
+        "[motion]\nmax_speed_m_s = 0.4\nmax_accel_m_s2 = 0.8\nmax_cable_speed_m_s = 0.4\nmax_cable_accel_m_s2 = 1.2\n\n\
+         [[positions]]\nname = \"near the ceiling\"\nposition = [1.5, 1.5, 1.84]\nlengths = [2.14, 2.14, 2.14, 2.14]\n",
     )
     .unwrap();
     let server = Server::start_args(&config, &["--sim-time-scale", "25", "--sim-coil-error-m", "0.03"], &[]);
