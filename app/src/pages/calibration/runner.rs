@@ -128,13 +128,14 @@ async fn visit(
     Ok(())
 }
 
-/// Records, trying again for a moment while a coil is still turning (the platform settling).
+/// Records, trying again for a moment while a coil is still turning (the platform settling) or something holds
+/// the motion lock for an instant (the simulator taking up slack after the move).
 async fn record(live: Live, request: &RecordRequest) -> Result<RecordedPose, Interrupted> {
     let mut tries = 0;
     loop {
         match client::post::<_, RecordedPose>("/api/calibration/record", request).await {
             Ok(pose) => return Ok(pose),
-            Err(Failure::Refused(body)) if tries < 10 && body.reason.contains("turning") => {
+            Err(Failure::Refused(body)) if tries < 10 && (body.reason.contains("turning") || body.error == "busy") => {
                 tries += 1;
                 pause(SETTLE_MS).await;
             }
