@@ -122,14 +122,9 @@ fn SaveForm() -> impl IntoView {
     let name = RwSignal::new(String::new());
     let save = move |event: leptos::ev::SubmitEvent| {
         event.prevent_default();
-        let chosen = name.get_untracked().trim().to_string();
-        if chosen.is_empty() {
-            live.notice.set(Some(Notice::Refused {
-                field: Some("name".into()),
-                reason: t_string!(i18n, status.name_needed).to_string(),
-            }));
+        let Some(chosen) = live.typed_name(name, || t_string!(i18n, status.name_needed).to_string()) else {
             return;
-        }
+        };
         live.send_then(
             "/api/positions/save",
             NameRequest { name: chosen },

@@ -43,6 +43,20 @@ impl Live {
         self.send("/api/stop", serde_json::json!({}));
     }
 
+    /// The name typed in `field`, trimmed; when it is empty, a refusal naming the `name` field with `missing`
+    /// (the form then sends nothing).
+    pub fn typed_name(self, field: RwSignal<String>, missing: impl FnOnce() -> String) -> Option<String> {
+        let name = field.get_untracked().trim().to_string();
+        if name.is_empty() {
+            self.notice.set(Some(Notice::Refused {
+                field: Some("name".into()),
+                reason: missing(),
+            }));
+            return None;
+        }
+        Some(name)
+    }
+
     /// Reads the saved positions again (after a save or a delete).
     pub fn refresh_positions(self) {
         spawn_local(async move {
