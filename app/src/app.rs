@@ -5,6 +5,7 @@ use crate::i18n::*;
 use crate::live::{initial_snapshot, Live};
 use crate::page::Page;
 use crate::pages::{calibration::CalibrationPage, control::ControlPage, setup::SetupPage};
+use crate::text::text;
 use leptos::either::EitherOf4;
 use leptos::prelude::*;
 use leptos_meta::{provide_meta_context, Stylesheet, Title};
@@ -47,7 +48,7 @@ fn NotFound() -> impl IntoView {
     }
     view! {
         <Title text=move || t_string!(i18n, not_found.title) />
-        <h1>{t!(i18n, not_found.title)}</h1>
-        <p>{t!(i18n, not_found.help)}</p>
+        <h1>{text(i18n, |l| td_string!(l, not_found.title))}</h1>
+        <p>{text(i18n, |l| td_string!(l, not_found.help))}</p>
     }
 }

@@ -2,6 +2,7 @@
 
 use crate::i18n::*;
 use crate::live::use_live;
+use crate::text::text;
 use leptos::prelude::*;
 
 /// No confirmation: a stop that asks "are you sure?" is not an emergency stop.
@@ -23,7 +24,7 @@ pub fn EmergencyStop() -> impl IntoView {
             title=move || t_string!(i18n, estop.hint)
             on:click=move |_| live.stop()
         >
-            {t!(i18n, estop.label)}
+            {text(i18n, |l| td_string!(l, estop.label))}
         </button>
     }
 }

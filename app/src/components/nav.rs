@@ -2,6 +2,7 @@
 
 use crate::i18n::*;
 use crate::page::Page;
+use crate::text::text;
 use leptos::prelude::*;
 
 /// Links to the three pages (the current one gets `aria-current="page"`) and the French/English switch.
@@ -20,13 +21,13 @@ pub fn Nav(current: Page) -> impl IntoView {
             </a>
             <nav aria-label=move || t_string!(i18n, nav.label)>
                 <a href="/" aria-current=here(Page::Control)>
-                    {t!(i18n, nav.control)}
+                    {text(i18n, |l| td_string!(l, nav.control))}
                 </a>
                 <a href="/setup" aria-current=here(Page::Setup)>
-                    {t!(i18n, nav.setup)}
+                    {text(i18n, |l| td_string!(l, nav.setup))}
                 </a>
                 <a href="/calibration" aria-current=here(Page::Calibration)>
-                    {t!(i18n, nav.calibration)}
+                    {text(i18n, |l| td_string!(l, nav.calibration))}
                 </a>
             </nav>
             <super::session::RoleBadge />

@@ -3,6 +3,7 @@
 use super::refusal::refusal_text;
 use crate::i18n::*;
 use crate::live::{use_live, Notice};
+use crate::text::text;
 use leptos::prelude::*;
 
 #[component]
@@ -15,7 +16,7 @@ pub fn MotionBar() -> impl IntoView {
         <div class="motion-bar" role="status" aria-live="polite">
             <Show when=move || motion().is_some()>
                 <div class="moving">
-                    <span class="what">{t!(i18n, motion.moving)} " " {move || motion().unwrap_or_default()}</span>
+                    <span class="what">{text(i18n, |l| td_string!(l, motion.moving))} " " {move || motion().unwrap_or_default()}</span>
                     {move || {
                         progress()
                             .map(|p| {
@@ -32,7 +33,7 @@ pub fn MotionBar() -> impl IntoView {
                 </div>
             </Show>
             <Show when=move || !live.connected.get()>
-                <p class="notice offline" data-hydrated-only="">{t!(i18n, notice.offline)}</p>
+                <p class="notice offline" data-hydrated-only="">{text(i18n, |l| td_string!(l, notice.offline))}</p>
             </Show>
             {move || live.notice.get().map(|notice| view! { <NoticeLine notice /> })}
         </div>

@@ -5,6 +5,7 @@ use super::block::Block;
 use crate::client::{self, Failure};
 use crate::i18n::*;
 use crate::live::{use_live, ControlKind, Live, Lock, Notice};
+use crate::text::text;
 use crate::wire::{ChallengeMode, ClientInfo, ClientNameRequest, HandRequest, Role, SessionInfo, UnlockRequest};
 use leptos::either::EitherOf3;
 use leptos::prelude::*;
@@ -19,7 +20,7 @@ pub fn SessionBlock() -> impl IntoView {
     let live = use_live();
     let role = move || live.role();
     view! {
-        <Block id="session" title=move || t!(i18n, session.title)>
+        <Block id="session" title=move || text(i18n, |l| td_string!(l, session.title))>
             <p class="session-role" id="session-role" data-role=move || role_name(role())>
                 {move || role_sentence(i18n, role())}
             </p>
@@ -50,7 +51,7 @@ pub fn SessionBlock() -> impl IntoView {
                         })
                     }
                 >
-                    {t!(i18n, session.lock)}
+                    {text(i18n, |l| td_string!(l, session.lock))}
                 </button>
                 <Devices />
             </Show>
@@ -252,7 +253,7 @@ fn PinForm() -> impl IntoView {
     };
     view! {
         <form class="pin-form" id="pin-form" on:submit=unlock novalidate>
-            <label for="session-pin">{t!(i18n, session.pin_label)}</label>
+            <label for="session-pin">{text(i18n, |l| td_string!(l, session.pin_label))}</label>
             <div class="inline-form">
                 <input
                     id="session-pin"
@@ -264,7 +265,7 @@ fn PinForm() -> impl IntoView {
                     on:input=move |event| pin.set(event_target_value(&event))
                 />
                 <button type="submit" class="primary" id="session-unlock" disabled=move || { wait_s.get() > 0 }>
-                    {t!(i18n, session.unlock)}
+                    {text(i18n, |l| td_string!(l, session.unlock))}
                 </button>
             </div>
             <Show when=move || { wait_s.get() > 0 }>
@@ -311,7 +312,7 @@ fn NameForm() -> impl IntoView {
     };
     view! {
         <form class="name-form" on:submit=save novalidate>
-            <label for="session-name">{t!(i18n, session.name_label)}</label>
+            <label for="session-name">{text(i18n, |l| td_string!(l, session.name_label))}</label>
             <div class="inline-form">
                 <input
                     id="session-name"
@@ -322,7 +323,7 @@ fn NameForm() -> impl IntoView {
                     on:input=move |event| name.set(event_target_value(&event))
                 />
                 <button type="submit" id="session-name-save">
-                    {t!(i18n, session.name_save)}
+                    {text(i18n, |l| td_string!(l, session.name_save))}
                 </button>
             </div>
         </form>
@@ -384,15 +385,15 @@ fn Devices() -> impl IntoView {
                     let action = if is_driver {
                         EitherOf3::A(view! {
                             <button type="button" class="take" on:click=move |_| take()>
-                                {t!(i18n, session.take)}
+                                {text(i18n, |l| td_string!(l, session.take))}
                             </button>
                         })
                     } else if device.role == Role::Teacher {
-                        EitherOf3::B(view! { <span class="hint">{t!(i18n, session.badge_teacher)}</span> })
+                        EitherOf3::B(view! { <span class="hint">{text(i18n, |l| td_string!(l, session.badge_teacher))}</span> })
                     } else {
                         EitherOf3::C(view! {
                             <button type="button" class="hand primary" on:click=move |_| hand(id.clone())>
-                                {t!(i18n, session.hand)}
+                                {text(i18n, |l| td_string!(l, session.hand))}
                             </button>
                         })
                     };
@@ -411,16 +412,16 @@ fn Devices() -> impl IntoView {
         })
     };
     view! {
-        <h3 class="devices-title">{t!(i18n, session.devices)}</h3>
+        <h3 class="devices-title">{text(i18n, |l| td_string!(l, session.devices))}</h3>
         <Show
             when=move || devices.with(|list| list.iter().any(|d| !d.you))
-            fallback=move || view! { <p class="empty">{t!(i18n, session.no_devices)}</p> }
+            fallback=move || view! { <p class="empty">{text(i18n, |l| td_string!(l, session.no_devices))}</p> }
         >
             <ul class="device-list" id="device-list">{rows}</ul>
         </Show>
         <Show when=move || driver_id().is_some()>
             <button type="button" class="wide" id="session-take" on:click=move |_| take()>
-                {t!(i18n, session.take)}
+                {text(i18n, |l| td_string!(l, session.take))}
             </button>
         </Show>
     }

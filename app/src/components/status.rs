@@ -5,6 +5,7 @@ use super::block::Block;
 use crate::format::{metres, millimetres};
 use crate::i18n::*;
 use crate::live::{use_live, Notice};
+use crate::text::text;
 use crate::wire::{CoilState, CoilStatus, NameRequest, SavedPosition};
 use leptos::prelude::*;
 
@@ -19,9 +20,9 @@ pub fn StatusBlock() -> impl IntoView {
     let residual = move || live.state.with(|state| state.residual_mm);
     let coils = move || live.state.with(|state| state.coils.clone());
     view! {
-        <Block id="status" title=move || t!(i18n, status.title)>
+        <Block id="status" title=move || text(i18n, |l| td_string!(l, status.title))>
             <div class="status-position">
-                <span class="label">{t!(i18n, status.position)}</span>
+                <span class="label">{text(i18n, |l| td_string!(l, status.position))}</span>
                 <output class="value" id="status-position">
                     {move || match position() {
                         Some([x, y, z]) => format!("x {x:.3} · y {y:.3} · z {z:.3} m"),
@@ -33,20 +34,20 @@ pub fn StatusBlock() -> impl IntoView {
                 class="status-residual"
                 class:warn=move || residual().is_some_and(|r| r > RESIDUAL_WARNING_MM)
             >
-                <span class="label">{t!(i18n, status.residual)}</span>
+                <span class="label">{text(i18n, |l| td_string!(l, status.residual))}</span>
                 <output class="value" id="status-residual">
                     {move || residual().map(millimetres).unwrap_or_else(|| "–".into())}
                 </output>
                 <Show when=move || residual().is_some_and(|r| r > RESIDUAL_WARNING_MM)>
-                    <span class="hint">{t!(i18n, status.residual_warning)}</span>
+                    <span class="hint">{text(i18n, |l| td_string!(l, status.residual_warning))}</span>
                 </Show>
             </div>
             <table class="coil-table">
                 <thead>
                     <tr>
-                        <th scope="col">{t!(i18n, status.coil)}</th>
-                        <th scope="col">{t!(i18n, status.length)}</th>
-                        <th scope="col">{t!(i18n, status.steps)}</th>
+                        <th scope="col">{text(i18n, |l| td_string!(l, status.coil))}</th>
+                        <th scope="col">{text(i18n, |l| td_string!(l, status.length))}</th>
+                        <th scope="col">{text(i18n, |l| td_string!(l, status.steps))}</th>
                     </tr>
                 </thead>
                 <tbody>
@@ -140,7 +141,7 @@ fn SaveForm() -> impl IntoView {
     view! {
         <form class="save-form" on:submit=save>
             <label for="save-name" class="visually-hidden">
-                {t!(i18n, status.save_name)}
+                {text(i18n, |l| td_string!(l, status.save_name))}
             </label>
             <input
                 id="save-name"
@@ -153,7 +154,7 @@ fn SaveForm() -> impl IntoView {
             />
             // Saving a position is the teacher's (the server refuses the others).
             <button type="submit" class="primary" id="save-position" disabled=move || !live.may_set_up()>
-                {t!(i18n, status.save)}
+                {text(i18n, |l| td_string!(l, status.save))}
             </button>
         </form>
     }

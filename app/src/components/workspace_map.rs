@@ -6,6 +6,7 @@ use super::block::Block;
 use crate::format::fixed;
 use crate::i18n::*;
 use crate::live::use_live;
+use crate::text::text;
 use cablebot_shared::{RobotDesign, Vec3};
 use leptos::prelude::*;
 
@@ -131,10 +132,10 @@ pub fn WorkspaceMapBlock() -> impl IntoView {
         }
     };
     view! {
-        <Block id="workspace" title=move || t!(i18n, workspace.title)>
-            <p class="help">{t!(i18n, workspace.help)}</p>
+        <Block id="workspace" title=move || text(i18n, |l| td_string!(l, workspace.title))>
+            <p class="help">{text(i18n, |l| td_string!(l, workspace.help))}</p>
             <div class="workspace-height">
-                <label for="workspace-z">{t!(i18n, workspace.height)}</label>
+                <label for="workspace-z">{text(i18n, |l| td_string!(l, workspace.height))}</label>
                 <input
                     id="workspace-z"
                     type="range"
@@ -152,7 +153,7 @@ pub fn WorkspaceMapBlock() -> impl IntoView {
             </div>
             <div class="workspace-tools">
                 <fieldset class="segmented" id="workspace-measure">
-                    <legend class="visually-hidden">{t!(i18n, workspace.colour_by)}</legend>
+                    <legend class="visually-hidden">{text(i18n, |l| td_string!(l, workspace.colour_by))}</legend>
                     {measure_choice(Measure::MinTension)}
                     {measure_choice(Measure::Conditioning)}
                 </fieldset>
@@ -167,7 +168,7 @@ pub fn WorkspaceMapBlock() -> impl IntoView {
                         }
                     }
                 >
-                    {t!(i18n, workspace.at_platform)}
+                    {text(i18n, |l| td_string!(l, workspace.at_platform))}
                 </button>
             </div>
             {move || {
@@ -314,12 +315,12 @@ fn Legend(measure: Measure, range: Option<(f64, f64)>) -> impl IntoView {
                         },
                     )
                 }
-                None => leptos::either::Either::Right(view! { <span>{t!(i18n, workspace.none_reachable)}</span> }),
+                None => leptos::either::Either::Right(view! { <span>{text(i18n, |l| td_string!(l, workspace.none_reachable))}</span> }),
             }}
             <span class="swatch out"></span>
-            <span>{t!(i18n, workspace.out)}</span>
+            <span>{text(i18n, |l| td_string!(l, workspace.out))}</span>
             <span class="swatch platform-dot"></span>
-            <span>{t!(i18n, workspace.platform)}</span>
+            <span>{text(i18n, |l| td_string!(l, workspace.platform))}</span>
         </div>
     }
 }

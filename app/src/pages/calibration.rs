@@ -16,6 +16,7 @@ use crate::components::status::{coil_status_text, CoilDot, StatusBlock};
 use crate::format::metres;
 use crate::i18n::*;
 use crate::live::{use_live, ControlKind};
+use crate::text::text;
 use crate::wire::{CoilRequest, CoilRunRequest, RestoreRequest, RunDirection};
 use leptos::prelude::*;
 use leptos_meta::Title;
@@ -28,7 +29,7 @@ pub fn CalibrationPage() -> impl IntoView {
     provide_context(UncertaintyOverlay(selfcal.report));
     view! {
         <Title text=move || t_string!(i18n, nav.calibration) />
-        <h1>{t!(i18n, nav.calibration)}</h1>
+        <h1>{text(i18n, |l| td_string!(l, nav.calibration))}</h1>
         <TeacherOnlyNote />
         <div class="blocks">
             <StatusBlock />
@@ -79,16 +80,16 @@ fn ZeroBlock() -> impl IntoView {
                             {coil.message.clone().map(|m| view! { <p class="message">{m}</p> })}
                             <div class="zero-buttons">
                                 <button type="button" class="wind" disabled=may_not_run on:click=move |_| run(wind.clone(), RunDirection::Wind)>
-                                    {t!(i18n, calibration.wind)}
+                                    {text(i18n, |l| td_string!(l, calibration.wind))}
                                 </button>
                                 <button type="button" class="unwind" disabled=may_not_run on:click=move |_| run(unwind.clone(), RunDirection::Unwind)>
-                                    {t!(i18n, calibration.unwind)}
+                                    {text(i18n, |l| td_string!(l, calibration.unwind))}
                                 </button>
                                 <button type="button" class="stop" on:click=move |_| live.stop()>
-                                    {t!(i18n, calibration.stop)}
+                                    {text(i18n, |l| td_string!(l, calibration.stop))}
                                 </button>
                                 <button type="button" class="zero primary" disabled=may_not_set_up on:click=move |_| zero(zeroing.clone())>
-                                    {t!(i18n, calibration.save_zero)}
+                                    {text(i18n, |l| td_string!(l, calibration.save_zero))}
                                 </button>
                             </div>
                             <p class="hint">
@@ -112,7 +113,7 @@ fn ZeroBlock() -> impl IntoView {
         })
     };
     view! {
-        <Block id="zero" title=move || t!(i18n, calibration.title)>
+        <Block id="zero" title=move || text(i18n, |l| td_string!(l, calibration.title))>
             // After a restart or a re-plug the last known lengths spare a walk to every tripod.
             {move || {
                 restorable()
@@ -127,13 +128,13 @@ fn ZeroBlock() -> impl IntoView {
                                     disabled=may_not_set_up
                                     on:click=move |_| live.send("/api/coil/restore", RestoreRequest::default())
                                 >
-                                    {t!(i18n, calibration.restore)}
+                                    {text(i18n, |l| td_string!(l, calibration.restore))}
                                 </button>
                             </div>
                         }
                     })
             }}
-            <p class="help">{t!(i18n, calibration.help)}</p>
+            <p class="help">{text(i18n, |l| td_string!(l, calibration.help))}</p>
             <ul class="zero-cards">{cards}</ul>
         </Block>
     }

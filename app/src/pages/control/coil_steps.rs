@@ -7,6 +7,7 @@ use crate::components::status::CoilDot;
 use crate::format::metres;
 use crate::i18n::*;
 use crate::live::{use_live, ControlKind};
+use crate::text::text;
 use crate::wire::CoilStepRequest;
 use leptos::prelude::*;
 use std::f64::consts::PI;
@@ -49,7 +50,7 @@ pub fn CoilStepsBlock() -> impl IntoView {
                                 disabled=locked
                                 on:click=move |_| step(wind.clone(), 0.5)
                             >
-                                {t!(i18n, coils.wind_half)}
+                                {text(i18n, |l| td_string!(l, coils.wind_half))}
                             </button>
                             <button
                                 type="button"
@@ -57,7 +58,7 @@ pub fn CoilStepsBlock() -> impl IntoView {
                                 disabled=locked
                                 on:click=move |_| step(unwind.clone(), -0.5)
                             >
-                                {t!(i18n, coils.unwind_half)}
+                                {text(i18n, |l| td_string!(l, coils.unwind_half))}
                             </button>
                             <span class="hint">{format!("± {}", metres(half_turn))}</span>
                         </li>
@@ -67,7 +68,7 @@ pub fn CoilStepsBlock() -> impl IntoView {
         })
     };
     view! {
-        <Block id="coils" title=move || t!(i18n, coils.title)>
+        <Block id="coils" title=move || text(i18n, |l| td_string!(l, coils.title))>
             <LockNote kind=ControlKind::Coils />
             <ul class="coil-steps" hidden=move || live.hidden_by_challenge(ControlKind::Coils)>
                 {rows}

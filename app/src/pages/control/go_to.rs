@@ -9,6 +9,7 @@ use crate::components::session::LockNote;
 use crate::format::{fixed3, parse_number};
 use crate::i18n::*;
 use crate::live::{use_live, ControlKind};
+use crate::text::text;
 use crate::wire::MoveRequest;
 use cablebot_shared::{coil_name, Refusal, RobotDesign, Vec3};
 use leptos::either::EitherOf5;
@@ -142,7 +143,7 @@ pub fn GoToBlock() -> impl IntoView {
         move || matches!(preview.get(), Preview::Reachable { .. }) && live.lock(ControlKind::Cartesian).is_none();
 
     view! {
-        <Block id="goto" title=move || t!(i18n, goto.title)>
+        <Block id="goto" title=move || text(i18n, |l| td_string!(l, goto.title))>
             <form class="goto" on:submit=go novalidate>
                 <div class="xyz">
                     {["x", "y", "z"]
@@ -164,7 +165,7 @@ pub fn GoToBlock() -> impl IntoView {
                         prop:checked=move || relative.get()
                         on:change=move |event| switch_mode(event_target_checked(&event))
                     />
-                    {t!(i18n, goto.relative)}
+                    {text(i18n, |l| td_string!(l, goto.relative))}
                 </label>
                 <div class="preview" id="goto-preview" aria-live="polite">
                     {move || preview_view(i18n, preview.get())}
@@ -177,7 +178,7 @@ pub fn GoToBlock() -> impl IntoView {
                     disabled=move || !can_go()
                     hidden=move || live.hidden_by_challenge(ControlKind::Cartesian)
                 >
-                    {t!(i18n, goto.go)}
+                    {text(i18n, |l| td_string!(l, goto.go))}
                 </button>
             </form>
         </Block>
@@ -199,15 +200,17 @@ fn preview_view(i18n: leptos_i18n::I18nContext<Locale>, preview: Preview) -> imp
         Preview::NotANumber { field } => EitherOf5::A(view! {
             <p class="preview-status refused">{t!(i18n, goto.not_a_number, field = field)}</p>
         }),
-        Preview::PositionUnknown => {
-            EitherOf5::B(view! { <p class="preview-status refused">{t!(i18n, goto.position_unknown)}</p> })
-        }
-        Preview::NoDesign => EitherOf5::C(view! { <p class="preview-status refused">{t!(i18n, goto.no_design)}</p> }),
+        Preview::PositionUnknown => EitherOf5::B(
+            view! { <p class="preview-status refused">{text(i18n, |l| td_string!(l, goto.position_unknown))}</p> },
+        ),
+        Preview::NoDesign => EitherOf5::C(
+            view! { <p class="preview-status refused">{text(i18n, |l| td_string!(l, goto.no_design))}</p> },
+        ),
         Preview::Unreachable { target, refusal } => {
             let why = refusal_text(i18n, &refusal);
             EitherOf5::D(view! {
                 <p class="preview-status refused" data-reachable="false">
-                    <strong>{t!(i18n, goto.unreachable)}</strong>
+                    <strong>{text(i18n, |l| td_string!(l, goto.unreachable))}</strong>
                     " "
                     {format!("({:.3}, {:.3}, {:.3}) m: ", target.x, target.y, target.z)}
                     {why}
@@ -216,18 +219,18 @@ fn preview_view(i18n: leptos_i18n::I18nContext<Locale>, preview: Preview) -> imp
         }
         Preview::Reachable { target, cables } => EitherOf5::E(view! {
             <p class="preview-status ok" data-reachable="true">
-                <strong>{t!(i18n, goto.reachable)}</strong>
+                <strong>{text(i18n, |l| td_string!(l, goto.reachable))}</strong>
                 " "
                 {format!("({:.3}, {:.3}, {:.3}) m", target.x, target.y, target.z)}
             </p>
             <table class="preview-table">
                 <thead>
                     <tr>
-                        <th scope="col">{t!(i18n, status.coil)}</th>
-                        <th scope="col">{t!(i18n, goto.length)}</th>
-                        <th scope="col">{t!(i18n, goto.change)}</th>
-                        <th scope="col">{t!(i18n, goto.steps)}</th>
-                        <th scope="col">{t!(i18n, goto.tension)}</th>
+                        <th scope="col">{text(i18n, |l| td_string!(l, status.coil))}</th>
+                        <th scope="col">{text(i18n, |l| td_string!(l, goto.length))}</th>
+                        <th scope="col">{text(i18n, |l| td_string!(l, goto.change))}</th>
+                        <th scope="col">{text(i18n, |l| td_string!(l, goto.steps))}</th>
+                        <th scope="col">{text(i18n, |l| td_string!(l, goto.tension))}</th>
                     </tr>
                 </thead>
                 <tbody>

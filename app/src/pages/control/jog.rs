@@ -6,6 +6,7 @@ use crate::components::block::Block;
 use crate::components::session::LockNote;
 use crate::i18n::*;
 use crate::live::{use_live, ControlKind};
+use crate::text::text;
 use crate::wire::JogRequest;
 use leptos::prelude::*;
 
@@ -79,7 +80,7 @@ pub fn JogBlock() -> impl IntoView {
         }
     };
     view! {
-        <Block id="jog" title=move || t!(i18n, jog.title)>
+        <Block id="jog" title=move || text(i18n, |l| td_string!(l, jog.title))>
             <LockNote kind=ControlKind::Cartesian />
             <div class="controls" hidden=move || live.hidden_by_challenge(ControlKind::Cartesian)>
                 <label class="check">
@@ -92,10 +93,10 @@ pub fn JogBlock() -> impl IntoView {
                             hold_mode.set(event_target_checked(&event));
                         }
                     />
-                    {t!(i18n, hold.toggle)}
+                    {text(i18n, |l| td_string!(l, hold.toggle))}
                 </label>
                 <fieldset class="segmented" hidden=move || hold_mode.get()>
-                    <legend>{t!(i18n, jog.step)}</legend>
+                    <legend>{text(i18n, |l| td_string!(l, jog.step))}</legend>
                     {STEPS_CM
                         .into_iter()
                         .map(|cm| {
@@ -115,7 +116,7 @@ pub fn JogBlock() -> impl IntoView {
                         .collect_view()}
                 </fieldset>
                 <Show when=move || hold_mode.get()>
-                    <p class="hint">{t!(i18n, hold.hint)}</p>
+                    <p class="hint">{text(i18n, |l| td_string!(l, hold.hint))}</p>
                 </Show>
                 <div class="jog-pad" class:hold=move || hold_mode.get()>
                     {button("x", -1.0)}

@@ -5,6 +5,7 @@ use crate::components::block::Block;
 use crate::format::fixed;
 use crate::i18n::*;
 use crate::live::use_live;
+use crate::text::text;
 use cablebot_shared::{coil_name, RobotDesign, Vec3, WinchModel};
 use leptos::either::Either;
 use leptos::prelude::*;
@@ -56,9 +57,9 @@ pub fn MathsBlock() -> impl IntoView {
     let statics = move || live.robot.with(|info| info.robot.statics);
 
     view! {
-        <Block id="maths" title=move || t!(i18n, maths.title)>
+        <Block id="maths" title=move || text(i18n, |l| td_string!(l, maths.title))>
             {move || match maths.get() {
-                None => Either::Left(view! { <p class="empty">{t!(i18n, maths.unknown)}</p> }),
+                None => Either::Left(view! { <p class="empty">{text(i18n, |l| td_string!(l, maths.unknown))}</p> }),
                 Some((p, cables, sigma)) => {
                     let weight = statics().weight_n();
                     let pull = cables
@@ -66,21 +67,21 @@ pub fn MathsBlock() -> impl IntoView {
                         .filter_map(|c| c.tension.map(|t| c.direction * t))
                         .fold(Vec3::zeros(), |sum, f| sum + f);
                     Either::Right(view! {
-                        <h3>{t!(i18n, maths.pythagoras)}</h3>
+                        <h3>{text(i18n, |l| td_string!(l, maths.pythagoras))}</h3>
                         <div class="formulas" id="maths-lengths">
                             {cables.iter().map(|c| length_formula(p, c)).collect_view()}
                         </div>
-                        <h3>{t!(i18n, maths.motor)}</h3>
+                        <h3>{text(i18n, |l| td_string!(l, maths.motor))}</h3>
                         <div class="formulas" id="maths-steps">
                             {cables.iter().map(motor_formula).collect_view()}
                         </div>
-                        <h3>{t!(i18n, maths.consistency)}</h3>
+                        <h3>{text(i18n, |l| td_string!(l, maths.consistency))}</h3>
                         <p id="maths-residual">
                             {t!(i18n, maths.residual, mm = format!("{:.1}", residual().unwrap_or(f64::NAN)))}
                             " "
                             {t!(i18n, maths.sigma, sigma = format!("{sigma:.2}"), mm = format!("{:.1}", 1.0 / sigma))}
                         </p>
-                        <h3>{t!(i18n, maths.equilibrium)}</h3>
+                        <h3>{text(i18n, |l| td_string!(l, maths.equilibrium))}</h3>
                         <math display="block" class="formula" id="maths-equilibrium">
                             <munder>
                                 <mo>"∑"</mo>

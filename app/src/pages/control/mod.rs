@@ -14,6 +14,7 @@ use crate::components::{
     picture::PictureBlock, session::SessionBlock, status::StatusBlock, workspace_map::WorkspaceMapBlock,
 };
 use crate::i18n::*;
+use crate::text::text;
 use leptos::prelude::*;
 use leptos_meta::Title;
 
@@ -25,7 +26,7 @@ pub fn ControlPage() -> impl IntoView {
     let on_top_click = Callback::new(move |point: [f64; 2]| picked.set(Some(point)));
     view! {
         <Title text=move || t_string!(i18n, nav.control) />
-        <h1>{t!(i18n, nav.control)}</h1>
+        <h1>{text(i18n, |l| td_string!(l, nav.control))}</h1>
         <div class="blocks">
             <StatusBlock />
             <SessionBlock />

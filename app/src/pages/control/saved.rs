@@ -4,6 +4,7 @@ use crate::components::block::Block;
 use crate::format::point;
 use crate::i18n::*;
 use crate::live::{use_live, ControlKind};
+use crate::text::text;
 use crate::wire::{Deleted, NameRequest};
 use leptos::prelude::*;
 
@@ -33,7 +34,7 @@ pub fn SavedBlock() -> impl IntoView {
                                 disabled=move || live.lock(ControlKind::Other).is_some()
                                 on:click=move |_| go(for_go.clone())
                             >
-                                {t!(i18n, saved.go)}
+                                {text(i18n, |l| td_string!(l, saved.go))}
                             </button>
                             <button
                                 type="button"
@@ -41,7 +42,7 @@ pub fn SavedBlock() -> impl IntoView {
                                 disabled=move || !live.may_set_up()
                                 on:click=move |_| remove(for_remove.clone())
                             >
-                                {t!(i18n, saved.remove)}
+                                {text(i18n, |l| td_string!(l, saved.remove))}
                             </button>
                         </li>
                     }
@@ -50,10 +51,10 @@ pub fn SavedBlock() -> impl IntoView {
         })
     };
     view! {
-        <Block id="saved" title=move || t!(i18n, saved.title)>
+        <Block id="saved" title=move || text(i18n, |l| td_string!(l, saved.title))>
             <Show
                 when=move || live.positions.with(|p| !p.is_empty())
-                fallback=move || view! { <p class="empty">{t!(i18n, saved.empty)}</p> }
+                fallback=move || view! { <p class="empty">{text(i18n, |l| td_string!(l, saved.empty))}</p> }
             >
                 <ul class="saved-list">{rows}</ul>
             </Show>

@@ -5,6 +5,7 @@ use crate::components::decimal_input::DecimalInput;
 use crate::format::{fixed3, parse_number};
 use crate::i18n::*;
 use crate::live::use_live;
+use crate::text::text;
 use cablebot_shared::{coil_name, SuspendedDesign, Vec3};
 use leptos::either::Either;
 use leptos::prelude::*;
@@ -55,7 +56,7 @@ pub fn CoordinatesBlock() -> impl IntoView {
         }
     };
     view! {
-        <Block id="coordinates" title=move || t!(i18n, setup.coordinates_title)>
+        <Block id="coordinates" title=move || text(i18n, |l| td_string!(l, setup.coordinates_title))>
             <form class="coordinates" on:submit=save novalidate>
                 <table class="coordinate-table">
                     <super::CoordinateHeader />
@@ -89,12 +90,12 @@ pub fn CoordinatesBlock() -> impl IntoView {
                 </table>
                 <p class="check-result" id="coordinates-check" aria-live="polite">
                     {move || match checked.get() {
-                        Ok(_) => Either::Left(view! { <span class="ok">{t!(i18n, setup.coordinates_ok)}</span> }),
+                        Ok(_) => Either::Left(view! { <span class="ok">{text(i18n, |l| td_string!(l, setup.coordinates_ok))}</span> }),
                         Err(reason) => Either::Right(view! { <span class="refused">{reason}</span> }),
                     }}
                 </p>
                 <button type="submit" class="primary wide" id="coordinates-save" disabled=move || checked.get().is_err() || !live.may_set_up()>
-                    {t!(i18n, setup.save_coordinates)}
+                    {text(i18n, |l| td_string!(l, setup.save_coordinates))}
                 </button>
             </form>
         </Block>

@@ -6,6 +6,7 @@ mod trilateration;
 use crate::components::session::TeacherOnlyNote;
 use crate::components::status::StatusBlock;
 use crate::i18n::*;
+use crate::text::text;
 use leptos::prelude::*;
 use leptos_meta::Title;
 
@@ -14,7 +15,7 @@ pub fn SetupPage() -> impl IntoView {
     let i18n = use_i18n();
     view! {
         <Title text=move || t_string!(i18n, nav.setup) />
-        <h1>{t!(i18n, nav.setup)}</h1>
+        <h1>{text(i18n, |l| td_string!(l, nav.setup))}</h1>
         <TeacherOnlyNote />
         <div class="blocks">
             <StatusBlock />
@@ -31,7 +32,7 @@ fn CoordinateHeader() -> impl IntoView {
     view! {
         <thead>
             <tr>
-                <th scope="col">{t!(i18n, status.coil)}</th>
+                <th scope="col">{text(i18n, |l| td_string!(l, status.coil))}</th>
                 <th scope="col">"x (m)"</th>
                 <th scope="col">"y (m)"</th>
                 <th scope="col">"z (m)"</th>

@@ -10,6 +10,7 @@ use crate::components::block::Block;
 use crate::format::{fixed, point};
 use crate::i18n::*;
 use crate::live::use_live;
+use crate::text::text;
 use crate::wire::{ChallengeMode, ChallengeResult, ChallengeState, Role};
 use leptos::prelude::*;
 use leptos::task::spawn_local;
@@ -49,15 +50,15 @@ pub fn ChallengeBlock(
     });
     let last = move || ended_here.get().then(|| results.with(|r| r.last().cloned())).flatten();
     view! {
-        <Block id="challenge" title=move || t!(i18n, challenge.title)>
-            <p class="help">{t!(i18n, challenge.help)}</p>
+        <Block id="challenge" title=move || text(i18n, |l| td_string!(l, challenge.title))>
+            <p class="help">{text(i18n, |l| td_string!(l, challenge.help))}</p>
             <Show
                 when=move || running.get()
                 fallback=move || {
                     view! {
                         <Show
                             when=move || live.may_set_up()
-                            fallback=move || view! { <p class="hint">{t!(i18n, challenge.waiting)}</p> }
+                            fallback=move || view! { <p class="hint">{text(i18n, |l| td_string!(l, challenge.waiting))}</p> }
                         >
                             <SetupForm picked />
                         </Show>
@@ -99,14 +100,14 @@ fn Running() -> impl IntoView {
         <div class="challenge-live" id="challenge-live" class:inside=inside>
             <div class="challenge-figures">
                 <div>
-                    <span class="label">{t!(i18n, challenge.time)}</span>
+                    <span class="label">{text(i18n, |l| td_string!(l, challenge.time))}</span>
                     <output class="big" id="challenge-timer">
                         {elapsed}
                         " s"
                     </output>
                 </div>
                 <div>
-                    <span class="label">{t!(i18n, challenge.distance)}</span>
+                    <span class="label">{text(i18n, |l| td_string!(l, challenge.distance))}</span>
                     <output class="big" id="challenge-distance">
                         {distance}
                     </output>
@@ -140,7 +141,7 @@ fn Running() -> impl IntoView {
                     id="challenge-stop"
                     on:click=move |_| live.send("/api/challenge/stop", serde_json::json!({}))
                 >
-                    {t!(i18n, challenge.stop)}
+                    {text(i18n, |l| td_string!(l, challenge.stop))}
                 </button>
             </Show>
         </div>

@@ -4,6 +4,7 @@
 use super::mode_word;
 use crate::format::fixed;
 use crate::i18n::*;
+use crate::text::text;
 use crate::wire::{ChallengeMode, ChallengeResult};
 use leptos::prelude::*;
 
@@ -83,21 +84,21 @@ pub fn Results(results: RwSignal<Vec<ChallengeResult>>) -> impl IntoView {
     };
     let summaries = Memo::new(move |_| results.with(|list| MODES.map(|m| ModeSummary::of(list, m))));
     view! {
-        <h3>{t!(i18n, challenge.results)}</h3>
+        <h3>{text(i18n, |l| td_string!(l, challenge.results))}</h3>
         <Show
             when=move || results.with(|r| !r.is_empty())
-            fallback=move || view! { <p class="empty">{t!(i18n, challenge.no_results)}</p> }
+            fallback=move || view! { <p class="empty">{text(i18n, |l| td_string!(l, challenge.no_results))}</p> }
         >
             <div class="table-scroll">
                 <table class="challenge-results" id="challenge-results">
                     <thead>
                         <tr>
                             <th scope="col">"#"</th>
-                            <th scope="col">{t!(i18n, challenge.student_col)}</th>
-                            <th scope="col">{t!(i18n, challenge.mode)}</th>
-                            <th scope="col">{t!(i18n, challenge.time_col)}</th>
-                            <th scope="col">{t!(i18n, challenge.success_col)}</th>
-                            <th scope="col">{t!(i18n, challenge.distance_col)}</th>
+                            <th scope="col">{text(i18n, |l| td_string!(l, challenge.student_col))}</th>
+                            <th scope="col">{text(i18n, |l| td_string!(l, challenge.mode))}</th>
+                            <th scope="col">{text(i18n, |l| td_string!(l, challenge.time_col))}</th>
+                            <th scope="col">{text(i18n, |l| td_string!(l, challenge.success_col))}</th>
+                            <th scope="col">{text(i18n, |l| td_string!(l, challenge.distance_col))}</th>
                         </tr>
                     </thead>
                     <tbody>{rows}</tbody>
@@ -105,7 +106,7 @@ pub fn Results(results: RwSignal<Vec<ChallengeResult>>) -> impl IntoView {
             </div>
             <Chart summaries />
             <a class="button-link" id="challenge-csv" href="/api/challenge/results.csv" download="challenge-results.csv">
-                {t!(i18n, challenge.csv)}
+                {text(i18n, |l| td_string!(l, challenge.csv))}
             </a>
         </Show>
     }
@@ -196,7 +197,7 @@ fn Chart(summaries: Memo<[ModeSummary; 2]>) -> impl IntoView {
             <svg id="challenge-chart" viewBox=format!("0 0 {WIDTH} {HEIGHT}") role="img">
                 {bars}
             </svg>
-            <figcaption>{t!(i18n, challenge.chart_caption)}</figcaption>
+            <figcaption>{text(i18n, |l| td_string!(l, challenge.chart_caption))}</figcaption>
         </figure>
     }
 }

@@ -8,6 +8,7 @@ use crate::components::refusal::refusal_text;
 use crate::format::{fixed, fixed3, parse_number};
 use crate::i18n::*;
 use crate::live::{use_live, Notice};
+use crate::text::text;
 use crate::wire::{ChallengeMode, ChallengeStartRequest, ChallengeState, ChallengeTarget};
 use cablebot_shared::{RobotDesign, Vec3};
 use leptos::prelude::*;
@@ -167,7 +168,7 @@ pub fn SetupForm(picked: RwSignal<Option<[f64; 2]>>) -> impl IntoView {
     view! {
         <form class="challenge-setup" id="challenge-setup" on:submit=begin novalidate>
             <fieldset class="segmented" id="challenge-source">
-                <legend class="visually-hidden">{t!(i18n, challenge.target)}</legend>
+                <legend class="visually-hidden">{text(i18n, |l| td_string!(l, challenge.target))}</legend>
                 <label class:selected=move || source.get() == Source::Point>
                     <input
                         type="radio"
@@ -176,7 +177,7 @@ pub fn SetupForm(picked: RwSignal<Option<[f64; 2]>>) -> impl IntoView {
                         prop:checked=move || source.get() == Source::Point
                         on:change=move |_| source.set(Source::Point)
                     />
-                    {t!(i18n, challenge.source_point)}
+                    {text(i18n, |l| td_string!(l, challenge.source_point))}
                 </label>
                 <label class:selected=move || source.get() == Source::Saved>
                     <input
@@ -186,7 +187,7 @@ pub fn SetupForm(picked: RwSignal<Option<[f64; 2]>>) -> impl IntoView {
                         prop:checked=move || source.get() == Source::Saved
                         on:change=move |_| source.set(Source::Saved)
                     />
-                    {t!(i18n, challenge.source_saved)}
+                    {text(i18n, |l| td_string!(l, challenge.source_saved))}
                 </label>
             </fieldset>
             <div class="xyz" hidden=move || source.get() != Source::Point>
@@ -203,10 +204,10 @@ pub fn SetupForm(picked: RwSignal<Option<[f64; 2]>>) -> impl IntoView {
                     .collect_view()}
             </div>
             <p class="hint" hidden=move || source.get() != Source::Point>
-                {t!(i18n, challenge.tap_hint)}
+                {text(i18n, |l| td_string!(l, challenge.tap_hint))}
             </p>
             <div class="wide-field" hidden=move || source.get() != Source::Saved>
-                <label for="challenge-saved">{t!(i18n, challenge.source_saved)}</label>
+                <label for="challenge-saved">{text(i18n, |l| td_string!(l, challenge.source_saved))}</label>
                 <select
                     id="challenge-saved"
                     prop:value=move || saved.get()
@@ -216,9 +217,9 @@ pub fn SetupForm(picked: RwSignal<Option<[f64; 2]>>) -> impl IntoView {
                 </select>
             </div>
             <div class="xyz">
-                <label for="challenge-radius">{t!(i18n, challenge.radius)}</label>
+                <label for="challenge-radius">{text(i18n, |l| td_string!(l, challenge.radius))}</label>
                 <DecimalInput value={radius_cm} {..} id="challenge-radius" />
-                <label for="challenge-student">{t!(i18n, challenge.student)}</label>
+                <label for="challenge-student">{text(i18n, |l| td_string!(l, challenge.student))}</label>
                 <input
                     id="challenge-student"
                     type="text"
@@ -229,7 +230,7 @@ pub fn SetupForm(picked: RwSignal<Option<[f64; 2]>>) -> impl IntoView {
                 />
             </div>
             <fieldset class="segmented modes" id="challenge-mode">
-                <legend>{t!(i18n, challenge.mode)}</legend>
+                <legend>{text(i18n, |l| td_string!(l, challenge.mode))}</legend>
                 {mode_choice(ChallengeMode::Coils)}
                 {mode_choice(ChallengeMode::Cartesian)}
             </fieldset>
@@ -256,7 +257,7 @@ pub fn SetupForm(picked: RwSignal<Option<[f64; 2]>>) -> impl IntoView {
                     .map(|text| view! { <p class="field-error" id="challenge-error" role="alert">{text}</p> })
             }}
             <button type="submit" class="primary wide" id="challenge-start">
-                {t!(i18n, challenge.start)}
+                {text(i18n, |l| td_string!(l, challenge.start))}
             </button>
         </form>
     }

@@ -8,6 +8,7 @@ use crate::components::decimal_input::DecimalInput;
 use crate::components::refusal::refusal_text;
 use crate::i18n::*;
 use crate::live::{use_live, Notice};
+use crate::text::text;
 use crate::wire::Sequence;
 use leptos::prelude::*;
 use leptos::task::spawn_local;
@@ -128,8 +129,8 @@ pub fn SequenceEditor(editor: Editor, on_saved: Callback<Sequence>) -> impl Into
     let name_invalid = move || editor.error.with(|e| e.as_ref().is_some_and(|e| e.field == "name"));
     view! {
         <form class="sequence-editor" id="sequence-editor" on:submit=save novalidate>
-            <h3>{t!(i18n, sequence.editor)}</h3>
-            <label for="sequence-name">{t!(i18n, sequence.name)}</label>
+            <h3>{text(i18n, |l| td_string!(l, sequence.editor))}</h3>
+            <label for="sequence-name">{text(i18n, |l| td_string!(l, sequence.name))}</label>
             <input
                 id="sequence-name"
                 type="text"
@@ -141,7 +142,7 @@ pub fn SequenceEditor(editor: Editor, on_saved: Callback<Sequence>) -> impl Into
             />
             <Show
                 when=move || editor.steps.with(|s| !s.is_empty())
-                fallback=move || view! { <p class="empty">{t!(i18n, sequence.no_steps)}</p> }
+                fallback=move || view! { <p class="empty">{text(i18n, |l| td_string!(l, sequence.no_steps))}</p> }
             >
                 <ol class="steps" id="sequence-steps">
                     <For each=move || editor.steps.get() key=|draft| draft.id let:draft>
@@ -164,10 +165,10 @@ pub fn SequenceEditor(editor: Editor, on_saved: Callback<Sequence>) -> impl Into
             }}
             <div class="editor-actions">
                 <button type="submit" class="primary" id="sequence-save" disabled=move || !live.may_set_up()>
-                    {t!(i18n, sequence.save)}
+                    {text(i18n, |l| td_string!(l, sequence.save))}
                 </button>
                 <button type="button" id="sequence-new" on:click=move |_| editor.clear()>
-                    {t!(i18n, sequence.new_sequence)}
+                    {text(i18n, |l| td_string!(l, sequence.new_sequence))}
                 </button>
             </div>
         </form>
@@ -206,11 +207,11 @@ fn AddStep(
     view! {
         <div class="add-step">
             <label class="visually-hidden" for=kind_id.clone()>
-                {t!(i18n, sequence.kind)}
+                {text(i18n, |l| td_string!(l, sequence.kind))}
             </label>
             <KindSelect id=kind_id kind allow_repeat />
             <button type="button" id=id.clone() on:click=add>
-                {t!(i18n, sequence.add)}
+                {text(i18n, |l| td_string!(l, sequence.add))}
             </button>
         </div>
     }
@@ -347,7 +348,7 @@ fn RowHead(draft: Draft, place: Place, allow_repeat: bool) -> impl IntoView {
         <div class="step-head">
             <span class="step-number">{move || index.get() + 1}</span>
             <label class="visually-hidden" for=select_id.clone()>
-                {t!(i18n, sequence.kind)}
+                {text(i18n, |l| td_string!(l, sequence.kind))}
             </label>
             <KindSelect id=select_id kind=draft.kind allow_repeat />
             <button
@@ -433,7 +434,7 @@ fn StepFields(draft: Draft, prefix: Memo<String>, error: RwSignal<Option<FieldEr
     view! {
         <div class="step-fields">
             <label class="wide-field" hidden=move || kind.get() != Kind::GoToPosition>
-                <span>{t!(i18n, sequence.position)}</span>
+                <span>{text(i18n, |l| td_string!(l, sequence.position))}</span>
                 <select
                     name="position"
                     aria-invalid=move || invalid(field("name"))()
@@ -444,17 +445,17 @@ fn StepFields(draft: Draft, prefix: Memo<String>, error: RwSignal<Option<FieldEr
                 </select>
             </label>
             <Show when=move || kind.get() == Kind::GoToPosition && live.positions.with(Vec::is_empty)>
-                <p class="hint">{t!(i18n, sequence.no_positions)}</p>
+                <p class="hint">{text(i18n, |l| td_string!(l, sequence.no_positions))}</p>
             </Show>
             <div class="step-xyz" hidden=move || !matches!(kind.get(), Kind::GoTo | Kind::MoveBy)>
                 {xyz}
             </div>
             <label hidden=move || kind.get() != Kind::Wait>
-                <span>{t!(i18n, sequence.seconds)}</span>
+                <span>{text(i18n, |l| td_string!(l, sequence.seconds))}</span>
                 <DecimalInput value={draft.seconds} {..} name="seconds" aria-invalid=move || invalid(field("seconds"))() />
             </label>
             <label hidden=move || kind.get() != Kind::Repeat>
-                <span>{t!(i18n, sequence.times)}</span>
+                <span>{text(i18n, |l| td_string!(l, sequence.times))}</span>
                 <input
                     type="text"
                     inputmode="numeric"

@@ -10,6 +10,7 @@ use crate::components::block::Block;
 use crate::components::session::LockNote;
 use crate::i18n::*;
 use crate::live::{use_live, ControlKind, Live};
+use crate::text::text;
 use crate::wire::{Deleted, Role, Sequence, SequenceCause, SequenceNameRequest, SequenceRun};
 use editor::{Editor, SequenceEditor};
 use leptos::prelude::*;
@@ -60,10 +61,10 @@ pub fn SequencesBlock() -> impl IntoView {
                                     disabled=move || live.lock(ControlKind::Other).is_some()
                                     on:click=move |_| run(for_run.clone())
                                 >
-                                    {t!(i18n, sequence.run)}
+                                    {text(i18n, |l| td_string!(l, sequence.run))}
                                 </button>
                                 <button type="button" class="edit" on:click=move |_| editor.load(&for_edit)>
-                                    {t!(i18n, sequence.edit)}
+                                    {text(i18n, |l| td_string!(l, sequence.edit))}
                                 </button>
                                 <button
                                     type="button"
@@ -71,7 +72,7 @@ pub fn SequencesBlock() -> impl IntoView {
                                     disabled=move || !live.may_set_up()
                                     on:click=move |_| delete(for_delete.clone())
                                 >
-                                    {t!(i18n, sequence.delete)}
+                                    {text(i18n, |l| td_string!(l, sequence.delete))}
                                 </button>
                             </div>
                         </li>
@@ -81,12 +82,12 @@ pub fn SequencesBlock() -> impl IntoView {
         })
     };
     view! {
-        <Block id="sequences" title=move || t!(i18n, sequence.title)>
+        <Block id="sequences" title=move || text(i18n, |l| td_string!(l, sequence.title))>
             <RunProgress />
             <LockNote kind=ControlKind::Other />
             <Show
                 when=move || sequences.with(|list| !list.is_empty())
-                fallback=move || view! { <p class="empty">{t!(i18n, sequence.empty)}</p> }
+                fallback=move || view! { <p class="empty">{text(i18n, |l| td_string!(l, sequence.empty))}</p> }
             >
                 <ul class="sequence-list" id="sequence-list">{rows}</ul>
             </Show>
@@ -166,7 +167,7 @@ fn RunProgress() -> impl IntoView {
                             disabled=viewer
                             on:click=move |_| order("/api/sequences/abort")
                         >
-                            {t!(i18n, sequence.abort)}
+                            {text(i18n, |l| td_string!(l, sequence.abort))}
                         </button>
                     </div>
                 }
