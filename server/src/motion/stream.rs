@@ -16,6 +16,9 @@ use tokio::time::{interval, MissedTickBehavior};
 /// drive slower than that cannot follow the line: the others would run ahead of it and pull the platform off
 /// its path, so the motion ends, naming the coil, and every drive is told to stop.
 pub const COMMAND_DEADLINE: Duration = Duration::from_millis(100);
+/// Over how many setpoint periods a drive that is off the line closes the gap (0.5 s at 50 Hz): longer than a
+/// drive's position reports lag, so a late report never makes the drive rush ahead and stop in every tick.
+const CATCH_UP_TICKS: f64 = 25.0;
 /// How long stopping waits for each drive to take its stop before it goes on (the order stays on its way).
 pub const STOP_WAIT: Duration = Duration::from_millis(250);
 
@@ -153,6 +156,7 @@ async fn stream_plan(
         )
         .await?;
     }
+    let mut previous: Vec<f64> = inner.coils.iter().map(|coil| coil.drive.status().position).collect();
     let mut ticks = interval(Duration::from_secs_f64(dt));
     ticks.set_missed_tick_behavior(MissedTickBehavior::Delay);
     // The first setpoint is where the platform already is; each tick sends the next one.
@@ -181,16 +185,23 @@ async fn stream_plan(
         }
         let Some(setpoint) = plan.next() else { break };
         let setpoint = setpoint.map_err(|error| Halt::Planner(error.to_string()))?;
-        for (coil, target) in inner.coils.iter().zip(setpoint.motor_steps.iter()) {
+        for ((coil, target), last) in inner
+            .coils
+            .iter()
+            .zip(setpoint.motor_steps.iter())
+            .zip(previous.iter_mut())
+        {
             let target = *target as f64;
             let caps = Coil::drive_limits(&coil.winch, &inner.limits);
-            // 10 % above the speed that takes the drive from where it is now to this setpoint in one tick, so
-            // it never falls behind. From where it is, not from the last setpoint: a drive that starts off the
-            // line (a coil wound alone before) catches up during the line instead of crawling after its end.
-            let at = coil.drive.status().position;
-            let speed = ((target - at).abs() / dt * 1.1).clamp(1.0, caps.max_velocity);
+            // 10 % above the speed that covers this tick's step, so the drive never falls behind; or, for a
+            // drive far from the line (a coil wound alone before), the speed that closes that gap over
+            // CATCH_UP_TICKS, so it catches up during the line instead of crawling after its end. The gap is
+            // spread over many ticks because a drive reports its position late (a Phidget every 100 ms).
+            let gap = (target - coil.drive.status().position).abs() / CATCH_UP_TICKS;
+            let speed = ((target - *last).abs().max(gap) / dt * 1.1).clamp(1.0, caps.max_velocity);
             order(coil, coil.drive.set_motion_limits(speed, caps.max_acceleration)).await?;
             order(coil, coil.drive.move_to(target)).await?;
+            *last = target;
         }
     }
     let all: Vec<usize> = (0..inner.coils.len()).collect();
