@@ -410,26 +410,15 @@ fn every_client_sees_the_planned_line_while_a_move_runs() {
     assert!(distance(as_point(&state["target"]), [1.3, 1.3, 0.9]) < 1e-4, "{state}");
 }
 
-/// Polls the state until `ok` holds for it, for at most two seconds.
-fn wait_for_state(server: &Server, what: &str, ok: impl Fn(&Value) -> bool) -> Value {
-    let deadline = Instant::now() + Duration::from_secs(2);
-    loop {
-        let state = server.state();
-        if ok(&state) {
-            return state;
-        }
-        assert!(Instant::now() < deadline, "timed out waiting for {what}: {state}");
-        std::thread::sleep(Duration::from_millis(10));
-    }
-}
-
 #[test]
 fn a_detached_simulated_coil_turns_red_refuses_moves_and_comes_back_not_zeroed() {
     let server = Server::start(&temp_config("sim-detach"));
     let answer = server.post("/api/sim/fault", r#"{"coil":"a","fault":"detach"}"#);
     assert_eq!(answer.status, 200, "{}", answer.text());
     assert_eq!(answer.json()["coil"], "A");
-    let state = wait_for_state(&server, "A in error", |s| s["coils"][0]["status"] == "error");
+    let state = server.wait_for("A in error", Duration::from_secs(2), |s| {
+        s["coils"][0]["status"] == "error"
+    });
     assert_eq!(state["coils"][0]["message"], "motor not detected", "{state}");
     assert!(state["position"].is_null(), "{state}");
     let refused = server.post("/api/move", r#"{"target":[1.4,1.4,1.0]}"#);
@@ -456,7 +445,9 @@ fn a_detached_simulated_coil_turns_red_refuses_moves_and_comes_back_not_zeroed()
         server.post("/api/sim/fault", r#"{"coil":"A","fault":"attach"}"#).status,
         200
     );
-    let state = wait_for_state(&server, "A not zeroed", |s| s["coils"][0]["status"] == "not_zeroed");
+    let state = server.wait_for("A not zeroed", Duration::from_secs(2), |s| {
+        s["coils"][0]["status"] == "not_zeroed"
+    });
     assert!(state["coils"][0]["length"].is_null(), "{state}");
     let refused = server.post("/api/move", r#"{"target":[1.4,1.4,1.0]}"#);
     assert_eq!(
@@ -467,7 +458,9 @@ fn a_detached_simulated_coil_turns_red_refuses_moves_and_comes_back_not_zeroed()
     );
 
     assert_eq!(server.post("/api/coil/zero", r#"{"coil":"A"}"#).status, 200);
-    let state = wait_for_state(&server, "A zeroed", |s| s["coils"][0]["status"] == "zeroed");
+    let state = server.wait_for("A zeroed", Duration::from_secs(2), |s| {
+        s["coils"][0]["status"] == "zeroed"
+    });
     assert!(
         (state["coils"][0]["length"].as_f64().unwrap() - 1.0).abs() < 1e-9,
         "{state}"
@@ -599,7 +592,7 @@ fn a_coil_that_lost_its_zero_gets_its_last_length_back() {
         server.post("/api/sim/fault", r#"{"coil":"C","fault":"attach"}"#).status,
         200
     );
-    let state = wait_for_state(&server, "restorable", |s| !s["restorable"].is_null());
+    let state = server.wait_for("restorable", Duration::from_secs(2), |s| !s["restorable"].is_null());
     assert_eq!(state["coils"][2]["status"], "not_zeroed", "{state}");
     let offered: Vec<f64> = state["restorable"]
         .as_array()

@@ -27,17 +27,13 @@ fn without_lengths(mut config: Config) -> Config {
     config
 }
 
-/// Polls the state until `ok` holds, for at most `limit`.
-fn wait_for(server: &Server, what: &str, limit: Duration, ok: impl Fn(&Value) -> bool) -> Value {
-    let deadline = Instant::now() + limit;
-    loop {
-        let state = server.state();
-        if ok(&state) {
-            return state;
-        }
-        assert!(Instant::now() < deadline, "timed out waiting for {what}: {state}");
-        std::thread::sleep(Duration::from_millis(10));
-    }
+/// Every coil is attached and zeroed.
+fn all_zeroed(state: &Value) -> bool {
+    state["coils"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .all(|c| c["status"] == "zeroed")
 }
 
 /// Nothing turns and no motion holds the lock.
@@ -95,7 +91,7 @@ fn a_coil_that_detaches_mid_move_ends_it_stops_every_coil_and_marks_the_position
     let stopped = next_motion_event(&mut events, "motion_stopped", Duration::from_secs(2));
     let reason = stopped["reason"].as_str().unwrap();
     assert!(reason.contains("coil B: motor not detected"), "{stopped}");
-    let state = wait_for(&server, "every coil at rest", Duration::from_secs(1), at_rest);
+    let state = server.wait_for("every coil at rest", Duration::from_secs(1), at_rest);
     assert_stays_still(&server);
     assert_eq!(state["coils"][1]["status"], "error", "{state}");
     assert_eq!(state["coils"][1]["message"], "motor not detected", "{state}");
@@ -130,17 +126,10 @@ fn a_failed_drive_command_mid_move_ends_it_names_the_coil_and_keeps_the_position
             .contains("coil C: communication failed: cable snagged"),
         "{stopped}"
     );
-    let state = wait_for(&server, "every coil at rest", Duration::from_secs(1), at_rest);
+    let state = server.wait_for("every coil at rest", Duration::from_secs(1), at_rest);
     assert_stays_still(&server);
     // Every coil is still attached and zeroed: the position is known, and the cables stopped in step.
-    assert!(
-        state["coils"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .all(|c| c["status"] == "zeroed"),
-        "{state}"
-    );
+    assert!(all_zeroed(&state), "{state}");
     assert!(!state["position"].is_null(), "{state}");
     assert!(state["residual_mm"].as_f64().unwrap() < 1.0, "{state}");
     let after = load(&config);
@@ -168,7 +157,7 @@ fn a_drive_that_answers_slowly_mid_move_ends_it_and_cannot_hold_up_the_emergency
         reason.contains("coil D") && reason.contains("did not answer within 100 ms"),
         "{stopped}"
     );
-    let state = wait_for(&server, "every coil at rest", Duration::from_secs(2), at_rest);
+    let state = server.wait_for("every coil at rest", Duration::from_secs(2), at_rest);
     assert_stays_still(&server);
     assert!(!state["position"].is_null(), "{state}");
     assert!(state["residual_mm"].as_f64().unwrap() < 5.0, "{state}");
@@ -226,14 +215,7 @@ fn a_server_killed_mid_move_restarts_with_its_configuration_intact() {
     let state = server.state();
     // The simulated robot starts over, zeroed at home: its position is known (a real robot's boards forget
     // their counts, and every coil would say "not zeroed", with the last lengths offered to restore).
-    assert!(
-        state["coils"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .all(|c| c["status"] == "zeroed"),
-        "{state}"
-    );
+    assert!(all_zeroed(&state), "{state}");
     assert!(!state["position"].is_null(), "{state}");
     assert_eq!(server.get("/api/positions").json()[0]["name"], "desk");
     assert_eq!(server.get("/api/sequences").json()[0]["name"], "up and down");
@@ -307,11 +289,11 @@ fn of_a_hundred_motions_sent_at_the_same_instant_exactly_one_runs() {
         assert_eq!(body["moving"], running, "{body}");
     }
     // It moves the robot; then the stop ends it.
-    wait_for(&server, "the motion to move the robot", Duration::from_secs(2), |s| {
+    server.wait_for("the motion to move the robot", Duration::from_secs(2), |s| {
         steps(s) != still
     });
     assert_eq!(server.post("/api/stop", "").status, 200);
-    wait_for(&server, "rest", Duration::from_secs(2), at_rest);
+    server.wait_for("rest", Duration::from_secs(2), at_rest);
     // Every motion event up to the stop: exactly one motion started, the accepted one.
     let mut started = Vec::new();
     let deadline = Instant::now() + Duration::from_secs(2);

@@ -151,6 +151,19 @@ impl Server {
         }
     }
 
+    /// Polls the state until `ok` holds for it, or panics naming `what` after `limit`.
+    pub fn wait_for(&self, what: &str, limit: Duration, ok: impl Fn(&serde_json::Value) -> bool) -> serde_json::Value {
+        let deadline = Instant::now() + limit;
+        loop {
+            let state = self.state();
+            if ok(&state) {
+                return state;
+            }
+            assert!(Instant::now() < deadline, "timed out waiting for {what}: {state}");
+            std::thread::sleep(Duration::from_millis(10));
+        }
+    }
+
     /// Opens the event stream; returns a reader of its lines.
     pub fn events(&self) -> BufReader<TcpStream> {
         let mut stream = self.connect();
