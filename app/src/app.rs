@@ -8,7 +8,7 @@ use crate::pages::{calibration::CalibrationPage, control::ControlPage, setup::Se
 use crate::text::text;
 use leptos::either::EitherOf4;
 use leptos::prelude::*;
-use leptos_meta::{provide_meta_context, Stylesheet, Title};
+use leptos_meta::{provide_meta_context, Title};
 
 #[component]
 pub fn App() -> impl IntoView {
@@ -22,7 +22,6 @@ pub fn App() -> impl IntoView {
 
     view! {
         <I18nContextProvider ssr_lang_header_getter=crate::language::request_languages()>
-            <Stylesheet id="leptos" href="/pkg/cablebot.css" />
             <Title formatter=|page: String| format!("{page} · cablebot") />
             <Nav current=page />
             <MotionBar />

@@ -1,5 +1,6 @@
 //! cablebot's web layer: the Leptos app rendered on the server and hydrated in the browser.
 pub mod app;
+pub mod bundle;
 pub mod client;
 pub mod components;
 pub mod format;

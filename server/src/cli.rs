@@ -50,6 +50,12 @@ pub struct Args {
     /// Base name of the bundle files (`<name>.js`, `<name>.wasm`, `<name>.css`).
     #[arg(long, env = "LEPTOS_OUTPUT_NAME", default_value = "cablebot")]
     pub output_name: String,
+
+    /// The build's list of content hashes (`cargo leptos build` with `hash-files` writes it beside the server
+    /// binary); a relative path is taken from the binary's folder. Without it the bundle keeps its plain names
+    /// and is not cached.
+    #[arg(long, env = "LEPTOS_HASH_FILE_NAME", default_value = "hash.txt")]
+    pub hash_file: String,
 }
 
 impl Args {
@@ -62,6 +68,9 @@ impl Args {
             .site_pkg_dir(self.site_pkg_dir.as_str())
             .site_addr(self.addr)
             .env(leptos::config::Env::PROD)
+            // Use the content-hashed bundle names when the build wrote them (`hash.txt` beside this binary).
+            .hash_files(true)
+            .hash_file(self.hash_file.as_str().into())
             .build()
     }
 }

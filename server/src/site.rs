@@ -4,8 +4,11 @@ use crate::backend::SimRobot;
 use crate::motion::MotionService;
 use crate::session::access::{self, Access};
 use crate::session::Sessions;
+use axum::http::header::CACHE_CONTROL;
+use axum::http::{HeaderValue, Response};
 use axum::routing::get;
 use axum::Router;
+use cablebot_app::bundle::BundleFiles;
 use cablebot_app::shell;
 use cablebot_app::wire::Snapshot;
 use leptos::prelude::LeptosOptions;
@@ -13,6 +16,7 @@ use std::path::Path;
 use std::sync::Arc;
 use tower_http::compression::CompressionLayer;
 use tower_http::services::ServeDir;
+use tower_http::set_header::SetResponseHeaderLayer;
 use tower_http::trace::TraceLayer;
 
 /// Every route; `sim` is the simulated robot when the backend is the simulator (fault injection).
@@ -32,11 +36,31 @@ pub fn router(options: LeptosOptions, service: MotionService, sim: Option<Arc<Si
         },
     );
     // The app picks the page from the address (`cablebot_app::page::Page`); these are the ones it has.
-    Router::new()
+    // A page is never taken from a cache unchecked: it names the bundle files, and a new build renames them.
+    let pages = Router::new()
         .route("/", get(page.clone()))
         .route("/setup", get(page.clone()))
         .route("/calibration", get(page))
-        .nest_service(pkg_route.trim_end_matches('/'), ServeDir::new(pkg))
+        .layer(SetResponseHeaderLayer::overriding(
+            CACHE_CONTROL,
+            HeaderValue::from_static("no-cache"),
+        ));
+    // The bundle: compressed once by the build (`.br`, `.gz` beside each file), served as is; files named after
+    // their content are kept by the browser for a year, so a second visit downloads none of them.
+    let bundle_cache = HeaderValue::from_static(if BundleFiles::get(&options).hashed {
+        "public, max-age=31536000, immutable"
+    } else {
+        "no-cache"
+    });
+    let bundle = tower::ServiceBuilder::new()
+        .layer(SetResponseHeaderLayer::overriding(
+            CACHE_CONTROL,
+            move |response: &Response<_>| response.status().is_success().then(|| bundle_cache.clone()),
+        ))
+        .service(ServeDir::new(pkg).precompressed_br().precompressed_gzip());
+    Router::new()
+        .merge(pages)
+        .nest_service(pkg_route.trim_end_matches('/'), bundle)
         // Other files of the site root (favicon, images); anything else is rendered by the app as "not found".
         .fallback(leptos_axum::file_and_error_handler(shell))
         .with_state(options)
@@ -50,6 +74,7 @@ pub fn router(options: LeptosOptions, service: MotionService, sim: Option<Arc<Si
             },
             access::layer,
         ))
+        // HTML and JSON are compressed as they are sent; the bundle's files come compressed already.
         .layer(CompressionLayer::new())
         .layer(TraceLayer::new_for_http())
 }

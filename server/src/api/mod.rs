@@ -5,6 +5,7 @@ mod calibration;
 mod challenge;
 mod error;
 mod events;
+mod form;
 mod kinematics;
 mod motion;
 mod positions;

@@ -1,9 +1,12 @@
 //! Motion endpoints: each answers at once with the accepted motion, or with why not.
 
 use super::body::Body;
+use super::form;
 use super::ApiError;
 use crate::motion::{MotionService, RobotState, Started};
 use axum::extract::State;
+use axum::http::HeaderMap;
+use axum::response::{IntoResponse, Response};
 use axum::Json;
 use cablebot_app::wire::{
     CoilRequest, CoilRunRequest, CoilStepRequest, Heartbeat, JogHoldRequest, JogRequest, MoveRequest, Released,
@@ -90,8 +93,13 @@ pub async fn restore(
 }
 
 /// Always accepted, whatever the body says: stopping must never fail on a detail.
-pub async fn stop(State(service): State<MotionService>) -> Json<Stopped> {
+/// Stops at once. A script gets what was stopped; the STOP button's plain form (before the bundle runs) is sent
+/// back to its page, which then shows the stopped robot.
+pub async fn stop(State(service): State<MotionService>, headers: HeaderMap) -> Response {
     let failures = service.stop().await;
+    if form::is_form(&headers) {
+        return form::back_to_page(&headers).into_response();
+    }
     Json(Stopped {
         stopped: true,
         failures: failures
@@ -102,4 +110,5 @@ pub async fn stop(State(service): State<MotionService>) -> Json<Stopped> {
             })
             .collect(),
     })
+    .into_response()
 }

@@ -67,17 +67,27 @@ impl Server {
         stream
     }
 
-    /// One HTTP/1.1 request with `Connection: close`.
+    /// One HTTP/1.1 request with `Connection: close`, a JSON body.
     pub fn request(&self, method: &str, path: &str, extra_headers: &str, body: &str) -> Response {
+        self.request_raw(
+            method,
+            path,
+            &format!("Content-Type: application/json\r\n{extra_headers}"),
+            body.as_bytes(),
+        )
+    }
+
+    /// One HTTP/1.1 request with `Connection: close` and only the headers given (each ending in `\r\n`).
+    pub fn request_raw(&self, method: &str, path: &str, headers: &str, body: &[u8]) -> Response {
         let mut stream = self.connect();
         write!(
             stream,
-            "{method} {path} HTTP/1.1\r\nHost: {}\r\nConnection: close\r\nContent-Type: application/json\r\n\
-             Content-Length: {}\r\n{extra_headers}\r\n{body}",
+            "{method} {path} HTTP/1.1\r\nHost: {}\r\nConnection: close\r\nContent-Length: {}\r\n{headers}\r\n",
             self.addr,
             body.len()
         )
         .expect("request sent");
+        stream.write_all(body).expect("request sent");
         let mut raw = Vec::new();
         stream.read_to_end(&mut raw).expect("response read");
         let split = raw.windows(4).position(|w| w == b"\r\n\r\n").expect("headers end");

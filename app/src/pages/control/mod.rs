@@ -28,14 +28,15 @@ pub fn ControlPage() -> impl IntoView {
         <Title text=move || t_string!(i18n, nav.control) />
         <h1>{text(i18n, |l| td_string!(l, nav.control))}</h1>
         <div class="blocks">
+            // The seed's controls first, in the seed's order; the classroom's blocks after them.
             <StatusBlock />
-            <SessionBlock />
-            <PictureBlock on_top_click />
-            <challenge::ChallengeBlock picked />
             <go_to::GoToBlock />
             <jog::JogBlock />
             <coil_steps::CoilStepsBlock />
             <saved::SavedBlock />
+            <PictureBlock on_top_click />
+            <SessionBlock />
+            <challenge::ChallengeBlock picked />
             <sequences::SequencesBlock />
             <WorkspaceMapBlock />
             <maths::MathsBlock />

@@ -1,0 +1,108 @@
+//! The bundle's file names, and the script that loads it.
+//!
+//! With `hash-files` cargo-leptos names the files after their content (`cablebot.3f9a….wasm`) and writes the
+//! hashes to `hash.txt` beside the server binary (`--hash-file` names another). Content-named files can be cached for a year
+//! (`immutable`): a new build has new names, and the HTML (never cached) names the new ones at once.
+
+use leptos::prelude::LeptosOptions;
+use std::sync::OnceLock;
+
+/// The paths of the bundle's three files as the page names them (`/pkg/cablebot.<hash>.js`, …).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct BundleFiles {
+    pub js: String,
+    pub wasm: String,
+    pub css: String,
+    /// Whether the names carry a content hash (then they may be cached forever).
+    pub hashed: bool,
+}
+
+impl BundleFiles {
+    /// The names for these options, read once: `hash.txt` beside the running binary when the build hashed the
+    /// files, the plain names otherwise.
+    pub fn get(options: &LeptosOptions) -> &'static BundleFiles {
+        static FILES: OnceLock<BundleFiles> = OnceLock::new();
+        FILES.get_or_init(|| {
+            let hashes = options
+                .hash_files
+                .then(|| {
+                    // An absolute path stays as it is (`join` replaces the folder).
+                    let exe = std::env::current_exe().ok()?;
+                    std::fs::read_to_string(exe.parent()?.join(options.hash_file.as_ref())).ok()
+                })
+                .flatten();
+            Self::from_hashes(options, hashes.as_deref())
+        })
+    }
+
+    /// The names for the contents of a `hash.txt` (`js: …`, `wasm: …`, `css: …` lines), or plain names.
+    pub fn from_hashes(options: &LeptosOptions, hashes: Option<&str>) -> BundleFiles {
+        let lookup = |kind: &str| {
+            hashes?.lines().find_map(|line| {
+                let (file, hash) = line.split_once(':')?;
+                (file.trim() == kind).then(|| hash.trim().to_string())
+            })
+        };
+        let name = |kind: &str| {
+            let base = format!("/{}/{}", options.site_pkg_dir, options.output_name);
+            match lookup(kind) {
+                Some(hash) => format!("{base}.{hash}.{kind}"),
+                None => format!("{base}.{kind}"),
+            }
+        };
+        BundleFiles {
+            hashed: ["js", "wasm", "css"].iter().all(|kind| lookup(kind).is_some()),
+            js: name("js"),
+            wasm: name("wasm"),
+            css: name("css"),
+        }
+    }
+
+    /// The inline module script that loads and starts the bundle, marking `<html data-bundle="failed">` when it
+    /// cannot (the page then says so, and its STOP form keeps working).
+    pub fn loader(&self) -> String {
+        format!(
+            "{}({:?},{:?});",
+            include_str!("load.js").trim().trim_end_matches(';'),
+            self.js,
+            self.wasm
+        )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn options() -> LeptosOptions {
+        LeptosOptions::builder().output_name("cablebot").build()
+    }
+
+    #[test]
+    fn hashed_names_come_from_the_hash_file() {
+        let files = BundleFiles::from_hashes(&options(), Some("js: abc\nwasm: def\ncss: 123\n"));
+        assert_eq!(files.js, "/pkg/cablebot.abc.js");
+        assert_eq!(files.wasm, "/pkg/cablebot.def.wasm");
+        assert_eq!(files.css, "/pkg/cablebot.123.css");
+        assert!(files.hashed);
+    }
+
+    #[test]
+    fn without_a_hash_file_the_names_are_plain_and_not_cacheable() {
+        let files = BundleFiles::from_hashes(&options(), None);
+        assert_eq!(files.wasm, "/pkg/cablebot.wasm");
+        assert!(!files.hashed);
+        let partial = BundleFiles::from_hashes(&options(), Some("js: abc\n"));
+        assert_eq!(partial.js, "/pkg/cablebot.abc.js");
+        assert!(!partial.hashed, "a file without its hash must not be cached forever");
+    }
+
+    #[test]
+    fn the_loader_names_both_files() {
+        let files = BundleFiles::from_hashes(&options(), Some("js: abc\nwasm: def\ncss: 1\n"));
+        let script = files.loader();
+        assert!(script.contains("\"/pkg/cablebot.abc.js\""), "{script}");
+        assert!(script.contains("\"/pkg/cablebot.def.wasm\""), "{script}");
+        assert!(script.contains("failed"), "{script}");
+    }
+}
