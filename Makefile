@@ -20,7 +20,7 @@ SITE_ROOT := $(ROOT)/target/site
 SERVER := $(CARGO_TARGET_DIR)/release/cablebot
 
 .PHONY: help tools run build test fmt-check clippy unit wasm-test api-release e2e bench bench-geometry bench-fk \
-        bench-load clean
+        bench-load bench-web clean
 
 help:
 	@echo "make run    install what is missing, build, serve the simulated robot on http://localhost:8080"
@@ -65,7 +65,7 @@ $(CHROMIUM):
 # ---- build and run ----
 
 build: tools
-	cargo leptos build --release --precompress
+	cargo leptos build --release --precompress --split
 
 run: build
 	$(SERVER) --addr 0.0.0.0:8080 --site-root $(SITE_ROOT)
@@ -105,7 +105,7 @@ e2e: end2end/node_modules/.installed $(CHROMIUM)
 	  CABLEBOT_PORT=$$(python3 $(CURDIR)/end2end/free_ports.py 3) \
 	  npx playwright test
 
-bench: bench-geometry bench-fk bench-load
+bench: bench-geometry bench-fk bench-load bench-web
 
 bench-geometry:
 	cargo bench -p cablebot-shared -- --warm-up-time 1 --measurement-time 3
@@ -126,6 +126,12 @@ bench-fk: $(VENV)/.installed
 bench-load: build
 	cargo build --release -p cablebot-benches --bin loadgen
 	$(CARGO_TARGET_DIR)/release/loadgen --server $(SERVER) --clients 40 --rate 10 --seconds 60
+
+# What a phone feels: the Control page cold and warm under Chrome's "Slow 4G" preset with the CPU 4x slower
+# (Playwright over the DevTools protocol), then 30 simultaneous cold loads of the page and its bundle.
+bench-web: build end2end/node_modules/.installed $(CHROMIUM)
+	CHROMIUM=$(CHROMIUM) node benches/web/cold_load.mjs --server $(SERVER) --site-root $(SITE_ROOT) --runs 5
+	node benches/web/cold_loads.mjs --server $(SERVER) --site-root $(SITE_ROOT) --clients 30 --rounds 5
 
 clean:
 	cargo clean

@@ -6,13 +6,13 @@ mod coil_steps;
 mod go_to;
 mod hold;
 mod jog;
+mod lazy_bodies;
 mod maths;
 mod saved;
 mod sequences;
 
-use crate::components::{
-    picture::PictureBlock, session::SessionBlock, status::StatusBlock, workspace_map::WorkspaceMapBlock,
-};
+use crate::components::{picture::PictureBlock, session::SessionBlock, status::StatusBlock};
+use lazy_bodies::{ChallengeBlock, MathsBlock, SequencesBlock, WorkspaceMapBlock};
 use crate::i18n::*;
 use crate::text::text;
 use leptos::prelude::*;
@@ -36,10 +36,10 @@ pub fn ControlPage() -> impl IntoView {
             <saved::SavedBlock />
             <PictureBlock on_top_click />
             <SessionBlock />
-            <challenge::ChallengeBlock picked />
-            <sequences::SequencesBlock />
+            <ChallengeBlock picked />
+            <SequencesBlock />
             <WorkspaceMapBlock />
-            <maths::MathsBlock />
+            <MathsBlock />
         </div>
     }
 }

@@ -1,0 +1,223 @@
+// The page a phone gets on a crowded classroom Wi-Fi: STOP works before (and without) the WASM bundle, a bundle
+// that cannot load is said so in the page's language, and a second visit downloads no bundle file.
+import { expect, test, type APIRequestContext, type Page } from "@playwright/test";
+import { goHome, open, PORT, shot, waitUntilIdle } from "./helpers";
+
+const BASE = `http://127.0.0.1:${PORT}`;
+
+/** Listens to the event stream from the test itself (the page has no script running) until `kind` arrives. */
+function nextEvent(kind: string, timeout = 20_000): Promise<Record<string, unknown>> {
+  const abort = new AbortController();
+  const timer = setTimeout(() => abort.abort(), timeout);
+  return (async () => {
+    const response = await fetch(`${BASE}/api/events`, { signal: abort.signal });
+    const reader = response.body!.pipeThrough(new TextDecoderStream()).getReader();
+    let buffer = "";
+    try {
+      for (;;) {
+        const { value, done } = await reader.read();
+        if (done) throw new Error(`the event stream ended before ${kind}`);
+        buffer += value;
+        const lines = buffer.split("\n");
+        buffer = lines.pop() ?? "";
+        for (const line of lines) {
+          if (!line.startsWith("data: ")) continue;
+          const event = JSON.parse(line.slice(6));
+          if (event.event === kind) return event;
+        }
+      }
+    } finally {
+      clearTimeout(timer);
+      abort.abort();
+    }
+  })();
+}
+
+/** Starts a move of about 0.9 m (some 10 s) through the API and waits until the robot moves. */
+async function startLongMove(request: APIRequestContext) {
+  await goHome(request);
+  const answer = await request.post("/api/move", { data: { target: [0.9, 1.2, 0.5] } });
+  expect(answer.ok(), await answer.text()).toBeTruthy();
+  await expect.poll(async () => (await (await request.get("/api/state")).json()).moving).toBe(true);
+}
+
+/** Presses STOP on a page whose bundle never ran, and checks that the robot stopped and the page came back. */
+async function stopWithoutBundle(page: Page, request: APIRequestContext, path: string) {
+  await startLongMove(request);
+  const stopped = nextEvent("motion_stopped");
+  // The browser posts the form itself, and the server sends it back to the page it was on.
+  const posted = page.waitForResponse((r) => r.url().endsWith("/api/stop") && r.request().method() === "POST");
+  const back = page.waitForResponse(
+    (r) => r.request().isNavigationRequest() && r.request().method() === "GET" && new URL(r.url()).pathname === path,
+  );
+  await page.locator("#estop").click();
+  expect((await posted).status()).toBe(303);
+  expect((await back).status()).toBe(200);
+  await stopped;
+  const state = await (await request.get("/api/state")).json();
+  expect(state.moving).toBe(false);
+  expect(state.motion).toBeNull();
+  await expect(page.locator("main")).toHaveAttribute("data-hydrated", "false");
+}
+
+test.afterEach(async ({ request }) => {
+  await request.post("/api/stop");
+  await waitUntilIdle(request);
+});
+
+test("STOP stops the robot when no bundle file can be fetched at all", async ({ page, request }, info) => {
+  await page.route("**/pkg/**", (route) => route.abort());
+  await page.goto("/setup");
+  await stopWithoutBundle(page, request, "/setup");
+  // The page says why nothing but STOP works, and the status shows where the robot stopped.
+  await expect(page.locator("#bundle-failed")).toBeVisible();
+  await expect(page.locator("#bundle-failed")).toContainText("did not load");
+  await page.screenshot({ path: shot(info.project.name, "no-bundle"), fullPage: false });
+});
+
+test("STOP stops the robot in a browser that runs no script at all", async ({ browser, request }, info) => {
+  const context = await browser.newContext({ javaScriptEnabled: false, viewport: info.project.use.viewport });
+  const page = await context.newPage();
+  await page.goto("/calibration");
+  await stopWithoutBundle(page, request, "/calibration");
+  await context.close();
+});
+
+test("a page naming a bundle that no longer exists says so in French, and its STOP works", async ({ browser, request }, info) => {
+  const context = await browser.newContext({ locale: "fr-FR", viewport: info.project.use.viewport });
+  const page = await context.newPage();
+  // An old cached page after an upgrade: its script names a file the server no longer has.
+  await page.route("**/pkg/*.js", (route) => route.fulfill({ status: 404, body: "not found" }));
+  await page.goto("/");
+  await expect(page.locator("#bundle-failed")).toBeVisible();
+  await expect(page.locator("#bundle-failed")).toHaveText(/ne s'est pas chargé : seul le bouton STOP fonctionne/);
+  await expect(page.locator("#bundle-loading")).toBeHidden();
+  await stopWithoutBundle(page, request, "/");
+  await page.screenshot({ path: shot(info.project.name, "no-bundle-fr"), fullPage: false });
+  await context.close();
+});
+
+test("a truncated bundle is a failed bundle, not a dead page", async ({ page, request }) => {
+  await page.route("**/pkg/*.wasm", (route) =>
+    route.fulfill({ status: 200, contentType: "application/wasm", body: Buffer.from([0, 0x61, 0x73, 0x6d, 1]) }),
+  );
+  await page.goto("/");
+  await expect(page.locator("#bundle-failed")).toBeVisible();
+  await stopWithoutBundle(page, request, "/");
+});
+
+test("while the bundle is on its way, a line says STOP already works, and goes once the page is live", async ({ page }) => {
+  let release = () => {};
+  const held = new Promise<void>((resolve) => (release = resolve));
+  await page.route("**/pkg/*.wasm", async (route) => {
+    await held;
+    await route.continue();
+  });
+  await page.goto("/");
+  await expect(page.locator("#bundle-loading")).toBeVisible();
+  await expect(page.locator("#bundle-loading")).toContainText("STOP");
+  await expect(page.locator("#bundle-failed")).toBeHidden();
+  release();
+  await expect(page.locator("main")).toHaveAttribute("data-hydrated", "true");
+  await expect(page.locator("#bundle-loading")).toBeHidden();
+});
+
+test("once the page is live, STOP stops through the app without loading a page", async ({ page, request }) => {
+  await open(page, "/");
+  await startLongMove(request);
+  await page.evaluate(() => ((window as unknown as { marker: number }).marker = 42));
+  const stop = page.waitForResponse((response) => response.url().endsWith("/api/stop"));
+  const stopped = nextEvent("motion_stopped");
+  await page.locator("#estop").click();
+  expect((await stop).status()).toBe(200);
+  await stopped;
+  await expect(page.locator(".notice.stopped")).toBeVisible();
+  // Same document: the marker survived, so the form was not submitted by the browser.
+  expect(await page.evaluate(() => (window as unknown as { marker?: number }).marker)).toBe(42);
+});
+
+test("a second visit downloads no bundle file, and a page is always asked for again", async ({ page }) => {
+  const first = new Map<string, string | null>();
+  page.on("response", (response) => {
+    if (new URL(response.url()).pathname.startsWith("/pkg/")) first.set(response.url(), response.headers()["cache-control"] ?? null);
+  });
+  const main = await page.goto("/");
+  expect(main!.headers()["cache-control"]).toBe("no-cache");
+  await expect(page.locator("main")).toHaveAttribute("data-hydrated", "true");
+  expect([...first.keys()].some((url) => url.endsWith(".wasm")), "the bundle was fetched").toBe(true);
+  for (const [url, cache] of first) {
+    expect(new URL(url).pathname, "content-named").toMatch(/^\/pkg\/cablebot\.[A-Za-z0-9_-]+\.(js|wasm|css)$/);
+    expect(cache, url).toBe("public, max-age=31536000, immutable");
+  }
+
+  // What reaches the network on a reload, seen by the browser itself.
+  const cdp = await page.context().newCDPSession(page);
+  await cdp.send("Network.enable");
+  const fromNetwork: string[] = [];
+  cdp.on("Network.responseReceived", (event) => {
+    const { url, fromDiskCache, fromMemoryCache, fromPrefetchCache } = event.response;
+    if (new URL(url).pathname.startsWith("/pkg/") && !fromDiskCache && !fromMemoryCache && !fromPrefetchCache) {
+      fromNetwork.push(url);
+    }
+  });
+  await page.reload();
+  await expect(page.locator("main")).toHaveAttribute("data-hydrated", "true");
+  expect(fromNetwork).toEqual([]);
+});
+
+test("the classroom's blocks start folded and fetch their code when first unfolded", async ({ page }, info) => {
+  const chunks: string[] = [];
+  page.on("request", (request) => {
+    const path = new URL(request.url()).pathname;
+    if (path.startsWith("/pkg/") && path.endsWith(".wasm") && !/^\/pkg\/cablebot\./.test(path)) chunks.push(path);
+  });
+  await open(page, "/", { folded: true });
+  for (const id of ["challenge", "sequences", "workspace", "maths"]) {
+    await expect(page.locator(`#block-${id} .block-title`)).toHaveAttribute("aria-expanded", "false");
+    await expect(page.locator(`#block-${id}-body`)).toBeHidden();
+  }
+  expect(chunks, "no block's code before it is opened").toEqual([]);
+  await page.screenshot({ path: shot(info.project.name, "control-folded"), fullPage: true });
+
+  await page.locator("#block-maths .block-title").click();
+  await expect(page.locator("#maths-lengths")).toBeVisible();
+  expect(chunks.length, "the maths view's code arrived on demand").toBeGreaterThan(0);
+  // Remembered: the next visit unfolds it again by itself.
+  await page.reload();
+  await expect(page.locator("main")).toHaveAttribute("data-hydrated", "true");
+  await expect(page.locator("#maths-lengths")).toBeVisible();
+  await expect(page.locator("#block-sequences-body")).toBeHidden();
+});
+
+test("a block whose code cannot be fetched says so and offers a retry that works", async ({ page }) => {
+  let refuse = true;
+  await page.route(/\/pkg\/(?!cablebot\.).*\.wasm$/, (route) => (refuse ? route.abort() : route.continue()));
+  await open(page, "/", { folded: true });
+  await page.locator("#block-workspace .block-title").click();
+  const missing = page.locator("#block-workspace .chunk-missing");
+  await expect(missing).toBeVisible();
+  await expect(missing).toContainText("could not be fetched");
+  // The rest of the page still works: a fold, the preview.
+  await page.locator("#goto-x").fill("1.2");
+  await expect(page.locator('#goto-preview tr[data-cable="A"] .length')).not.toHaveText("2.345");
+  refuse = false;
+  await missing.getByRole("button", { name: "Try again" }).click();
+  await expect(page.locator("#block-workspace .chunk-missing")).toHaveCount(0);
+  await expect(page.locator("#block-workspace svg")).toBeVisible();
+});
+
+test("a running sequence unfolds its block on every phone", async ({ page, request }) => {
+  await goHome(request);
+  const saved = await request.post("/api/sequences/save", {
+    data: { name: "unfold-test", steps: [{ kind: "wait", seconds: 3 }] },
+  });
+  expect(saved.ok(), await saved.text()).toBeTruthy();
+  await open(page, "/", { folded: true });
+  await expect(page.locator("#block-sequences-body")).toBeHidden();
+  const run = await request.post("/api/sequences/run", { data: { name: "unfold-test" } });
+  expect(run.ok(), await run.text()).toBeTruthy();
+  await expect(page.locator("#block-sequences-body")).toBeVisible();
+  await expect(page.locator("#block-sequences .sequence-run")).toBeVisible();
+  await request.post("/api/sequences/abort");
+  await request.post("/api/sequences/delete", { data: { name: "unfold-test" } });
+});
