@@ -8,6 +8,7 @@ pub mod language;
 pub mod live;
 pub mod page;
 pub mod pages;
+pub mod said;
 pub mod shell;
 pub mod text;
 pub mod wire;

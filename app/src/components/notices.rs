@@ -3,6 +3,7 @@
 use super::refusal::refusal_text;
 use crate::i18n::*;
 use crate::live::{use_live, Notice};
+use crate::said;
 use crate::text::text;
 use leptos::prelude::*;
 
@@ -10,7 +11,13 @@ use leptos::prelude::*;
 pub fn MotionBar() -> impl IntoView {
     let i18n = use_i18n();
     let live = use_live();
-    let motion = move || live.state.with(|state| state.motion.clone());
+    // The motion in the page's language (the English name from a server that sends no code).
+    let motion = move || {
+        live.state.with(|state| match &state.motion_name {
+            Some(name) => Some(said::motion(i18n.get_locale(), name)),
+            None => state.motion.clone(),
+        })
+    };
     let progress = move || live.state.with(|state| state.progress.clone());
     view! {
         <div class="motion-bar" role="status" aria-live="polite">
@@ -68,21 +75,27 @@ fn NoticeLine(notice: Notice) -> impl IntoView {
 }
 
 fn describe(i18n: leptos_i18n::I18nContext<Locale>, notice: &Notice) -> String {
+    let locale = i18n.get_locale();
     match notice {
-        Notice::Busy { moving } => t_string!(i18n, notice.busy, moving = moving.clone()).to_string(),
-        Notice::Unreachable { refusal, reason } => {
-            let why = refusal
-                .as_ref()
-                .map(|r| refusal_text(i18n, r))
-                .unwrap_or_else(|| reason.clone());
-            t_string!(i18n, notice.unreachable, reason = why).to_string()
+        Notice::Busy { moving } => t_string!(i18n, notice.busy, moving = said::motion(locale, moving)).to_string(),
+        Notice::Unreachable { refusal } => {
+            t_string!(i18n, notice.unreachable, reason = refusal_text(locale, refusal)).to_string()
         }
-        Notice::Refused { field, reason } => {
-            let field = field.clone().unwrap_or_default();
-            t_string!(i18n, notice.refused, field = field, reason = reason.clone()).to_string()
+        Notice::Refused {
+            field: Some(field),
+            said,
+        } => t_string!(
+            i18n,
+            notice.refused,
+            field = field.clone(),
+            reason = said::said(locale, said)
+        )
+        .to_string(),
+        Notice::Refused { field: None, said } => {
+            t_string!(i18n, notice.unreachable, reason = said::said(locale, said)).to_string()
         }
-        Notice::Failed { reason } => t_string!(i18n, notice.failed, reason = reason.clone()).to_string(),
-        Notice::Stopped { reason } => t_string!(i18n, notice.stopped, reason = reason.clone()).to_string(),
+        Notice::Failed { said } => t_string!(i18n, notice.failed, reason = said::said(locale, said)).to_string(),
+        Notice::Stopped { said } => t_string!(i18n, notice.stopped, reason = said::said(locale, said)).to_string(),
         Notice::Done { what } => what.clone(),
     }
 }

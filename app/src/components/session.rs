@@ -6,7 +6,7 @@ use crate::client::{self, Failure};
 use crate::i18n::*;
 use crate::live::{use_live, ControlKind, Live, Lock, Notice};
 use crate::text::text;
-use crate::wire::{ChallengeMode, ClientInfo, ClientNameRequest, HandRequest, Role, SessionInfo, UnlockRequest};
+use crate::wire::{ChallengeMode, ClientInfo, ClientNameRequest, HandRequest, Role, Said, SessionInfo, UnlockRequest};
 use leptos::either::EitherOf3;
 use leptos::prelude::*;
 use leptos::task::spawn_local;
@@ -166,22 +166,12 @@ fn device_label(device: &ClientInfo) -> String {
     device.name.clone().unwrap_or_else(|| device.id.clone())
 }
 
-/// The first whole number in the server's sentence ("wait 42 s", "4 attempts left").
-fn first_number(text: &str) -> Option<u64> {
-    let digits: String = text
-        .chars()
-        .skip_while(|c| !c.is_ascii_digit())
-        .take_while(char::is_ascii_digit)
-        .collect();
-    digits.parse().ok()
-}
-
 /// What the last unlock attempt said.
 #[derive(Clone, PartialEq)]
 enum PinMessage {
     Empty,
-    Wrong { left: Option<u64>, reason: String },
-    Other(String),
+    Wrong { left: Option<u32>, said: Said },
+    Other(Said),
 }
 
 /// The PIN, typed on the phone's number pad; wrong attempts say how many are left, the limit how long to wait.
@@ -230,17 +220,22 @@ fn PinForm() -> impl IntoView {
                 }
                 Err(Failure::Refused(body)) if body.error == "rate_limited" => {
                     message.set(None);
-                    start_countdown(first_number(&body.reason).unwrap_or(60));
+                    let wait = match body.said {
+                        Said::RateLimited { wait_s } => wait_s,
+                        _ => 60,
+                    };
+                    start_countdown(wait);
                 }
                 Err(Failure::Refused(body)) if body.error == "wrong_pin" => {
                     pin.set(String::new());
-                    message.set(Some(PinMessage::Wrong {
-                        left: first_number(&body.reason),
-                        reason: body.reason,
-                    }));
+                    let left = match body.said {
+                        Said::WrongPin { left } => Some(left),
+                        _ => None,
+                    };
+                    message.set(Some(PinMessage::Wrong { left, said: body.said }));
                 }
-                Err(Failure::Refused(body)) => message.set(Some(PinMessage::Other(body.reason))),
-                Err(Failure::Network(reason)) => message.set(Some(PinMessage::Other(reason))),
+                Err(Failure::Refused(body)) => message.set(Some(PinMessage::Other(body.said))),
+                Err(Failure::Network(reason)) => message.set(Some(PinMessage::Other(reason.into()))),
             }
         });
     };
@@ -248,7 +243,7 @@ fn PinForm() -> impl IntoView {
         message.get().map(|m| match m {
             PinMessage::Empty => t_string!(i18n, session.pin_empty).to_string(),
             PinMessage::Wrong { left: Some(left), .. } => t_string!(i18n, session.wrong_pin, left = left).to_string(),
-            PinMessage::Wrong { reason, .. } | PinMessage::Other(reason) => reason,
+            PinMessage::Wrong { said, .. } | PinMessage::Other(said) => crate::said::said(i18n.get_locale(), &said),
         })
     };
     view! {
@@ -424,20 +419,5 @@ fn Devices() -> impl IntoView {
                 {text(i18n, |l| td_string!(l, session.take))}
             </button>
         </Show>
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::first_number;
-
-    #[test]
-    fn the_wait_and_the_attempts_left_are_read_from_the_servers_sentence() {
-        assert_eq!(
-            first_number("too many wrong PINs from this address: wait 42 s before trying again"),
-            Some(42)
-        );
-        assert_eq!(first_number("wrong PIN; 4 attempts left this minute"), Some(4));
-        assert_eq!(first_number("no number"), None);
     }
 }

@@ -63,7 +63,14 @@ pub fn StatusBlock() -> impl IntoView {
 fn CoilRow(coil: CoilState) -> impl IntoView {
     let i18n = use_i18n();
     let status = coil.status;
-    let message = coil.message.clone();
+    // In the page's language when the server says it as a code.
+    let message = coil.message.clone().map(|english| {
+        let said = coil.said.clone();
+        move || {
+            said.as_ref()
+                .map_or_else(|| english.clone(), |said| crate::said::said(i18n.get_locale(), said))
+        }
+    });
     view! {
         <tr class=format!("coil coil-{}", status_class(status)) data-coil=coil.name.clone()>
             <th scope="row">

@@ -50,7 +50,7 @@ impl Live {
         if name.is_empty() {
             self.notice.set(Some(Notice::Refused {
                 field: Some("name".into()),
-                reason: missing(),
+                said: missing().into(),
             }));
             return None;
         }

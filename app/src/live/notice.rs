@@ -1,20 +1,21 @@
 //! Messages for the person holding the phone: what was refused, what is busy, what failed.
 
 use crate::client::Failure;
+use crate::wire::{MotionName, Said};
 use cablebot_shared::Refusal;
 
 #[derive(Debug, Clone, PartialEq)]
 pub enum Notice {
     /// Another motion holds the lock.
-    Busy { moving: String },
+    Busy { moving: MotionName },
     /// The target is outside the workspace: which rule, with the numbers.
-    Unreachable { refusal: Option<Refusal>, reason: String },
+    Unreachable { refusal: Refusal },
     /// Bad input or a state that does not allow it; `field` names what is wrong.
-    Refused { field: Option<String>, reason: String },
-    /// The server or the network failed.
-    Failed { reason: String },
+    Refused { field: Option<String>, said: Said },
+    /// The server or the network failed, or this device may not do it.
+    Failed { said: Said },
     /// The running motion ended early.
-    Stopped { reason: String },
+    Stopped { said: Said },
     /// Something worked and is worth a word (saved, zeroed).
     Done { what: String },
 }
@@ -22,21 +23,18 @@ pub enum Notice {
 impl From<Failure> for Notice {
     fn from(failure: Failure) -> Self {
         match failure {
-            Failure::Refused(body) => match body.error.as_str() {
-                "busy" => Notice::Busy {
-                    moving: body.moving.unwrap_or(body.reason),
-                },
-                "unreachable" => Notice::Unreachable {
-                    refusal: body.refusal,
-                    reason: body.reason,
-                },
-                "invalid" | "not_found" | "not_ready" => Notice::Refused {
+            Failure::Refused(body) => match (body.error.as_str(), body.said, body.refusal) {
+                (_, Said::Busy { moving }, _) => Notice::Busy { moving },
+                ("unreachable", _, Some(refusal)) => Notice::Unreachable { refusal },
+                ("invalid" | "not_found" | "not_ready" | "unreachable", said, _) => Notice::Refused {
                     field: body.field,
-                    reason: body.reason,
+                    said,
                 },
-                _ => Notice::Failed { reason: body.reason },
+                (_, said, _) => Notice::Failed { said },
             },
-            Failure::Network(reason) => Notice::Failed { reason },
+            Failure::Network(reason) => Notice::Failed {
+                said: Said::Detail { text: reason },
+            },
         }
     }
 }

@@ -45,7 +45,7 @@ mod browser {
             while let Some(Ok((_, event))) = motions.next().await {
                 let text = event.data().as_string().unwrap_or_default();
                 match crate::json::parse::<MotionEvent>(&text) {
-                    Ok(MotionEvent::MotionStopped { reason, .. }) => live.notice.set(Some(Notice::Stopped { reason })),
+                    Ok(MotionEvent::MotionStopped { said, .. }) => live.notice.set(Some(Notice::Stopped { said })),
                     Ok(MotionEvent::MotionStarted { .. }) => live.notice.set(None),
                     _ => {}
                 }

@@ -77,7 +77,11 @@ fn ZeroBlock() -> impl IntoView {
                                 " · "
                                 {coil.length.map(metres).unwrap_or_else(|| "–".into())}
                             </p>
-                            {coil.message.clone().map(|m| view! { <p class="message">{m}</p> })}
+                            {coil.message.clone().map(|english| {
+                                let said = coil.said.clone();
+                                let message = move || said.as_ref().map_or_else(|| english.clone(), |said| crate::said::said(i18n.get_locale(), said));
+                                view! { <p class="message">{message}</p> }
+                            })}
                             <div class="zero-buttons">
                                 <button type="button" class="wind" disabled=may_not_run on:click=move |_| run(wind.clone(), RunDirection::Wind)>
                                     {text(i18n, |l| td_string!(l, calibration.wind))}

@@ -37,6 +37,8 @@ pub struct Stopped {
 pub struct StopFailure {
     pub coil: String,
     pub reason: String,
+    /// `reason` as a code, for the page.
+    pub said: super::Said,
 }
 
 /// `POST /api/sim/fault`: the fault that was injected.
@@ -117,6 +119,8 @@ pub struct ErrorBody {
     /// For `busy`: what is moving.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub moving: Option<String>,
+    /// `reason` as a code with its numbers, which the page shows in its language.
+    pub said: super::Said,
 }
 
 /// What a page needs for its first paint: written into the HTML by the server, read back by the browser, so

@@ -121,6 +121,8 @@ pub struct UnreachablePosition {
     pub position: [f64; 3],
     /// The workspace check's refusal, in words.
     pub reason: String,
+    /// The refusal itself, which the page says in its language.
+    pub refusal: cablebot_shared::Refusal,
 }
 
 /// `POST /api/calibration/apply` and `/undo`: the robot as it is now, and the saved positions it no longer

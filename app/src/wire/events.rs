@@ -12,14 +12,12 @@ pub enum MotionEvent {
     MotionFinished {
         motion: String,
     },
-    /// A motion that could not start (busy, unreachable, bad input), with the reason.
-    MotionRefused {
-        reason: String,
-    },
     /// The motion ended early: the emergency stop, or a drive fault.
     MotionStopped {
         motion: Option<String>,
         reason: String,
+        /// `reason` as a code with its numbers, which the page shows in its language.
+        said: super::Said,
     },
     /// A challenge ended: success detected by the server, or stopped by the teacher.
     ChallengeEnded {

@@ -6,6 +6,7 @@ mod calibration;
 mod challenge;
 mod events;
 mod requests;
+mod said;
 mod saved_position;
 mod sequence;
 mod session;
@@ -16,6 +17,7 @@ pub use calibration::*;
 pub use challenge::{ChallengeMode, ChallengeResult, ChallengeStartRequest, ChallengeState, ChallengeTarget};
 pub use events::MotionEvent;
 pub use requests::*;
+pub use said::{DriveFault, MotionName, Said, StepLabel};
 pub use saved_position::SavedPosition;
 pub use sequence::{
     RepeatProgress, Sequence, SequenceCause, SequenceEnd, SequenceNameRequest, SequenceRun, SequenceStep, StepError,

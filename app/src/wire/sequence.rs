@@ -1,5 +1,6 @@
 //! Programmed sequences: steps stored in the configuration (`[[sequences]]`), run, paused, resumed, aborted.
 
+use super::Said;
 use serde::{Deserialize, Serialize};
 
 /// Longest wait step, seconds.
@@ -37,19 +38,13 @@ pub struct Sequence {
 #[derive(Debug, Clone, PartialEq)]
 pub struct StepError {
     pub field: String,
-    pub reason: String,
+    pub reason: super::Said,
 }
 
 impl SequenceStep {
-    /// The step in words, for the progress shown to every client.
+    /// The step in English words, for the progress shown to scripts (the page describes it in its language).
     pub fn describe(&self) -> String {
-        match self {
-            SequenceStep::GoToPosition { name } => format!("go to \"{name}\""),
-            SequenceStep::GoTo { target: [x, y, z] } => format!("go to ({x:.3}, {y:.3}, {z:.3})"),
-            SequenceStep::MoveBy { delta: [x, y, z] } => format!("move by ({x:+.3}, {y:+.3}, {z:+.3})"),
-            SequenceStep::Wait { seconds } => format!("wait {seconds} s"),
-            SequenceStep::Repeat { times, steps } => format!("repeat {times} × {} steps", steps.len()),
-        }
+        crate::said::step(crate::i18n::Locale::en, self)
     }
 }
 
@@ -57,25 +52,22 @@ impl Sequence {
     /// Checks the structure and the numbers (not the workspace, not that saved positions exist); the error
     /// names the step and its field.
     pub fn validate(&self) -> Result<(), StepError> {
-        let error = |field: &str, reason: &str| StepError {
+        let error = |field: &str, reason: Said| StepError {
             field: field.to_string(),
-            reason: reason.to_string(),
+            reason,
         };
         let name = self.name.trim();
         if name.is_empty() || name.chars().count() > 60 || name != self.name {
-            return Err(error(
-                "name",
-                "must have between 1 and 60 characters, no spaces at either end",
-            ));
+            return Err(error("name", Said::SequenceName));
         }
         check_steps(&self.steps, "steps", false)?;
         if self.run_steps() > MAX_RUN_STEPS {
             return Err(error(
                 "steps",
-                &format!(
-                    "run {} steps in all (repetitions counted), more than {MAX_RUN_STEPS}",
-                    self.run_steps()
-                ),
+                Said::TooManySteps {
+                    count: self.run_steps(),
+                    max: MAX_RUN_STEPS,
+                },
             ));
         }
         Ok(())
@@ -97,19 +89,19 @@ fn check_steps(steps: &[SequenceStep], field: &str, inside_repeat: bool) -> Resu
     if steps.is_empty() {
         return Err(StepError {
             field: field.to_string(),
-            reason: "has no step; a sequence (and a repeat block) needs at least one".into(),
+            reason: Said::NoSteps,
         });
     }
     for (i, step) in steps.iter().enumerate() {
         let here = format!("{field}[{i}]");
-        let error = |what: &str, reason: String| StepError {
+        let error = |what: &str, reason: Said| StepError {
             field: format!("{here}.{what}"),
             reason,
         };
         match step {
             SequenceStep::GoToPosition { name } => {
                 if name.trim().is_empty() {
-                    return Err(error("name", "names no saved position".into()));
+                    return Err(error("name", Said::NamesNoPosition));
                 }
             }
             SequenceStep::GoTo { target: point } | SequenceStep::MoveBy { delta: point } => {
@@ -119,26 +111,32 @@ fn check_steps(steps: &[SequenceStep], field: &str, inside_repeat: bool) -> Resu
                     "delta"
                 };
                 if let Some(axis) = point.iter().position(|v| !v.is_finite()) {
-                    return Err(error(
-                        &format!("{what}[{axis}]"),
-                        "is not a finite number of metres".into(),
-                    ));
+                    return Err(error(&format!("{what}[{axis}]"), Said::NotFiniteMetres));
                 }
             }
             SequenceStep::Wait { seconds } => {
                 if !seconds.is_finite() || *seconds <= 0.0 || *seconds > MAX_WAIT_S {
                     return Err(error(
                         "seconds",
-                        format!("{seconds} is not a number of seconds above 0 and at most {MAX_WAIT_S}"),
+                        Said::WaitSeconds {
+                            value: *seconds,
+                            max: MAX_WAIT_S,
+                        },
                     ));
                 }
             }
             SequenceStep::Repeat { times, steps } => {
                 if inside_repeat {
-                    return Err(error("kind", "a repeat block cannot hold another repeat".into()));
+                    return Err(error("kind", Said::NestedRepeat));
                 }
                 if !(1..=MAX_TIMES).contains(times) {
-                    return Err(error("times", format!("{times} is not between 1 and {MAX_TIMES}")));
+                    return Err(error(
+                        "times",
+                        Said::Times {
+                            value: *times,
+                            max: MAX_TIMES,
+                        },
+                    ));
                 }
                 check_steps(steps, &format!("{here}.steps"), true)?;
             }
@@ -158,6 +156,9 @@ pub struct SequenceRun {
     pub repeat: Option<RepeatProgress>,
     /// The current step in words (`move by (+0.030, +0.000, +0.000)`).
     pub doing: String,
+    /// The current step itself, which the page describes in its language.
+    #[serde(default)]
+    pub doing_step: Option<SequenceStep>,
     pub paused: bool,
     /// Still running (possibly paused); `false` once `ended` is set.
     pub running: bool,
@@ -180,6 +181,8 @@ pub struct SequenceEnd {
     pub cause: SequenceCause,
     /// In words, naming the step: `step 2 (move by …): cable A would need 3.52 N, more than the allowed 2.00 N`.
     pub reason: String,
+    /// `reason` as a code with its numbers, for the page.
+    pub said: super::Said,
 }
 
 /// Why a sequence ended.

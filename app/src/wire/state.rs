@@ -24,7 +24,11 @@ pub struct CoilState {
     /// Motor position in counts (1/16 steps), as the drive reports it.
     pub steps: f64,
     pub status: CoilStatus,
+    /// Why the coil is red or orange, in English.
     pub message: Option<String>,
+    /// `message` as a code, for the page.
+    #[serde(default)]
+    pub said: Option<super::Said>,
     pub moving: bool,
 }
 
@@ -46,8 +50,11 @@ pub struct RobotState {
     pub residual_mm: Option<f64>,
     /// Some coil is turning.
     pub moving: bool,
-    /// What holds the motion lock, if anything.
+    /// What holds the motion lock, if anything, in English.
     pub motion: Option<String>,
+    /// `motion` as a code with its numbers, for the page.
+    #[serde(default)]
+    pub motion_name: Option<super::MotionName>,
     pub progress: Option<Progress>,
     /// Where the running straight-line motion started, metres; `null` when none runs.
     #[serde(default)]

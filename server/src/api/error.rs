@@ -4,6 +4,7 @@ use crate::motion::MotionError;
 use axum::http::StatusCode;
 use axum::response::{IntoResponse, Response};
 use axum::Json;
+use cablebot_app::wire::Said;
 use serde::Serialize;
 
 #[derive(Debug, Serialize)]
@@ -22,56 +23,66 @@ pub struct ApiError {
     /// For `busy`: what is moving.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub moving: Option<String>,
+    /// `reason` as a code with its numbers: the page shows it in its own language.
+    pub said: Said,
 }
 
 impl ApiError {
-    pub fn new(status: StatusCode, error: &'static str, field: Option<&str>, reason: impl Into<String>) -> Self {
+    /// The refusal; `reason` is `said` in English.
+    pub fn new(status: StatusCode, error: &'static str, field: Option<&str>, said: impl Into<Said>) -> Self {
+        let said = said.into();
         Self {
             status,
             error,
             field: field.map(str::to_string),
-            reason: reason.into(),
+            reason: said.to_string(),
             refusal: None,
             moving: None,
+            said,
         }
     }
 
-    pub fn bad_request(field: &str, reason: impl Into<String>) -> Self {
-        Self::new(StatusCode::BAD_REQUEST, "invalid", Some(field), reason)
+    pub fn bad_request(field: &str, said: impl Into<Said>) -> Self {
+        Self::new(StatusCode::BAD_REQUEST, "invalid", Some(field), said)
     }
 }
 
 impl From<MotionError> for ApiError {
     fn from(error: MotionError) -> Self {
-        let reason = error.to_string();
         match error {
             MotionError::Busy(busy) => ApiError {
-                moving: Some(busy.moving),
-                ..ApiError::new(StatusCode::CONFLICT, "busy", None, reason)
+                moving: Some(busy.moving.to_string()),
+                ..ApiError::new(StatusCode::CONFLICT, "busy", None, Said::Busy { moving: busy.moving })
             },
-            MotionError::Invalid { field, reason } => ApiError::bad_request(&field, reason),
+            MotionError::Invalid { field, said } => ApiError::bad_request(&field, said),
             MotionError::Unreachable { field, refusal } => ApiError {
+                // The geometry layer's own words, as before the codes (scripts may match them).
                 reason: refusal.to_string(),
-                refusal: Some(refusal),
-                ..ApiError::new(StatusCode::UNPROCESSABLE_ENTITY, "unreachable", Some(&field), "")
+                refusal: Some(refusal.clone()),
+                ..ApiError::new(
+                    StatusCode::UNPROCESSABLE_ENTITY,
+                    "unreachable",
+                    Some(&field),
+                    Said::Unreachable { refusal },
+                )
             },
-            MotionError::NotFound { field, reason } => {
-                ApiError::new(StatusCode::NOT_FOUND, "not_found", Some(&field), reason)
+            MotionError::NotFound { field, said } => {
+                ApiError::new(StatusCode::NOT_FOUND, "not_found", Some(&field), said)
             }
-            MotionError::NotReady { field, reason } => ApiError::new(
-                StatusCode::CONFLICT,
-                "not_ready",
-                Some(&field),
-                format!("{field} {reason}"),
-            ),
-            MotionError::Unfit { field, reason } => {
-                ApiError::new(StatusCode::UNPROCESSABLE_ENTITY, "invalid", Some(&field), reason)
+            MotionError::NotReady { field, said } => {
+                ApiError::new(StatusCode::CONFLICT, "not_ready", Some(&field), said)
+            }
+            MotionError::Unfit { field, said } => {
+                ApiError::new(StatusCode::UNPROCESSABLE_ENTITY, "invalid", Some(&field), said)
             }
             MotionError::Drive { coil, error } => ApiError::new(
                 StatusCode::SERVICE_UNAVAILABLE,
                 "drive",
                 Some("coil"),
-                format!("coil {coil}: {error}"),
+                Said::CoilFault {
+                    coil,
+                    fault: crate::drive::fault_of(&error),
+                },
             ),
             MotionError::Config(error) => {
                 ApiError::new(StatusCode::INTERNAL_SERVER_ERROR, "config", None, error.to_string())
@@ -82,12 +93,17 @@ impl From<MotionError> for ApiError {
 
 impl From<cablebot_shared::GeometryError> for ApiError {
     fn from(error: cablebot_shared::GeometryError) -> Self {
-        ApiError::new(
-            StatusCode::UNPROCESSABLE_ENTITY,
-            "invalid",
-            Some(&api_field(geometry_field(&error))),
-            error.to_string(),
-        )
+        let field = api_field(geometry_field(&error));
+        ApiError {
+            // The geometry layer's own words, as before the codes.
+            reason: error.to_string(),
+            ..ApiError::new(
+                StatusCode::UNPROCESSABLE_ENTITY,
+                "invalid",
+                Some(&field),
+                Said::Geometry { error },
+            )
+        }
     }
 }
 

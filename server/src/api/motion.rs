@@ -99,6 +99,9 @@ pub async fn stop(State(service): State<MotionService>) -> Json<Stopped> {
             .map(|(coil, error)| StopFailure {
                 coil,
                 reason: error.to_string(),
+                said: cablebot_app::wire::Said::Fault {
+                    fault: crate::drive::fault_of(&error),
+                },
             })
             .collect(),
     })

@@ -10,7 +10,7 @@ use axum::http::header::{RETRY_AFTER, SET_COOKIE};
 use axum::http::{HeaderMap, HeaderValue, StatusCode};
 use axum::response::{IntoResponse, Response};
 use axum::{Extension, Json};
-use cablebot_app::wire::{ClientInfo, ClientNameRequest, HandRequest, Role, SessionInfo, UnlockRequest};
+use cablebot_app::wire::{ClientInfo, ClientNameRequest, HandRequest, Role, Said, SessionInfo, UnlockRequest};
 
 /// `GET /api/session`.
 pub async fn info(
@@ -44,10 +44,7 @@ pub async fn unlock(
                 StatusCode::FORBIDDEN,
                 "wrong_pin",
                 Some("pin"),
-                format!(
-                    "wrong PIN; {left} attempt{} left this minute",
-                    if left == 1 { "" } else { "s" }
-                ),
+                Said::WrongPin { left: left as u32 },
             ))
         }
         Err(Unlock::Limited(limited)) => {
@@ -56,7 +53,7 @@ pub async fn unlock(
                 StatusCode::TOO_MANY_REQUESTS,
                 "rate_limited",
                 Some("pin"),
-                format!("too many wrong PINs from this address: wait {wait} s before trying again"),
+                Said::RateLimited { wait_s: wait },
             );
             let mut headers = HeaderMap::new();
             headers.insert(RETRY_AFTER, HeaderValue::from(wait));
@@ -94,10 +91,7 @@ pub async fn name(
 ) -> Result<Json<SessionInfo>, ApiError> {
     let name = request.name.trim();
     if name.is_empty() || name.chars().count() > 40 || name.chars().any(char::is_control) {
-        return Err(ApiError::bad_request(
-            "name",
-            "must have between 1 and 40 characters, no control characters",
-        ));
+        return Err(ApiError::bad_request("name", Said::DeviceName));
     }
     sessions.set_name(&client.id, name);
     Ok(Json(describe(&service, &sessions, &client.id, client.role)))
@@ -126,11 +120,10 @@ pub async fn hand(
             StatusCode::NOT_FOUND,
             "not_found",
             Some("client"),
-            format!(
-                "no device {:?} is connected (seen in the last {} s); GET /api/session/clients lists them",
-                request.client,
-                crate::session::SEEN_WITHIN.as_secs()
-            ),
+            Said::NoDevice {
+                client: request.client.clone(),
+                seen_s: crate::session::SEEN_WITHIN.as_secs(),
+            },
         ));
     };
     tracing::info!(teacher = %client.id, driver = %driver.id, "control handed over");
@@ -166,12 +159,7 @@ fn describe(service: &MotionService, sessions: &Sessions, id: &str, role: Role) 
 }
 
 fn demo() -> ApiError {
-    ApiError::new(
-        StatusCode::CONFLICT,
-        "demo",
-        None,
-        "no teacher PIN is set (demo mode): everyone may drive; set teacher_pin in the configuration to lock it",
-    )
+    ApiError::new(StatusCode::CONFLICT, "demo", None, Said::Demo)
 }
 
 fn with_cookie(cookie: String, body: impl IntoResponse) -> Response {

@@ -107,7 +107,9 @@ async fn fault(
 
 /// The simulated robot as at start: every coil attached, no fault, the platform at home, every coil zeroed.
 async fn reset(State(state): State<SimState>) -> Result<Json<SimReset>, ApiError> {
-    let _guard = state.service.exclusive("reset the simulator")?;
+    let _guard = state
+        .service
+        .exclusive(cablebot_app::wire::MotionName::ResetSimulator)?;
     let shafts = SimRobot::home_shafts(&state.sim.truth);
     for (stepper, shaft) in state.sim.steppers.iter().zip(shafts) {
         stepper.reset(shaft);

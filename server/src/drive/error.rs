@@ -1,5 +1,7 @@
 //! Errors of a drive, with a small kind so the motion service can react without knowing the backend.
 
+use cablebot_app::wire::DriveFault;
+
 /// What went wrong, independent of the backend (as embedded-hal's `ErrorKind`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
 #[serde(rename_all = "snake_case")]
@@ -41,3 +43,32 @@ impl DriveError {
         }
     }
 }
+
+/// The fault as the page says it (`cablebot_app::wire::DriveFault`): the backend's own words only where there
+/// is no code for them (a library's error text, a fault message typed into the simulator).
+pub fn fault_of(error: &DriveError) -> DriveFault {
+    match error {
+        DriveError::NotDetected(_) => DriveFault::NotDetected,
+        DriveError::Failsafe(_) => DriveFault::FailsafeExpired,
+        DriveError::Limit { quantity, value, limit } => DriveFault::Limit {
+            quantity: (*quantity).to_string(),
+            value: *value,
+            limit: *limit,
+        },
+        DriveError::Communication(detail) => DriveFault::Communication { detail: detail.clone() },
+    }
+}
+
+/// A drive status's error text as a fault: the two texts every backend uses have codes.
+pub fn status_fault(error: Option<&str>) -> DriveFault {
+    match error {
+        None | Some(NOT_DETECTED) => DriveFault::NotDetected,
+        Some(FAILSAFE_EXPIRED) => DriveFault::FailsafeExpired,
+        Some(detail) => DriveFault::Communication { detail: detail.into() },
+    }
+}
+
+/// What every backend says when no board answers for a coil.
+pub const NOT_DETECTED: &str = "motor not detected";
+/// What every backend says when the board's safety timer disengaged the motor.
+pub const FAILSAFE_EXPIRED: &str = "failsafe expired";

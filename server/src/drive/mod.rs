@@ -12,6 +12,6 @@ mod phidget_address;
 pub mod sim;
 
 pub use coil_drive::{CoilDrive, DriveEvent, DriveStatus};
-pub use error::{DriveError, DriveErrorKind};
+pub use error::{fault_of, status_fault, DriveError, DriveErrorKind, FAILSAFE_EXPIRED, NOT_DETECTED};
 pub use limited::{DriveLimits, Limited};
 pub use phidget_address::PhidgetAddress;

@@ -11,7 +11,8 @@ use super::service::{invalid, not_ready, ready_status, MotionService};
 use super::{monitor, MotionError};
 use crate::config::{CalibrationHistoryEntry, MAX_CALIBRATION_HISTORY};
 use cablebot_app::wire::{
-    FitRequest, HeightPriorEntry, Priors, PriorsRequest, RecordRequest, RecordedPose, TapePrior, UnreachablePosition,
+    FitRequest, HeightPriorEntry, MotionName, Priors, PriorsRequest, RecordRequest, RecordedPose, Said, TapePrior,
+    UnreachablePosition,
 };
 use cablebot_shared::calibration::{DEFAULT_MIN_SIGMA, MIN_POSES};
 use cablebot_shared::point::COORD_LIMIT_M;
@@ -74,9 +75,8 @@ impl MotionService {
         propose_poses(&*self.design(), count, min_sigma).map_err(|error| match error {
             GeometryError::WrongCount { got, .. } => MotionError::Invalid {
                 field: "count".into(),
-                reason: format!(
-                    "only {got} well-conditioned reachable poses exist (σ_min ≥ {min_sigma}): ask for fewer"
-                ),
+                said: format!("only {got} well-conditioned reachable poses exist (σ_min ≥ {min_sigma}): ask for fewer")
+                    .into(),
             },
             other => invalid("body", other.to_string()),
         })
@@ -109,14 +109,16 @@ impl MotionService {
             (Some(_), sigma) => Some(check_sigma("sigma_m", sigma.unwrap_or(DEFAULT_KNOWN_SIGMA_M))?),
             (None, None) => None,
         };
-        let _guard = self.inner.lock.try_acquire("record a calibration pose")?;
+        let _guard = self.inner.lock.try_acquire(MotionName::RecordPose)?;
         let mut counts = Vec::with_capacity(self.inner.coils.len());
         for coil in &self.inner.coils {
             let status = ready_status(coil)?;
             if status.moving {
                 return Err(not_ready(
                     &coil.name,
-                    "is turning: record when the platform stands still",
+                    Said::RecordTurning {
+                        coil: coil.name.clone(),
+                    },
                 ));
             }
             counts.push(status.position);
@@ -228,10 +230,7 @@ impl MotionService {
         if data.poses.is_empty() {
             return Err(MotionError::Unfit {
                 field: "poses".into(),
-                reason: format!(
-                    "no pose is recorded yet: add at least {MIN_POSES} (record one at each proposed pose, the home \
-                     pose with its known position)"
-                ),
+                said: Said::NoPoses { min: MIN_POSES },
             });
         }
         let start: Vec<Vec3> = design.coils().iter().map(|c| frame.calibration_point(c)).collect();
@@ -243,7 +242,7 @@ impl MotionService {
             };
             MotionError::Unfit {
                 field: field.into(),
-                reason: error.to_string(),
+                said: Said::Geometry { error },
             }
         })?;
         frame.report_to_world(&mut report);
@@ -254,20 +253,16 @@ impl MotionService {
     /// Writes the last fit's coils and winches to the configuration (the previous ones go to the history),
     /// swaps the geometry, and returns the saved positions the new geometry no longer reaches.
     pub fn apply_calibration(&self) -> Result<Vec<UnreachablePosition>, MotionError> {
-        let _guard = self.inner.lock.try_acquire("apply the calibration")?;
+        let _guard = self.inner.lock.try_acquire(MotionName::ApplyCalibration)?;
         self.refuse_turning()?;
         let design = self.design();
-        let (report, coils, winches) = self.session().fit.clone().ok_or_else(|| {
-            not_ready(
-                "report",
-                "does not exist yet: fit the calibration (POST /api/calibration/fit) first",
-            )
-        })?;
+        let (report, coils, winches) = self
+            .session()
+            .fit
+            .clone()
+            .ok_or_else(|| not_ready("report", Said::NoFit))?;
         if coils != design.coils() || winches != design.winches() {
-            return Err(not_ready(
-                "report",
-                "was fitted for another calibration of the robot: fit again",
-            ));
+            return Err(not_ready("report", Said::FitOutdated));
         }
         let new = self.replace_calibration(report.coils.clone(), report.winches.clone(), true)?;
         self.session().fit = None;
@@ -277,13 +272,10 @@ impl MotionService {
 
     /// Restores the calibration the last apply replaced (and drops it from the history).
     pub fn undo_calibration(&self) -> Result<Vec<UnreachablePosition>, MotionError> {
-        let _guard = self.inner.lock.try_acquire("undo the calibration")?;
+        let _guard = self.inner.lock.try_acquire(MotionName::UndoCalibration)?;
         self.refuse_turning()?;
         let Some(previous) = self.inner.config.get().calibration_history.last().cloned() else {
-            return Err(not_ready(
-                "calibration_history",
-                "is empty: no applied calibration to undo",
-            ));
+            return Err(not_ready("calibration_history", Said::NoCalibrationHistory));
         };
         let new = self.replace_calibration(previous.coils, previous.winches, false)?;
         self.session().fit = None;
@@ -293,7 +285,7 @@ impl MotionService {
 
     fn refuse_turning(&self) -> Result<(), MotionError> {
         match self.inner.coils.iter().find(|coil| coil.drive.status().moving) {
-            Some(coil) => Err(not_ready(&coil.name, "is turning; stop it first")),
+            Some(coil) => Err(super::service::turning(coil)),
             None => Ok(()),
         }
     }
@@ -350,6 +342,7 @@ fn unreachable_positions(
                     name: saved.name.clone(),
                     position: saved.position,
                     reason: refusal.to_string(),
+                    refusal,
                 })
         })
         .collect()

@@ -5,7 +5,9 @@
 
 use super::service::{invalid, not_ready, Inner, MotionService};
 use super::{MotionError, MotionEvent, RobotState};
-use cablebot_app::wire::{ChallengeMode, ChallengeResult, ChallengeStartRequest, ChallengeState, ChallengeTarget};
+use cablebot_app::wire::{
+    ChallengeMode, ChallengeResult, ChallengeStartRequest, ChallengeState, ChallengeTarget, Said,
+};
 use cablebot_shared::{RobotDesign, Vec3};
 use std::time::Instant;
 
@@ -57,26 +59,24 @@ impl MotionService {
         if !request.radius_m.is_finite() || !(MIN_RADIUS_M..=MAX_RADIUS_M).contains(&request.radius_m) {
             return Err(invalid(
                 "radius_m",
-                format!(
-                    "{} is not between {MIN_RADIUS_M} and {MAX_RADIUS_M} m",
-                    request.radius_m
-                ),
+                Said::RadiusRange {
+                    value: request.radius_m,
+                    min: MIN_RADIUS_M,
+                    max: MAX_RADIUS_M,
+                },
             ));
         }
         let student = match request.student.as_deref().map(str::trim) {
             Some("") | None => None,
             Some(name) if name.chars().count() > 60 || name.chars().any(char::is_control) => {
-                return Err(invalid(
-                    "student",
-                    "must have at most 60 characters, no control characters",
-                ));
+                return Err(invalid("student", Said::StudentName));
             }
             Some(name) => Some(name.to_string()),
         };
         let (target, target_name) = match request.target {
             ChallengeTarget::Point(p) => {
                 if let Some(i) = p.iter().position(|v| !v.is_finite()) {
-                    return Err(invalid(&format!("target[{i}]"), "is not a finite number of metres"));
+                    return Err(invalid(&format!("target[{i}]"), Said::NotFiniteMetres));
                 }
                 (Vec3::new(p[0], p[1], p[2]), None)
             }
@@ -87,7 +87,7 @@ impl MotionService {
                         .find(|p| p.name == name)
                         .ok_or_else(|| MotionError::NotFound {
                             field: "target".into(),
-                            reason: format!("no saved position is called {name:?}"),
+                            said: Said::NoSavedPosition { name: name.clone() },
                         })?;
                 (saved.point(), Some(saved.name))
             }
@@ -103,15 +103,15 @@ impl MotionService {
         if distance <= request.radius_m {
             return Err(not_ready(
                 "target",
-                &format!(
-                    "is only {distance:.3} m from the platform, within the radius {:.3} m: choose a target farther away",
-                    request.radius_m
-                ),
+                Said::TargetWithinRadius {
+                    distance_m: distance,
+                    radius_m: request.radius_m,
+                },
             ));
         }
         let mut active = lock(&self.inner);
         if active.is_some() {
-            return Err(not_ready("challenge", "is already running: stop it first"));
+            return Err(not_ready("challenge", Said::ChallengeRunning));
         }
         let challenge = Active {
             target,
@@ -138,7 +138,7 @@ impl MotionService {
     pub fn stop_challenge(&self) -> Result<ChallengeResult, MotionError> {
         let position = self.state().position;
         let Some(active) = lock(&self.inner).take() else {
-            return Err(not_ready("challenge", "is not running"));
+            return Err(not_ready("challenge", Said::ChallengeNotRunning));
         };
         let result = active.result(&active.state(position), false);
         record(&self.inner, result.clone());

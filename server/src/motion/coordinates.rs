@@ -5,8 +5,9 @@
 //! the position computed from them moves, as on a real robot whose anchors were re-measured. The simulator
 //! does the same (its cables keep their lengths; the simulated platform is where those lengths put it).
 
-use super::service::{invalid, not_ready, MotionService};
+use super::service::{invalid, MotionService};
 use super::{monitor, MotionError};
+use cablebot_app::wire::{MotionName, Said};
 use cablebot_shared::{coil_name, GeometryError, SuspendedDesign, Vec3};
 
 /// Two coils closer than this are one point: two cables cannot leave from it.
@@ -23,9 +24,9 @@ impl MotionService {
         let points = check_points(coils, inner.coils.len())?;
         let mut robot = inner.config.get().robot;
         check_above_floor(&points, robot.limits.floor_z_m)?;
-        let _guard = inner.lock.try_acquire("change the coil coordinates")?;
+        let _guard = inner.lock.try_acquire(MotionName::ChangeCoils)?;
         if let Some(coil) = inner.coils.iter().find(|coil| coil.drive.status().moving) {
-            return Err(not_ready(&coil.name, "is turning; stop it first"));
+            return Err(super::service::turning(coil));
         }
         robot.coils = points;
         let design = SuspendedDesign::new(robot.clone()).map_err(layout_error)?;
@@ -64,22 +65,17 @@ fn check_points(coils: &[[f64; 3]], expected: usize) -> Result<Vec<Vec3>, Motion
         if let Some(j) = points.iter().position(|p| (p - point).norm() < MIN_COIL_DISTANCE_M) {
             return Err(invalid(
                 &format!("coils[{i}]"),
-                format!(
-                    "coil {} is within {:.0} cm of coil {}: two cables cannot leave from one point",
-                    coil_name(i),
-                    MIN_COIL_DISTANCE_M * 100.0,
-                    coil_name(j)
-                ),
+                Said::CoilsTooClose {
+                    coil: coil_name(i).to_string(),
+                    other: coil_name(j).to_string(),
+                    min_cm: MIN_COIL_DISTANCE_M * 100.0,
+                },
             ));
         }
         points.push(point);
     }
     if footprint(&points) < MIN_FOOTPRINT_M2 {
-        return Err(invalid(
-            "coils",
-            "seen from above, the coils lie on one line (one vertical plane): the platform cannot hang between \
-             them",
-        ));
+        return Err(invalid("coils", Said::CoilsOnALine));
     }
     Ok(points)
 }
@@ -90,11 +86,11 @@ fn check_above_floor(points: &[Vec3], floor_z_m: f64) -> Result<(), MotionError>
     match points.iter().position(|p| p.z <= floor_z_m) {
         Some(i) => Err(invalid(
             &format!("coils[{i}]"),
-            format!(
-                "coil {} is at z = {:.3} m, not above the floor at {floor_z_m:.3} m: the platform hangs below the coils",
-                coil_name(i),
-                points[i].z
-            ),
+            Said::CoilBelowFloor {
+                coil: coil_name(i).to_string(),
+                z_m: points[i].z,
+                floor_m: floor_z_m,
+            },
         )),
         None => Ok(()),
     }
@@ -124,7 +120,7 @@ fn layout_error(error: GeometryError) -> MotionError {
             .map(|letter| format!("coils[{}]", letter as usize - 'A' as usize)),
         _ => None,
     };
-    invalid(&field.unwrap_or_else(|| "coils".into()), error.to_string())
+    invalid(&field.unwrap_or_else(|| "coils".into()), Said::Geometry { error })
 }
 
 #[cfg(test)]

@@ -7,6 +7,7 @@ use super::lock::MotionGuard;
 use super::service::{invalid, Inner, MotionService};
 use super::stream::{self, Halt, LineEnd, Verdict};
 use super::{MotionError, Started};
+use cablebot_app::wire::{MotionName, Said};
 use cablebot_shared::{LinePlan, RobotDesign, Vec3};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
@@ -52,11 +53,10 @@ impl Hold {
         }
         let silence = self.silence();
         if silence >= HEARTBEAT_TIMEOUT {
-            return Verdict::Halt(Halt::Other(format!(
-                "heartbeat lost: no heartbeat for {:.2} s (at most {:.1} s allowed)",
-                silence.as_secs_f64(),
-                HEARTBEAT_TIMEOUT.as_secs_f64()
-            )));
+            return Verdict::Halt(Halt::Other(Said::HeartbeatLost {
+                silent_s: silence.as_secs_f64(),
+                max_s: HEARTBEAT_TIMEOUT.as_secs_f64(),
+            }));
         }
         Verdict::Go
     }
@@ -91,17 +91,21 @@ impl MotionService {
             }
         };
         let to = from + unit * reach;
-        let what = format!("hold-to-jog {axis} {}", if direction > 0 { "+" } else { "-" });
-        let guard = self.inner.lock.try_acquire(&what)?;
+        let what = MotionName::HoldJog {
+            axis: axis.to_ascii_lowercase(),
+            forward: direction > 0,
+        };
+        let guard = self.inner.lock.try_acquire(what.clone())?;
         let hold = Arc::new(Hold::new());
         *self.inner.hold.lock().unwrap_or_else(|poisoned| poisoned.into_inner()) = Some(hold.clone());
         let started = self.started(&what, duration, Some((from, to)));
-        let reason = format!(
-            "reached the workspace boundary {:.3} m {} along {axis}: {boundary}",
-            reach,
-            if direction > 0 { "forward" } else { "back" }
-        );
-        tokio::spawn(run(self.inner.clone(), guard, hold, from, to, what, reason));
+        let reason = Said::Boundary {
+            reach_m: reach,
+            axis: axis.to_ascii_lowercase(),
+            forward: direction > 0,
+            refusal: boundary,
+        };
+        tokio::spawn(run(self.inner.clone(), guard, hold, from, to, what.to_string(), reason));
         Ok(started)
     }
 
@@ -116,12 +120,9 @@ impl MotionService {
         match (hold, self.inner.lock.current()) {
             (Some(hold), Some(motion)) if !hold.released.load(Ordering::SeqCst) => {
                 hold.beat();
-                Ok(motion)
+                Ok(motion.to_string())
             }
-            _ => Err(super::service::not_ready(
-                "hold",
-                "no hold-to-jog is running (it ended: released, stopped, at the boundary or without heartbeat)",
-            )),
+            _ => Err(super::service::not_ready("hold", Said::HoldNotRunning)),
         }
     }
 
@@ -140,15 +141,7 @@ impl MotionService {
     }
 }
 
-async fn run(
-    inner: Arc<Inner>,
-    guard: MotionGuard,
-    hold: Arc<Hold>,
-    from: Vec3,
-    to: Vec3,
-    what: String,
-    reason: String,
-) {
+async fn run(inner: Arc<Inner>, guard: MotionGuard, hold: Arc<Hold>, from: Vec3, to: Vec3, what: String, reason: Said) {
     let mut stops = inner.stops.subscribe();
     let outcome = stream::stream_line(&inner, from, to, &mut stops, &|| hold.verdict()).await;
     *inner.hold.lock().unwrap_or_else(|poisoned| poisoned.into_inner()) = None;

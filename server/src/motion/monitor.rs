@@ -4,6 +4,7 @@
 use super::service::Inner;
 use super::Progress;
 use super::{CoilState, CoilStatus, MotionEvent, RobotState};
+use cablebot_app::wire::{MotionName, Said};
 use cablebot_shared::RobotDesign;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
@@ -77,16 +78,15 @@ pub(super) fn read(inner: &Inner) -> RobotState {
         .zip(design.winches())
         .map(|((coil, anchor), winch)| {
             let status = coil.drive.status();
-            let (state, message) = if !status.attached || status.error.is_some() {
+            let (state, said) = if !status.attached || status.error.is_some() {
                 (
                     CoilStatus::Error,
-                    Some(status.error.clone().unwrap_or_else(|| "motor not detected".into())),
+                    Some(Said::Fault {
+                        fault: crate::drive::status_fault(status.error.as_deref()),
+                    }),
                 )
             } else if !status.zeroed {
-                (
-                    CoilStatus::NotZeroed,
-                    Some("zero lost: wind to the mark and save the zero".into()),
-                )
+                (CoilStatus::NotZeroed, Some(Said::ZeroLost))
             } else {
                 (CoilStatus::Zeroed, None)
             };
@@ -96,7 +96,8 @@ pub(super) fn read(inner: &Inner) -> RobotState {
                 length: coil.length(winch),
                 steps: status.position,
                 status: state,
-                message,
+                message: said.as_ref().map(Said::to_string),
+                said,
                 moving: status.moving,
             }
         })
@@ -130,13 +131,15 @@ pub(super) fn read(inner: &Inner) -> RobotState {
         None
     };
     let position = solution.as_ref().map(|s| [s.position.x, s.position.y, s.position.z]);
+    let motion_name = inner.lock.current();
     RobotState {
         position,
         residual_mm: solution.as_ref().map(|s| s.residual_mm),
         // While a line streams the platform is moving, even in the instant a drive has reached one setpoint
         // before the next arrives (clients would see it flicker to false otherwise).
         moving: line.is_some() || coils.iter().any(|coil| coil.moving),
-        motion: inner.lock.current(),
+        motion: motion_name.as_ref().map(MotionName::to_string),
+        motion_name,
         progress,
         start: line.map(|(from, _)| [from.x, from.y, from.z]),
         target: line.map(|(_, to)| [to.x, to.y, to.z]),

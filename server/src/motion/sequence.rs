@@ -7,7 +7,9 @@ use super::lock::MotionGuard;
 use super::service::{invalid, not_ready, Inner, MotionService, Running};
 use super::stream::{self, Halt, LineEnd, Verdict};
 use super::{MotionError, Started};
-use cablebot_app::wire::{RepeatProgress, Sequence, SequenceCause, SequenceEnd, SequenceRun, SequenceStep};
+use cablebot_app::wire::{
+    MotionName, RepeatProgress, Said, Sequence, SequenceCause, SequenceEnd, SequenceRun, SequenceStep, StepLabel,
+};
 use cablebot_shared::{LinePlan, Refusal, RobotDesign, Vec3};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
@@ -43,15 +45,23 @@ struct Planned {
 /// The end of a run: why, as the state and the event say it.
 struct Ended {
     cause: SequenceCause,
-    reason: String,
+    said: Said,
 }
 
 impl Ended {
-    fn new(cause: SequenceCause, reason: impl Into<String>) -> Self {
-        Self {
+    fn new(cause: SequenceCause, said: Said) -> Self {
+        Self { cause, said }
+    }
+
+    /// Something said about `step`.
+    fn in_step(cause: SequenceCause, step: &StepLabel, said: Said) -> Self {
+        Self::new(
             cause,
-            reason: reason.into(),
-        }
+            Said::InStep {
+                step: step.clone(),
+                said: Box::new(said),
+            },
+        )
     }
 }
 
@@ -73,7 +83,7 @@ impl MotionService {
                 SequenceStep::GoToPosition { name } if !positions.iter().any(|p| &p.name == name) => {
                     return Err(invalid(
                         &format!("{field}.name"),
-                        format!("no saved position is called {name:?}"),
+                        Said::NoSavedPosition { name: name.clone() },
                     ));
                 }
                 SequenceStep::GoTo { target: [x, y, z] } => {
@@ -108,8 +118,11 @@ impl MotionService {
     pub fn run_sequence(&self, name: &str) -> Result<Started, MotionError> {
         let sequence = self.find_sequence(name)?;
         self.current_position()?;
-        let what = format!("sequence \"{}\"", sequence.name);
-        let guard = self.inner.lock.try_acquire(&what)?;
+        let what = MotionName::Sequence {
+            name: sequence.name.clone(),
+        };
+        let guard = self.inner.lock.try_acquire(what.clone())?;
+        let what = what.to_string();
         let control = Arc::new(SequenceControl::default());
         *lock(&self.inner.sequence) = Some(control.clone());
         let planned = plan(&sequence);
@@ -119,6 +132,7 @@ impl MotionService {
             steps: sequence.steps.len(),
             repeat: None,
             doing: planned.first().map(|p| p.step.describe()).unwrap_or_default(),
+            doing_step: planned.first().map(|p| p.step.clone()),
             paused: false,
             running: true,
             ended: None,
@@ -152,13 +166,13 @@ impl MotionService {
 
     fn control_sequence(&self, change: impl Fn(&SequenceControl)) -> Result<SequenceRun, MotionError> {
         let Some(control) = lock(&self.inner.sequence).clone() else {
-            return Err(not_ready("sequence", "is not running: no sequence runs now"));
+            return Err(not_ready("sequence", Said::SequenceNotRunning));
         };
         change(&control);
         let paused = control.paused.load(Ordering::SeqCst);
         let mut run = lock(&self.inner.sequence_run);
         let Some(run) = run.as_mut() else {
-            return Err(not_ready("sequence", "is not running: no sequence runs now"));
+            return Err(not_ready("sequence", Said::SequenceNotRunning));
         };
         run.paused = paused;
         Ok(run.clone())
@@ -170,7 +184,7 @@ impl MotionService {
             .find(|s| s.name == name)
             .ok_or_else(|| MotionError::NotFound {
                 field: "name".into(),
-                reason: format!("no sequence is called {name:?}"),
+                said: Said::NoSequence { name: name.into() },
             })
     }
 }
@@ -231,12 +245,13 @@ async fn run(
     what: String,
 ) {
     let mut stops = inner.stops.subscribe();
-    let mut ended = Ended::new(SequenceCause::Finished, "every step done");
+    let mut ended = Ended::new(SequenceCause::Finished, Said::SequenceFinished);
     for planned in &planned {
         if let Some(run) = lock(&inner.sequence_run).as_mut() {
             run.step = planned.top;
             run.repeat = planned.repeat.clone();
             run.doing = planned.step.describe();
+            run.doing_step = Some(planned.step.clone());
         }
         if let Err(end) = run_step(&inner, &control, planned, &mut stops).await {
             ended = end;
@@ -248,14 +263,15 @@ async fn run(
     let outcome = match ended.cause {
         SequenceCause::Finished => Ok(()),
         SequenceCause::EmergencyStop => Err(Halt::Emergency),
-        _ => Err(Halt::Other(ended.reason.clone())),
+        _ => Err(Halt::Other(ended.said.clone())),
     };
     if let Some(run) = lock(&inner.sequence_run).as_mut() {
         run.running = false;
         run.paused = false;
         run.ended = Some(SequenceEnd {
             cause: ended.cause,
-            reason: ended.reason,
+            reason: ended.said.to_string(),
+            said: ended.said,
         });
     }
     stream::finish(&inner, guard, what, outcome);
@@ -269,16 +285,10 @@ async fn run_step(
     planned: &Planned,
     stops: &mut tokio::sync::watch::Receiver<u64>,
 ) -> Result<(), Ended> {
-    let label = match &planned.repeat {
-        Some(r) => format!(
-            "step {} (repeat {}/{}, step {}: {})",
-            planned.top + 1,
-            r.iteration,
-            r.times,
-            r.step + 1,
-            planned.step.describe()
-        ),
-        None => format!("step {} ({})", planned.top + 1, planned.step.describe()),
+    let label = StepLabel {
+        number: planned.top + 1,
+        repeat: planned.repeat.as_ref().map(|r| (r.iteration, r.times, r.step + 1)),
+        step: planned.step.clone(),
     };
     if let SequenceStep::Wait { seconds } = planned.step {
         return wait(control, seconds, stops).await;
@@ -286,21 +296,19 @@ async fn run_step(
     let mut target: Option<Vec3> = None;
     loop {
         wait_while_paused(control, stops).await?;
-        let from =
-            position_now(inner).map_err(|reason| Ended::new(SequenceCause::CoilFault, format!("{label}: {reason}")))?;
+        let from = position_now(inner).map_err(|said| Ended::in_step(SequenceCause::CoilFault, &label, said))?;
         // The target is fixed when the step first starts: a relative move resumed after a pause does not add up.
         let to = match target {
             Some(to) => to,
             None => {
                 let to = step_target(inner, &planned.step, from)
-                    .map_err(|reason| Ended::new(SequenceCause::Invalid, format!("{label}: {reason}")))?;
+                    .map_err(|said| Ended::in_step(SequenceCause::Invalid, &label, said))?;
                 target = Some(to);
                 to
             }
         };
         let design = inner.design();
-        check_line(&*design, &from, &to, inner)
-            .map_err(|(cause, reason)| Ended::new(cause, format!("{label}: {reason}")))?;
+        check_line(&*design, &from, &to, inner).map_err(|(cause, said)| Ended::in_step(cause, &label, said))?;
         let duration = LinePlan::new(&*design, &from, &to, &inner.limits)
             .map(|plan| plan.summary().duration_s)
             .unwrap_or_default();
@@ -314,41 +322,41 @@ async fn run_step(
         match outcome {
             Ok(LineEnd::Arrived) => return Ok(()),
             Ok(LineEnd::Braked) if control.aborted.load(Ordering::SeqCst) => {
-                return Err(Ended::new(SequenceCause::Aborted, format!("aborted during {label}")))
+                return Err(Ended::new(SequenceCause::Aborted, Said::AbortedDuring { step: label }))
             }
             // Paused: braked on the line; the loop waits for resume and takes the step up again.
             Ok(LineEnd::Braked) => continue,
-            Err(Halt::Emergency) => return Err(Ended::new(SequenceCause::EmergencyStop, "emergency stop")),
-            Err(Halt::Fault(reason)) => {
+            Err(Halt::Emergency) => return Err(Ended::new(SequenceCause::EmergencyStop, Said::EmergencyStop)),
+            Err(Halt::Fault(said)) => {
                 return Err(Ended::new(
                     SequenceCause::CoilFault,
-                    format!("coil fault during {label}: {reason}"),
+                    Said::CoilFaultDuring {
+                        step: label,
+                        said: Box::new(said),
+                    },
                 ))
             }
-            Err(halt) => return Err(Ended::new(SequenceCause::Workspace, format!("{label}: {halt}"))),
+            Err(halt) => return Err(Ended::in_step(SequenceCause::Workspace, &label, halt.said())),
         }
     }
 }
 
 /// The target and the whole line through the workspace check, a too-high tension told apart.
-fn check_line(design: &dyn RobotDesign, from: &Vec3, to: &Vec3, inner: &Inner) -> Result<(), (SequenceCause, String)> {
+fn check_line(design: &dyn RobotDesign, from: &Vec3, to: &Vec3, inner: &Inner) -> Result<(), (SequenceCause, Said)> {
     let classify = |refusal: Refusal| match refusal {
-        Refusal::TensionTooHigh { .. } => (SequenceCause::TensionLimit, format!("tension limit: {refusal}")),
-        refusal => (
-            SequenceCause::Workspace,
-            format!("refused by the workspace check: {refusal}"),
-        ),
+        Refusal::TensionTooHigh { .. } => (SequenceCause::TensionLimit, Said::TensionLimit { refusal }),
+        refusal => (SequenceCause::Workspace, Said::WorkspaceRefused { refusal }),
     };
     design.check(to).map_err(classify)?;
     match LinePlan::new(design, from, to, &inner.limits) {
         Ok(_) => Ok(()),
         Err(cablebot_shared::GeometryError::Refused(refusal)) => Err(classify(refusal)),
-        Err(error) => Err((SequenceCause::Workspace, error.to_string())),
+        Err(error) => Err((SequenceCause::Workspace, Said::Geometry { error })),
     }
 }
 
 /// Where a line step goes, from `from`.
-fn step_target(inner: &Inner, step: &SequenceStep, from: Vec3) -> Result<Vec3, String> {
+fn step_target(inner: &Inner, step: &SequenceStep, from: Vec3) -> Result<Vec3, Said> {
     match step {
         SequenceStep::GoTo { target: [x, y, z] } => Ok(Vec3::new(*x, *y, *z)),
         SequenceStep::MoveBy { delta: [x, y, z] } => Ok(from + Vec3::new(*x, *y, *z)),
@@ -359,29 +367,35 @@ fn step_target(inner: &Inner, step: &SequenceStep, from: Vec3) -> Result<Vec3, S
             .iter()
             .find(|p| &p.name == name)
             .map(|p| p.point())
-            .ok_or_else(|| format!("no saved position is called {name:?} (deleted since the sequence was saved?)")),
+            .ok_or_else(|| Said::SavedPositionGone { name: name.clone() }),
         SequenceStep::Wait { .. } | SequenceStep::Repeat { .. } => Ok(from),
     }
 }
 
 /// The platform's position from the drives now (not the last published state), or why it is unknown.
-fn position_now(inner: &Inner) -> Result<Vec3, String> {
+fn position_now(inner: &Inner) -> Result<Vec3, Said> {
     let design = inner.design();
     let mut lengths = Vec::with_capacity(inner.coils.len());
     for (coil, winch) in inner.coils.iter().zip(design.winches()) {
         let status = coil.drive.status();
         if !status.attached || status.error.is_some() {
-            let message = status.error.unwrap_or_else(|| "motor not detected".into());
-            return Err(format!("coil {}: {message}", coil.name));
+            return Err(Said::CoilFault {
+                coil: coil.name.clone(),
+                fault: crate::drive::status_fault(status.error.as_deref()),
+            });
         }
         match coil.length(winch) {
             Some(length) => lengths.push(length),
-            None => return Err(format!("coil {} is not zeroed", coil.name)),
+            None => {
+                return Err(Said::CoilNotZeroed {
+                    coil: coil.name.clone(),
+                })
+            }
         }
     }
     let p = design
         .forward(&lengths)
-        .map_err(|error| format!("the position is unknown: {error}"))?
+        .map_err(|error| Said::PositionUnknownBecause { error })?
         .position;
     Ok(p)
 }
@@ -393,14 +407,14 @@ async fn wait_while_paused(
 ) -> Result<(), Ended> {
     loop {
         if control.aborted.load(Ordering::SeqCst) {
-            return Err(Ended::new(SequenceCause::Aborted, "aborted"));
+            return Err(Ended::new(SequenceCause::Aborted, Said::Aborted));
         }
         if !control.paused.load(Ordering::SeqCst) {
             return Ok(());
         }
         tokio::select! {
             biased;
-            _ = stops.changed() => return Err(Ended::new(SequenceCause::EmergencyStop, "emergency stop")),
+            _ = stops.changed() => return Err(Ended::new(SequenceCause::EmergencyStop, Said::EmergencyStop)),
             () = tokio::time::sleep(POLL) => {}
         }
     }
@@ -420,7 +434,7 @@ async fn wait(
         let started = Instant::now();
         tokio::select! {
             biased;
-            _ = stops.changed() => return Err(Ended::new(SequenceCause::EmergencyStop, "emergency stop")),
+            _ = stops.changed() => return Err(Ended::new(SequenceCause::EmergencyStop, Said::EmergencyStop)),
             () = tokio::time::sleep(slice) => {}
         }
         left = left.saturating_sub(started.elapsed());

@@ -5,6 +5,7 @@ use super::lock::{Busy, MotionGuard};
 use super::{monitor, stream, Coil, MotionEvent, MotionLock, RobotState, Started};
 use crate::config::{ConfigError, ConfigStore, SavedPosition};
 use crate::drive::DriveError;
+use cablebot_app::wire::{MotionName, Said};
 use cablebot_shared::{coil_name, GeometryError, LinePlan, MotionLimits, Refusal, RobotDesign, SuspendedDesign, Vec3};
 use std::sync::{Arc, Mutex, RwLock};
 use std::time::Instant;
@@ -15,17 +16,17 @@ use tokio::sync::{broadcast, watch};
 pub enum MotionError {
     #[error(transparent)]
     Busy(#[from] Busy),
-    #[error("{field}: {reason}")]
-    Invalid { field: String, reason: String },
+    #[error("{field}: {said}")]
+    Invalid { field: String, said: Said },
     #[error("{field}: {refusal}")]
     Unreachable { field: String, refusal: Refusal },
-    #[error("{field}: {reason}")]
-    NotFound { field: String, reason: String },
-    #[error("{field}: {reason}")]
-    NotReady { field: String, reason: String },
-    /// The calibration data cannot determine the robot; `reason` says what to add.
-    #[error("{field}: {reason}")]
-    Unfit { field: String, reason: String },
+    #[error("{field}: {said}")]
+    NotFound { field: String, said: Said },
+    #[error("{field}: {said}")]
+    NotReady { field: String, said: Said },
+    /// The calibration data cannot determine the robot; `said` says what to add.
+    #[error("{field}: {said}")]
+    Unfit { field: String, said: Said },
     #[error("coil {coil}: {error}")]
     Drive { coil: String, error: DriveError },
     #[error(transparent)]
@@ -148,7 +149,7 @@ impl MotionService {
 
     /// Holds the motion lock for a change that is not a motion (resetting the simulator): refused with
     /// `busy` while a motion runs, and no motion starts until the guard is dropped.
-    pub fn exclusive(&self, what: &str) -> Result<MotionGuard, MotionError> {
+    pub fn exclusive(&self, what: MotionName) -> Result<MotionGuard, MotionError> {
         Ok(self.inner.lock.try_acquire(what)?)
     }
 
@@ -166,8 +167,9 @@ impl MotionService {
         self.inner.stops.send_modify(|generation| *generation += 1);
         let failures = stream::stop_drives(&self.inner).await;
         let _ = self.inner.events.send(MotionEvent::MotionStopped {
-            motion: self.inner.lock.current(),
-            reason: "emergency stop".into(),
+            motion: self.inner.lock.current().map(|motion| motion.to_string()),
+            reason: Said::EmergencyStop.to_string(),
+            said: Said::EmergencyStop,
         });
         failures
     }
@@ -177,60 +179,56 @@ impl MotionService {
         let target = finite_point("target", target)?;
         let from = self.current_position()?;
         let to = if relative { from + target } else { target };
-        let what = format!("move to ({:.3}, {:.3}, {:.3})", to.x, to.y, to.z);
-        self.line(from, to, what).await
+        self.line(from, to, MotionName::MoveTo { target: to.into() }).await
     }
 
     /// Moves along one axis by `delta` metres.
     pub async fn jog(&self, axis: &str, delta: f64) -> Result<Started, MotionError> {
         let index = super::hold::axis_index(axis)?;
         if !delta.is_finite() || delta == 0.0 {
-            return Err(invalid("delta", "must be a finite, non-zero number of metres"));
+            return Err(invalid("delta", Said::JogDelta));
         }
         let from = self.current_position()?;
         let mut to = from;
         to[index] += delta;
         // The target is the request's delta: a refusal names it.
-        self.line(from, to, format!("jog {axis} {delta:+.3} m"))
-            .await
-            .map_err(|error| match error {
-                MotionError::Unreachable { refusal, .. } => MotionError::Unreachable {
-                    field: "delta".into(),
-                    refusal,
-                },
-                MotionError::Invalid { reason, .. } => invalid("delta", reason),
-                other => other,
-            })
+        let what = MotionName::Jog {
+            axis: axis.to_ascii_lowercase(),
+            delta_m: delta,
+        };
+        self.line(from, to, what).await.map_err(|error| match error {
+            MotionError::Unreachable { refusal, .. } => MotionError::Unreachable {
+                field: "delta".into(),
+                refusal,
+            },
+            MotionError::Invalid { said, .. } => invalid("delta", said),
+            other => other,
+        })
     }
 
     /// Goes to a saved position, by name.
     pub async fn go_to_saved(&self, name: &str) -> Result<Started, MotionError> {
         let saved = self.find_saved(name)?;
         let from = self.current_position()?;
-        self.line(from, saved.point(), format!("go to \"{}\"", saved.name))
+        self.line(from, saved.point(), MotionName::GoToPosition { name: saved.name })
             .await
     }
 
     /// Winds (`turns` > 0) or unwinds (`turns` < 0) one coil by a number of drum turns; the others hold.
     pub async fn step_coil(&self, coil: &str, turns: f64) -> Result<Started, MotionError> {
         if !turns.is_finite() || turns == 0.0 || turns.abs() > 1000.0 {
-            return Err(invalid(
-                "turns",
-                "must be a finite, non-zero number of turns (at most 1000)",
-            ));
+            return Err(invalid("turns", Said::Turns));
         }
         let (index, coil, status) = self.attached_coil(coil)?;
         // Winding shortens the cable: the count moves against the pay-out direction.
         let counts = -turns * coil.winch.steps_per_turn * coil.winch.direction.sign();
         let target = status.position + counts;
         let speed = self.coil_speed(coil);
-        let what = format!(
-            "{} coil {} by {} turns",
-            if turns > 0.0 { "wind" } else { "unwind" },
-            coil.name,
-            turns.abs()
-        );
-        let guard = self.inner.lock.try_acquire(&what)?;
+        let what = MotionName::StepCoil {
+            coil: coil.name.clone(),
+            turns,
+        };
+        let guard = self.inner.lock.try_acquire(what.clone())?;
         let duration = counts.abs() / speed;
         stream::prepare(coil, speed, &self.inner.limits)
             .await
@@ -247,12 +245,11 @@ impl MotionService {
         let (index, coil, _) = self.attached_coil(coil)?;
         let speed = self.coil_speed(coil);
         let velocity = if wind { -speed } else { speed } * coil.winch.direction.sign();
-        let what = format!(
-            "{} coil {} until stopped",
-            if wind { "wind" } else { "unwind" },
-            coil.name
-        );
-        let guard = self.inner.lock.try_acquire(&what)?;
+        let what = MotionName::RunCoil {
+            coil: coil.name.clone(),
+            wind,
+        };
+        let guard = self.inner.lock.try_acquire(what.clone())?;
         stream::prepare(coil, speed, &self.inner.limits)
             .await
             .map_err(|error| drive_error(coil, error))?;
@@ -267,10 +264,12 @@ impl MotionService {
     pub async fn zero_coil(&self, coil: &str) -> Result<(), MotionError> {
         let index = self.coil_index(coil)?;
         let coil = &self.inner.coils[index];
-        let _guard = self.inner.lock.try_acquire(&format!("zero coil {}", coil.name))?;
+        let _guard = self.inner.lock.try_acquire(MotionName::ZeroCoil {
+            coil: coil.name.clone(),
+        })?;
         let status = coil.drive.status();
         if status.moving {
-            return Err(not_ready(&coil.name, "is turning; stop it first"));
+            return Err(turning(coil));
         }
         let count = coil
             .winch
@@ -285,12 +284,9 @@ impl MotionService {
     /// mark's length): after a restart or a re-plug, when the drums did not turn meanwhile, no re-zero is
     /// needed. Returns the names of the restored coils and the lengths used.
     pub async fn restore_lengths(&self) -> Result<(Vec<String>, Vec<f64>), MotionError> {
-        let _guard = self.inner.lock.try_acquire("restore the last cable lengths")?;
+        let _guard = self.inner.lock.try_acquire(MotionName::RestoreLengths)?;
         let Some(lengths) = self.inner.config.get().last_lengths else {
-            return Err(not_ready(
-                "last_lengths",
-                "are unknown (no motion ended with every coil zeroed yet): zero each coil at its mark",
-            ));
+            return Err(not_ready("last_lengths", Said::LastLengthsUnknown));
         };
         let design = self.inner.design();
         let mut orders = Vec::new();
@@ -300,7 +296,7 @@ impl MotionService {
                 continue;
             }
             if status.moving {
-                return Err(not_ready(&coil.name, "is turning; stop it first"));
+                return Err(turning(coil));
             }
             let count = winch
                 .length_to_steps(length)
@@ -308,7 +304,7 @@ impl MotionService {
             orders.push((coil, count));
         }
         if orders.is_empty() {
-            return Err(not_ready("coils", "are all zeroed or not detected: nothing to restore"));
+            return Err(not_ready("coils", Said::NothingToRestore));
         }
         let mut restored = Vec::new();
         for (coil, count) in orders {
@@ -329,7 +325,7 @@ impl MotionService {
             state.position,
             state.lengths.iter().copied().collect::<Option<Vec<_>>>(),
         ) else {
-            return Err(not_ready("position", "is unknown: zero every coil first"));
+            return Err(not_ready("position", Said::PositionUnknown));
         };
         let saved = SavedPosition {
             name: name.clone(),
@@ -361,7 +357,7 @@ impl MotionService {
             .find(|p| p.name == name)
             .ok_or_else(|| MotionError::NotFound {
                 field: "name".into(),
-                reason: format!("no saved position is called {name:?}"),
+                said: Said::NoSavedPosition { name: name.into() },
             })
     }
 
@@ -374,7 +370,10 @@ impl MotionService {
                 let names: Vec<_> = (0..self.inner.coils.len()).map(|i| coil_name(i).to_string()).collect();
                 MotionError::NotFound {
                     field: "coil".into(),
-                    reason: format!("no coil {coil:?}; coils are {}", names.join(", ")),
+                    said: Said::NoCoil {
+                        coil: coil.into(),
+                        coils: names.join(", "),
+                    },
                 }
             })
     }
@@ -387,7 +386,10 @@ impl MotionService {
         if !status.attached {
             return Err(not_ready(
                 &coil.name,
-                status.error.as_deref().unwrap_or("motor not detected"),
+                Said::CoilNotReady {
+                    coil: coil.name.clone(),
+                    fault: crate::drive::status_fault(status.error.as_deref()),
+                },
             ));
         }
         Ok((index, coil, status))
@@ -407,11 +409,11 @@ impl MotionService {
         for coil in &self.inner.coils {
             ready_status(coil)?;
         }
-        Err(not_ready("position", "is unknown: zero every coil first"))
+        Err(not_ready("position", Said::PositionUnknown))
     }
 
     /// Plans the line (which checks the workspace), takes the lock and starts streaming.
-    async fn line(&self, from: Vec3, to: Vec3, what: String) -> Result<Started, MotionError> {
+    async fn line(&self, from: Vec3, to: Vec3, what: MotionName) -> Result<Started, MotionError> {
         let duration = {
             let design = self.inner.design();
             // A start outside the workspace is not the target's fault: usually a coil was zeroed away from its
@@ -419,31 +421,35 @@ impl MotionService {
             if let Err(refusal) = design.check(&from) {
                 return Err(not_ready(
                     "position",
-                    &format!(
-                        "({:.3}, {:.3}, {:.3}) m, computed from the cable lengths, is outside the workspace: {refusal}; \
-                         check the coils' zeros or move one coil at a time",
-                        from.x, from.y, from.z
-                    ),
+                    Said::OutsideWorkspace {
+                        position: from.into(),
+                        refusal,
+                    },
                 ));
             }
             let plan = LinePlan::new(&*design, &from, &to, &self.inner.limits).map_err(geometry_error)?;
             plan.summary().duration_s
         };
-        let guard = self.inner.lock.try_acquire(&what)?;
+        let guard = self.inner.lock.try_acquire(what.clone())?;
         let inner = self.inner.clone();
         let started = self.started(&what, duration, Some((from, to)));
-        tokio::spawn(stream::run_line(inner, guard, from, to, what));
+        tokio::spawn(stream::run_line(inner, guard, from, to, what.to_string()));
         Ok(started)
     }
 
     /// Holds the lock until the given coils stop (or an emergency stop), then releases it.
-    fn spawn_wait(&self, guard: MotionGuard, what: String, duration: f64, coils: Vec<usize>) -> Started {
+    fn spawn_wait(&self, guard: MotionGuard, what: MotionName, duration: f64, coils: Vec<usize>) -> Started {
         let started = self.started(&what, duration, None);
-        tokio::spawn(stream::wait_for_coils(self.inner.clone(), guard, what, coils));
+        tokio::spawn(stream::wait_for_coils(
+            self.inner.clone(),
+            guard,
+            what.to_string(),
+            coils,
+        ));
         started
     }
 
-    pub(super) fn started(&self, what: &str, duration: f64, line: Option<(Vec3, Vec3)>) -> Started {
+    pub(super) fn started(&self, what: &MotionName, duration: f64, line: Option<(Vec3, Vec3)>) -> Started {
         if let Ok(mut running) = self.inner.running.lock() {
             *running = Some(Running {
                 started: Instant::now(),
@@ -452,11 +458,11 @@ impl MotionService {
             });
         }
         let _ = self.inner.events.send(MotionEvent::MotionStarted {
-            motion: what.into(),
+            motion: what.to_string(),
             duration_s: duration,
         });
         Started {
-            motion: what.into(),
+            motion: what.to_string(),
             duration_s: duration,
         }
     }
@@ -466,10 +472,10 @@ impl MotionService {
     }
 }
 
-pub(super) fn invalid(field: &str, reason: impl Into<String>) -> MotionError {
+pub(super) fn invalid(field: &str, said: impl Into<Said>) -> MotionError {
     MotionError::Invalid {
         field: field.into(),
-        reason: reason.into(),
+        said: said.into(),
     }
 }
 
@@ -477,23 +483,40 @@ pub(super) fn invalid(field: &str, reason: impl Into<String>) -> MotionError {
 pub(super) fn ready_status(coil: &Coil) -> Result<crate::drive::DriveStatus, MotionError> {
     let status = coil.drive.status();
     if !status.attached || status.error.is_some() {
-        let message = status.error.as_deref().unwrap_or("motor not detected");
-        return Err(not_ready(&coil.name, &format!("is not ready: {message}")));
+        return Err(not_ready(
+            &coil.name,
+            Said::CoilNotReady {
+                coil: coil.name.clone(),
+                fault: crate::drive::status_fault(status.error.as_deref()),
+            },
+        ));
     }
     if !status.zeroed {
         return Err(not_ready(
             &coil.name,
-            "is not zeroed: zero it at its mark (or restore the last lengths) first",
+            Said::CoilNotZeroed {
+                coil: coil.name.clone(),
+            },
         ));
     }
     Ok(status)
 }
 
-pub(super) fn not_ready(field: &str, reason: &str) -> MotionError {
+pub(super) fn not_ready(field: &str, said: impl Into<Said>) -> MotionError {
     MotionError::NotReady {
         field: field.into(),
-        reason: reason.into(),
+        said: said.into(),
     }
+}
+
+/// The coil turns: stop it before this.
+pub(super) fn turning(coil: &Coil) -> MotionError {
+    not_ready(
+        &coil.name,
+        Said::CoilTurning {
+            coil: coil.name.clone(),
+        },
+    )
 }
 
 fn drive_error(coil: &Coil, error: DriveError) -> MotionError {
@@ -506,10 +529,7 @@ fn drive_error(coil: &Coil, error: DriveError) -> MotionError {
 fn finite_point(field: &str, p: [f64; 3]) -> Result<Vec3, MotionError> {
     for (i, value) in p.iter().enumerate() {
         if !value.is_finite() {
-            return Err(invalid(
-                &format!("{field}[{i}]"),
-                format!("{value} is not a finite number of metres"),
-            ));
+            return Err(invalid(&format!("{field}[{i}]"), Said::NotFiniteMetres));
         }
     }
     Ok(Vec3::new(p[0], p[1], p[2]))
@@ -518,7 +538,7 @@ fn finite_point(field: &str, p: [f64; 3]) -> Result<Vec3, MotionError> {
 fn valid_name(name: &str) -> Result<String, MotionError> {
     let name = name.trim();
     if name.is_empty() || name.chars().count() > 60 {
-        return Err(invalid("name", "must have between 1 and 60 characters"));
+        return Err(invalid("name", Said::SavedName));
     }
     Ok(name.to_string())
 }
@@ -532,7 +552,7 @@ pub(super) fn geometry_error(error: GeometryError) -> MotionError {
         },
         other => MotionError::Invalid {
             field: "target".into(),
-            reason: other.to_string(),
+            said: Said::Geometry { error: other },
         },
     }
 }

@@ -6,6 +6,7 @@ use super::service::Inner;
 use super::{Coil, MotionEvent};
 use crate::config::ConfigError;
 use crate::drive::DriveError;
+use cablebot_app::wire::{DriveFault, Said};
 use cablebot_shared::{LinePlan, MotionLimits, RobotDesign, Vec3};
 use std::future::Future;
 use std::sync::Arc;
@@ -27,13 +28,16 @@ pub const STOP_WAIT: Duration = Duration::from_millis(250);
 async fn order(coil: &Coil, command: impl Future<Output = Result<(), DriveError>>) -> Result<(), Halt> {
     match tokio::time::timeout(COMMAND_DEADLINE, command).await {
         Ok(Ok(())) => Ok(()),
-        Ok(Err(error)) => Err(Halt::Fault(format!("coil {}: {error}", coil.name))),
-        Err(_) => Err(Halt::Fault(format!(
-            "coil {}: the drive did not answer within {} ms (a slow or broken link): the cables cannot stay in \
-             step",
-            coil.name,
-            COMMAND_DEADLINE.as_millis()
-        ))),
+        Ok(Err(error)) => Err(Halt::Fault(Said::CoilFault {
+            coil: coil.name.clone(),
+            fault: crate::drive::fault_of(&error),
+        })),
+        Err(_) => Err(Halt::Fault(Said::CoilFault {
+            coil: coil.name.clone(),
+            fault: DriveFault::NoAnswer {
+                ms: COMMAND_DEADLINE.as_millis() as u64,
+            },
+        })),
     }
 }
 
@@ -52,19 +56,26 @@ pub(super) enum Halt {
     /// The emergency stop.
     Emergency,
     /// A coil fault or a drive that did not answer ("coil A: motor not detected").
-    Fault(String),
+    Fault(Said),
     /// The planner refused a setpoint (it checks every one).
-    Planner(String),
-    /// Anything else, in words (a lost heartbeat, the workspace boundary, an abort).
-    Other(String),
+    Planner(Said),
+    /// Anything else (a lost heartbeat, the workspace boundary, an abort).
+    Other(Said),
+}
+
+impl Halt {
+    /// Why, as the page says it.
+    pub fn said(&self) -> Said {
+        match self {
+            Halt::Emergency => Said::EmergencyStop,
+            Halt::Fault(said) | Halt::Planner(said) | Halt::Other(said) => said.clone(),
+        }
+    }
 }
 
 impl std::fmt::Display for Halt {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            Halt::Emergency => f.write_str("emergency stop"),
-            Halt::Fault(reason) | Halt::Planner(reason) | Halt::Other(reason) => f.write_str(reason),
-        }
+        self.said().fmt(f)
     }
 }
 
@@ -108,7 +119,8 @@ pub(super) async fn stream_line(
     supervise: &(dyn Fn() -> Verdict + Sync),
 ) -> Result<LineEnd, Halt> {
     let design = inner.design();
-    let plan = LinePlan::new(&*design, &from, &to, &inner.limits).map_err(|error| Halt::Planner(error.to_string()))?;
+    let plan =
+        LinePlan::new(&*design, &from, &to, &inner.limits).map_err(|error| Halt::Planner(Said::Geometry { error }))?;
     let outcome = stream_plan(inner, plan, stops, supervise).await;
     if outcome.is_err() {
         // However the line ended early (a fault, a refused setpoint, the emergency stop, a lost heartbeat), no
@@ -184,7 +196,7 @@ async fn stream_plan(
             }
         }
         let Some(setpoint) = plan.next() else { break };
-        let setpoint = setpoint.map_err(|error| Halt::Planner(error.to_string()))?;
+        let setpoint = setpoint.map_err(|error| Halt::Planner(Said::Geometry { error }))?;
         for ((coil, target), last) in inner
             .coils
             .iter()
@@ -266,8 +278,10 @@ pub(super) async fn wait_until_still(
             .iter()
             .find(|(_, status)| !status.attached || status.error.is_some())
         {
-            let message = status.error.clone().unwrap_or_else(|| "motor not detected".into());
-            return Err(Halt::Fault(format!("coil {}: {message}", inner.coils[*i].name)));
+            return Err(Halt::Fault(Said::CoilFault {
+                coil: inner.coils[*i].name.clone(),
+                fault: crate::drive::status_fault(status.error.as_deref()),
+            }));
         }
         if statuses.iter().all(|(_, status)| !status.moving) {
             return Ok(());
@@ -291,6 +305,7 @@ pub(super) fn finish(inner: &Inner, guard: MotionGuard, what: String, outcome: R
             MotionEvent::MotionStopped {
                 motion: Some(what),
                 reason,
+                said: halt.said(),
             }
         }
     };

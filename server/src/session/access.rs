@@ -11,7 +11,7 @@ use axum::http::header::SET_COOKIE;
 use axum::http::{HeaderValue, Method, StatusCode};
 use axum::middleware::Next;
 use axum::response::{IntoResponse, Response};
-use cablebot_app::wire::{ChallengeMode, Role};
+use cablebot_app::wire::{ChallengeMode, Role, Said};
 use std::net::{IpAddr, Ipv4Addr, SocketAddr};
 
 /// The client cookie lives a year.
@@ -93,19 +93,13 @@ pub fn refusal(method: &Method, path: &str, role: Role, service: &MotionService)
                 StatusCode::FORBIDDEN,
                 "teacher_only",
                 None,
-                format!("only the teacher may do this ({path}); this device may drive the robot, not set it up"),
+                Said::TeacherOnly { path: path.into() },
             ))
         }
         (_, Role::Viewer) => false,
     };
     if !allowed {
-        return Some(ApiError::new(
-            StatusCode::FORBIDDEN,
-            "viewer",
-            None,
-            "this device is a viewer: it sees the robot live and may press Stop, but only the teacher (unlocked \
-             with the PIN) or the device the teacher hands control to may move it",
-        ));
+        return Some(ApiError::new(StatusCode::FORBIDDEN, "viewer", None, Said::Viewer));
     }
     // During a challenge the student's controls are the challenge's mode; the teacher is not bound by it.
     if *method == Method::POST && role != Role::Teacher {
@@ -118,20 +112,12 @@ pub fn refusal(method: &Method, path: &str, role: Role, service: &MotionService)
 }
 
 /// Why a command of `kind` is off during a challenge in `mode`, if it is.
-fn challenge_refusal(mode: ChallengeMode, kind: Control) -> Option<String> {
+fn challenge_refusal(mode: ChallengeMode, kind: Control) -> Option<Said> {
     match (mode, kind) {
         (ChallengeMode::Coils, Control::Coils) | (ChallengeMode::Cartesian, Control::Cartesian) => None,
-        (ChallengeMode::Coils, Control::Cartesian) => Some(
-            "the challenge is in coils mode: only the coil buttons (step, run) count; move and jog are off until              it ends"
-                .into(),
-        ),
-        (ChallengeMode::Cartesian, Control::Coils) => Some(
-            "the challenge is in Cartesian mode: only move and jog count; the coil buttons are off until it ends"
-                .into(),
-        ),
-        (_, Control::Other) => Some(
-            "a challenge is running: going to a saved position or running a sequence is off until it ends".into(),
-        ),
+        (ChallengeMode::Coils, Control::Cartesian) => Some(Said::ChallengeCoilsOnly),
+        (ChallengeMode::Cartesian, Control::Coils) => Some(Said::ChallengeCartesianOnly),
+        (_, Control::Other) => Some(Said::ChallengeOthersOff),
     }
 }
 

@@ -3,6 +3,7 @@
 
 use super::state::{use_selfcal, Run};
 use crate::components::block::Block;
+use crate::components::refusal::refusal_text;
 use crate::format::point;
 use crate::i18n::*;
 use crate::live::{use_live, Notice};
@@ -89,7 +90,7 @@ fn Unreachable(applied: Applied) -> impl IntoView {
                     " ("
                     {point(u.position)}
                     ") — "
-                    <span class="reason">{u.reason}</span>
+                    <span class="reason">{refusal_text(i18n.get_locale(), &u.refusal)}</span>
                 </li>
             }
         })

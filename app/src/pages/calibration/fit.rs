@@ -137,7 +137,7 @@ fn RefusalView(body: ErrorBody) -> impl IntoView {
     view! {
         <div class="fit-refused" id="selfcal-refused" role="alert">
             <p><strong>{lead}</strong></p>
-            <p class="server-reason">{body.reason}</p>
+            <p class="server-reason">{move || crate::said::said(i18n.get_locale(), &body.said)}</p>
         </div>
     }
 }

@@ -5,7 +5,7 @@ use super::state::{Run, SelfCal};
 use crate::client::{self, Failure};
 use crate::i18n::*;
 use crate::live::{Live, Notice};
-use crate::wire::{MoveRequest, RecordRequest, RecordedPose, RobotState, Started};
+use crate::wire::{MoveRequest, RecordRequest, RecordedPose, RobotState, Said, Started};
 use leptos::prelude::*;
 
 /// How long the platform is left to settle after the motors stop (a real one swings a little; the simulated
@@ -117,7 +117,9 @@ async fn visit(
     });
     if !arrived {
         live.notice.set(Some(Notice::Stopped {
-            reason: t_string!(i18n, selfcal.not_arrived, target = crate::format::point(target)).to_string(),
+            said: t_string!(i18n, selfcal.not_arrived, target = crate::format::point(target))
+                .to_string()
+                .into(),
         }));
         return Err(Interrupted::Stopped);
     }
@@ -135,7 +137,9 @@ async fn record(live: Live, request: &RecordRequest) -> Result<RecordedPose, Int
     loop {
         match client::post::<_, RecordedPose>("/api/calibration/record", request).await {
             Ok(pose) => return Ok(pose),
-            Err(Failure::Refused(body)) if tries < 10 && (body.reason.contains("turning") || body.error == "busy") => {
+            Err(Failure::Refused(body))
+                if tries < 10 && (matches!(body.said, Said::RecordTurning { .. }) || body.error == "busy") =>
+            {
                 tries += 1;
                 pause(SETTLE_MS).await;
             }

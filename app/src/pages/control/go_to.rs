@@ -207,7 +207,7 @@ fn preview_view(i18n: leptos_i18n::I18nContext<Locale>, preview: Preview) -> imp
             view! { <p class="preview-status refused">{text(i18n, |l| td_string!(l, goto.no_design))}</p> },
         ),
         Preview::Unreachable { target, refusal } => {
-            let why = refusal_text(i18n, &refusal);
+            let why = refusal_text(i18n.get_locale(), &refusal);
             EitherOf5::D(view! {
                 <p class="preview-status refused" data-reachable="false">
                     <strong>{text(i18n, |l| td_string!(l, goto.unreachable))}</strong>

@@ -46,7 +46,7 @@ pub fn CoordinatesBlock() -> impl IntoView {
         }
         let mut config = live.robot.with(|info| info.robot.clone());
         config.coils = coils.iter().map(|c| Vec3::new(c[0], c[1], c[2])).collect();
-        SuspendedDesign::new(config).map_err(|error| error.to_string())?;
+        SuspendedDesign::new(config).map_err(|error| crate::said::geometry(i18n.get_locale(), &error))?;
         Ok(coils)
     });
     let save = move |event: leptos::ev::SubmitEvent| {

@@ -159,7 +159,8 @@ fn solve_typed(
             bd: d[4],
             cd: d[5],
         };
-        let solution = trilaterate(&distances, &TrilaterationOptions::default()).map_err(|error| error.to_string())?;
+        let solution = trilaterate(&distances, &TrilaterationOptions::default())
+            .map_err(|error| crate::said::geometry(i18n.get_locale(), &error))?;
         return Ok(Solved::DistancesOnly(solution, coplanarity(&d, tape_error_m).ok()));
     }
     let mut h = Vec::new();
@@ -173,7 +174,7 @@ fn solve_typed(
     }
     trilateration_report(&d, &h, tape_error_m)
         .map(Solved::WithHeights)
-        .map_err(|error| error.to_string())
+        .map_err(|error| crate::said::geometry(i18n.get_locale(), &error))
 }
 
 #[component]

@@ -1,12 +1,8 @@
 //! Phidget return codes in the drive layer's words.
 
 use crate::drive::DriveError;
+pub use crate::drive::{FAILSAFE_EXPIRED, NOT_DETECTED};
 use phidget::ReturnCode;
-
-/// What a teacher reads when a coil's board does not answer.
-pub const NOT_DETECTED: &str = "motor not detected";
-/// What a teacher reads when the board's safety timer disengaged the motor.
-pub const FAILSAFE_EXPIRED: &str = "failsafe expired";
 
 /// Maps a failed library call (`action` says which, for the log and the message) to a [`DriveError`].
 ///

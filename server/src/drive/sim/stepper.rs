@@ -12,7 +12,7 @@ const TICK: f64 = 0.001;
 /// Velocity and acceleration of a freshly attached board (as the Phidget library's defaults).
 const DEFAULT_VELOCITY: f64 = 10_000.0;
 const DEFAULT_ACCELERATION: f64 = 10_000.0;
-const NOT_DETECTED: &str = "motor not detected";
+use crate::drive::NOT_DETECTED;
 
 pub struct SimStepper {
     state: Mutex<State>,

@@ -26,7 +26,10 @@ enum Source {
 enum Problem {
     NotANumber(&'static str),
     NoSavedPosition,
-    Said { field: Option<String>, reason: String },
+    Said {
+        field: Option<String>,
+        said: crate::wire::Said,
+    },
 }
 
 #[component]
@@ -76,7 +79,10 @@ pub fn SetupForm(picked: RwSignal<Option<[f64; 2]>>) -> impl IntoView {
         let p = target_point()?;
         let target = Vec3::new(p[0], p[1], p[2]);
         let design = live.design()?;
-        let reach = design.check(&target).err().map(|refusal| refusal_text(i18n, &refusal));
+        let reach = design
+            .check(&target)
+            .err()
+            .map(|refusal| refusal_text(i18n.get_locale(), &refusal));
         let distance = live.position().map(|now| (now - target).norm());
         Some((distance, reach))
     };
@@ -110,17 +116,10 @@ pub fn SetupForm(picked: RwSignal<Option<[f64; 2]>>) -> impl IntoView {
         spawn_local(async move {
             match client::post::<_, ChallengeState>("/api/challenge/start", &request).await {
                 Ok(_) => {}
-                Err(Failure::Refused(body)) => {
-                    let reason = body
-                        .refusal
-                        .as_ref()
-                        .map(|r| refusal_text(i18n, r))
-                        .unwrap_or(body.reason);
-                    problem.set(Some(Problem::Said {
-                        field: body.field,
-                        reason,
-                    }))
-                }
+                Err(Failure::Refused(body)) => problem.set(Some(Problem::Said {
+                    field: body.field,
+                    said: body.said,
+                })),
                 Err(failure) => live.notice.set(Some(Notice::from(failure))),
             }
         });
@@ -131,9 +130,11 @@ pub fn SetupForm(picked: RwSignal<Option<[f64; 2]>>) -> impl IntoView {
             Problem::NoSavedPosition => t_string!(i18n, challenge.no_saved).to_string(),
             Problem::Said {
                 field: Some(field),
-                reason,
-            } => format!("{field}: {reason}"),
-            Problem::Said { field: None, reason } => reason,
+                said,
+            } => {
+                format!("{field}: {}", crate::said::said(i18n.get_locale(), &said))
+            }
+            Problem::Said { field: None, said } => crate::said::said(i18n.get_locale(), &said),
         })
     };
     let saved_options = move || {

@@ -56,8 +56,8 @@ pub enum Reason {
     NotANumber,
     /// A repeat count is not a whole number.
     NotAWholeNumber,
-    /// The shared validation's or the server's words.
-    Said(String),
+    /// The shared validation's or the server's words, shown in the page's language.
+    Said(crate::wire::Said),
 }
 
 impl FieldError {

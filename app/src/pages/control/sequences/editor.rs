@@ -5,7 +5,6 @@
 use super::draft::{sequence_of, Draft, FieldError, Kind, Reason};
 use crate::client::{self, Failure};
 use crate::components::decimal_input::DecimalInput;
-use crate::components::refusal::refusal_text;
 use crate::i18n::*;
 use crate::live::{use_live, Notice};
 use crate::text::text;
@@ -112,14 +111,9 @@ pub fn SequenceEditor(editor: Editor, on_saved: Callback<Sequence>) -> impl Into
                     on_saved.run(saved);
                 }
                 Err(Failure::Refused(body)) => {
-                    let reason = body
-                        .refusal
-                        .as_ref()
-                        .map(|r| refusal_text(i18n, r))
-                        .unwrap_or(body.reason);
                     editor.error.set(Some(FieldError {
                         field: body.field.unwrap_or_default(),
-                        reason: Reason::Said(reason),
+                        reason: Reason::Said(body.said),
                     }));
                 }
                 Err(failure) => live.notice.set(Some(Notice::from(failure))),
@@ -180,7 +174,7 @@ pub fn error_text(i18n: leptos_i18n::I18nContext<Locale>, error: &FieldError) ->
     let reason = match &error.reason {
         Reason::NotANumber => t_string!(i18n, sequence.not_a_number).to_string(),
         Reason::NotAWholeNumber => t_string!(i18n, sequence.not_a_whole_number).to_string(),
-        Reason::Said(reason) => reason.clone(),
+        Reason::Said(said) => crate::said::said(i18n.get_locale(), said),
     };
     if error.field.is_empty() {
         reason

@@ -136,7 +136,7 @@ fn RunProgress() -> impl IntoView {
                 view! {
                     <p class="sequence-ended" class:preempted=!finished id="sequence-ended">
                         <strong>{said}</strong>
-                        {detailed.then(|| format!(" — {}", end.reason))}
+                        {detailed.then(|| move || format!(" — {}", crate::said::said(i18n.get_locale(), &end.said)))}
                     </p>
                 }
             });
@@ -209,7 +209,10 @@ fn progress_text(i18n: leptos_i18n::I18nContext<Locale>, run: &SequenceRun) -> S
     }
     if run.running {
         text.push_str(" · ");
-        text.push_str(&run.doing);
+        match &run.doing_step {
+            Some(step) => text.push_str(&crate::said::step(i18n.get_locale(), step)),
+            None => text.push_str(&run.doing),
+        }
     }
     if run.paused {
         text.push_str(" · ");

@@ -1,0 +1,286 @@
+//! What the server says to a person — refusals, faults, how a motion or a sequence ended, what is moving — as a
+//! code with its numbers. The page shows it in its own language (`crate::said`, `locales/*.json`); the JSON's
+//! English `reason` (and `motion`, `message`, `doing`) is the same text in English, for scripts and logs.
+
+use super::SequenceStep;
+use cablebot_shared::Refusal;
+use serde::{Deserialize, Serialize};
+
+/// One sentence the server says, with its numbers: `{"code": "coil_not_zeroed", "coil": "B"}`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "code", rename_all = "snake_case")]
+pub enum Said {
+    // Who may do what.
+    /// A viewer tried to move the robot.
+    Viewer,
+    /// The device handed control tried to set the robot up (`path`).
+    TeacherOnly {
+        path: String,
+    },
+    /// During a challenge in coils mode, a Cartesian command.
+    ChallengeCoilsOnly,
+    /// During a challenge in Cartesian mode, a coil command.
+    ChallengeCartesianOnly,
+    /// During a challenge, a saved position or a sequence.
+    ChallengeOthersOff,
+    WrongPin {
+        left: u32,
+    },
+    RateLimited {
+        wait_s: u64,
+    },
+    /// A session command without a teacher PIN.
+    Demo,
+    NoDevice {
+        client: String,
+        seen_s: u64,
+    },
+    DeviceName,
+
+    // The motion lock and the motions.
+    Busy {
+        moving: MotionName,
+    },
+    EmergencyStop,
+    Unreachable {
+        refusal: Refusal,
+    },
+    /// The computed start is outside the workspace (usually a coil zeroed away from its mark).
+    OutsideWorkspace {
+        position: [f64; 3],
+        refusal: Refusal,
+    },
+    PositionUnknown,
+    /// The position cannot be computed from the lengths.
+    PositionUnknownBecause {
+        error: cablebot_shared::GeometryError,
+    },
+    HeartbeatLost {
+        silent_s: f64,
+        max_s: f64,
+    },
+    /// A hold-to-jog reached the end of its line: `reach_m` along `axis`, forward or back.
+    Boundary {
+        reach_m: f64,
+        axis: String,
+        forward: bool,
+        refusal: Refusal,
+    },
+    HoldNotRunning,
+    JogDelta,
+    Turns,
+
+    // Coils.
+    CoilFault {
+        coil: String,
+        fault: DriveFault,
+    },
+    CoilNotReady {
+        coil: String,
+        fault: DriveFault,
+    },
+    CoilNotZeroed {
+        coil: String,
+    },
+    /// The coil lost its zero (the status line of an orange coil).
+    ZeroLost,
+    CoilTurning {
+        coil: String,
+    },
+    NoCoil {
+        coil: String,
+        coils: String,
+    },
+    LastLengthsUnknown,
+    NothingToRestore,
+    /// A coil's fault on its own, as its status shows it.
+    Fault {
+        fault: DriveFault,
+    },
+
+    // Saved positions, sequences.
+    NoSavedPosition {
+        name: String,
+    },
+    SavedPositionGone {
+        name: String,
+    },
+    SavedName,
+    NoSequence {
+        name: String,
+    },
+    SequenceNotRunning,
+    SequenceFinished,
+    Aborted,
+    AbortedDuring {
+        step: StepLabel,
+    },
+    /// Something said about one step of a running sequence.
+    InStep {
+        step: StepLabel,
+        said: Box<Said>,
+    },
+    CoilFaultDuring {
+        step: StepLabel,
+        said: Box<Said>,
+    },
+    WorkspaceRefused {
+        refusal: Refusal,
+    },
+    TensionLimit {
+        refusal: Refusal,
+    },
+
+    SequenceName,
+    NoSteps,
+    NamesNoPosition,
+    NotFiniteMetres,
+    WaitSeconds {
+        value: f64,
+        max: f64,
+    },
+    NestedRepeat,
+    Times {
+        value: u32,
+        max: u32,
+    },
+    TooManySteps {
+        count: usize,
+        max: usize,
+    },
+
+    // The challenge.
+    RadiusRange {
+        value: f64,
+        min: f64,
+        max: f64,
+    },
+    StudentName,
+    TargetWithinRadius {
+        distance_m: f64,
+        radius_m: f64,
+    },
+    ChallengeRunning,
+    ChallengeNotRunning,
+
+    // Coil coordinates and calibration.
+    CoilsTooClose {
+        coil: String,
+        other: String,
+        min_cm: f64,
+    },
+    CoilsOnALine,
+    CoilBelowFloor {
+        coil: String,
+        z_m: f64,
+        floor_m: f64,
+    },
+    RecordTurning {
+        coil: String,
+    },
+    NoFit,
+    FitOutdated,
+    NoCalibrationHistory,
+    NoPoses {
+        min: usize,
+    },
+
+    /// The geometry layer refused (tape distances that cannot be solved, calibration data that cannot determine
+    /// the robot).
+    Geometry {
+        error: cablebot_shared::GeometryError,
+    },
+    /// A detail in the server's words, not translated: what only a script can cause (a body that is not
+    /// JSON, a wrong count, a number that is not finite — the page checks these before it sends) and texts
+    /// from outside (a drive library's error, a fault message typed into the simulator).
+    Detail {
+        text: String,
+    },
+}
+
+/// What went wrong with a coil's drive.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum DriveFault {
+    NotDetected,
+    FailsafeExpired,
+    /// The drive took more than `ms` to take an order while a line streamed.
+    NoAnswer {
+        ms: u64,
+    },
+    /// The drive did not take the stop within `ms`.
+    StopNotTaken {
+        ms: u64,
+    },
+    /// An order beyond a limit (`quantity`: velocity, acceleration, position).
+    Limit {
+        quantity: String,
+        value: f64,
+        limit: f64,
+    },
+    /// The board answered with a failure, in the library's (or the simulator's) words.
+    Communication {
+        detail: String,
+    },
+}
+
+/// What holds the motion lock: `{"kind": "move_to", "target": [1.9, 1.2, 0.8]}`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum MotionName {
+    MoveTo { target: [f64; 3] },
+    Jog { axis: String, delta_m: f64 },
+    GoToPosition { name: String },
+    StepCoil { coil: String, turns: f64 },
+    RunCoil { coil: String, wind: bool },
+    ZeroCoil { coil: String },
+    RestoreLengths,
+    HoldJog { axis: String, forward: bool },
+    Sequence { name: String },
+    ChangeCoils,
+    RecordPose,
+    ApplyCalibration,
+    UndoCalibration,
+    ResetSimulator,
+    TakeUpSlack,
+}
+
+/// One step of a running sequence, for what is said about it: `step 2 (repeat 1/3, step 1: wait 1 s)`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct StepLabel {
+    /// 1-based top-level step.
+    pub number: usize,
+    /// Inside a repeat block: (iteration, times, 1-based step in the block).
+    pub repeat: Option<(u32, u32, usize)>,
+    pub step: SequenceStep,
+}
+
+impl From<String> for Said {
+    fn from(text: String) -> Self {
+        Said::Detail { text }
+    }
+}
+
+impl From<&str> for Said {
+    fn from(text: &str) -> Self {
+        Said::Detail { text: text.into() }
+    }
+}
+
+impl std::fmt::Display for Said {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&crate::said::said(crate::i18n::Locale::en, self))
+    }
+}
+
+impl std::fmt::Display for MotionName {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&crate::said::motion(crate::i18n::Locale::en, self))
+    }
+}
+
+impl std::fmt::Display for DriveFault {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&crate::said::fault(crate::i18n::Locale::en, self))
+    }
+}

@@ -1,0 +1,493 @@
+//! Both languages say everything: the two locale files have the same keys with the same numbers in them, no
+//! French sentence is left in English, and every code the server can say comes out in French on the page.
+
+use cablebot_app::i18n::Locale;
+use cablebot_app::said::{fault, motion, said, step};
+use cablebot_app::wire::{DriveFault, MotionName, Said, SequenceStep, StepLabel};
+use cablebot_shared::{GeometryError, Refusal};
+use serde_json::Value;
+use std::collections::BTreeMap;
+
+fn locale(name: &str) -> Value {
+    let path = format!("{}/locales/{name}.json", env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
+    serde_json::from_str(&text).unwrap_or_else(|e| panic!("{path}: {e}"))
+}
+
+/// Every text of a locale file by its dotted key.
+fn flatten(value: &Value, prefix: &str, out: &mut BTreeMap<String, String>) {
+    match value {
+        Value::Object(map) => {
+            for (key, value) in map {
+                let key = if prefix.is_empty() {
+                    key.clone()
+                } else {
+                    format!("{prefix}.{key}")
+                };
+                flatten(value, &key, out);
+            }
+        }
+        Value::String(text) => {
+            out.insert(prefix.to_string(), text.clone());
+        }
+        other => panic!("{prefix}: not a text: {other}"),
+    }
+}
+
+fn texts(name: &str) -> BTreeMap<String, String> {
+    let mut out = BTreeMap::new();
+    flatten(&locale(name), "", &mut out);
+    out
+}
+
+/// The `{{ name }}` placeholders of a text, sorted.
+fn placeholders(text: &str) -> Vec<String> {
+    let mut names: Vec<String> = text
+        .split("{{")
+        .skip(1)
+        .filter_map(|rest| rest.split_once("}}"))
+        .map(|(name, _)| name.trim().to_string())
+        .collect();
+    names.sort();
+    names
+}
+
+#[test]
+fn english_and_french_have_the_same_keys_and_the_same_numbers_in_each() {
+    let (en, fr) = (texts("en"), texts("fr"));
+    let only_en: Vec<_> = en.keys().filter(|k| !fr.contains_key(*k)).collect();
+    let only_fr: Vec<_> = fr.keys().filter(|k| !en.contains_key(*k)).collect();
+    assert!(only_en.is_empty(), "missing in fr.json: {only_en:?}");
+    assert!(only_fr.is_empty(), "missing in en.json: {only_fr:?}");
+    for (key, english) in &en {
+        assert_eq!(
+            placeholders(english),
+            placeholders(&fr[key]),
+            "{key}: the two languages interpolate different values"
+        );
+    }
+}
+
+/// Texts that are the same word in both languages.
+const SAME_IN_BOTH: &[&str] = &["STOP", "Pages", "Position", "position", "Sections", "Distance", "Mode"];
+
+#[test]
+fn no_french_sentence_is_left_in_english() {
+    let (en, fr) = (texts("en"), texts("fr"));
+    let untranslated: Vec<_> = en
+        .iter()
+        .filter(|(key, english)| {
+            let words = english
+                .split_whitespace()
+                .filter(|w| w.chars().any(char::is_alphabetic))
+                .count();
+            fr[*key] == **english && words >= 2 && !SAME_IN_BOTH.contains(&english.as_str())
+        })
+        .map(|(key, english)| format!("{key}: {english}"))
+        .collect();
+    assert!(
+        untranslated.is_empty(),
+        "French texts still in English: {untranslated:#?}"
+    );
+}
+
+/// The index of each kind of [`Said`]: this match must name every kind, so a new one cannot be left out of
+/// [`examples`] (the test below checks that each index has an example).
+fn kind(said: &Said) -> usize {
+    match said {
+        Said::Viewer => 0,
+        Said::TeacherOnly { .. } => 1,
+        Said::ChallengeCoilsOnly => 2,
+        Said::ChallengeCartesianOnly => 3,
+        Said::ChallengeOthersOff => 4,
+        Said::WrongPin { .. } => 5,
+        Said::RateLimited { .. } => 6,
+        Said::Demo => 7,
+        Said::NoDevice { .. } => 8,
+        Said::DeviceName => 9,
+        Said::Busy { .. } => 10,
+        Said::EmergencyStop => 11,
+        Said::Unreachable { .. } => 12,
+        Said::OutsideWorkspace { .. } => 13,
+        Said::PositionUnknown => 14,
+        Said::PositionUnknownBecause { .. } => 15,
+        Said::HeartbeatLost { .. } => 16,
+        Said::Boundary { .. } => 17,
+        Said::HoldNotRunning => 18,
+        Said::JogDelta => 19,
+        Said::Turns => 20,
+        Said::CoilFault { .. } => 21,
+        Said::CoilNotReady { .. } => 22,
+        Said::CoilNotZeroed { .. } => 23,
+        Said::ZeroLost => 24,
+        Said::CoilTurning { .. } => 25,
+        Said::NoCoil { .. } => 26,
+        Said::LastLengthsUnknown => 27,
+        Said::NothingToRestore => 28,
+        Said::Fault { .. } => 29,
+        Said::NoSavedPosition { .. } => 30,
+        Said::SavedPositionGone { .. } => 31,
+        Said::SavedName => 32,
+        Said::NoSequence { .. } => 33,
+        Said::SequenceNotRunning => 34,
+        Said::SequenceFinished => 35,
+        Said::Aborted => 36,
+        Said::AbortedDuring { .. } => 37,
+        Said::InStep { .. } => 38,
+        Said::CoilFaultDuring { .. } => 39,
+        Said::WorkspaceRefused { .. } => 40,
+        Said::TensionLimit { .. } => 41,
+        Said::SequenceName => 42,
+        Said::NoSteps => 43,
+        Said::NamesNoPosition => 44,
+        Said::NotFiniteMetres => 45,
+        Said::WaitSeconds { .. } => 46,
+        Said::NestedRepeat => 47,
+        Said::Times { .. } => 48,
+        Said::TooManySteps { .. } => 49,
+        Said::RadiusRange { .. } => 50,
+        Said::StudentName => 51,
+        Said::TargetWithinRadius { .. } => 52,
+        Said::ChallengeRunning => 53,
+        Said::ChallengeNotRunning => 54,
+        Said::CoilsTooClose { .. } => 55,
+        Said::CoilsOnALine => 56,
+        Said::CoilBelowFloor { .. } => 57,
+        Said::RecordTurning { .. } => 58,
+        Said::NoFit => 59,
+        Said::FitOutdated => 60,
+        Said::NoCalibrationHistory => 61,
+        Said::NoPoses { .. } => 62,
+        Said::Geometry { .. } => 63,
+        Said::Detail { .. } => 64,
+    }
+}
+const KINDS: usize = 65;
+
+fn below_floor() -> Refusal {
+    Refusal::BelowFloor {
+        z_m: -0.2,
+        floor_m: 0.0,
+    }
+}
+
+fn label() -> StepLabel {
+    StepLabel {
+        number: 2,
+        repeat: Some((1, 3, 1)),
+        step: SequenceStep::MoveBy { delta: [0.3, 0.0, 0.0] },
+    }
+}
+
+/// One of each kind (and of each fault, motion and step inside them).
+fn examples() -> Vec<Said> {
+    let coil = || "B".to_string();
+    let name = || "desk".to_string();
+    let mut all = vec![
+        Said::Viewer,
+        Said::TeacherOnly {
+            path: "/api/robot/coils".into(),
+        },
+        Said::ChallengeCoilsOnly,
+        Said::ChallengeCartesianOnly,
+        Said::ChallengeOthersOff,
+        Said::WrongPin { left: 1 },
+        Said::WrongPin { left: 4 },
+        Said::RateLimited { wait_s: 42 },
+        Said::Demo,
+        Said::NoDevice {
+            client: "c-1".into(),
+            seen_s: 10,
+        },
+        Said::DeviceName,
+        Said::EmergencyStop,
+        Said::Unreachable { refusal: below_floor() },
+        Said::OutsideWorkspace {
+            position: [1.0, 1.0, -0.2],
+            refusal: below_floor(),
+        },
+        Said::PositionUnknown,
+        Said::PositionUnknownBecause {
+            error: GeometryError::NoCommonPoint {
+                detail: "A and B".into(),
+            },
+        },
+        Said::HeartbeatLost {
+            silent_s: 0.52,
+            max_s: 0.5,
+        },
+        Said::Boundary {
+            reach_m: 0.1,
+            axis: "z".into(),
+            forward: false,
+            refusal: below_floor(),
+        },
+        Said::Boundary {
+            reach_m: 0.1,
+            axis: "x".into(),
+            forward: true,
+            refusal: below_floor(),
+        },
+        Said::HoldNotRunning,
+        Said::JogDelta,
+        Said::Turns,
+        Said::CoilNotZeroed { coil: coil() },
+        Said::ZeroLost,
+        Said::CoilTurning { coil: coil() },
+        Said::NoCoil {
+            coil: "E".into(),
+            coils: "A, B, C, D".into(),
+        },
+        Said::LastLengthsUnknown,
+        Said::NothingToRestore,
+        Said::NoSavedPosition { name: name() },
+        Said::SavedPositionGone { name: name() },
+        Said::SavedName,
+        Said::NoSequence { name: name() },
+        Said::SequenceNotRunning,
+        Said::SequenceFinished,
+        Said::Aborted,
+        Said::AbortedDuring { step: label() },
+        Said::InStep {
+            step: label(),
+            said: Box::new(Said::SavedPositionGone { name: name() }),
+        },
+        Said::CoilFaultDuring {
+            step: label(),
+            said: Box::new(Said::CoilNotZeroed { coil: coil() }),
+        },
+        Said::WorkspaceRefused { refusal: below_floor() },
+        Said::TensionLimit {
+            refusal: Refusal::TensionTooHigh {
+                cable: 'A',
+                needed_n: 3.5,
+                max_n: 2.0,
+            },
+        },
+        Said::SequenceName,
+        Said::NoSteps,
+        Said::NamesNoPosition,
+        Said::NotFiniteMetres,
+        Said::WaitSeconds {
+            value: -1.0,
+            max: 3600.0,
+        },
+        Said::NestedRepeat,
+        Said::Times { value: 0, max: 1000 },
+        Said::TooManySteps {
+            count: 20_000,
+            max: 10_000,
+        },
+        Said::RadiusRange {
+            value: 2.0,
+            min: 0.001,
+            max: 1.0,
+        },
+        Said::StudentName,
+        Said::TargetWithinRadius {
+            distance_m: 0.01,
+            radius_m: 0.05,
+        },
+        Said::ChallengeRunning,
+        Said::ChallengeNotRunning,
+        Said::CoilsTooClose {
+            coil: "D".into(),
+            other: "C".into(),
+            min_cm: 1.0,
+        },
+        Said::CoilsOnALine,
+        Said::CoilBelowFloor {
+            coil: coil(),
+            z_m: -2.0,
+            floor_m: 0.0,
+        },
+        Said::RecordTurning { coil: coil() },
+        Said::NoFit,
+        Said::FitOutdated,
+        Said::NoCalibrationHistory,
+        Said::NoPoses { min: 6 },
+        Said::Geometry {
+            error: GeometryError::TriangleInequality {
+                face: "ABD".into(),
+                longest_m: 5.0,
+                other_sum_m: 4.0,
+            },
+        },
+        Said::Geometry {
+            error: GeometryError::CayleyMenger {
+                z_d_squared_m2: -0.5,
+                tolerance_m2: 0.01,
+            },
+        },
+        Said::Geometry {
+            error: GeometryError::DistanceBelowHeightDifference {
+                pair: "AC".into(),
+                distance_m: 0.1,
+                height_difference_m: 0.5,
+            },
+        },
+        Said::Geometry {
+            error: GeometryError::TooFewPoses { needed: 6, given: 2 },
+        },
+        Said::Geometry {
+            error: GeometryError::PosesBunched {
+                spread_m: 0.05,
+                needed_m: 0.3,
+            },
+        },
+        Said::Geometry {
+            error: GeometryError::non_finite("target.x"),
+        },
+        Said::Geometry {
+            error: GeometryError::Refused(below_floor()),
+        },
+    ];
+    for fault in faults() {
+        all.push(Said::CoilFault {
+            coil: coil(),
+            fault: fault.clone(),
+        });
+        all.push(Said::CoilNotReady {
+            coil: coil(),
+            fault: fault.clone(),
+        });
+        all.push(Said::Fault { fault });
+    }
+    for moving in motions() {
+        all.push(Said::Busy { moving });
+    }
+    all
+}
+
+fn faults() -> Vec<DriveFault> {
+    vec![
+        DriveFault::NotDetected,
+        DriveFault::FailsafeExpired,
+        DriveFault::NoAnswer { ms: 100 },
+        DriveFault::StopNotTaken { ms: 250 },
+        DriveFault::Limit {
+            quantity: "velocity".into(),
+            value: 9000.0,
+            limit: 8000.0,
+        },
+        DriveFault::Communication {
+            detail: "cable snagged".into(),
+        },
+    ]
+}
+
+fn motions() -> Vec<MotionName> {
+    let coil = || "A".to_string();
+    vec![
+        MotionName::MoveTo {
+            target: [1.9, 1.2, 0.8],
+        },
+        MotionName::Jog {
+            axis: "z".into(),
+            delta_m: -0.05,
+        },
+        MotionName::GoToPosition { name: "desk".into() },
+        MotionName::StepCoil {
+            coil: coil(),
+            turns: 0.5,
+        },
+        MotionName::StepCoil {
+            coil: coil(),
+            turns: -0.5,
+        },
+        MotionName::RunCoil {
+            coil: coil(),
+            wind: true,
+        },
+        MotionName::RunCoil {
+            coil: coil(),
+            wind: false,
+        },
+        MotionName::ZeroCoil { coil: coil() },
+        MotionName::RestoreLengths,
+        MotionName::HoldJog {
+            axis: "x".into(),
+            forward: true,
+        },
+        MotionName::Sequence { name: "square".into() },
+        MotionName::ChangeCoils,
+        MotionName::RecordPose,
+        MotionName::ApplyCalibration,
+        MotionName::UndoCalibration,
+        MotionName::ResetSimulator,
+        MotionName::TakeUpSlack,
+    ]
+}
+
+#[test]
+fn every_code_the_server_can_say_comes_out_in_french() {
+    let examples = examples();
+    let mut covered = vec![false; KINDS];
+    for example in &examples {
+        covered[kind(example)] = true;
+    }
+    // `Detail` is the one kind left in the server's words (what only a script can cause).
+    covered[kind(&Said::Detail { text: String::new() })] = true;
+    let missing: Vec<usize> = (0..KINDS).filter(|&k| !covered[k]).collect();
+    assert!(missing.is_empty(), "kinds without an example: {missing:?}");
+    for example in &examples {
+        let (en, fr) = (said(Locale::en, example), said(Locale::fr, example));
+        assert!(!en.is_empty() && !en.contains("{{"), "{example:?}: {en}");
+        assert_ne!(en, fr, "{example:?} is not translated");
+        // A Display of the geometry layer (its own English) would show up as the same text in both.
+        assert!(
+            !fr.contains(" is ") && !fr.contains(" the "),
+            "{example:?} is partly English: {fr}"
+        );
+    }
+    for m in motions() {
+        assert_ne!(motion(Locale::en, &m), motion(Locale::fr, &m), "{m:?}");
+    }
+    for f in faults()
+        .iter()
+        .filter(|f| !matches!(f, DriveFault::Communication { .. }))
+    {
+        assert_ne!(fault(Locale::en, f), fault(Locale::fr, f), "{f:?}");
+    }
+}
+
+#[test]
+fn the_json_reason_keeps_the_english_words_scripts_know() {
+    let busy = Said::Busy {
+        moving: MotionName::MoveTo {
+            target: [1.9, 1.2, 0.8],
+        },
+    };
+    assert_eq!(
+        busy.to_string(),
+        "busy: move to (1.900, 1.200, 0.800) is running; press Stop or wait for it to finish"
+    );
+    assert_eq!(
+        Said::HeartbeatLost {
+            silent_s: 0.5,
+            max_s: 0.5
+        }
+        .to_string(),
+        "heartbeat lost: no heartbeat for 0.50 s (at most 0.5 s allowed)"
+    );
+    assert_eq!(
+        Said::InStep {
+            step: label(),
+            said: Box::new(Said::WorkspaceRefused { refusal: below_floor() }),
+        }
+        .to_string(),
+        "step 2 (repeat 1/3, step 1: move by (+0.300, +0.000, +0.000)): refused by the workspace check: the \
+         target is -0.200 m high, below the floor at 0.000 m"
+    );
+    assert_eq!(step(Locale::en, &SequenceStep::Wait { seconds: 1.5 }), "wait 1.5 s");
+    assert_eq!(step(Locale::fr, &SequenceStep::Wait { seconds: 1.5 }), "attendre 1.5 s");
+}
+
+#[test]
+fn a_said_reads_back_from_its_json() {
+    for example in examples() {
+        let json = serde_json::to_string(&example).expect("serialises");
+        let back: Said = serde_json::from_str(&json).unwrap_or_else(|e| panic!("{json}: {e}"));
+        assert_eq!(back, example, "{json}");
+    }
+}
