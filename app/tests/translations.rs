@@ -68,8 +68,13 @@ fn english_and_french_have_the_same_keys_and_the_same_numbers_in_each() {
     }
 }
 
-/// Texts that are the same word in both languages.
-const SAME_IN_BOTH: &[&str] = &["STOP", "Pages", "Position", "position", "Sections", "Distance", "Mode"];
+/// Texts of two words or more that French writes the same way.
+const SAME_IN_BOTH: &[&str] = &[
+    "challenge.distance_col",
+    "goto.tension",
+    "selfcal.picture_scale",
+    "selfcal.pose",
+];
 
 #[test]
 fn no_french_sentence_is_left_in_english() {
@@ -81,7 +86,7 @@ fn no_french_sentence_is_left_in_english() {
                 .split_whitespace()
                 .filter(|w| w.chars().any(char::is_alphabetic))
                 .count();
-            fr[*key] == **english && words >= 2 && !SAME_IN_BOTH.contains(&english.as_str())
+            fr[*key] == **english && words >= 2 && !SAME_IN_BOTH.contains(&key.as_str())
         })
         .map(|(key, english)| format!("{key}: {english}"))
         .collect();
@@ -422,7 +427,7 @@ fn motions() -> Vec<MotionName> {
 #[test]
 fn every_code_the_server_can_say_comes_out_in_french() {
     let examples = examples();
-    let mut covered = vec![false; KINDS];
+    let mut covered = [false; KINDS];
     for example in &examples {
         covered[kind(example)] = true;
     }

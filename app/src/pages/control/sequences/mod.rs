@@ -136,7 +136,7 @@ fn RunProgress() -> impl IntoView {
                 view! {
                     <p class="sequence-ended" class:preempted=!finished id="sequence-ended">
                         <strong>{said}</strong>
-                        {detailed.then(|| move || format!(" — {}", crate::said::said(i18n.get_locale(), &end.said)))}
+                        {detailed.then_some(move || format!(" — {}", crate::said::said(i18n.get_locale(), &end.said)))}
                     </p>
                 }
             });
