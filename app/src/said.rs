@@ -164,6 +164,18 @@ pub fn said(locale: Locale, what: &Said) -> String {
         Said::FitOutdated => td_string!(l, said.fit_outdated).to_string(),
         Said::NoCalibrationHistory => td_string!(l, said.no_calibration_history).to_string(),
         Said::NoPoses { min } => td_string!(l, said.no_poses, min = *min).to_string(),
+        Said::DrumRadiusRange {
+            value_mm,
+            min_mm,
+            max_mm,
+        } => td_string!(
+            l,
+            said.drum_radius_range,
+            value = plain(*value_mm),
+            min = plain(*min_mm),
+            max = plain(*max_mm)
+        )
+        .to_string(),
         Said::Geometry { error } => geometry(l, error),
         Said::Detail { text } => text.clone(),
     }
@@ -207,6 +219,7 @@ pub fn motion(locale: Locale, motion: &MotionName) -> String {
         .to_string(),
         MotionName::Sequence { name } => td_string!(l, said.motion.sequence, name = name.clone()).to_string(),
         MotionName::ChangeCoils => td_string!(l, said.motion.change_coils).to_string(),
+        MotionName::ChangeDrum => td_string!(l, said.motion.change_drum).to_string(),
         MotionName::RecordPose => td_string!(l, said.motion.record_pose).to_string(),
         MotionName::ApplyCalibration => td_string!(l, said.motion.apply_calibration).to_string(),
         MotionName::UndoCalibration => td_string!(l, said.motion.undo_calibration).to_string(),

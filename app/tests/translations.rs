@@ -165,9 +165,10 @@ fn kind(said: &Said) -> usize {
         Said::NoPoses { .. } => 62,
         Said::Geometry { .. } => 63,
         Said::Detail { .. } => 64,
+        Said::DrumRadiusRange { .. } => 65,
     }
 }
-const KINDS: usize = 65;
+const KINDS: usize = 66;
 
 fn below_floor() -> Refusal {
     Refusal::BelowFloor {
@@ -311,6 +312,11 @@ fn examples() -> Vec<Said> {
         Said::FitOutdated,
         Said::NoCalibrationHistory,
         Said::NoPoses { min: 6 },
+        Said::DrumRadiusRange {
+            value_mm: 500.0,
+            min_mm: 2.0,
+            max_mm: 200.0,
+        },
         Said::Geometry {
             error: GeometryError::TriangleInequality {
                 face: "ABD".into(),
@@ -416,6 +422,7 @@ fn motions() -> Vec<MotionName> {
         },
         MotionName::Sequence { name: "square".into() },
         MotionName::ChangeCoils,
+        MotionName::ChangeDrum,
         MotionName::RecordPose,
         MotionName::ApplyCalibration,
         MotionName::UndoCalibration,

@@ -50,5 +50,5 @@ pub use trilateration_report::{
     coplanarity, trilateration_report, CoilSensitivity, Coplanarity, TrilaterationReport, DEFAULT_TAPE_ERROR_M,
     MIRROR_CONVENTION,
 };
-pub use winch::{Direction, WinchModel};
+pub use winch::{Direction, WinchModel, PHIDGET_COUNTS_PER_TURN, SEED_DRUM_RADIUS_M, SEED_HOME_LENGTH_M};
 pub use workspace::{check_target, Accepted, Refusal, WorkspaceLimits};

@@ -57,12 +57,22 @@ pub struct WinchModel {
     pub max_length_m: f64,
 }
 
+/// The seed robot's drum radius: its coil block moves "a coil by a half-turn which roughly corresponds to
+/// 3.5 cm", so half a circumference π·r is 0.035 m and r = 0.035/π ≈ 11.14 mm.
+pub const SEED_DRUM_RADIUS_M: f64 = 0.035 / std::f64::consts::PI;
+/// Motor counts per drum turn on a Phidget stepper board: it counts 1/16 steps, and a 1.8° motor has 200 full
+/// steps a turn (200 × 16 = 3200; a 0.9° motor would be 6400).
+pub const PHIDGET_COUNTS_PER_TURN: f64 = 3200.0;
+/// The seed's cable mark: 1.00 m of free cable when the mark is at the cable exit (the zero).
+pub const SEED_HOME_LENGTH_M: f64 = 1.0;
+
 impl Default for WinchModel {
+    /// The seed robot's winch.
     fn default() -> Self {
         Self {
-            drum_radius_m: 0.02,
-            steps_per_turn: 3200.0,
-            home_length_m: 1.0,
+            drum_radius_m: SEED_DRUM_RADIUS_M,
+            steps_per_turn: PHIDGET_COUNTS_PER_TURN,
+            home_length_m: SEED_HOME_LENGTH_M,
             direction: Direction::Normal,
             build_up_m: 0.0,
             wound_at_home_m: 5.0,
@@ -213,10 +223,18 @@ mod tests {
     use super::*;
 
     #[test]
+    fn the_default_winch_is_the_seeds_half_a_turn_is_3_5_cm() {
+        let w = WinchModel::default();
+        let half_turn = w.steps_to_length(-1600.0 * w.direction.sign()).unwrap() - w.home_length_m;
+        assert!((half_turn.abs() - 0.035).abs() < 1e-12, "{half_turn}");
+        assert_eq!((w.steps_per_turn, w.home_length_m), (3200.0, 1.0));
+    }
+
+    #[test]
     fn constant_radius_is_the_seed_formula() {
         let w = WinchModel::default();
-        // One drum turn pays out 2π·0.02 m and counts 3200.
-        let l = 1.0 + TAU * 0.02;
+        // One drum turn pays out 2π·r and counts 3200.
+        let l = 1.0 + TAU * w.drum_radius_m;
         assert!((w.length_to_steps(l).unwrap() - 3200.0).abs() < 1e-9);
         assert!((w.steps_to_length(3200.0).unwrap() - l).abs() < 1e-15);
         assert_eq!(w.motor_order(1.0).unwrap(), 0);

@@ -104,6 +104,13 @@ pub struct CoilsRequest {
     pub coils: Vec<[f64; 3]>,
 }
 
+/// `POST /api/robot/drum`: the drum radius of every winch (metres).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DrumRequest {
+    pub drum_radius_m: f64,
+}
+
 /// A fault the simulator can inject into one coil (`POST /api/sim/fault`, `--backend sim` only).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]

@@ -184,6 +184,11 @@ pub enum Said {
     NoPoses {
         min: usize,
     },
+    DrumRadiusRange {
+        value_mm: f64,
+        min_mm: f64,
+        max_mm: f64,
+    },
 
     /// The geometry layer refused (tape distances that cannot be solved, calibration data that cannot determine
     /// the robot).
@@ -238,6 +243,7 @@ pub enum MotionName {
     HoldJog { axis: String, forward: bool },
     Sequence { name: String },
     ChangeCoils,
+    ChangeDrum,
     RecordPose,
     ApplyCalibration,
     UndoCalibration,

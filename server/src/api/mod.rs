@@ -25,6 +25,7 @@ pub fn router() -> Router<MotionService> {
         .route("/api/state", get(motion::state))
         .route("/api/robot", get(robot::info))
         .route("/api/robot/coils", post(robot::set_coils))
+        .route("/api/robot/drum", post(robot::set_drum))
         .route("/api/move", post(motion::move_to))
         .route("/api/jog", post(motion::jog))
         .route("/api/jog/hold", post(motion::jog_hold))

@@ -6,7 +6,7 @@ use crate::config::Language;
 use crate::motion::MotionService;
 use axum::extract::State;
 use axum::Json;
-use cablebot_app::wire::{CoilsRequest, RobotInfo};
+use cablebot_app::wire::{CoilsRequest, DrumRequest, RobotInfo};
 
 pub async fn info(State(service): State<MotionService>) -> Json<RobotInfo> {
     Json(robot_info(&service))
@@ -18,6 +18,15 @@ pub async fn set_coils(
     Body(request): Body<CoilsRequest>,
 ) -> Result<Json<RobotInfo>, ApiError> {
     service.set_coils(&request.coils).await?;
+    Ok(Json(robot_info(&service)))
+}
+
+/// `POST /api/robot/drum`: the drum radius of every winch, saved before the answer (the new geometry).
+pub async fn set_drum(
+    State(service): State<MotionService>,
+    Body(request): Body<DrumRequest>,
+) -> Result<Json<RobotInfo>, ApiError> {
+    service.set_drum_radius(request.drum_radius_m).await?;
     Ok(Json(robot_info(&service)))
 }
 

@@ -4,6 +4,7 @@ mod calibration;
 mod challenge;
 mod coils;
 mod coordinates;
+mod drum;
 mod hold;
 mod lock;
 mod monitor;

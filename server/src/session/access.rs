@@ -183,6 +183,7 @@ mod tests {
         for path in [
             "/api/coil/zero",
             "/api/robot/coils",
+            "/api/robot/drum",
             "/api/positions/save",
             "/api/sim/fault",
             "/api/new",

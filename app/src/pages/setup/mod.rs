@@ -1,6 +1,7 @@
 //! Setup: where the coils are — typed in, or measured with a tape and solved by trilateration.
 
 mod coordinates;
+mod drum;
 mod trilateration;
 
 use crate::components::session::TeacherOnlyNote;
@@ -20,6 +21,7 @@ pub fn SetupPage() -> impl IntoView {
         <div class="blocks">
             <StatusBlock />
             <coordinates::CoordinatesBlock />
+            <drum::DrumBlock />
             <trilateration::TrilaterationBlock />
         </div>
     }
