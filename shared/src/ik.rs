@@ -95,8 +95,11 @@ mod tests {
 
     #[test]
     fn motor_orders_follow_the_seed_formula() {
-        // ρ = (l − l₀)/(2πr)·N = (√5.5 − 1)/(2π·0.02)·3200 ≈ 34255.44 → 34255.
-        let w = [WinchModel::default(); 4];
+        // ρ = (l − l₀)/(2πr)·N = (√5.5 − 1)/(2π·0.02)·3200 ≈ 34255.44 → 34255 (a 2 cm drum, not the default).
+        let w = [WinchModel {
+            drum_radius_m: 0.02,
+            ..WinchModel::default()
+        }; 4];
         let l = cable_lengths(&square(), &vec3(1.5, 1.5, 1.0)).unwrap();
         let steps = motor_steps(&w, &l).unwrap();
         assert!((steps[0] - 34_255.437_371_858_9).abs() < 1e-6);

@@ -71,7 +71,7 @@ fn fingerprint() -> Vec<f64> {
 /// Fingerprint figures computed natively (x86-64), to be reproduced by every target.
 const GOLDEN: &[f64] = &[
     2052.122285288403,
-    31885028.0,
+    57239876.0,
     969.1054707903426,
     826.8709736081659,
     2.0,
@@ -79,9 +79,9 @@ const GOLDEN: &[f64] = &[
     1.0000000000000004,
     20.0,
     1063.0,
-    144413122.0,
+    259249796.0,
     2056.6942324290303,
-    32001448.0,
+    57448884.0,
     987.9414827342699,
     824.1910816230771,
     2.0,
@@ -89,7 +89,7 @@ const GOLDEN: &[f64] = &[
     1.0,
     20.099999999999998,
     1063.0,
-    145700143.0,
+    261560265.0,
 ];
 
 #[test]
@@ -114,10 +114,10 @@ fn hand_checked_pythagoras() {
     for v in l.iter() {
         assert!((v - 5.5_f64.sqrt()).abs() < 1e-15);
     }
-    // ρ = (√5.5 − 1)/(2π·0.02)·3200 ≈ 34255.4 → 34255 counts.
+    // The seed's drum pays out 3.5 cm a half turn, 7 cm a turn: ρ = (√5.5 − 1)/0.07·3200 ≈ 61495.2 → 61495 counts.
     assert_eq!(
         motor_orders(&[WinchModel::default(); 4], &l).unwrap().as_slice(),
-        &[34255; 4]
+        &[61495; 4]
     );
 }
 

@@ -269,9 +269,10 @@ fn non_finite_inputs_are_named() {
 #[test]
 fn a_shared_drum_radius_can_be_fitted_with_a_prior() {
     let mut s = synthetic(tilted(), 20, 4, true, true, true);
-    // Configured 0.2 % too large; prior σ 0.1 mm.
+    // Configured 0.2 % too large (the truth is the default drum); prior σ 0.1 mm.
+    let truth = WinchModel::default().drum_radius_m;
     for w in &mut s.winches {
-        w.drum_radius_m = 0.02004;
+        w.drum_radius_m = truth * 1.002;
     }
     let options = CalibrationOptions {
         drum_radius: DrumRadiusFit::Shared,
@@ -281,7 +282,7 @@ fn a_shared_drum_radius_can_be_fitted_with_a_prior() {
     assert_eq!(r.drum_radii.len(), 4);
     let est = r.drum_radii[0].value_m;
     assert!(
-        (est - 0.02).abs() < 3.0 * r.drum_radii[0].sigma_m + 1e-6,
+        (est - truth).abs() < 3.0 * r.drum_radii[0].sigma_m + 1e-6,
         "{est} ± {}",
         r.drum_radii[0].sigma_m
     );
