@@ -275,9 +275,9 @@ fn a_coil_is_zeroed_at_its_mark_whatever_the_truth() {
         200
     );
     let state = server.wait_until_idle(Duration::from_secs(10));
-    // Half a turn of a 2 cm drum: π·0.02 ≈ 62.8 mm of cable paid out.
+    // Half a turn of the seed's drum: 3.5 cm of cable paid out.
     let b = state["coils"][1]["length"].as_f64().unwrap();
-    assert!((b - 5.5_f64.sqrt() - std::f64::consts::PI * 0.02).abs() < 1e-4, "{b}");
+    assert!((b - 5.5_f64.sqrt() - 0.035).abs() < 1e-4, "{b}");
     let zeroed = server.post("/api/coil/zero", r#"{"coil":"B"}"#);
     assert_eq!(zeroed.status, 200, "{}", zeroed.text());
     std::thread::sleep(Duration::from_millis(100));
