@@ -134,6 +134,28 @@ test.describe("on the demo server", () => {
     await post(page, "/api/sequences/delete", { name });
   });
 
+  test("Setup shows what half a turn of the drum is, and edits the radius", async ({ page, baseURL, request }) => {
+    await openFrench(page, "/setup", baseURL!);
+    const block = page.locator("#block-drum");
+    // The seed's drum by default.
+    await expectFrench(block.locator("#drum-half-turn"), "½ tour = 3.50 cm");
+    await block.locator("#drum-radius").fill("20");
+    await expectFrench(block.locator("#drum-half-turn-typed"), "avec 20.00 mm : ½ tour = 6.28 cm");
+    await block.locator("#drum-radius").fill("2000");
+    await block.locator("#drum-save").click();
+    await expectFrench(block.locator(".form-error"), "pas un nombre de millimètres");
+    await block.locator("#drum-radius").fill("20");
+    await block.locator("#drum-save").click();
+    await expectFrench(page.locator(".notice.done"), "½ tour = 6.28 cm");
+    await expectFrench(block.locator("#drum-half-turn"), "½ tour = 6.28 cm");
+    const robot = await (await request.get("/api/robot")).json();
+    expect(robot.robot.winches.map((w: { drum_radius_m: number }) => w.drum_radius_m)).toEqual([0.02, 0.02, 0.02, 0.02]);
+    // In English too; then the seed's drum again.
+    await page.getByRole("button", { name: "Switch to English" }).click();
+    await expect(block.locator("#drum-half-turn")).toHaveText("½ turn = 6.28 cm");
+    await post(page, "/api/robot/drum", { drum_radius_m: 0.035 / Math.PI });
+  });
+
   test("a hold-to-jog whose heartbeats stop", async ({ page, baseURL }) => {
     await openFrench(page, "/", baseURL!);
     await page.locator("#jog-hold").check();
