@@ -27,6 +27,9 @@ enum Solved {
     WithHeights(TrilaterationReport),
     /// Distances only: the plain 3-D solution, and whether those distances can tell the heights apart.
     DistancesOnly(Trilateration, Option<Coplanarity>),
+    /// Distances and the stated assumption that every coil is at one height (identical tripods), m: solved
+    /// like measured heights, so the residuals show where the distances contradict the assumption.
+    AtOneHeight(TrilaterationReport, f64),
 }
 
 #[component]
@@ -35,6 +38,7 @@ pub fn TrilaterationBlock() -> impl IntoView {
     let live = use_live();
     let distances = PAIRS.map(|_| RwSignal::new(String::new()));
     let heights = [0; 4].map(|_| RwSignal::new(String::new()));
+    let one_height = RwSignal::new(String::new());
     let tape_error_mm = RwSignal::new(fixed(DEFAULT_TAPE_ERROR_M * 1000.0, 0));
     let result = RwSignal::new(None::<Result<Solved, String>>);
     // What this browser measured last time comes back, so a page reload does not lose the tape work.
@@ -56,10 +60,10 @@ pub fn TrilaterationBlock() -> impl IntoView {
             heights: heights.iter().map(|s| s.get_untracked()).collect(),
         }
         .remember();
-        result.set(Some(solve_typed(i18n, &distances, &heights, tape_error_mm)));
+        result.set(Some(solve_typed(i18n, &distances, &heights, one_height, tape_error_mm)));
     };
     let save = move |_| {
-        if let Some(Ok(Solved::WithHeights(report))) = result.get_untracked() {
+        if let Some(Ok(Solved::WithHeights(report) | Solved::AtOneHeight(report, _))) = result.get_untracked() {
             let coils = report.solution.coils.iter().map(|c| [c.x, c.y, c.z]).collect();
             super::save_coils(live, coils, t_string!(i18n, setup.coils_saved).to_string());
         }
@@ -100,6 +104,11 @@ pub fn TrilaterationBlock() -> impl IntoView {
                             .collect_view()}
                     </div>
                 </fieldset>
+                <div class="one-height">
+                    <p class="help">{text(i18n, |l| td_string!(l, setup.one_height_why))}</p>
+                    <label for="tri-one-height">{text(i18n, |l| td_string!(l, setup.one_height))}</label>
+                    <DecimalInput value={one_height} {..} id="tri-one-height" />
+                </div>
                 <div class="tape-error">
                     <label for="tri-tape-error">{text(i18n, |l| td_string!(l, trilat_report.tape_error))}</label>
                     <DecimalInput value={tape_error_mm} {..} id="tri-tape-error" />
@@ -118,7 +127,7 @@ pub fn TrilaterationBlock() -> impl IntoView {
                         })
                 }}
             </div>
-            <Show when=move || matches!(result.get(), Some(Ok(Solved::WithHeights(_))))>
+            <Show when=move || matches!(result.get(), Some(Ok(Solved::WithHeights(_) | Solved::AtOneHeight(..))))>
                 <button type="button" class="primary wide" id="tri-save" disabled=move || !live.may_set_up() on:click=save>
                     {text(i18n, |l| td_string!(l, setup.use_coordinates))}
                 </button>
@@ -127,12 +136,14 @@ pub fn TrilaterationBlock() -> impl IntoView {
     }
 }
 
-/// Solves what was typed: heights all given → the least-squares solution and its report; none → the plain
-/// one; some → an error naming the first missing height.
+/// Solves what was typed: heights all given → the least-squares solution and its report; none but one height
+/// for all → the same under that assumption; none at all → the plain one; some → an error naming the first
+/// missing height.
 fn solve_typed(
     i18n: leptos_i18n::I18nContext<Locale>,
     distances: &[RwSignal<String>; 6],
     heights: &[RwSignal<String>; 4],
+    one_height: RwSignal<String>,
     tape_error_mm: RwSignal<String>,
 ) -> Result<Solved, String> {
     let mut d = [0.0; 6];
@@ -150,6 +161,15 @@ fn solve_typed(
         .iter()
         .filter(|h| h.with_untracked(|text| text.trim().is_empty()))
         .count();
+    let one = one_height.with_untracked(|text| (!text.trim().is_empty()).then(|| parse_number(text)));
+    if let (4, Some(one)) = (blank, one) {
+        let h = one.ok_or_else(|| {
+            t_string!(i18n, setup.not_a_number, field = t_string!(i18n, setup.one_height)).to_string()
+        })?;
+        return trilateration_report(&d, &[h; 4], tape_error_m)
+            .map(|report| Solved::AtOneHeight(report, h))
+            .map_err(|error| crate::said::geometry(i18n.get_locale(), &error));
+    }
     if blank == 4 {
         let distances = TetraDistances {
             ab: d[0],
@@ -180,12 +200,22 @@ fn solve_typed(
 #[component]
 fn SolvedView(solved: Solved) -> impl IntoView {
     let i18n = use_i18n();
+    let assumed = match &solved {
+        Solved::AtOneHeight(_, h) => Some(fixed3(*h)),
+        _ => None,
+    };
     let (solution, report, flat) = match solved {
-        Solved::WithHeights(report) => (report.solution.clone(), Some(report.clone()), Some(report.coplanarity)),
+        Solved::WithHeights(report) | Solved::AtOneHeight(report, _) => {
+            (report.solution.clone(), Some(report.clone()), Some(report.coplanarity))
+        }
         Solved::DistancesOnly(solution, flat) => (solution, None, flat),
     };
     let with_heights = report.is_some();
     view! {
+        {assumed.map(|h| {
+            let note = text_with(move || t_string!(i18n, setup.assumed_one_height, height = h.clone()).to_string());
+            view! { <p class="assumed" id="tri-assumed">{note}</p> }
+        })}
         <SolutionView solution />
         {report.map(|report| view! { <SensitivityView report /> })}
         {flat.map(|flat| view! { <CoplanarityView flat with_heights /> })}
