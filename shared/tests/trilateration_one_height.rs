@@ -14,12 +14,20 @@ fn coils_that_are_at_one_height_solve_exactly_under_that_assumption() {
     let coils = square();
     let d = TetraDistances::from_coils(&coils).to_pairs();
     let report = trilateration_report(&d, &[2.0; 4], DEFAULT_TAPE_ERROR_M).unwrap();
-    assert!(report.solution.rms_residual_m < 1e-9, "{}", report.solution.rms_residual_m);
+    assert!(
+        report.solution.rms_residual_m < 1e-9,
+        "{}",
+        report.solution.rms_residual_m
+    );
     for (got, want) in report.solution.coils.iter().zip(&coils) {
         assert!((got - want).norm() < 1e-6, "{got} vs {want}");
     }
     // Four coils at one height: the distances alone could not have told their heights apart.
-    assert!(report.coplanarity.distances_cannot_tell_heights, "{:?}", report.coplanarity);
+    assert!(
+        report.coplanarity.distances_cannot_tell_heights,
+        "{:?}",
+        report.coplanarity
+    );
 }
 
 #[test]
@@ -30,7 +38,11 @@ fn distances_that_contradict_one_height_show_in_the_residuals() {
     let d = TetraDistances::from_coils(&coils).to_pairs();
     let report = trilateration_report(&d, &[2.0; 4], DEFAULT_TAPE_ERROR_M).unwrap();
     // Second order in the height difference (the coplanarity problem), but far above a consistent set.
-    assert!(report.solution.rms_residual_m > 0.002, "rms {} m", report.solution.rms_residual_m);
+    assert!(
+        report.solution.rms_residual_m > 0.002,
+        "rms {} m",
+        report.solution.rms_residual_m
+    );
     // With the true heights the same distances fit.
     let heights = coils.map(|c| c.z);
     let measured = trilateration_report(&d, &heights, DEFAULT_TAPE_ERROR_M).unwrap();
