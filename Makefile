@@ -108,7 +108,7 @@ e2e: end2end/node_modules/.installed $(CHROMIUM)
 bench: bench-geometry bench-fk bench-load
 
 bench-geometry:
-	cargo bench -p cablebot-shared -- --warm-up-time 1 --measurement-time 3
+	cargo bench -p cablebot-shared --bench geometry -- --warm-up-time 1 --measurement-time 3
 
 # numpy and scipy from PyPI into tools/venv, at the versions of benches/requirements.txt.
 VENV := $(TOOLS)/venv
