@@ -13,7 +13,7 @@ import { shot, watchErrors } from "./helpers";
 // This spec needs its own server: the shared one's coils agree with its simulated robot.
 const serverBinary = process.env.CABLEBOT_SERVER ?? "../target/release/cablebot";
 const siteRoot = process.env.CABLEBOT_SITE_ROOT ?? "../target/site";
-// The verdict's threshold on a coil's 95 % uncertainty (geometry.md expects ≈ 2 mm with these priors).
+// The verdict's threshold on a coil's 95 % uncertainty (docs/GEOMETRY.md expects ≈ 2 mm with these priors).
 const COIL_FIGURE_M = 0.005;
 // The fewest poses the fit accepts (home included): the shortest procedure.
 const POSES = 8;

@@ -1327,7 +1327,7 @@ API PhidgetReturnCode PhidgetStepper_enableFailsafe(PhidgetStepperHandle ch, uin
     UNLOCK_OK();
 }
 
-/* Only resetFailsafe restarts the timer; other commands do not (phidget.md). */
+/* Only resetFailsafe restarts the timer; other commands do not (docs/PHIDGET.md). */
 API PhidgetReturnCode PhidgetStepper_resetFailsafe(PhidgetStepperHandle ch);
 API PhidgetReturnCode PhidgetStepper_resetFailsafe(PhidgetStepperHandle ch) {
     ENTER();

@@ -460,7 +460,7 @@ mod tests {
 
     #[test]
     fn max_min_distribution_off_centre() {
-        // geometry.md: at (0.5, 0.5, 1.0) the max-min distribution is 1.77 / 0.51 / 0.51 / 0.51 N.
+        // docs/GEOMETRY.md: at (0.5, 0.5, 1.0) the max-min distribution is 1.77 / 0.51 / 0.51 / 0.51 N.
         let r = statics(&square(), &vec3(0.5, 0.5, 1.0), &cfg()).unwrap();
         let t = r.tensions_n;
         assert!((t[0] - 1.77).abs() < 0.005, "{t:?}");

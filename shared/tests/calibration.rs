@@ -171,7 +171,7 @@ fn tape_heights_and_home_recover_the_robot_over_many_seeds() {
             worst * 1e3,
             off_rms * 1e3
         );
-        // geometry.md: coils ≈ 2 mm, offsets ≈ 1 mm.
+        // docs/GEOMETRY.md: coils ≈ 2 mm, offsets ≈ 1 mm.
         assert!(coil_rms < 3.0 * MM, "coil RMS error {coil_rms}");
         assert!(worst < 8.0 * MM, "worst coil error {worst}");
         assert!(off_rms < 1.5 * MM, "offset RMS error {off_rms}");

@@ -80,7 +80,7 @@ pub enum DrumRadiusFit {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct CalibrationThresholds {
-    /// Largest accepted semi-axis of a coil's 95 % ellipsoid (m). Default 5 mm: geometry.md expects
+    /// Largest accepted semi-axis of a coil's 95 % ellipsoid (m). Default 5 mm: docs/GEOMETRY.md expects
     /// ≈ 2 mm coil error with 1 mm noise, tape, heights and a known home point.
     pub coil_95_m: f64,
     /// Largest accepted 95 % half-width of a cable zero offset, 1.96·σ (m). Default 3 mm (offsets ≈ 1 mm).

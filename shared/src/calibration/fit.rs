@@ -24,7 +24,7 @@ pub const REDUNDANCY_PER_COIL: usize = 2;
 pub const MIN_SPREAD_FRACTION: f64 = 0.2;
 /// Data whose weakest combination of coil coordinates and offsets is uncertain by more than this (95 %)
 /// are refused: they cannot calibrate anything (length-only data on a near-coplanar layout leave ≈ 60 mm,
-/// see geometry.md).
+/// see docs/GEOMETRY.md).
 pub const REFUSE_95_M: f64 = 0.05;
 
 /// Fits coil positions, cable zero offsets (the free length at count 0) and optionally drum radii to the

@@ -1,6 +1,6 @@
 //! Self-calibration of a suspended robot from recorded poses, with uncertainty (issue 7).
 //!
-//! The model (geometry.md, "Calibration"): |p_k − aᵢ| = oᵢ + Lᵢ(c_ik), with coil positions aᵢ, cable zero
+//! The model (docs/GEOMETRY.md, "Calibration"): |p_k − aᵢ| = oᵢ + Lᵢ(c_ik), with coil positions aᵢ, cable zero
 //! offsets oᵢ (the free length at count 0), Lᵢ the paid-out length from motor count c_ik through the winch
 //! model (drum radius optionally fitted) and platform positions p_k. Priors: tape distances, coil heights
 //! and known platform positions, each with its σ. Weighted Levenberg–Marquardt; the covariance (JᵀJ)⁻¹

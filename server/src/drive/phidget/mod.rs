@@ -4,7 +4,7 @@
 //! and reads a status cache kept by the worker and the library's handlers ([`state`]). A coil whose board is
 //! missing reports "motor not detected" and attaches whenever the board is plugged in; every attach resets
 //! the channel in the library, so the coil is not zeroed until [`CoilDrive::zero`](crate::drive::CoilDrive::zero)
-//! is called again. See `shared/docs/phidget.md` for the library's behaviour.
+//! is called again. See `docs/PHIDGET.md` for the library's behaviour.
 
 mod drive;
 mod errors;
