@@ -22,34 +22,82 @@ impl Lcg {
     }
 }
 
+/// The winch the fingerprint is computed with, written out so that a change of the defaults does not change
+/// what both targets must agree on.
+fn winch() -> WinchModel {
+    WinchModel {
+        drum_radius_m: 0.02,
+        steps_per_turn: 3200.0,
+        home_length_m: 1.0,
+        direction: Direction::Normal,
+        build_up_m: 0.0,
+        wound_at_home_m: 5.0,
+        min_length_m: 0.05,
+        max_length_m: 3.5,
+    }
+}
+
+/// Folds every figure into a few numbers without letting errors cancel: whole counts into a polynomial hash
+/// (one count off anywhere changes it), real numbers into a sum with a different weight for each.
+#[derive(Default)]
+struct Fold {
+    hash: u64,
+    sum: f64,
+    k: u64,
+}
+
+impl Fold {
+    const PRIME: u64 = (1 << 31) - 1;
+
+    fn count(&mut self, v: i64) {
+        self.hash = (self.hash * 31 + v.rem_euclid(Self::PRIME as i64) as u64) % Self::PRIME;
+    }
+
+    fn real(&mut self, v: f64) {
+        // Weights in [1, 2), a different one for every figure (the golden ratio's multiples modulo 1).
+        self.k += 1;
+        let weight = 1.0 + (self.k as f64 * 0.618_033_988_749_895).fract();
+        self.sum += weight * v;
+    }
+}
+
 fn fingerprint() -> Vec<f64> {
     let mut out = Vec::new();
     let mut rng = Lcg(0x9e37_79b9_7f4a_7c15);
     for coils in [square(), tilted()] {
-        let design = SuspendedDesign::new(SuspendedConfig::with_coils(coils.to_vec())).unwrap();
-        let (mut sum_l, mut sum_steps, mut sum_fk, mut sum_t) = (0.0, 0i64, 0.0, 0.0);
+        let config = SuspendedConfig {
+            winches: vec![winch(); 4],
+            ..SuspendedConfig::with_coils(coils.to_vec())
+        };
+        let design = SuspendedDesign::new(config).unwrap();
+        let (mut lengths, mut orders, mut fk, mut tensions) =
+            (Fold::default(), Fold::default(), Fold::default(), Fold::default());
         for _ in 0..200 {
             let p = vec3(0.2 + 2.6 * rng.next(), 0.2 + 2.6 * rng.next(), 0.2 + 1.4 * rng.next());
             let l = design.inverse(&p).unwrap();
-            sum_l += l.iter().sum::<f64>();
-            sum_steps += design.motor_orders(&l).unwrap().iter().sum::<i64>();
+            l.iter().for_each(|&v| lengths.real(v));
+            design.motor_orders(&l).unwrap().iter().for_each(|&v| orders.count(v));
             let mut noisy = l;
             for v in noisy.iter_mut() {
                 *v += 0.001 * (rng.next() - 0.5);
             }
             let s = design.forward(&noisy).unwrap();
-            sum_fk += s.position.sum() + s.residual_mm + s.sigma_min;
+            s.position.iter().for_each(|&v| fk.real(v));
+            fk.real(s.residual_mm);
+            fk.real(s.sigma_min);
             if let Ok(r) = design.statics(&p) {
-                sum_t += r.tensions_n.iter().sum::<f64>();
+                r.tensions_n.iter().for_each(|&v| tensions.real(v));
             }
         }
-        out.extend([sum_l, sum_steps as f64, sum_fk, sum_t]);
+        out.extend([lengths.sum, orders.hash as f64, fk.sum, tensions.sum]);
         let mut l = design.inverse(&vec3(2.0, 1.0, 1.0)).unwrap();
         l[3] += 0.01;
         let slack = design.forward_slack_aware(&l).unwrap();
         out.extend(slack.position.iter().copied());
         let t = trilaterate_with_heights(&TetraDistances::from_coils(&coils).to_pairs(), &coils.map(|c| c.z)).unwrap();
-        out.push(t.coils.iter().map(|c| c.sum()).sum());
+        let mut layout = Fold::default();
+        t.coils.iter().flat_map(|c| c.iter()).for_each(|&v| layout.real(v));
+        out.push(layout.sum);
         let plan = LinePlan::new(
             &design,
             &vec3(0.8, 0.7, 1.0),
@@ -57,39 +105,41 @@ fn fingerprint() -> Vec<f64> {
             &MotionLimits::default(),
         )
         .unwrap();
-        let (mut n, mut steps) = (0u64, 0i64);
+        let (mut n, mut steps) = (0u64, Fold::default());
         for sp in plan {
             let sp = sp.unwrap();
             n += 1;
-            steps += sp.motor_steps.iter().sum::<i64>();
+            sp.motor_steps.iter().for_each(|&v| steps.count(v));
         }
-        out.extend([n as f64, steps as f64]);
+        out.extend([n as f64, steps.hash as f64]);
     }
     out
 }
 
-/// Fingerprint figures computed natively (x86-64), to be reproduced by every target.
+/// Fingerprint figures computed natively (x86-64), to be reproduced by every target. Per layout: lengths,
+/// motor orders (hash), FK, tensions, the slack-aware point, the trilateration, the plan's setpoints and
+/// their motor counts (hash).
 const GOLDEN: &[f64] = &[
-    2052.122285288403,
-    31885028.0,
-    969.1054707903426,
-    826.8709736081659,
+    3074.0696559372786,
+    2043284325.0,
+    1453.287749585786,
+    1245.0635081400264,
     2.0,
     1.0,
     1.0000000000000004,
-    20.0,
+    32.70509831248425,
     1063.0,
-    144413122.0,
-    2056.6942324290303,
-    32001448.0,
-    987.9414827342699,
-    824.1910816230771,
+    1730860819.0,
+    3082.5899331636638,
+    105983977.0,
+    1480.5619352999083,
+    1238.4457751001225,
     2.0,
+    0.9999999999999993,
     0.9999999999999996,
-    1.0,
-    20.099999999999998,
+    32.84673909898413,
     1063.0,
-    145700143.0,
+    1429881420.0,
 ];
 
 #[test]

@@ -269,22 +269,26 @@ fn non_finite_inputs_are_named() {
 #[test]
 fn a_shared_drum_radius_can_be_fitted_with_a_prior() {
     let mut s = synthetic(tilted(), 20, 4, true, true, true);
-    // Configured 0.2 % too large; prior σ 0.1 mm.
-    for w in &mut s.winches {
-        w.drum_radius_m = 0.02004;
-    }
+    // The data come from the default radius; the configuration says ten prior σ more (1 mm), so a fit that
+    // leaned on the prior (or ignored the data) would stay far from the truth.
     let options = CalibrationOptions {
         drum_radius: DrumRadiusFit::Shared,
         ..CalibrationOptions::default()
     };
+    let prior_sigma = options.drum_radius_sigma_m.unwrap();
+    let truth = WinchModel::default().drum_radius_m;
+    let configured = truth + 10.0 * prior_sigma;
+    for w in &mut s.winches {
+        w.drum_radius_m = configured;
+    }
     let r = calibrate(&s.start, &s.winches, &s.data, &options).unwrap();
     assert_eq!(r.drum_radii.len(), 4);
     let est = r.drum_radii[0].value_m;
-    assert!(
-        (est - 0.02).abs() < 3.0 * r.drum_radii[0].sigma_m + 1e-6,
-        "{est} ± {}",
-        r.drum_radii[0].sigma_m
-    );
+    let sigma = r.drum_radii[0].sigma_m;
+    eprintln!("radius {est} ± {sigma} (truth {truth}, configured {configured})");
+    // Near the truth: within its own 3σ and within a tenth of the configured error.
+    assert!((est - truth).abs() < 3.0 * sigma, "{est} ± {sigma}, truth {truth}");
+    assert!((est - truth).abs() < 0.1 * (configured - truth), "{est}, truth {truth}");
     assert!(r.drum_radii.iter().all(|d| d.value_m == est));
     assert_eq!(r.winches[0].drum_radius_m, est);
     let (ce, _) = errors(&s, &r);
