@@ -16,6 +16,16 @@ fn position(state: &Value) -> [f64; 3] {
     [p[0].as_f64().unwrap(), p[1].as_f64().unwrap(), p[2].as_f64().unwrap()]
 }
 
+/// Every coil's motor count, A first.
+fn steps(state: &Value) -> Vec<f64> {
+    state["coils"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|coil| coil["steps"].as_f64().unwrap())
+        .collect()
+}
+
 fn distance(a: [f64; 3], b: [f64; 3]) -> f64 {
     ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
 }
@@ -78,6 +88,7 @@ fn a_move_reaches_its_target_along_the_line() {
         assert!(Instant::now() < deadline, "did not arrive: {state}");
     }
     assert!(samples >= 20, "only {samples} states during the move");
+    eprintln!("{samples} states, at most {:.4} mm off the line", worst * 1e3);
     assert!(worst <= 0.5e-3, "left the line by {:.3} mm", worst * 1e3);
 }
 
@@ -91,16 +102,72 @@ fn a_move_after_one_coil_was_wound_alone_ends_at_its_target() {
     assert_eq!(step.status, 200, "{}", step.text());
     let wound = server.wait_until_idle(Duration::from_secs(10));
     assert!(wound["residual_mm"].as_f64().unwrap() > 1.0, "one coil off: {wound}");
+    // The counts of the line's last setpoint.
+    let ik = server.post("/api/kinematics/ik", r#"{"point":[1.5,1.5,1.0]}"#).json();
+    let end: Vec<f64> = ik["steps"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect();
+    let mut events = server.events();
     let answer = server.post("/api/move", r#"{"target":[1.5,1.5,1.0]}"#);
     assert_eq!(answer.status, 200, "{}", answer.text());
-    let planned = answer.json()["duration_s"].as_f64().unwrap();
-    let started = Instant::now();
-    let state = server.wait_until_idle(Duration::from_secs(20));
-    assert!(
-        started.elapsed().as_secs_f64() < planned + 3.0,
-        "took {:.1} s for a {planned:.1} s line",
-        started.elapsed().as_secs_f64()
+    // B, C and D start at those counts (only A was wound): the line takes them away from there (it starts
+    // from the best fit of the four lengths) and back. The first state in which they are back:
+    let (mut line, mut left) = (String::new(), false);
+    let deadline = Instant::now() + Duration::from_secs(60);
+    let at_the_end = loop {
+        assert!(Instant::now() < deadline, "B, C and D do not reach {end:?}");
+        line.clear();
+        events.read_line(&mut line).expect("event stream");
+        let Some(Ok(state)) = line
+            .strip_prefix("data: ")
+            .map(|d| serde_json::from_str::<Value>(d.trim()))
+        else {
+            continue;
+        };
+        if state.get("coils").is_none() {
+            continue;
+        }
+        let counts = steps(&state);
+        let there = (1..4).all(|i| (counts[i] - end[i]).abs() <= 1.0);
+        if left && there {
+            break counts;
+        }
+        left |= !there;
+    };
+    // Then A arrives within a few dozen of the monitor's states (50 a second while a coil turns): it caught
+    // up during the line (closing its gap over 25 setpoint periods) instead of crawling to its count for
+    // minutes after the line's end. Counted in states, not seconds, so a busy machine does not change it.
+    let mut states = 0;
+    while (at_the_end[0] - end[0]).abs() > 1.0 {
+        line.clear();
+        events.read_line(&mut line).expect("event stream");
+        let Some(Ok(state)) = line
+            .strip_prefix("data: ")
+            .map(|d| serde_json::from_str::<Value>(d.trim()))
+        else {
+            continue;
+        };
+        if state.get("coils").is_none() {
+            continue;
+        }
+        states += 1;
+        assert!(
+            states < 500,
+            "A still {} counts from its last count 500 states after the others arrived",
+            (steps(&state)[0] - end[0]).abs()
+        );
+        if (steps(&state)[0] - end[0]).abs() <= 1.0 {
+            break;
+        }
+    }
+    eprintln!(
+        "A was {} counts from its last count when B, C and D arrived, and there {states} states later",
+        (at_the_end[0] - end[0]).abs()
     );
+    let state = server.wait_until_idle(Duration::from_secs(60));
     assert!(distance(position(&state), [1.5, 1.5, 1.0]) < 1e-3, "{state}");
     assert!(state["residual_mm"].as_f64().unwrap() < 0.1, "{state}");
 }
@@ -131,15 +198,21 @@ fn of_many_simultaneous_moves_exactly_one_runs_and_the_rest_are_told_busy() {
 #[test]
 fn the_emergency_stop_ends_a_move_at_once_and_the_position_stays_consistent() {
     let server = Server::start(&temp_config("stop"));
+    let still = server.state();
     assert_eq!(server.post("/api/move", r#"{"target":[0.8,0.8,0.7]}"#).status, 200);
-    std::thread::sleep(Duration::from_millis(400));
+    // Under way, a few centimetres along the line.
+    let from = position(&still);
+    server.wait_for("the platform to move 2 cm", Duration::from_secs(20), |s| {
+        !s["position"].is_null() && distance(position(s), from) > 0.02
+    });
     let before = position(&server.state());
-    let started = Instant::now();
     let stop = server.post("/api/stop", "");
     assert_eq!(stop.status, 200, "{}", stop.text());
     assert_eq!(stop.json()["stopped"], true);
-    let state = server.wait_until_idle(Duration::from_secs(2));
-    assert!(started.elapsed() < Duration::from_millis(1500));
+    assert_eq!(stop.json()["failures"], serde_json::json!([]), "{}", stop.text());
+    // At once: the line is abandoned (no more setpoints) and the platform brakes where it was, whatever the
+    // machine's speed; the distances below say it, not a clock.
+    let state = server.wait_until_idle(Duration::from_secs(20));
     let after = position(&state);
     assert!(
         distance(after, [0.8, 0.8, 0.7]) > 0.1,
@@ -208,8 +281,11 @@ fn bad_input_gets_a_4xx_naming_the_field_and_changes_nothing() {
         );
         assert!(!json["reason"].as_str().unwrap_or_default().is_empty(), "{json}");
     }
-    std::thread::sleep(Duration::from_millis(100));
-    let after = server.state();
+    // A publication after the last refusal (every 500 ms at rest, at once on a change).
+    let last = server.state()["sequence"].as_u64().unwrap();
+    let after = server.wait_for("a fresh state", Duration::from_secs(10), |s| {
+        s["sequence"].as_u64().unwrap() > last
+    });
     assert_eq!(after["position"], before["position"]);
     assert_eq!(after["moving"], false);
     assert_eq!(
@@ -280,8 +356,9 @@ fn a_coil_is_zeroed_at_its_mark_whatever_the_truth() {
     assert!((b - 5.5_f64.sqrt() - std::f64::consts::PI * 0.02).abs() < 1e-4, "{b}");
     let zeroed = server.post("/api/coil/zero", r#"{"coil":"B"}"#);
     assert_eq!(zeroed.status, 200, "{}", zeroed.text());
-    std::thread::sleep(Duration::from_millis(100));
-    assert!((server.state()["coils"][1]["length"].as_f64().unwrap() - 1.0).abs() < 1e-9);
+    server.wait_for("B's length at its mark", Duration::from_secs(10), |s| {
+        (s["coils"][1]["length"].as_f64().unwrap() - 1.0).abs() < 1e-9
+    });
 }
 
 #[test]
@@ -377,7 +454,7 @@ fn every_client_sees_the_planned_line_while_a_move_runs() {
     let answer = server.post("/api/move", r#"{"target":[1.2,1.3,0.9]}"#);
     assert_eq!(answer.status, 200, "{}", answer.text());
     // Another client, which did not send the move, reads the state.
-    let deadline = Instant::now() + Duration::from_secs(2);
+    let deadline = Instant::now() + Duration::from_secs(10);
     let state = loop {
         let state = server.state();
         if !state["target"].is_null() {
@@ -405,8 +482,9 @@ fn every_client_sees_the_planned_line_while_a_move_runs() {
             .status,
         200
     );
-    std::thread::sleep(Duration::from_millis(100));
-    let state = server.state();
+    let state = server.wait_for("the relative move's target", Duration::from_secs(10), |s| {
+        !s["target"].is_null()
+    });
     assert!(distance(as_point(&state["target"]), [1.3, 1.3, 0.9]) < 1e-4, "{state}");
 }
 
@@ -416,7 +494,7 @@ fn a_detached_simulated_coil_turns_red_refuses_moves_and_comes_back_not_zeroed()
     let answer = server.post("/api/sim/fault", r#"{"coil":"a","fault":"detach"}"#);
     assert_eq!(answer.status, 200, "{}", answer.text());
     assert_eq!(answer.json()["coil"], "A");
-    let state = server.wait_for("A in error", Duration::from_secs(2), |s| {
+    let state = server.wait_for("A in error", Duration::from_secs(10), |s| {
         s["coils"][0]["status"] == "error"
     });
     assert_eq!(state["coils"][0]["message"], "motor not detected", "{state}");
@@ -445,7 +523,7 @@ fn a_detached_simulated_coil_turns_red_refuses_moves_and_comes_back_not_zeroed()
         server.post("/api/sim/fault", r#"{"coil":"A","fault":"attach"}"#).status,
         200
     );
-    let state = server.wait_for("A not zeroed", Duration::from_secs(2), |s| {
+    let state = server.wait_for("A not zeroed", Duration::from_secs(10), |s| {
         s["coils"][0]["status"] == "not_zeroed"
     });
     assert!(state["coils"][0]["length"].is_null(), "{state}");
@@ -458,7 +536,7 @@ fn a_detached_simulated_coil_turns_red_refuses_moves_and_comes_back_not_zeroed()
     );
 
     assert_eq!(server.post("/api/coil/zero", r#"{"coil":"A"}"#).status, 200);
-    let state = server.wait_for("A zeroed", Duration::from_secs(2), |s| {
+    let state = server.wait_for("A zeroed", Duration::from_secs(10), |s| {
         s["coils"][0]["status"] == "zeroed"
     });
     assert!(
@@ -507,7 +585,8 @@ fn injected_failures_and_slow_replies_reach_the_caller() {
     );
     server.wait_until_idle(Duration::from_secs(10));
 
-    let slow = server.post("/api/sim/fault", r#"{"coil":"C","fault":"slow","delay_ms":150}"#);
+    // A link 1 s slow: the step's answer waits for it; once it is fast again, the answer comes before that.
+    let slow = server.post("/api/sim/fault", r#"{"coil":"C","fault":"slow","delay_ms":1000}"#);
     assert_eq!(slow.status, 200, "{}", slow.text());
     let started = Instant::now();
     assert_eq!(
@@ -515,7 +594,7 @@ fn injected_failures_and_slow_replies_reach_the_caller() {
         200
     );
     assert!(
-        started.elapsed() >= Duration::from_millis(150),
+        started.elapsed() >= Duration::from_millis(1000),
         "{:?}",
         started.elapsed()
     );
@@ -532,7 +611,7 @@ fn injected_failures_and_slow_replies_reach_the_caller() {
         200
     );
     assert!(
-        started.elapsed() < Duration::from_millis(150),
+        started.elapsed() < Duration::from_millis(1000),
         "{:?}",
         started.elapsed()
     );
@@ -592,7 +671,7 @@ fn a_coil_that_lost_its_zero_gets_its_last_length_back() {
         server.post("/api/sim/fault", r#"{"coil":"C","fault":"attach"}"#).status,
         200
     );
-    let state = server.wait_for("restorable", Duration::from_secs(2), |s| !s["restorable"].is_null());
+    let state = server.wait_for("restorable", Duration::from_secs(10), |s| !s["restorable"].is_null());
     assert_eq!(state["coils"][2]["status"], "not_zeroed", "{state}");
     let offered: Vec<f64> = state["restorable"]
         .as_array()

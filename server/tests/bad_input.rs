@@ -679,11 +679,38 @@ fn names_key(message: &str, key: &str) -> bool {
             .all(|word| message_words.contains(word))
 }
 
+/// The kind of a TOML value as the loader sees it: integers and floats are both numbers.
+fn toml_kind(value: &str) -> Option<&'static str> {
+    let parsed: toml::Table = toml::from_str(&format!("v = {value}")).ok()?;
+    Some(match parsed.get("v")? {
+        toml::Value::Integer(_) | toml::Value::Float(_) => "number",
+        toml::Value::String(_) => "string",
+        toml::Value::Boolean(_) => "boolean",
+        toml::Value::Array(_) => "array",
+        toml::Value::Table(_) => "table",
+        toml::Value::Datetime(_) => "datetime",
+    })
+}
+
+/// Whether replacing `original` by `replacement` must be refused: another kind of value, or a number that is
+/// not finite.
+fn must_be_refused(original: &str, replacement: &str) -> bool {
+    let (Some(was), Some(now)) = (toml_kind(original), toml_kind(replacement)) else {
+        return false;
+    };
+    let not_finite = matches!(
+        toml::from_str::<toml::Table>(&format!("v = {replacement}")).ok().and_then(|t| t.get("v").cloned()),
+        Some(toml::Value::Float(f)) if !f.is_finite()
+    );
+    was != now || not_finite
+}
+
 proptest! {
     #![proptest_config(ProptestConfig { cases: cases(), failure_persistence: None, ..ProptestConfig::default() })]
 
     /// The configuration file with one bad value, an unknown key, a line removed, or cut short: the loader
-    /// never panics; a refusal names the key (and leaves the file alone); what it accepts starts a robot.
+    /// never panics; an unknown key, a number that is not finite and a value of the wrong type are refused; a
+    /// refusal names the key (and leaves the file alone); what it accepts starts a robot.
     #[test]
     fn the_configuration_loader_names_what_is_wrong_and_never_panics(
         line_pick in 0..10_000usize,
@@ -698,24 +725,26 @@ proptest! {
             .collect();
         let chosen = assignments[line_pick % assignments.len()];
         let key = lines[chosen].split(" = ").next().unwrap().trim().to_string();
-        let (changed, names) = match kind {
+        // `names`: the key a refusal must name; `must_refuse`: whether the file has to be refused.
+        let (changed, names, must_refuse) = match kind {
             0 => {
                 let mut out = lines.clone();
                 let line = format!("{key} = {value}");
                 out[chosen] = &line;
-                (out.join("\n"), Some(key.clone()))
+                let original = lines[chosen].split_once(" = ").unwrap().1;
+                (out.join("\n"), Some(key.clone()), must_be_refused(original, &value))
             }
             1 => {
                 let mut out: Vec<String> = lines.iter().map(|l| l.to_string()).collect();
                 out.insert(chosen + 1, "colour_of_the_sky = \"blue\"".to_string());
-                (out.join("\n"), Some("colour_of_the_sky".to_string()))
+                (out.join("\n"), Some("colour_of_the_sky".to_string()), true)
             }
             2 => {
                 let mut out = lines.clone();
                 out.remove(chosen);
-                (out.join("\n"), None)
+                (out.join("\n"), None, false)
             }
-            _ => (text[..((text.len() as f64) * cut) as usize].to_string(), None),
+            _ => (text[..((text.len() as f64) * cut) as usize].to_string(), None, false),
         };
         let folder = temp_folder("toml");
         let path = folder.join("cablebot.toml");
@@ -724,13 +753,19 @@ proptest! {
         prop_assert!(outcome.is_ok(), "the loader panicked on:\n{}", changed);
         match outcome.unwrap() {
             Ok(config) => {
+                prop_assert!(!must_refuse, "accepted although {:?} is an unknown key, not finite or of the wrong type:\n{}", names, changed);
                 // Accepted: it is valid and the server can build its robot from it.
                 let design = config.validate();
                 prop_assert!(design.is_ok(), "loaded but invalid: {:?}\n{}", design.err(), changed);
                 let started = std::panic::catch_unwind(|| {
                     backend::simulated(&config, &design.unwrap(), 1.0, 0.0).map(|_| ())
                 });
-                prop_assert!(started.is_ok(), "the robot did not start from:\n{}", changed);
+                prop_assert!(
+                    matches!(started, Ok(Ok(()))),
+                    "the robot did not start ({:?}) from:\n{}",
+                    started.as_ref().map(|r| r.as_ref().err().map(ToString::to_string)).ok(),
+                    changed
+                );
             }
             Err(error) => {
                 let message = error.to_string();

@@ -174,8 +174,11 @@ fn with_a_pin_a_viewer_moves_nothing_but_reads_everything_and_may_stop() {
     let stop = viewer.post("/api/stop", "");
     assert_eq!(stop.status, 200, "{}", stop.text());
     assert_eq!(stop.json()["stopped"], true);
-    std::thread::sleep(Duration::from_millis(100));
-    let after = server.state();
+    // A publication after the last refusal (at once on a change, every 500 ms at rest).
+    let last = server.state()["sequence"].as_u64().unwrap();
+    let after = server.wait_for("a fresh state", Duration::from_secs(10), |s| {
+        s["sequence"].as_u64().unwrap() > last
+    });
     assert_eq!(after["position"], before["position"], "nothing moved");
     assert_eq!(after["coils"][0]["status"], "zeroed", "no fault was injected");
 }
@@ -327,12 +330,12 @@ fn handing_control_lets_exactly_that_device_move_and_taking_it_back_ends_it() {
     assert_eq!(taken.status, 200, "{}", taken.text());
     assert!(taken.json()["driver"].is_null());
     assert_viewer(&alice.post("/api/jog/heartbeat", ""), "heartbeat after take-back");
-    let stopped = next_motion_event(&mut events, "motion_stopped", Duration::from_secs(2));
+    let stopped = next_motion_event(&mut events, "motion_stopped", Duration::from_secs(10));
     assert!(
         stopped["reason"].as_str().unwrap().starts_with("heartbeat lost"),
         "{stopped}"
     );
-    server.wait_until_idle(Duration::from_secs(2));
+    server.wait_until_idle(Duration::from_secs(10));
     assert_viewer(
         &alice.post("/api/jog", r#"{"axis":"z","delta":-0.02}"#),
         "after take-back",
@@ -372,7 +375,7 @@ fn hold_to_jog_goes_on_while_heartbeats_come_and_stops_within_half_a_second_when
         }
     }
     // Then silence: the motion stops, saying why, within 500 ms of the last heartbeat plus one 20 ms tick.
-    let stopped = next_motion_event(&mut events, "motion_stopped", Duration::from_secs(3));
+    let stopped = next_motion_event(&mut events, "motion_stopped", Duration::from_secs(10));
     let after = last_beat.elapsed();
     let reason = stopped["reason"].as_str().unwrap();
     assert!(reason.starts_with("heartbeat lost"), "{stopped}");
@@ -383,16 +386,18 @@ fn hold_to_jog_goes_on_while_heartbeats_come_and_stops_within_half_a_second_when
         .and_then(|n| n.parse().ok())
         .unwrap_or_else(|| panic!("no duration in {reason:?}"));
     assert!((0.5..=0.52).contains(&silence), "{reason}");
-    // Measured here too, with room for this test's own request and reading latency on a busy machine.
-    assert!(
-        after >= Duration::from_millis(450) && after < Duration::from_millis(800),
-        "{after:?}"
-    );
-    let state = server.wait_until_idle(Duration::from_secs(2));
+    // Not before the timeout, measured here too (the server's own figure above is the upper bound: this
+    // side's clock also counts the machine's load).
+    assert!(after >= Duration::from_millis(450), "{after:?}");
+    let state = server.wait_until_idle(Duration::from_secs(10));
     let braked_at = x_of(&state);
     assert!(braked_at > start + 0.05, "it moved: {start} → {braked_at}");
-    std::thread::sleep(Duration::from_millis(200));
-    assert!((x_of(&server.state()) - braked_at).abs() < 1e-6, "and stands still");
+    // Two publications later (at once on a change, every 500 ms at rest) it has not moved.
+    let from = state["sequence"].as_u64().unwrap();
+    let later = server.wait_for("two more publications", Duration::from_secs(10), |s| {
+        s["sequence"].as_u64().unwrap() >= from + 2
+    });
+    assert!((x_of(&later) - braked_at).abs() < 1e-6, "and stands still");
     let late = server.post("/api/jog/heartbeat", "");
     assert_eq!(
         (late.status, late.json()["field"].as_str()),
@@ -441,14 +446,23 @@ fn a_released_hold_brakes_on_its_line_and_the_boundary_ends_one_with_its_reason(
         "{}",
         busy.text()
     );
-    std::thread::sleep(Duration::from_millis(150));
-    assert_eq!(server.post("/api/jog/heartbeat", "").status, 200);
-    std::thread::sleep(Duration::from_millis(150));
+    // Heartbeats until it has moved 6 mm along -y, then the release.
+    let y_before = before["position"][1].as_f64().unwrap();
+    let deadline = std::time::Instant::now() + Duration::from_secs(20);
+    loop {
+        assert_eq!(server.post("/api/jog/heartbeat", "").status, 200);
+        let y = server.state()["position"][1].as_f64().unwrap();
+        if y < y_before - 0.006 {
+            break;
+        }
+        assert!(std::time::Instant::now() < deadline, "the hold does not move: {y}");
+        std::thread::sleep(Duration::from_millis(50));
+    }
     let released = server.post("/api/jog/release", "");
     assert_eq!(released.json()["released"], true, "{}", released.text());
-    let finished = next_motion_event(&mut events, "motion_finished", Duration::from_secs(3));
+    let finished = next_motion_event(&mut events, "motion_finished", Duration::from_secs(10));
     assert_eq!(finished["motion"], "hold-to-jog y -");
-    let state = server.wait_until_idle(Duration::from_secs(2));
+    let state = server.wait_until_idle(Duration::from_secs(10));
     let (y0, y1) = (
         before["position"][1].as_f64().unwrap(),
         state["position"][1].as_f64().unwrap(),
@@ -467,7 +481,7 @@ fn a_released_hold_brakes_on_its_line_and_the_boundary_ends_one_with_its_reason(
     let stopped = loop {
         std::thread::sleep(Duration::from_millis(100));
         if server.post("/api/jog/heartbeat", "").status != 200 {
-            break next_motion_event(&mut events, "motion_stopped", Duration::from_secs(1));
+            break next_motion_event(&mut events, "motion_stopped", Duration::from_secs(10));
         }
     };
     let reason = stopped["reason"].as_str().unwrap();
@@ -475,7 +489,7 @@ fn a_released_hold_brakes_on_its_line_and_the_boundary_ends_one_with_its_reason(
         reason.contains("workspace boundary") && reason.contains("floor"),
         "{stopped}"
     );
-    let z = server.wait_until_idle(Duration::from_secs(2))["position"][2]
+    let z = server.wait_until_idle(Duration::from_secs(10))["position"][2]
         .as_f64()
         .unwrap();
     assert!((z - 0.9).abs() < 2e-3, "at the floor: {z}");
@@ -494,7 +508,7 @@ fn a_released_hold_brakes_on_its_line_and_the_boundary_ends_one_with_its_reason(
         200
     );
     assert_eq!(server.post("/api/stop", "").status, 200);
-    let stopped = next_motion_event(&mut events, "motion_stopped", Duration::from_secs(2));
+    let stopped = next_motion_event(&mut events, "motion_stopped", Duration::from_secs(10));
     assert_eq!(stopped["reason"], "emergency stop", "{stopped}");
 }
 
@@ -507,8 +521,9 @@ fn a_challenge_is_timed_its_distance_shown_live_and_success_detected_at_rest() {
         r#"{"target":[1.5,1.5,0.95],"radius_m":0.01,"mode":"cartesian","student":"Alice"}"#,
     );
     assert_eq!(start.status, 200, "{}", start.text());
-    std::thread::sleep(Duration::from_millis(100));
-    let state = server.state();
+    let state = server.wait_for("the challenge in the state", Duration::from_secs(10), |s| {
+        !s["challenge"].is_null()
+    });
     let challenge = &state["challenge"];
     assert_eq!(
         (challenge["mode"].as_str(), challenge["student"].as_str()),

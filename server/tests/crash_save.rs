@@ -91,8 +91,13 @@ fn every_acknowledged_change_survives_a_hundred_kills_during_saves() {
     let config = temp_config("crash-save");
     let counter = AtomicU64::new(1);
     let writers: [Mutex<Writer>; 3] = Default::default();
+    // The first start writes the default file, which already holds the coil writer's value (no sequences).
+    writers[2].lock().unwrap().acknowledged = coils_value(&Config::default());
     let mut saved_positions: BTreeSet<String> = BTreeSet::new();
     let mut leftovers = 0;
+    // Rounds whose kill landed in the middle of a write: a temporary file left behind, or a change in the
+    // file that was never acknowledged.
+    let mut mid_write = 0;
     let started = Instant::now();
     // A different moment of the kill each round (a fixed sequence, so runs agree).
     let mut dice: u64 = 0x2545_F491_4F6C_DD1D;
@@ -177,7 +182,9 @@ fn every_acknowledged_change_survives_a_hundred_kills_during_saves() {
                 .filter(|entry| entry.as_ref().unwrap().file_name() != "cablebot.toml")
                 .count()
         };
-        leftovers += others();
+        let left = others();
+        leftovers += left;
+        let mut landed_mid_write = left > 0;
         let loaded = ConfigStore::open(&config)
             .unwrap_or_else(|error| panic!("round {round}: the file does not load after the kill: {error}"))
             .get();
@@ -201,6 +208,7 @@ fn every_acknowledged_change_survives_a_hundred_kills_during_saves() {
                 writer.accepts(found),
                 "round {round}: {what} holds {found:?}, {writer:?}"
             );
+            landed_mid_write |= found.is_some() && found == writer.in_flight;
             // The change that was on its way is in the file or not; from now on the file's value is the one.
             *writer = Writer {
                 acknowledged: found,
@@ -208,6 +216,10 @@ fn every_acknowledged_change_survives_a_hundred_kills_during_saves() {
             };
         }
         let (acknowledged, in_flight) = positions.into_inner().unwrap();
+        landed_mid_write |= in_flight
+            .as_ref()
+            .is_some_and(|name| loaded.positions.iter().any(|p| &p.name == name));
+        mid_write += usize::from(landed_mid_write);
         saved_positions.extend(acknowledged);
         let in_file: BTreeSet<String> = loaded.positions.iter().map(|p| p.name.clone()).collect();
         let lost: Vec<&String> = saved_positions.difference(&in_file).collect();
@@ -222,8 +234,10 @@ fn every_acknowledged_change_survives_a_hundred_kills_during_saves() {
     }
     let changes = counter.load(Ordering::SeqCst) - 1 + saved_positions.len() as u64;
     eprintln!(
-        "{rounds} kills in {:.1} s; {changes} changes sent; {} positions kept; {leftovers} temporary files of interrupted writes removed",
+        "{rounds} kills in {:.1} s; {changes} changes sent; {} positions kept; {leftovers} temporary files of interrupted writes removed; {mid_write} kills landed mid-write",
         started.elapsed().as_secs_f64(),
         saved_positions.len()
     );
+    // Otherwise the test proved nothing about interrupted writes.
+    assert!(mid_write > 0, "no kill of {rounds} landed in the middle of a write");
 }

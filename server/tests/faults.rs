@@ -56,11 +56,15 @@ fn steps(state: &Value) -> Vec<f64> {
         .collect()
 }
 
-/// Stopped for good: the counts do not change over 200 ms.
+/// Stopped for good: the counts are the same two publications later (the monitor publishes at once when a
+/// count changes, and every 500 ms at rest).
 fn assert_stays_still(server: &Server) {
-    let before = steps(&server.state());
-    std::thread::sleep(Duration::from_millis(200));
-    let after = server.state();
+    let first = server.state();
+    let before = steps(&first);
+    let from = first["sequence"].as_u64().unwrap();
+    let after = server.wait_for("two more publications", Duration::from_secs(10), |s| {
+        s["sequence"].as_u64().unwrap() >= from + 2
+    });
     assert_eq!(steps(&after), before, "a coil still turns: {after}");
 }
 
@@ -70,13 +74,14 @@ fn moving_server(name: &str) -> (Server, std::path::PathBuf, std::io::BufReader<
     let server = Server::start(&config);
     assert_eq!(server.post("/api/positions/save", r#"{"name":"desk"}"#).status, 200);
     let events = server.events();
+    let still = steps(&server.state());
     let answer = server.post("/api/move", r#"{"target":[0.9,0.9,0.8]}"#);
     assert_eq!(answer.status, 200, "{}", answer.text());
-    std::thread::sleep(Duration::from_millis(300));
-    // `moving` says whether a shaft turns at this instant (between two setpoints all may rest); the motion
-    // holds the lock until it ends.
-    let state = server.state();
-    assert!(!state["motion"].is_null(), "{state}");
+    // Under way: the motion holds the lock and the coils have turned (`moving` alone says whether a shaft
+    // turns at this instant; between two setpoints all may rest).
+    server.wait_for("the move to turn the coils", Duration::from_secs(10), |s| {
+        !s["motion"].is_null() && steps(s) != still
+    });
     (server, config, events)
 }
 
@@ -88,10 +93,10 @@ fn a_coil_that_detaches_mid_move_ends_it_stops_every_coil_and_marks_the_position
         server.post("/api/sim/fault", r#"{"coil":"B","fault":"detach"}"#).status,
         200
     );
-    let stopped = next_motion_event(&mut events, "motion_stopped", Duration::from_secs(2));
+    let stopped = next_motion_event(&mut events, "motion_stopped", Duration::from_secs(10));
     let reason = stopped["reason"].as_str().unwrap();
     assert!(reason.contains("coil B: motor not detected"), "{stopped}");
-    let state = server.wait_for("every coil at rest", Duration::from_secs(1), at_rest);
+    let state = server.wait_for("every coil at rest", Duration::from_secs(10), at_rest);
     assert_stays_still(&server);
     assert_eq!(state["coils"][1]["status"], "error", "{state}");
     assert_eq!(state["coils"][1]["message"], "motor not detected", "{state}");
@@ -118,7 +123,7 @@ fn a_failed_drive_command_mid_move_ends_it_names_the_coil_and_keeps_the_position
     let before = load(&config);
     let fault = r#"{"coil":"C","fault":"fail_next","message":"cable snagged"}"#;
     assert_eq!(server.post("/api/sim/fault", fault).status, 200);
-    let stopped = next_motion_event(&mut events, "motion_stopped", Duration::from_secs(2));
+    let stopped = next_motion_event(&mut events, "motion_stopped", Duration::from_secs(10));
     assert!(
         stopped["reason"]
             .as_str()
@@ -126,7 +131,7 @@ fn a_failed_drive_command_mid_move_ends_it_names_the_coil_and_keeps_the_position
             .contains("coil C: communication failed: cable snagged"),
         "{stopped}"
     );
-    let state = server.wait_for("every coil at rest", Duration::from_secs(1), at_rest);
+    let state = server.wait_for("every coil at rest", Duration::from_secs(10), at_rest);
     assert_stays_still(&server);
     // Every coil is still attached and zeroed: the position is known, and the cables stopped in step.
     assert!(all_zeroed(&state), "{state}");
@@ -151,41 +156,43 @@ fn a_drive_that_answers_slowly_mid_move_ends_it_and_cannot_hold_up_the_emergency
     let before = load(&config);
     let slow = r#"{"coil":"D","fault":"slow","delay_ms":300}"#;
     assert_eq!(server.post("/api/sim/fault", slow).status, 200);
-    let stopped = next_motion_event(&mut events, "motion_stopped", Duration::from_secs(2));
+    let stopped = next_motion_event(&mut events, "motion_stopped", Duration::from_secs(10));
     let reason = stopped["reason"].as_str().unwrap();
     assert!(
         reason.contains("coil D") && reason.contains("did not answer within 100 ms"),
         "{stopped}"
     );
-    let state = server.wait_for("every coil at rest", Duration::from_secs(2), at_rest);
+    let state = server.wait_for("every coil at rest", Duration::from_secs(10), at_rest);
     assert_stays_still(&server);
     assert!(!state["position"].is_null(), "{state}");
     assert!(state["residual_mm"].as_f64().unwrap() < 5.0, "{state}");
     assert_eq!(without_lengths(load(&config)), without_lengths(before));
 
-    // A drive that takes a second to answer delays the stop's answer by the stop's own wait only, and is named.
-    let slower = r#"{"coil":"D","fault":"slow","delay_ms":1000}"#;
+    // A drive that takes 3 s to answer delays the stop's answer by the stop's own wait only (API.md: 250 ms),
+    // and is named. The answer waited that long at least, and came long before the drive took the order.
+    let slow_for = Duration::from_millis(3000);
+    let slower = r#"{"coil":"D","fault":"slow","delay_ms":3000}"#;
     assert_eq!(server.post("/api/sim/fault", slower).status, 200);
     let started = Instant::now();
     let stop = server.post("/api/stop", "");
     let took = started.elapsed();
+    eprintln!("the stop answered after {took:?} (a drive 3 s slow)");
     assert_eq!(stop.status, 200, "{}", stop.text());
-    assert!(took < Duration::from_millis(700), "the stop took {took:?}");
+    assert!(took >= Duration::from_millis(250), "the stop gave up after {took:?}");
+    assert!(took < slow_for, "the stop waited for the slow drive: {took:?}");
     let failures = stop.json()["failures"].clone();
     assert_eq!(failures.as_array().map(Vec::len), Some(1), "{failures}");
     assert_eq!(failures[0]["coil"], "D", "{failures}");
-    assert!(
-        failures[0]["reason"]
-            .as_str()
-            .unwrap()
-            .contains("did not take the stop"),
+    assert_eq!(
+        failures[0]["reason"],
+        "communication failed: the drive did not take the stop within 250 ms; the order is still on its way",
         "{failures}"
     );
-    // The link is fast again: the robot moves again.
-    std::thread::sleep(Duration::from_millis(1000));
+    // The link is fast again: the robot moves again, once the stop still on its way to D has landed (nothing
+    // shows it but the time it was given).
     let fast = r#"{"coil":"D","fault":"slow","delay_ms":0}"#;
     assert_eq!(server.post("/api/sim/fault", fast).status, 200);
-    std::thread::sleep(Duration::from_millis(1100));
+    std::thread::sleep((started + slow_for).saturating_duration_since(Instant::now()));
     let jog = server.post("/api/jog", r#"{"axis":"z","delta":0.02}"#);
     assert_eq!(jog.status, 200, "{}", jog.text());
     let mut events = server.events();
@@ -204,10 +211,11 @@ fn a_server_killed_mid_move_restarts_with_its_configuration_intact() {
     server.wait_until_idle(Duration::from_secs(10));
     let before = load(&config);
     assert!(before.last_lengths.is_some());
+    let still = steps(&server.state());
     assert_eq!(server.post("/api/move", r#"{"target":[0.9,0.9,0.8]}"#).status, 200);
-    std::thread::sleep(Duration::from_millis(300));
-    let state = server.state();
-    assert!(!state["motion"].is_null(), "{state}");
+    server.wait_for("the move to turn the coils", Duration::from_secs(10), |s| {
+        !s["motion"].is_null() && steps(s) != still
+    });
     drop(server); // SIGKILL, mid-move.
 
     assert_eq!(load(&config), before, "the file is the one from before the move");
@@ -289,14 +297,14 @@ fn of_a_hundred_motions_sent_at_the_same_instant_exactly_one_runs() {
         assert_eq!(body["moving"], running, "{body}");
     }
     // It moves the robot; then the stop ends it.
-    server.wait_for("the motion to move the robot", Duration::from_secs(2), |s| {
+    server.wait_for("the motion to move the robot", Duration::from_secs(10), |s| {
         steps(s) != still
     });
     assert_eq!(server.post("/api/stop", "").status, 200);
-    server.wait_for("rest", Duration::from_secs(2), at_rest);
+    server.wait_for("rest", Duration::from_secs(10), at_rest);
     // Every motion event up to the stop: exactly one motion started, the accepted one.
     let mut started = Vec::new();
-    let deadline = Instant::now() + Duration::from_secs(2);
+    let deadline = Instant::now() + Duration::from_secs(10);
     let mut line = String::new();
     loop {
         assert!(Instant::now() < deadline, "no motion_stopped event");

@@ -331,7 +331,19 @@ fn the_worker_feeds_the_failsafe() {
     double::wait_idle(WAIT).expect("events delivered");
     let status = drive.status();
     assert!(status.engaged && status.error.is_none(), "{status:?}");
-    assert!(!matches!(events.try_recv(), Ok(DriveEvent::Error(_))), "no error event");
+    // Every event delivered so far, not only the first: none is an error.
+    let mut seen = Vec::new();
+    loop {
+        match events.try_recv() {
+            Ok(event) => seen.push(event),
+            Err(broadcast::error::TryRecvError::Lagged(_)) => continue,
+            Err(_) => break,
+        }
+    }
+    assert!(
+        !seen.iter().any(|event| matches!(event, DriveEvent::Error(_))),
+        "an error event: {seen:?}"
+    );
 }
 
 #[test]

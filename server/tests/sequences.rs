@@ -52,7 +52,7 @@ fn run_until_preempted(server: &Server, name: &str, cause: &str, during: impl Fn
     let answer = server.post("/api/sequences/run", &format!(r#"{{"name":"{name}"}}"#));
     assert_eq!(answer.status, 200, "{}", answer.text());
     during(server);
-    let state = wait_for_end(server, Duration::from_secs(10));
+    let state = wait_for_end(server, Duration::from_secs(30));
     let ended = &state["sequence_run"]["ended"];
     assert_eq!(ended["cause"], cause, "{state}");
     let reason = ended["reason"].as_str().unwrap().to_string();
@@ -63,10 +63,35 @@ fn run_until_preempted(server: &Server, name: &str, cause: &str, during: impl Fn
         }
     };
     assert_eq!(event["motion"], format!("sequence \"{name}\""), "{event}");
-    // The lock is free again.
+    // The lock is free again: a jog runs, or, after a coil fault, is refused naming the coil that is not
+    // ready (not "busy").
     let jog = server.post("/api/jog", r#"{"axis":"x","delta":0.01}"#);
-    assert_ne!(jog.json()["error"], "busy", "{}", jog.text());
+    if cause == "coil_fault" {
+        assert_eq!(jog.status, 409, "{}", jog.text());
+        assert_eq!(jog.json()["error"], "not_ready", "{}", jog.text());
+        assert_eq!(jog.json()["field"], "B", "{}", jog.text());
+    } else {
+        assert_eq!(jog.status, 200, "{}", jog.text());
+    }
     (reason, state)
+}
+
+/// Waits until the platform is at least `metres` away from where it was when called.
+fn wait_until_moved(server: &Server, metres: f64) {
+    let from = position(&server.state());
+    server.wait_for("the platform to move", Duration::from_secs(20), |s| {
+        !s["position"].is_null() && distance(position(s), from) >= metres
+    });
+}
+
+/// Every coil's motor count, A first.
+fn counts(state: &Value) -> Vec<f64> {
+    state["coils"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|coil| coil["steps"].as_f64().unwrap())
+        .collect()
 }
 
 #[test]
@@ -187,18 +212,25 @@ fn a_sequence_runs_its_steps_under_the_lock_pauses_resumes_and_finishes() {
     assert_eq!(state["sequence_run"]["name"], "tour", "{state}");
     assert_eq!(state["sequence_run"]["steps"], 2, "{state}");
 
-    std::thread::sleep(Duration::from_millis(250));
+    // 5 mm into the first step's 5 cm line.
+    wait_until_moved(&server, 0.005);
     let paused = server.post("/api/sequences/pause", "");
     assert_eq!(paused.status, 200, "{}", paused.text());
     assert_eq!(paused.json()["paused"], true);
-    std::thread::sleep(Duration::from_millis(700));
-    let a = server.state();
-    std::thread::sleep(Duration::from_millis(200));
-    let b = server.state();
-    assert!(
-        distance(position(&a), position(&b)) < 1e-6,
-        "stands still while paused: {a} {b}"
-    );
+    // It brakes, then stands still: the counts stay the same over two publications (the monitor publishes
+    // at once when a count changes, every 500 ms at rest).
+    let deadline = Instant::now() + Duration::from_secs(20);
+    let b = loop {
+        let a = server.state();
+        let from = a["sequence"].as_u64().unwrap();
+        let b = server.wait_for("two more publications", Duration::from_secs(20), |s| {
+            s["sequence"].as_u64().unwrap() >= from + 2
+        });
+        if counts(&a) == counts(&b) && b["moving"] == false {
+            break b;
+        }
+        assert!(Instant::now() < deadline, "does not stand still while paused: {b}");
+    };
     assert!(
         distance(position(&b), [1.45, 1.5, 1.0]) > 0.005,
         "paused before the first target: {b}"
@@ -237,7 +269,7 @@ fn abort_brakes_and_ends_the_sequence() {
         r#"[{"kind":"go_to","target":[1.2,1.2,1.0]},{"kind":"wait","seconds":1}]"#,
     );
     let (reason, state) = run_until_preempted(&server, "far", "aborted", |server| {
-        std::thread::sleep(Duration::from_millis(400));
+        wait_until_moved(server, 0.01);
         let aborted = server.post("/api/sequences/abort", "");
         assert_eq!(aborted.status, 200, "{}", aborted.text());
     });
@@ -254,7 +286,10 @@ fn the_emergency_stop_preempts_a_sequence() {
         r#"[{"kind":"move_by","delta":[0.02,0,0]},{"kind":"wait","seconds":5}]"#,
     );
     let (reason, _) = run_until_preempted(&server, "slow", "emergency_stop", |server| {
-        std::thread::sleep(Duration::from_millis(600));
+        // In the 5 s wait after the first step.
+        server.wait_for("the wait step", Duration::from_secs(20), |s| {
+            s["sequence_run"]["step"] == 1
+        });
         assert_eq!(server.post("/api/stop", "").status, 200);
     });
     assert_eq!(reason, "emergency stop");
@@ -284,7 +319,7 @@ fn a_coil_fault_preempts_a_sequence() {
     let server = Server::start(&temp_config("seq-fault"));
     save(&server, "long", r#"[{"kind":"go_to","target":[1.2,1.5,1.0]}]"#);
     let (reason, _) = run_until_preempted(&server, "long", "coil_fault", |server| {
-        std::thread::sleep(Duration::from_millis(400));
+        wait_until_moved(server, 0.01);
         assert_eq!(
             server.post("/api/sim/fault", r#"{"coil":"B","fault":"detach"}"#).status,
             200

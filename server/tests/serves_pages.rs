@@ -45,6 +45,35 @@ fn responses_are_compressed_when_the_browser_accepts_it() {
         response.head
     );
     assert!(!response.text().contains("<title>"), "the body is not plain HTML");
+    // And it is the page, gzipped.
+    let body = if response
+        .head
+        .to_ascii_lowercase()
+        .contains("transfer-encoding: chunked")
+    {
+        dechunk(&response.body)
+    } else {
+        response.body.clone()
+    };
+    let mut html = String::new();
+    std::io::Read::read_to_string(&mut flate2::read::GzDecoder::new(&body[..]), &mut html).expect("a gzip body");
+    assert!(html.contains("<title>Control · cablebot</title>"), "{html}");
+    assert!(html.contains("/pkg/cablebot.wasm"), "{html}");
+}
+
+/// The body of a `Transfer-Encoding: chunked` answer (`<size in hex>\r\n<bytes>\r\n`…, ending with size 0).
+fn dechunk(mut raw: &[u8]) -> Vec<u8> {
+    let mut body = Vec::new();
+    loop {
+        let end = raw.windows(2).position(|w| w == b"\r\n").expect("a chunk size line");
+        let size_text = String::from_utf8_lossy(&raw[..end]);
+        let size = usize::from_str_radix(size_text.split(';').next().unwrap().trim(), 16).expect("a hex size");
+        if size == 0 {
+            return body;
+        }
+        body.extend_from_slice(&raw[end + 2..end + 2 + size]);
+        raw = &raw[end + 2 + size + 2..];
+    }
 }
 
 #[test]
@@ -70,14 +99,39 @@ fn help_explains_every_flag() {
         .expect("runs");
     assert!(output.status.success());
     let help = String::from_utf8_lossy(&output.stdout);
-    for flag in [
-        "--addr",
-        "--config",
-        "--site-root",
-        "--site-pkg-dir",
-        "--output-name",
-        "LEPTOS_SITE_ROOT",
+    // Every flag with the environment variable that can set it instead.
+    for (flag, env) in [
+        ("--addr", "CABLEBOT_ADDR"),
+        ("--config", "CABLEBOT_CONFIG"),
+        ("--backend", "CABLEBOT_BACKEND"),
+        ("--sim-time-scale", "CABLEBOT_SIM_TIME_SCALE"),
+        ("--sim-coil-error-m", "CABLEBOT_SIM_COIL_ERROR_M"),
+        ("--site-root", "LEPTOS_SITE_ROOT"),
+        ("--site-pkg-dir", "LEPTOS_SITE_PKG_DIR"),
+        ("--output-name", "LEPTOS_OUTPUT_NAME"),
     ] {
+        let line = help
+            .lines()
+            .position(|line| line.trim_start().starts_with(flag))
+            .unwrap_or_else(|| panic!("--help lacks {flag}:\n{help}"));
+        // Its entry runs until the next flag's line.
+        let entry: String = help
+            .lines()
+            .skip(line)
+            .take_while({
+                let mut first = true;
+                move |l| std::mem::take(&mut first) || !l.trim_start().starts_with("--")
+            })
+            .collect();
+        assert!(entry.contains(env), "{flag} does not name {env}:\n{entry}");
+    }
+    for flag in ["--help", "--version"] {
         assert!(help.contains(flag), "--help lacks {flag}:\n{help}");
+    }
+    // And nothing the parser knows is left out.
+    for argument in <cablebot::cli::Args as clap::CommandFactory>::command().get_arguments() {
+        if let Some(long) = argument.get_long() {
+            assert!(help.contains(&format!("--{long}")), "--help lacks --{long}:\n{help}");
+        }
     }
 }
