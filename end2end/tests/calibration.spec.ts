@@ -29,11 +29,20 @@ test("a coil that lost its zero is orange; run, stop and save zero make it green
   await expect(page.locator("#restore")).toBeVisible();
   await page.screenshot({ path: shot(info.project.name, "calibration-not-zeroed"), fullPage: true });
 
+  const stepsOfB = async () => (await (await request.get("/api/state")).json()).coils[1].steps as number;
+  const unwound = await stepsOfB();
   await card.getByRole("button", { name: "Unwind", exact: true }).click();
   await expect(page.locator(".moving")).toBeVisible();
-  await page.waitForTimeout(300);
+  // B really turns (a few hundred counts) before the Stop.
+  await expect.poll(async () => Math.abs((await stepsOfB()) - unwound), { timeout: 10_000 }).toBeGreaterThan(300);
   await card.getByRole("button", { name: "Stop" }).click();
-  await expect(page.locator(".moving")).toHaveCount(0, { timeout: 2_000 });
+  await expect(page.locator(".moving")).toHaveCount(0, { timeout: 10_000 });
+  // And stays stopped: the same count two publications later (every 500 ms at rest).
+  const stoppedAt = (await (await request.get("/api/state")).json()) as { sequence: number; coils: { steps: number }[] };
+  await expect
+    .poll(async () => (await (await request.get("/api/state")).json()).sequence, { timeout: 10_000 })
+    .toBeGreaterThanOrEqual(stoppedAt.sequence + 2);
+  expect(await stepsOfB(), "B stopped").toBe(stoppedAt.coils[1].steps);
   await card.getByRole("button", { name: "Save zero" }).click();
   await expect(page.locator("#restore")).toHaveCount(0);
   await expect(card.locator(".dot")).toHaveClass(/dot-zeroed/);

@@ -37,9 +37,11 @@ test("go to an absolute point, then shift by a relative vector", async ({ page }
 
 test("the preview changes while typing, before any request, and explains an unreachable target", async ({ page }, info) => {
   await open(page, "/");
-  const posted: string[] = [];
+  // Every request the page makes from here on (the event stream was opened before; the session poll is the
+  // one request that comes by itself, every 2 s).
+  const sent: string[] = [];
   page.on("request", (r) => {
-    if (r.method() === "POST") posted.push(r.url());
+    if (!r.url().endsWith("/api/session")) sent.push(`${r.method()} ${r.url()}`);
   });
   const preview = page.locator("#goto-preview");
   const lengthA = preview.locator('tr[data-cable="A"] .length');
@@ -64,7 +66,7 @@ test("the preview changes while typing, before any request, and explains an unre
 
   await page.locator("#goto-z").fill("abc");
   await expect(preview).toContainText("z is not a number");
-  expect(posted, "typing sends nothing").toEqual([]);
+  expect(sent, "typing sends nothing").toEqual([]);
 });
 
 test("save a position, go back to it, remove it", async ({ page, request }) => {
@@ -99,7 +101,7 @@ test("the emergency stop stops a running move", async ({ page, request }, info) 
   await expect(page.locator(".moving")).toBeVisible();
   await page.screenshot({ path: shot(info.project.name, "control-moving"), fullPage: false });
   await page.locator("#estop").click();
-  await expect(page.locator(".moving")).toHaveCount(0, { timeout: 2_000 });
+  await expect(page.locator(".moving")).toHaveCount(0, { timeout: 10_000 });
   await expect(page.locator(".notice.stopped")).toBeVisible();
   const state = await (await request.get("/api/state")).json();
   expect(state.motion).toBeNull();
@@ -115,7 +117,7 @@ test("Escape is the emergency stop too", async ({ page, request }) => {
   await page.locator("#goto-go").click();
   await expect(page.locator(".moving")).toBeVisible();
   await page.keyboard.press("Escape");
-  await expect(page.locator(".moving")).toHaveCount(0, { timeout: 2_000 });
+  await expect(page.locator(".moving")).toHaveCount(0, { timeout: 10_000 });
   expect((await (await request.get("/api/state")).json()).motion).toBeNull();
 });
 

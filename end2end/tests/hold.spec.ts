@@ -31,8 +31,10 @@ test("a held jog button moves the platform until it is let go", async ({ page, r
     .poll(async () => (await shownPosition(page))[0] - before[0], { timeout: 8_000 })
     .toBeGreaterThan(0.03);
   await page.screenshot({ path: shot(info.project.name, "hold-to-jog-held"), fullPage: false });
-  // Well past the server's 500 ms watchdog: the heartbeats keep it going.
-  await page.waitForTimeout(800);
+  // Well past the server's 500 ms watchdog (heartbeats over 1.5 s): the heartbeats keep it going.
+  await expect
+    .poll(() => (beats.length > 1 ? beats[beats.length - 1] - beats[0] : 0), { timeout: 15_000 })
+    .toBeGreaterThan(1_500);
   const held = await (await request.get("/api/state")).json();
   expect(held.motion).toBe("hold-to-jog x +");
   expect(beats.length, "heartbeats while held").toBeGreaterThanOrEqual(5);
@@ -40,9 +42,13 @@ test("a held jog button moves the platform until it is let go", async ({ page, r
   await page.mouse.up();
   await expect(page.locator("#jog-plus-x")).not.toHaveClass(/held/);
   await waitUntilIdle(request);
-  const stopped = (await (await request.get("/api/state")).json()).position;
+  const rest = await (await request.get("/api/state")).json();
+  const stopped = rest.position;
   const heartbeatsAtRelease = beats.length;
-  await page.waitForTimeout(700);
+  // Two publications later (at once on a change, every 500 ms at rest).
+  await expect
+    .poll(async () => (await (await request.get("/api/state")).json()).sequence, { timeout: 10_000 })
+    .toBeGreaterThanOrEqual(rest.sequence + 2);
   const later = (await (await request.get("/api/state")).json()).position;
   expect(Math.abs(later[0] - stopped[0]), "at rest after the release").toBeLessThan(0.0005);
   expect(beats.length - heartbeatsAtRelease, "no heartbeat after the release").toBeLessThanOrEqual(1);

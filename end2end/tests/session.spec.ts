@@ -1,7 +1,7 @@
 // Who may move the robot, with a teacher PIN (a server of its own, see playwright.config.ts): a viewer sees
 // everything but cannot move, STOP works for all; the teacher unlocks (a wrong PIN first), hands control to a
 // student device, which then moves the robot, and takes it back; too many wrong PINs make the page wait.
-import { expect, test, type Page } from "@playwright/test";
+import { expect, request as apiRequest, test, type Page } from "@playwright/test";
 import {
   LIMIT_URL,
   PIN_URL,
@@ -36,9 +36,33 @@ test("a viewer sees the robot live but cannot move it; STOP works", async ({ pag
   }
   await expect(page.locator("#block-jog .lock-note")).toContainText("Only the teacher");
   await expect(page.locator("#estop")).toBeEnabled();
+  // The teacher (through the API) starts a long move; the viewer's STOP ends it.
+  const teacher = await apiRequest.newContext({ baseURL: PIN_URL });
+  const unlocked = await teacher.post("/api/session/unlock", { data: { pin: TEACHER_PIN } });
+  expect(unlocked.ok(), await unlocked.text()).toBeTruthy();
+  await goHome(teacher);
+  const target = [0.9, 0.9, 0.8];
+  const move = await teacher.post("/api/move", { data: { target } });
+  expect(move.ok(), await move.text()).toBeTruthy();
+  const moved = async () => {
+    const state = await (await teacher.get("/api/state")).json();
+    return state.motion !== null && Math.hypot(state.position[0] - 1.5, state.position[1] - 1.5) > 0.01;
+  };
+  await expect.poll(moved, { timeout: 15_000 }).toBe(true);
+  const answer = page.waitForResponse((r) => r.url().endsWith("/api/stop"));
   await page.locator("#estop").click();
-  await page.waitForTimeout(300);
+  const stop = await answer;
+  expect(stop.status()).toBe(200);
+  expect(await stop.json()).toEqual({ stopped: true, failures: [] });
+  await expect
+    .poll(async () => (await (await teacher.get("/api/state")).json()).motion, { timeout: 15_000 })
+    .toBeNull();
+  const after = (await (await teacher.get("/api/state")).json()).position as number[];
+  expect(Math.hypot(...after.map((v, i) => v - target[i])), "stopped well before the target").toBeGreaterThan(0.3);
   await expect(page.locator(".notice.failed")).toHaveCount(0);
+  await goHome(teacher);
+  expect((await teacher.post("/api/session/lock", { data: {} })).ok()).toBeTruthy();
+  await teacher.dispose();
   // The server refuses a viewer's motion too (this request context has no session either).
   const refused = await request.post("/api/jog", { data: { axis: "x", delta: 0.05 } });
   expect(refused.status()).toBe(403);

@@ -503,10 +503,8 @@ fn a_released_hold_brakes_on_its_line_and_the_boundary_ends_one_with_its_reason(
     );
 
     // The emergency stop ends a hold too.
-    assert_eq!(
-        server.post("/api/jog/hold", r#"{"axis":"z","direction":1}"#).status,
-        200
-    );
+    let up = server.post("/api/jog/hold", r#"{"axis":"z","direction":1}"#);
+    assert_eq!(up.status, 200, "{}", up.text());
     assert_eq!(server.post("/api/stop", "").status, 200);
     let stopped = next_motion_event(&mut events, "motion_stopped", Duration::from_secs(10));
     assert_eq!(stopped["reason"], "emergency stop", "{stopped}");
@@ -521,8 +519,9 @@ fn a_challenge_is_timed_its_distance_shown_live_and_success_detected_at_rest() {
         r#"{"target":[1.5,1.5,0.95],"radius_m":0.01,"mode":"cartesian","student":"Alice"}"#,
     );
     assert_eq!(start.status, 200, "{}", start.text());
-    let state = server.wait_for("the challenge in the state", Duration::from_secs(10), |s| {
-        !s["challenge"].is_null()
+    // The timer runs.
+    let state = server.wait_for("the challenge's timer", Duration::from_secs(10), |s| {
+        s["challenge"]["elapsed_s"].as_f64().is_some_and(|t| t > 0.05)
     });
     let challenge = &state["challenge"];
     assert_eq!(
