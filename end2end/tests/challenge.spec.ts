@@ -93,14 +93,38 @@ test("a round in each mode, success detected; the table, the chart and the CSV s
   await expect(rows.nth(before + 2)).toHaveAttribute("data-success", "false");
   await expect(rows.nth(before + 2)).toContainText("Cy");
 
-  // The chart: one success-rate bar and one median-time bar per mode, with their figures.
+  // The chart: per mode a success-rate bar and a median-time bar, each as tall as its value and labelled
+  // with it, computed here from the server's results.
   const chart = block.locator("#challenge-chart");
-  await expect(chart.locator("rect.bar-coils")).toHaveCount(2);
-  await expect(chart.locator("rect.bar-cartesian")).toHaveCount(2);
-  const results = await (await request.get("/api/challenge/results")).json();
-  const cartesian = results.filter((r: { mode: string }) => r.mode === "cartesian");
-  const rate = (100 * cartesian.filter((r: { success: boolean }) => r.success).length) / cartesian.length;
-  await expect(chart).toContainText(`${rate.toFixed(0)} %`);
+  type Round = { mode: string; success: boolean; time_s: number };
+  const results: Round[] = await (await request.get("/api/challenge/results")).json();
+  const median = (values: number[]) => {
+    const sorted = [...values].sort((a, b) => a - b);
+    const mid = Math.floor(sorted.length / 2);
+    return sorted.length % 2 ? sorted[mid] : (sorted[mid - 1] + sorted[mid]) / 2;
+  };
+  const figures = ["coils", "cartesian"].map((mode) => {
+    const rounds = results.filter((r) => r.mode === mode);
+    const times = rounds.filter((r) => r.success).map((r) => r.time_s);
+    return { mode, rate: rounds.filter((r) => r.success).length / rounds.length, median: median(times) };
+  });
+  const slowest = Math.max(1, ...figures.map((f) => f.median));
+  const bar = async (mode: string, index: number) => {
+    const rect = chart.locator(`rect.bar-${mode}`).nth(index);
+    return { height: Number(await rect.getAttribute("height")), title: (await rect.locator("title").textContent()) ?? "" };
+  };
+  // The tallest median bar is full height: the scale of every bar.
+  const full = Math.max(...(await Promise.all(figures.map((f) => bar(f.mode, 1)))).map((b) => b.height));
+  expect(full).toBeGreaterThan(0);
+  for (const f of figures) {
+    await expect(chart.locator(`rect.bar-${f.mode}`)).toHaveCount(2);
+    const rate = await bar(f.mode, 0);
+    expect(rate.title, `${f.mode} success rate`).toContain(`${(100 * f.rate).toFixed(0)} %`);
+    expect(rate.height, `${f.mode} success-rate bar`).toBeCloseTo(full * f.rate, 0);
+    const time = await bar(f.mode, 1);
+    expect(time.title, `${f.mode} median`).toContain(`${f.median.toFixed(1)} s`);
+    expect(time.height, `${f.mode} median bar`).toBeCloseTo((full * f.median) / slowest, 0);
+  }
   await chart.scrollIntoViewIfNeeded();
   await page.screenshot({ path: shot(info.project.name, "challenge-results"), fullPage: false });
 

@@ -51,14 +51,16 @@ fn the_simulated_robot_starts_zeroed_at_home_and_reports_its_state() {
 
 #[test]
 fn a_move_reaches_its_target_along_the_line() {
-    let server = Server::start_with(&temp_config("move"), 4.0);
+    let server = Server::start_with(&temp_config("move"), 1.0);
     let mut events = server.events();
     let start = position(&server.state());
     let target = [1.9, 1.2, 0.8];
     let answer = server.post("/api/move", r#"{"target":[1.9,1.2,0.8],"relative":false}"#);
     assert_eq!(answer.status, 200, "{}", answer.text());
     assert!(answer.json()["duration_s"].as_f64().unwrap() > 0.0);
-    // Sample the platform from the event stream while it moves: it must stay within 0.5 mm of the line.
+    // Sample the platform from the event stream while it moves: it must stay within 0.2 mm of the line, as
+    // ARCHITECTURE.md says (the setpoints lie within `line_tolerance_m`, 0.1 mm; measured 0.07–0.10 mm). At
+    // the real time scale: a faster simulated robot turns a late tick of a busy machine into a larger step.
     let (dx, dy, dz) = (target[0] - start[0], target[1] - start[1], target[2] - start[2]);
     let length = (dx * dx + dy * dy + dz * dz).sqrt();
     let deadline = Instant::now() + Duration::from_secs(20);
@@ -89,7 +91,7 @@ fn a_move_reaches_its_target_along_the_line() {
     }
     assert!(samples >= 20, "only {samples} states during the move");
     eprintln!("{samples} states, at most {:.4} mm off the line", worst * 1e3);
-    assert!(worst <= 0.5e-3, "left the line by {:.3} mm", worst * 1e3);
+    assert!(worst <= 0.2e-3, "left the line by {:.3} mm", worst * 1e3);
 }
 
 #[test]
