@@ -59,7 +59,7 @@ fn a_move_reaches_its_target_along_the_line() {
     assert_eq!(answer.status, 200, "{}", answer.text());
     assert!(answer.json()["duration_s"].as_f64().unwrap() > 0.0);
     // Sample the platform from the event stream while it moves: it must stay within 0.2 mm of the line, as
-    // ARCHITECTURE.md says (the setpoints lie within `line_tolerance_m`, 0.1 mm; measured 0.07–0.10 mm). At
+    // ARCHITECTURE.md says (the setpoints lie within `line_tolerance_m`, 0.1 mm; measured 0.07–0.13 mm). At
     // the real time scale: a faster simulated robot turns a late tick of a busy machine into a larger step.
     let (dx, dy, dz) = (target[0] - start[0], target[1] - start[1], target[2] - start[2]);
     let length = (dx * dx + dy * dy + dz * dz).sqrt();

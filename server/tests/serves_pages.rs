@@ -67,7 +67,8 @@ fn dechunk(mut raw: &[u8]) -> Vec<u8> {
     loop {
         let end = raw.windows(2).position(|w| w == b"\r\n").expect("a chunk size line");
         let size_text = String::from_utf8_lossy(&raw[..end]);
-        let size = usize::from_str_radix(size_text.split(';').next().unwrap().trim(), 16).expect("a hex size");
+        let size =
+            usize::from_str_radix(size_text.split(';').next().unwrap_or_default().trim(), 16).expect("a hex size");
         if size == 0 {
             return body;
         }
