@@ -5,6 +5,7 @@ pub mod backend;
 pub mod cli;
 pub mod config;
 pub mod drive;
+pub mod guard;
 pub mod motion;
 pub mod session;
 pub mod site;

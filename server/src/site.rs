@@ -24,8 +24,12 @@ pub fn router(options: LeptosOptions, service: MotionService, sim: Option<Arc<Si
     let _ = any_spawner::Executor::init_tokio();
     // Each page is rendered with the robot as it is now, so its first paint shows the status.
     let snapshot_service = service.clone();
+    let guard = crate::guard::Guard::new(&service.config().get());
     let page = leptos_axum::render_app_to_stream_with_context(
-        move || leptos::prelude::provide_context(snapshot(&snapshot_service)),
+        move || {
+            leptos::prelude::provide_context(snapshot(&snapshot_service));
+            crate::guard::provide_nonce();
+        },
         {
             let options = options.clone();
             move || shell(options.clone())
@@ -38,7 +42,10 @@ pub fn router(options: LeptosOptions, service: MotionService, sim: Option<Arc<Si
         .route("/calibration", get(page))
         .nest_service(pkg_route.trim_end_matches('/'), ServeDir::new(pkg))
         // Other files of the site root (favicon, images); anything else is rendered by the app as "not found".
-        .fallback(leptos_axum::file_and_error_handler(shell))
+        .fallback(leptos_axum::file_and_error_handler_with_context(
+            crate::guard::provide_nonce,
+            shell,
+        ))
         .with_state(options)
         .merge(crate::api::sim::router(service.clone(), sim))
         .merge(crate::api::router().with_state(service.clone()))
@@ -50,6 +57,9 @@ pub fn router(options: LeptosOptions, service: MotionService, sim: Option<Arc<Si
             },
             access::layer,
         ))
+        // Before anyone is identified: other sites, unknown host names and bodies that are not JSON are refused,
+        // and every answer gets the security headers (docs/ARCHITECTURE.md, "who may send what, from where").
+        .layer(axum::middleware::from_fn_with_state(guard, crate::guard::layer))
         .layer(CompressionLayer::new())
         .layer(TraceLayer::new_for_http())
 }

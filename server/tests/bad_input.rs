@@ -82,10 +82,17 @@ impl App {
     }
 
     fn send(&self, method: Method, path: &str, body: Vec<u8>) -> (u16, Value) {
-        let mut request = Request::builder()
-            .method(method)
-            .uri(path)
-            .header("content-type", "application/json")
+        self.send_with(method, path, &[("content-type", "application/json")], body)
+    }
+
+    /// A request with exactly these headers (a body's length is set by the router's body).
+    fn send_with(&self, method: Method, path: &str, headers: &[(&str, &str)], body: Vec<u8>) -> (u16, Value) {
+        let mut request = Request::builder().method(method).uri(path);
+        for (name, value) in headers {
+            request = request.header(*name, *value);
+        }
+        let mut request = request
+            .header("content-length", body.len())
             .body(Body::from(body))
             .unwrap();
         request
@@ -127,7 +134,43 @@ impl App {
         prop_assert_eq!(&after, &before, "{} {}: something changed", path, shown);
         Ok(())
     }
+
+    /// Sends a valid request that the guard must refuse: `status` with `error` naming `field`, and no change.
+    fn guard_refuses(
+        &self,
+        path: &str,
+        headers: &[(&str, &str)],
+        body: &Value,
+        (status, error, field): (u16, &str, &str),
+    ) -> Result<(), TestCaseError> {
+        let before = self.snapshot();
+        let (answered, answer) = self.send_with(Method::POST, path, headers, body.to_string().into_bytes());
+        prop_assert_eq!(answered, status, "{} {:?}: {}", path, headers, answer);
+        prop_assert_eq!(
+            answer["error"].as_str(),
+            Some(error),
+            "{} {:?}: {}",
+            path,
+            headers,
+            answer
+        );
+        prop_assert_eq!(
+            answer["field"].as_str(),
+            Some(field),
+            "{} {:?}: {}",
+            path,
+            headers,
+            answer
+        );
+        prop_assert!(!answer["reason"].as_str().unwrap_or_default().is_empty(), "{answer}");
+        let after = self.snapshot();
+        prop_assert_eq!(&after, &before, "{} {:?}: something changed", path, headers);
+        Ok(())
+    }
 }
+
+/// The server as the tests reach it: the `Host` of every request, and so the origin of its own pages.
+const OWN_HOST: &str = "127.0.0.1:8080";
 
 /// Every endpoint with a JSON body: a valid body, and which top-level keys it must have.
 fn endpoints() -> Vec<(&'static str, Value, &'static [&'static str])> {
@@ -401,6 +444,87 @@ proptest! {
             }
         }
         counted(&STRUCTURE, "bodies of the wrong shape (each a 4xx naming the field, nothing changed)");
+    }
+}
+
+static GUARD: AtomicUsize = AtomicUsize::new(0);
+
+/// An origin that is not the tests' own (`http://127.0.0.1:8080`): another scheme, port or host, or `null`.
+fn foreign_origin() -> impl Strategy<Value = String> {
+    prop_oneof![
+        (
+            "[a-z][a-z0-9-]{0,12}\\.(example|test|com)",
+            prop::option::of(1..65535u16),
+            any::<bool>()
+        )
+            .prop_map(|(host, port, tls)| {
+                let scheme = if tls { "https" } else { "http" };
+                port.map_or(format!("{scheme}://{host}"), |port| format!("{scheme}://{host}:{port}"))
+            }),
+        (1..65535u16)
+            .prop_filter("another port", |port| *port != 8080)
+            .prop_map(|port| format!("http://127.0.0.1:{port}")),
+        Just("https://127.0.0.1:8080".to_string()),
+        Just("null".to_string()),
+    ]
+}
+
+/// A media type other than JSON: the three a form can send without a preflight, and any other.
+fn not_json() -> impl Strategy<Value = String> {
+    prop_oneof![
+        Just("text/plain".to_string()),
+        Just("text/plain; charset=utf-8".to_string()),
+        Just("application/x-www-form-urlencoded".to_string()),
+        Just("multipart/form-data; boundary=x".to_string()),
+        "[a-z]{1,10}/[a-z.+-]{1,12}".prop_filter("not JSON", |t| t != "application/json"),
+    ]
+}
+
+/// A name that is no address, not `localhost` and not this machine's: a rebinding page's name.
+fn foreign_host() -> impl Strategy<Value = String> {
+    (
+        "[a-z][a-z0-9-]{0,12}(\\.[a-z0-9-]{1,8}){0,2}\\.(example|test|attacker)",
+        prop::option::of(1..65535u16),
+    )
+        .prop_map(|(name, port)| port.map_or(name.clone(), |port| format!("{name}:{port}")))
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: cases(), failure_persistence: None, ..ProptestConfig::default() })]
+
+    /// A valid command from another site's page (its `Origin`, or `Sec-Fetch-Site: cross-site`), with a body
+    /// that is not JSON, or to a name the robot does not answer to: refused by the guard, nothing changed.
+    #[test]
+    fn every_request_from_another_site_another_name_or_not_in_json_is_refused(
+        endpoint in 0..endpoints().len(),
+        kind in 0..4usize,
+        origin in foreign_origin(),
+        media_type in prop::option::of(not_json()),
+        host in foreign_host(),
+    ) {
+        static APP: std::sync::OnceLock<App> = std::sync::OnceLock::new();
+        let app = APP.get_or_init(|| App::start("guard"));
+        let (path, body, _) = endpoints().swap_remove(endpoint);
+        let json = ("content-type", "application/json");
+        let own = format!("http://{OWN_HOST}");
+        match kind {
+            0 => app.guard_refuses(path, &[("host", OWN_HOST), json, ("origin", &origin)], &body, (403, "cross_site", "origin"))?,
+            1 => app.guard_refuses(
+                path,
+                &[("host", OWN_HOST), json, ("origin", &own), ("sec-fetch-site", "cross-site")],
+                &body,
+                (403, "cross_site", "origin"),
+            )?,
+            2 => {
+                let mut headers = vec![("host", OWN_HOST), ("origin", own.as_str())];
+                if let Some(media_type) = &media_type {
+                    headers.push(("content-type", media_type));
+                }
+                app.guard_refuses(path, &headers, &body, (415, "unsupported_media_type", "content-type"))?;
+            }
+            _ => app.guard_refuses(path, &[("host", &host), json], &body, (421, "unknown_host", "host"))?,
+        }
+        counted(&GUARD, "requests of other sites, names or media types (each refused by the guard, nothing changed)");
     }
 }
 

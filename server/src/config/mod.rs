@@ -2,6 +2,7 @@
 
 mod file;
 mod phidget;
+mod web_names;
 
 pub use cablebot_app::wire::{SavedPosition, Sequence};
 pub use file::{ConfigError, ConfigStore};
@@ -35,6 +36,13 @@ pub struct Config {
     /// The calibrations an applied self-calibration replaced, oldest first (`POST /api/calibration/undo`
     /// restores the last one).
     pub calibration_history: Vec<CalibrationHistoryEntry>,
+    /// Other origins whose pages may command the robot, beside its own (a reverse proxy's
+    /// `https://robot.school.example`); their hosts are allowed names too.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub allowed_origins: Vec<String>,
+    /// Other names the robot answers to (`Host`), beside its addresses, `localhost` and its host name.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub allowed_hosts: Vec<String>,
 }
 
 /// Most earlier calibrations the file keeps; older ones are dropped.
@@ -101,6 +109,7 @@ impl Config {
                 ));
             }
         }
+        web_names::validate(&self.allowed_origins, &self.allowed_hosts)?;
         for entry in &self.calibration_history {
             let mut robot = self.robot.clone();
             robot.coils = entry.coils.clone();

@@ -7,7 +7,7 @@
 pub mod access;
 mod cookies;
 mod limiter;
-mod token;
+pub(crate) mod token;
 
 pub use cookies::{get as cookie, CLIENT_COOKIE, TEACHER_COOKIE};
 pub use limiter::Limited;

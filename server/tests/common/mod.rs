@@ -69,15 +69,19 @@ impl Server {
 
     /// One HTTP/1.1 request with `Connection: close`.
     pub fn request(&self, method: &str, path: &str, extra_headers: &str, body: &str) -> Response {
-        let mut stream = self.connect();
-        write!(
-            stream,
+        self.raw(&format!(
             "{method} {path} HTTP/1.1\r\nHost: {}\r\nConnection: close\r\nContent-Type: application/json\r\n\
              Content-Length: {}\r\n{extra_headers}\r\n{body}",
             self.addr,
             body.len()
-        )
-        .expect("request sent");
+        ))
+    }
+
+    /// One request exactly as written (request line, headers, blank line, body), for tests of the headers
+    /// themselves (`Host`, `Origin`, `Content-Type`); it should say `Connection: close`.
+    pub fn raw(&self, request: &str) -> Response {
+        let mut stream = self.connect();
+        stream.write_all(request.as_bytes()).expect("request sent");
         let mut raw = Vec::new();
         stream.read_to_end(&mut raw).expect("response read");
         let split = raw.windows(4).position(|w| w == b"\r\n\r\n").expect("headers end");
