@@ -3,9 +3,10 @@
 //! answers; so a document that drifts from the server fails here.
 //!
 //! The sections that unlock with the teacher's PIN run against a server with that PIN, the others against one
-//! in demo mode. As a reader would, the test waits for the robot to stand still before a command that needs it
-//! (not before Stop, a heartbeat, a release or a sequence's pause, resume and abort, which act on a running
-//! motion), and each section starts with the simulated robot back at home (`POST /api/sim/reset`).
+//! in demo mode. As a reader would, the test waits for the robot to stand still after a motion, before the
+//! next command that needs it (not before Stop, a heartbeat, a release or a sequence's pause, resume and
+//! abort, which act on a running motion), and each section starts with the simulated robot back at home
+//! (`POST /api/sim/reset`).
 
 mod common;
 
@@ -92,6 +93,14 @@ fn names_status(comment: &str, status: u16) -> bool {
         .any(|word| word == status.to_string())
 }
 
+/// The path a command asks for (`/api/move`).
+fn path_of(command: &str) -> &str {
+    command
+        .split_whitespace()
+        .find_map(|word| word.strip_prefix("localhost:8080"))
+        .unwrap_or_default()
+}
+
 /// Commands that act on a running motion: the test does not wait for the robot to stand still before them.
 fn acts_on_a_running_motion(command: &str) -> bool {
     [
@@ -103,8 +112,16 @@ fn acts_on_a_running_motion(command: &str) -> bool {
         "/api/sequences/abort",
         "/api/challenge/stop",
     ]
-    .iter()
-    .any(|path| command.contains(&format!("{path} ")) || command.ends_with(path))
+    .contains(&path_of(command))
+}
+
+/// Commands after which something may still move; after any other the robot stands as it stood.
+fn may_leave_it_moving(command: &str) -> bool {
+    let path = path_of(command);
+    acts_on_a_running_motion(command)
+        || path.starts_with("/api/jog")
+        || path.starts_with("/api/coil/")
+        || ["/api/move", "/api/positions/go", "/api/sequences/run", "/api/sim/reset"].contains(&path)
 }
 
 /// Runs `example` against `server` from `folder` (its cookie jar lives there); returns the HTTP status and body.
@@ -147,14 +164,19 @@ fn every_curl_example_of_the_api_document_runs_as_documented() {
             .iter()
             .any(|example| example.section == section && example.command.contains("/api/session/unlock"))
     };
+    // A robot five times as fast as the default one, so the document's moves take a second or two.
+    let fast = "[motion]\nmax_speed_m_s = 0.5\nmax_accel_m_s2 = 1.0\nmax_cable_speed_m_s = 0.5\n\
+                max_cable_accel_m_s2 = 1.5\nline_tolerance_m = 0.0001\nrate_hz = 50.0\n";
     let demo_config = temp_config("docs-demo");
     let pin_config = temp_config("docs-pin");
-    std::fs::write(&pin_config, format!("teacher_pin = \"{pin}\"\n")).expect("written");
+    std::fs::write(&demo_config, fast).expect("written");
+    std::fs::write(&pin_config, format!("teacher_pin = \"{pin}\"\n{fast}")).expect("written");
     let demo = Server::start_with(&demo_config, 5.0);
     let with_pin = Server::start_with(&pin_config, 5.0);
     let folder_of = |config: &Path| config.parent().expect("a folder").to_path_buf();
     let mut section = String::new();
     let mut failures = Vec::new();
+    let mut moved = false;
     for example in &examples {
         let (server, folder) = if needs_pin(&example.section) {
             (&with_pin, folder_of(&pin_config))
@@ -166,10 +188,12 @@ fn every_curl_example_of_the_api_document_runs_as_documented() {
             section = example.section.clone();
             server.wait_until_idle(Duration::from_secs(60));
             assert_eq!(server.post("/api/sim/reset", "").status, 200, "reset before {section}");
-        } else if posts && !acts_on_a_running_motion(&example.command) {
+        } else if posts && moved && !acts_on_a_running_motion(&example.command) {
             server.wait_until_idle(Duration::from_secs(60));
+            moved = false;
         }
         let (status, body) = run(example, server, &folder);
+        moved |= may_leave_it_moving(&example.command);
         let documented = (200..300).contains(&status) || names_status(&example.comment, status);
         if !documented {
             failures.push(format!(
@@ -188,16 +212,20 @@ fn every_curl_example_of_the_api_document_runs_as_documented() {
 #[test]
 fn commands_comments_and_continued_lines_are_read_as_a_shell_reads_them() {
     let markdown =
-        "## A\n```sh\n# Go (409 busy while moving)\ncurl -s x/api/move \\\n  -d '{\"a\": [1,\n 2]}'  # there\n\
-                    curl -s -X POST x/api/stop\n```\ntext\n```sh\ncurl -s x/api/state\n```\n";
+        "## A\n```sh\n# Go (409 busy while moving)\ncurl -s localhost:8080/api/move \\\n  -d '{\"a\": [1,\n 2]}'  # there\n\
+                    curl -s -X POST localhost:8080/api/stop\n```\ntext\n```sh\ncurl -s x/api/state\n```\n";
     let found = examples(markdown);
     assert_eq!(found.len(), 3, "{found:?}");
-    assert_eq!(found[0].command, "curl -s x/api/move \\\n  -d '{\"a\": [1,\n 2]}'");
+    assert_eq!(
+        found[0].command,
+        "curl -s localhost:8080/api/move \\\n  -d '{\"a\": [1,\n 2]}'"
+    );
     assert!(names_status(&found[0].comment, 409) && found[0].comment.contains("there"));
     assert!(
         !names_status(&found[1].comment, 409),
         "a comment belongs to the next command only"
     );
     assert!(acts_on_a_running_motion(&found[1].command));
+    assert_eq!(path_of("curl -s localhost:8080/api/jog -d '{}'"), "/api/jog");
     assert_eq!(found[2].section, "A");
 }

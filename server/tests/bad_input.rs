@@ -1,7 +1,8 @@
 //! Bad input, generated (proptest), against the whole HTTP layer in process (the site's router with the access
 //! layer, over the simulated robot; `tower::ServiceExt::oneshot`, no socket) and against the TOML loader:
 //! no panic, every answer a 4xx with `{error, field, reason}` naming the field, and nothing changes (the
-//! configuration file, the robot's state, the saved positions and sequences, the calibration session).
+//! configuration file, the robot's state, the saved positions and sequences, the calibration session). Valid
+//! commands from another site, to another name or in another media type are refused by the request guard.
 //!
 //! Each test prints how many cases it ran (`cargo test -p cablebot --test bad_input -- --nocapture`);
 //! `PROPTEST_CASES` scales them.
@@ -748,7 +749,8 @@ proptest! {
     }
 }
 
-/// The default configuration as the server writes it, with a saved position, a sequence and last lengths.
+/// The default configuration as the server writes it, with a saved position, a sequence, last lengths and
+/// the other names and origins of a reverse proxy.
 fn valid_toml() -> String {
     let config = Config {
         last_lengths: Some(vec![2.345; 4]),
@@ -757,6 +759,8 @@ fn valid_toml() -> String {
             position: [1.5, 1.5, 1.0],
             lengths: vec![2.345; 4],
         }],
+        allowed_hosts: vec!["robot.school.example".into()],
+        allowed_origins: vec!["https://proxy.school.example".into()],
         ..Config::default()
     };
     toml::to_string(&config).unwrap()

@@ -372,7 +372,10 @@ fn every_answer_carries_the_security_headers_and_a_page_its_scripts_nonce() {
             let (tag, rest) = tag_and_rest.split_once('>').expect("a tag's end");
             let content = rest.split("</script>").next().unwrap_or_default();
             if !content.is_empty() && !tag.contains("application/json") {
-                assert!(tag.contains(&format!("nonce=\"{nonce}\"")), "{path}: <script{tag}> lacks the nonce");
+                assert!(
+                    tag.contains(&format!("nonce=\"{nonce}\"")),
+                    "{path}: <script{tag}> lacks the nonce"
+                );
             }
         }
         assert_eq!(header(&response, "x-content-type-options"), "nosniff", "{path}");
