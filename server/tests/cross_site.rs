@@ -99,6 +99,14 @@ fn snapshot(server: &Server, config: &std::path::Path) -> Value {
     })
 }
 
+/// One request the guard must refuse, and how: status, `error`, `field`.
+struct Case<'a> {
+    what: &'a str,
+    headers: Vec<(&'a str, &'a str)>,
+    body: &'a str,
+    refusal: (u16, &'a str, &'a str),
+}
+
 /// The error codes of the guard: an answer with one was refused by it.
 const GUARD_ERRORS: [&str; 3] = ["cross_site", "unsupported_media_type", "unknown_host"];
 
@@ -132,41 +140,39 @@ fn every_post_endpoint_refuses_other_sites_foreign_names_and_bodies_that_are_not
         let body = body_of(path);
         // A body-less endpoint is sent `{}` as the text/plain body: no endpoint takes one.
         let plain_body = if body.is_empty() { "{}" } else { body };
-        let cases: [(&str, Vec<(&str, &str)>, &str, u16, &str, &str); 4] = [
-            (
-                "a foreign Origin",
-                vec![("Host", &host), json, ("Origin", "http://evil.example")],
+        let cases = [
+            Case {
+                what: "a foreign Origin",
+                headers: vec![("Host", &host), json, ("Origin", "http://evil.example")],
                 body,
-                403,
-                "cross_site",
-                "origin",
-            ),
-            (
-                "Sec-Fetch-Site: cross-site",
-                vec![("Host", &host), json, ("Sec-Fetch-Site", "cross-site")],
+                refusal: (403, "cross_site", "origin"),
+            },
+            Case {
+                what: "Sec-Fetch-Site: cross-site",
+                headers: vec![("Host", &host), json, ("Sec-Fetch-Site", "cross-site")],
                 body,
-                403,
-                "cross_site",
-                "origin",
-            ),
-            (
-                "a text/plain body",
-                vec![("Host", &host), ("Content-Type", "text/plain"), ("Origin", &own)],
-                plain_body,
-                415,
-                "unsupported_media_type",
-                "content-type",
-            ),
-            (
-                "a foreign Host",
-                vec![("Host", &foreign_host), json],
+                refusal: (403, "cross_site", "origin"),
+            },
+            Case {
+                what: "a text/plain body",
+                headers: vec![("Host", &host), ("Content-Type", "text/plain"), ("Origin", &own)],
+                body: plain_body,
+                refusal: (415, "unsupported_media_type", "content-type"),
+            },
+            Case {
+                what: "a foreign Host",
+                headers: vec![("Host", &foreign_host), json],
                 body,
-                421,
-                "unknown_host",
-                "host",
-            ),
+                refusal: (421, "unknown_host", "host"),
+            },
         ];
-        for (what, headers, body, status, error, field) in cases {
+        for Case {
+            what,
+            headers,
+            body,
+            refusal: (status, error, field),
+        } in cases
+        {
             let response = post(&server, path, &headers, body);
             let answer = response.json();
             assert_eq!(response.status, status, "{path} with {what}: {answer}");
