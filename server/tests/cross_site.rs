@@ -356,8 +356,15 @@ fn every_answer_carries_the_security_headers_and_a_page_its_scripts_nonce() {
             .unwrap_or_else(|| panic!("no {name} in {}", response.head))
     };
     let mut nonces = Vec::new();
-    for path in ["/", "/setup", "/calibration", "/no-such-page"] {
-        let response = server.get(path);
+    for (path, accept) in [
+        ("/", ""),
+        ("/", "text/html"),
+        ("/setup", "text/html,*/*"),
+        ("/calibration", ""),
+        ("/no-such-page", "text/html"),
+    ] {
+        // A browser asks for HTML, which Leptos streams otherwise.
+        let response = server.request("GET", path, &format!("Accept: {accept}\r\n"), "");
         let policy = header(&response, "content-security-policy");
         assert!(policy.contains("frame-ancestors 'none'"), "{path}: {policy}");
         assert!(policy.contains("'wasm-unsafe-eval'"), "{path}: {policy}");
@@ -391,7 +398,7 @@ fn every_answer_carries_the_security_headers_and_a_page_its_scripts_nonce() {
     }
     nonces.sort();
     nonces.dedup();
-    assert_eq!(nonces.len(), 4, "a fresh nonce for every page: {nonces:?}");
+    assert_eq!(nonces.len(), 5, "a fresh nonce for every page: {nonces:?}");
     for response in [server.get("/api/state"), server.post("/api/move", "{\"target\": 3}")] {
         assert!(header(&response, "content-security-policy").contains("frame-ancestors 'none'"));
         assert_eq!(header(&response, "x-content-type-options"), "nosniff");

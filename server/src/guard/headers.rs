@@ -34,20 +34,22 @@ impl Default for CspNonce {
 }
 
 /// The Content-Security-Policy of an answer whose inline scripts carry `nonce`.
-pub fn policy(nonce: &CspNonce) -> String {
+pub fn policy(nonce: &str) -> String {
     format!(
-        "default-src 'self'; script-src 'self' 'nonce-{}' 'wasm-unsafe-eval'; style-src 'self' 'unsafe-inline'; \
+        "default-src 'self'; script-src 'self' 'nonce-{nonce}' 'wasm-unsafe-eval'; style-src 'self' 'unsafe-inline'; \
          img-src 'self' data:; connect-src 'self'; object-src 'none'; base-uri 'none'; form-action 'self'; \
-         frame-ancestors 'none'",
-        nonce.as_str()
+         frame-ancestors 'none'"
     )
 }
 
-/// Puts the security headers on `response` (replacing any it had).
+/// Puts the security headers on `response`; a page keeps the policy its renderer set (with the nonce its
+/// scripts carry).
 pub fn secure(response: &mut Response, nonce: &CspNonce) {
     let headers = response.headers_mut();
-    if let Ok(value) = HeaderValue::from_str(&policy(nonce)) {
-        headers.insert(CONTENT_SECURITY_POLICY, value);
+    if !headers.contains_key(CONTENT_SECURITY_POLICY) {
+        if let Ok(value) = HeaderValue::from_str(&policy(nonce.as_str())) {
+            headers.insert(CONTENT_SECURITY_POLICY, value);
+        }
     }
     headers.insert(X_CONTENT_TYPE_OPTIONS, HeaderValue::from_static("nosniff"));
     headers.insert(REFERRER_POLICY, HeaderValue::from_static("same-origin"));
@@ -55,13 +57,21 @@ pub fn secure(response: &mut Response, nonce: &CspNonce) {
 }
 
 /// For the page renderer's context: the nonce of the request being rendered, so Leptos writes it on its inline
-/// scripts (the hydration module, the streamed chunks) and it matches the header. Leptos provides a nonce of
-/// its own first; this one replaces it.
+/// scripts (the hydration module, the streamed chunks). Leptos provides a nonce of its own first; this one
+/// replaces it. The page's policy is then written with the nonce Leptos will use, whichever it is, so the
+/// header and the scripts always agree.
 pub fn provide_nonce() {
     let nonce = leptos::prelude::use_context::<axum::http::request::Parts>()
         .and_then(|parts| parts.extensions.get::<CspNonce>().cloned());
     if let Some(nonce) = nonce {
         leptos::prelude::provide_context(leptos::nonce::Nonce::from_value(nonce.0));
+    }
+    let used = leptos::nonce::use_nonce();
+    let options = leptos::prelude::use_context::<leptos_axum::ResponseOptions>();
+    if let (Some(used), Some(options)) = (used, options) {
+        if let Ok(value) = HeaderValue::from_str(&policy(&used)) {
+            options.insert_header(CONTENT_SECURITY_POLICY, value);
+        }
     }
 }
 
@@ -72,7 +82,7 @@ mod tests {
     #[test]
     fn the_policy_names_the_nonce_and_forbids_framing() {
         let nonce = CspNonce::new();
-        let policy = policy(&nonce);
+        let policy = policy(nonce.as_str());
         assert!(policy.contains(&format!("'nonce-{}'", nonce.as_str())), "{policy}");
         assert!(policy.contains("frame-ancestors 'none'"), "{policy}");
         assert_ne!(nonce, CspNonce::new());
