@@ -79,15 +79,25 @@ impl Server {
 
     /// One HTTP/1.1 request with `Connection: close` and only the headers given (each ending in `\r\n`).
     pub fn request_raw(&self, method: &str, path: &str, headers: &str, body: &[u8]) -> Response {
-        let mut stream = self.connect();
-        write!(
-            stream,
+        let mut request = format!(
             "{method} {path} HTTP/1.1\r\nHost: {}\r\nConnection: close\r\nContent-Length: {}\r\n{headers}\r\n",
             self.addr,
             body.len()
         )
-        .expect("request sent");
-        stream.write_all(body).expect("request sent");
+        .into_bytes();
+        request.extend_from_slice(body);
+        self.raw_bytes(&request)
+    }
+
+    /// One request exactly as written (request line, headers, blank line, body), for tests of the headers
+    /// themselves (`Host`, `Origin`, `Content-Type`); it should say `Connection: close`.
+    pub fn raw(&self, request: &str) -> Response {
+        self.raw_bytes(request.as_bytes())
+    }
+
+    fn raw_bytes(&self, request: &[u8]) -> Response {
+        let mut stream = self.connect();
+        stream.write_all(request).expect("request sent");
         let mut raw = Vec::new();
         stream.read_to_end(&mut raw).expect("response read");
         let split = raw.windows(4).position(|w| w == b"\r\n\r\n").expect("headers end");
