@@ -11,6 +11,9 @@ use leptos::prelude::*;
 /// From this share of the tension range up a cable counts as heavily loaded: the red end of the picture's colours.
 pub const HEAVY_LOAD: f64 = 0.75;
 
+/// Coils all within this distance (m) of the nearest one: the platform is in the middle, near none of them.
+const CENTRED_M: f64 = 0.01;
+
 /// How long the words must stay the same before the live region takes them (a move's start and end, typing).
 const SETTLE_MS: u64 = 1000;
 
@@ -40,6 +43,8 @@ pub struct Facts {
     pub platform: Option<Vec3>,
     /// The coil closest to the platform, and how far it is (m).
     pub nearest_coil: Option<(char, f64)>,
+    /// Every coil is about as far as the nearest one.
+    pub centred: bool,
     /// `None` when the tensions are unknown.
     pub slack: Option<Vec<char>>,
     /// Heavily loaded cables with their tension (N).
@@ -60,13 +65,17 @@ pub fn facts(
     ghost: Option<Vec3>,
     goal: Option<(Vec3, f64)>,
 ) -> Facts {
-    let nearest_coil = platform.and_then(|p| {
-        coils
-            .iter()
-            .enumerate()
-            .map(|(i, c)| (coil_name(i), (c - p).norm()))
-            .min_by(|a, b| a.1.total_cmp(&b.1))
-    });
+    let distances: Vec<(char, f64)> = platform
+        .map(|p| {
+            coils
+                .iter()
+                .enumerate()
+                .map(|(i, c)| (coil_name(i), (c - p).norm()))
+                .collect()
+        })
+        .unwrap_or_default();
+    let nearest_coil = distances.iter().copied().min_by(|a, b| a.1.total_cmp(&b.1));
+    let centred = nearest_coil.is_some_and(|(_, near)| distances.iter().all(|(_, d)| d - near <= CENTRED_M));
     let loads: Option<Vec<(char, f64, CableLoad)>> = tensions.map(|t| {
         t.iter()
             .enumerate()
@@ -77,6 +86,7 @@ pub fn facts(
     Facts {
         platform,
         nearest_coil,
+        centred,
         slack: loads.as_ref().map(|loads| {
             loads
                 .iter()
@@ -100,6 +110,17 @@ pub fn facts(
 pub fn words(i18n: leptos_i18n::I18nContext<Locale>, facts: &Facts) -> String {
     let mut sentences: Vec<String> = Vec::new();
     match (facts.platform, facts.nearest_coil) {
+        (Some(p), Some((_, away))) if facts.centred => sentences.push(
+            t_string!(
+                i18n,
+                picture.words_platform_centred,
+                x = fixed(p.x, 2),
+                y = fixed(p.y, 2),
+                z = fixed(p.z, 2),
+                distance = fixed(away, 2)
+            )
+            .to_string(),
+        ),
         (Some(p), Some((coil, away))) => sentences.push(
             t_string!(
                 i18n,
@@ -243,6 +264,29 @@ mod tests {
         // 7.5 N is (7.5 − 0.2) / 9.8 ≈ 0.745 of the range: just below heavy.
         assert_eq!(f.heavy, vec![('A', 9.0)]);
         assert_eq!(f.nearest_coil.map(|(c, _)| c), Some('A'));
+        assert!(!f.centred);
+    }
+
+    #[test]
+    fn in_the_middle_no_coil_is_called_the_nearest() {
+        let f = facts(
+            &corners(),
+            Some(Vec3::new(1.5, 1.502, 1.0)),
+            None,
+            (0.2, 10.0),
+            None,
+            None,
+        );
+        assert!(f.centred);
+        let f = facts(
+            &corners(),
+            Some(Vec3::new(1.5, 1.52, 1.0)),
+            None,
+            (0.2, 10.0),
+            None,
+            None,
+        );
+        assert!(!f.centred);
     }
 
     #[test]
