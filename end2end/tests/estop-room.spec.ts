@@ -56,15 +56,12 @@ async function coveredByStop(page: Page): Promise<string[]> {
   }, INTERACTIVE);
 }
 
-test.beforeAll(async ({ request }) => {
+test("no control, field or column is ever under STOP", async ({ page, request }, info) => {
   await goHome(request);
   // One round ended, so Control has the results table (its last column used to end under STOP).
   const start = await request.post("/api/challenge/start", { data: { target: [1.8, 1.3, 0.9], radius_m: 0.05, mode: "coils" } });
   expect(start.ok(), await start.text()).toBeTruthy();
   expect((await request.post("/api/challenge/stop")).ok()).toBeTruthy();
-});
-
-test("no control, field or column is ever under STOP", async ({ page }, info) => {
   const height = page.viewportSize()!.height;
   const found: string[] = [];
   for (const width of WIDTHS[info.project.name] ?? []) {

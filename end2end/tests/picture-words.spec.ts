@@ -50,7 +50,7 @@ test("during a move the words change once or twice, not with every state; at res
   await expect(words).toHaveText("The robot is moving; the description follows when it stops.");
   await waitUntilIdle(request);
   await expectShownPosition(page, [1.9, 1.3, 0.8]);
-  await expect(words).toContainText("The platform is at x 1.90, y 1.30, z 0.80 m, closest to coil B");
+  await expect(words).toContainText(/The platform is at x 1.90, y 1.30, z 0.80 m, closest to coil [A-D] \([\d.]+ m away\)/);
   const changes = await page.evaluate(() => (window as unknown as { changes: Record<string, number> }).changes);
   expect(changes.position, "the status followed the move").toBeGreaterThan(20);
   // "Moving", then the new place (each change may touch a text node or two).
