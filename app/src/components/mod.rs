@@ -8,6 +8,7 @@ pub mod lazy_block;
 pub mod nav;
 pub mod notices;
 pub mod picture;
+pub mod picture_words;
 pub mod refusal;
 pub mod session;
 pub mod status;
