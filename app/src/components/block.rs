@@ -68,7 +68,10 @@ pub(crate) fn remembered(id: &str) -> Option<bool> {
     #[cfg(feature = "hydrate")]
     {
         let storage = web_sys::window().and_then(|window| window.local_storage().ok().flatten());
-        match storage.and_then(|s| s.get_item(&storage_key(id)).ok().flatten()).as_deref() {
+        match storage
+            .and_then(|s| s.get_item(&storage_key(id)).ok().flatten())
+            .as_deref()
+        {
             Some("1") => Some(true),
             Some("0") => Some(false),
             _ => None,

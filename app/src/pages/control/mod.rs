@@ -12,9 +12,9 @@ mod saved;
 mod sequences;
 
 use crate::components::{picture::PictureBlock, session::SessionBlock, status::StatusBlock};
-use lazy_bodies::{ChallengeBlock, MathsBlock, SequencesBlock, WorkspaceMapBlock};
 use crate::i18n::*;
 use crate::text::text;
+use lazy_bodies::{ChallengeBlock, MathsBlock, SequencesBlock, WorkspaceMapBlock};
 use leptos::prelude::*;
 use leptos_meta::Title;
 
