@@ -1,6 +1,7 @@
 //! The maths view: for the pose the robot is in now, each cable's Pythagoras with the numbers plugged in, the
 //! motor order, how well the lengths agree, and the tensions that hold the weight. Rendered as MathML.
 
+use crate::components::block::Block;
 use crate::format::fixed;
 use crate::i18n::*;
 use crate::live::use_live;
@@ -23,7 +24,7 @@ struct CableMaths {
 }
 
 #[component]
-pub fn Maths() -> impl IntoView {
+pub fn MathsBlock() -> impl IntoView {
     let i18n = use_i18n();
     let live = use_live();
     let maths = Memo::new(move |_| {
@@ -56,7 +57,7 @@ pub fn Maths() -> impl IntoView {
     let statics = move || live.robot.with(|info| info.robot.statics);
 
     view! {
-        <>
+        <Block id="maths" title=move || text(i18n, |l| td_string!(l, maths.title))>
             {move || match maths.get() {
                 None => Either::Left(view! { <p class="empty">{text(i18n, |l| td_string!(l, maths.unknown))}</p> }),
                 Some((p, cables, sigma)) => {
@@ -124,7 +125,7 @@ pub fn Maths() -> impl IntoView {
                     })
                 }
             }}
-        </>
+        </Block>
     }
 }
 

@@ -6,15 +6,15 @@ mod coil_steps;
 mod go_to;
 mod hold;
 mod jog;
-mod lazy_bodies;
 mod maths;
 mod saved;
 mod sequences;
 
-use crate::components::{picture::PictureBlock, session::SessionBlock, status::StatusBlock};
+use crate::components::{
+    picture::PictureBlock, session::SessionBlock, status::StatusBlock, workspace_map::WorkspaceMapBlock,
+};
 use crate::i18n::*;
 use crate::text::text;
-use lazy_bodies::{ChallengeBlock, MathsBlock, SequencesBlock, WorkspaceMapBlock};
 use leptos::prelude::*;
 use leptos_meta::Title;
 
@@ -36,10 +36,10 @@ pub fn ControlPage() -> impl IntoView {
             <saved::SavedBlock />
             <PictureBlock on_top_click />
             <SessionBlock />
-            <ChallengeBlock picked />
-            <SequencesBlock />
+            <challenge::ChallengeBlock picked />
+            <sequences::SequencesBlock />
             <WorkspaceMapBlock />
-            <MathsBlock />
+            <maths::MathsBlock />
         </div>
     }
 }

@@ -6,6 +6,7 @@ mod draft;
 mod editor;
 
 use crate::client;
+use crate::components::block::Block;
 use crate::components::session::LockNote;
 use crate::i18n::*;
 use crate::live::{use_live, ControlKind, Live};
@@ -16,7 +17,7 @@ use leptos::prelude::*;
 use leptos::task::spawn_local;
 
 #[component]
-pub fn Sequences() -> impl IntoView {
+pub fn SequencesBlock() -> impl IntoView {
     let i18n = use_i18n();
     let live = use_live();
     let sequences = RwSignal::new(Vec::<Sequence>::new());
@@ -81,7 +82,7 @@ pub fn Sequences() -> impl IntoView {
         })
     };
     view! {
-        <>
+        <Block id="sequences" title=move || text(i18n, |l| td_string!(l, sequence.title))>
             <RunProgress />
             <LockNote kind=ControlKind::Other />
             <Show
@@ -91,7 +92,7 @@ pub fn Sequences() -> impl IntoView {
                 <ul class="sequence-list" id="sequence-list">{rows}</ul>
             </Show>
             <SequenceEditor editor on_saved />
-        </>
+        </Block>
     }
 }
 
