@@ -7,7 +7,6 @@ pub mod estop;
 pub mod nav;
 pub mod notices;
 pub mod picture;
-pub mod picture_words;
 pub mod refusal;
 pub mod session;
 pub mod status;

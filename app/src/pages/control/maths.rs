@@ -67,13 +67,12 @@ pub fn MathsBlock() -> impl IntoView {
                         .filter_map(|c| c.tension.map(|t| c.direction * t))
                         .fold(Vec3::zeros(), |sum, f| sum + f);
                     Either::Right(view! {
-                        // The formulas may scroll sideways on a phone: focusable, so a keyboard can scroll them.
-                        <h3 id="maths-lengths-title">{text(i18n, |l| td_string!(l, maths.pythagoras))}</h3>
-                        <div class="formulas" id="maths-lengths" tabindex="0" role="group" aria-labelledby="maths-lengths-title">
+                        <h3>{text(i18n, |l| td_string!(l, maths.pythagoras))}</h3>
+                        <div class="formulas" id="maths-lengths">
                             {cables.iter().map(|c| length_formula(p, c)).collect_view()}
                         </div>
-                        <h3 id="maths-steps-title">{text(i18n, |l| td_string!(l, maths.motor))}</h3>
-                        <div class="formulas" id="maths-steps" tabindex="0" role="group" aria-labelledby="maths-steps-title">
+                        <h3>{text(i18n, |l| td_string!(l, maths.motor))}</h3>
+                        <div class="formulas" id="maths-steps">
                             {cables.iter().map(motor_formula).collect_view()}
                         </div>
                         <h3>{text(i18n, |l| td_string!(l, maths.consistency))}</h3>
