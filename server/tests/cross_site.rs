@@ -32,6 +32,7 @@ fn post_routes() -> Vec<String> {
 fn body_of(path: &str) -> &'static str {
     match path {
         "/api/robot/coils" => r#"{"coils": [[0, 0, 2], [3, 0, 2], [3, 3, 2.1], [0, 3, 2]]}"#,
+        "/api/robot/drum" => r#"{"drum_radius_m": 0.012}"#,
         "/api/move" => r#"{"target": [1.6, 1.5, 1.0]}"#,
         "/api/jog" => r#"{"axis": "x", "delta": 0.05}"#,
         "/api/jog/hold" => r#"{"axis": "x", "direction": 1}"#,

@@ -46,7 +46,12 @@ fn refusals_and_what_the_server_pushes_carry_their_codes() {
         busy.json()["reason"],
         "busy: move to (1.500, 1.500, 0.500) is running; press Stop or wait for it to finish"
     );
-    let state = server.state();
+    // The state names the motion from its next publication on (the monitor's 20 ms tick).
+    let state = server.wait_for(
+        "the state to name the move",
+        std::time::Duration::from_secs(10),
+        |state| !state["motion_name"].is_null(),
+    );
     assert_eq!(state["motion_name"], *moving, "{state}");
     assert_eq!(state["motion"], "move to (1.500, 1.500, 0.500)");
 
