@@ -4,6 +4,7 @@
 use axum::http::header::{CONTENT_TYPE, REFERER};
 use axum::http::HeaderMap;
 use axum::response::Redirect;
+use cablebot_app::page::Page;
 
 /// Whether a request was posted by an HTML form (scripts send JSON or nothing).
 pub fn is_form(headers: &HeaderMap) -> bool {
@@ -28,12 +29,17 @@ pub fn back_to_page(headers: &HeaderMap) -> Redirect {
     Redirect::to(page)
 }
 
-/// The app page a referring address names (`http://host:8080/setup?x` → `/setup`), if any.
+/// The app page a referring address names (`http://host:8080/setup?x` → `/setup`), if any: the app's own
+/// reading of an address (`Page::from_path`), so a new page needs no change here beyond its address.
 fn page_path(referer: &str) -> Option<&'static str> {
     let after_scheme = referer.split_once("://").map_or(referer, |(_, rest)| rest);
     let path = after_scheme.find('/').map_or("/", |at| &after_scheme[at..]);
-    let path = path.split(['?', '#']).next().unwrap_or("/");
-    ["/", "/setup", "/calibration"].into_iter().find(|page| *page == path)
+    match Page::from_path(path.split(['?', '#']).next().unwrap_or("/")) {
+        Page::Control => Some("/"),
+        Page::Setup => Some("/setup"),
+        Page::Calibration => Some("/calibration"),
+        Page::NotFound => None,
+    }
 }
 
 #[cfg(test)]
