@@ -1,12 +1,23 @@
 //! The one global motion lock: taken without waiting, refused with the name of what is moving.
 
 use cablebot_app::wire::MotionName;
-use std::sync::{Arc, Mutex};
+use std::sync::{Arc, Condvar, Mutex, MutexGuard};
+use std::time::{Duration, Instant};
+
+/// The longest a request waits behind a momentary hold ([`is_momentary`]) before it is told `busy`.
+/// Such holds last microseconds; the margin is for a loaded machine.
+const MOMENTARY_WAIT: Duration = Duration::from_millis(200);
 
 /// Held by the running motion; a second motion gets [`Busy`] at once instead of waiting in a queue.
 #[derive(Debug, Clone, Default)]
 pub struct MotionLock {
-    running: Arc<Mutex<Option<MotionName>>>,
+    shared: Arc<Shared>,
+}
+
+#[derive(Debug, Default)]
+struct Shared {
+    running: Mutex<Option<MotionName>>,
+    released: Condvar,
 }
 
 /// The refusal: what is moving now.
@@ -19,34 +30,54 @@ pub struct Busy {
 /// Proof of holding the lock; dropping it frees the lock, whatever way the motion ended.
 #[derive(Debug)]
 pub struct MotionGuard {
-    running: Arc<Mutex<Option<MotionName>>>,
+    shared: Arc<Shared>,
+}
+
+/// Housekeeping the server does on its own between motions (the simulator winding a slack cable taut):
+/// a person's request waits for it to end instead of being refused for something they never started.
+fn is_momentary(name: &MotionName) -> bool {
+    matches!(name, MotionName::TakeUpSlack)
+}
+
+impl Shared {
+    fn running(&self) -> MutexGuard<'_, Option<MotionName>> {
+        self.running.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
+    }
 }
 
 impl MotionLock {
     /// Takes the lock for the motion `what` (`move to (1.500, 1.500, 1.000)`).
     pub fn try_acquire(&self, what: MotionName) -> Result<MotionGuard, Busy> {
-        let mut running = self.running.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
-        if let Some(moving) = running.as_ref() {
-            return Err(Busy { moving: moving.clone() });
+        let deadline = Instant::now() + MOMENTARY_WAIT;
+        let mut running = self.shared.running();
+        while let Some(moving) = running.as_ref() {
+            let now = Instant::now();
+            if !is_momentary(moving) || now >= deadline {
+                return Err(Busy { moving: moving.clone() });
+            }
+            running = self
+                .shared
+                .released
+                .wait_timeout(running, deadline - now)
+                .unwrap_or_else(|poisoned| poisoned.into_inner())
+                .0;
         }
         *running = Some(what);
         Ok(MotionGuard {
-            running: self.running.clone(),
+            shared: self.shared.clone(),
         })
     }
 
     /// What is moving, if anything (reading never waits for a motion).
     pub fn current(&self) -> Option<MotionName> {
-        self.running
-            .lock()
-            .unwrap_or_else(|poisoned| poisoned.into_inner())
-            .clone()
+        self.shared.running().clone()
     }
 }
 
 impl Drop for MotionGuard {
     fn drop(&mut self) {
-        *self.running.lock().unwrap_or_else(|poisoned| poisoned.into_inner()) = None;
+        *self.shared.running() = None;
+        self.shared.released.notify_all();
     }
 }
 
@@ -68,5 +99,23 @@ mod tests {
         drop(guard);
         assert_eq!(lock.current(), None);
         assert!(lock.try_acquire(second).is_ok());
+    }
+
+    #[test]
+    fn a_request_waits_behind_housekeeping_that_ends_and_is_refused_behind_housekeeping_that_does_not() {
+        let lock = MotionLock::default();
+        let keeper = lock.try_acquire(MotionName::TakeUpSlack).unwrap();
+        let releaser = std::thread::spawn(move || {
+            std::thread::sleep(Duration::from_millis(20));
+            drop(keeper);
+        });
+        assert!(lock.try_acquire(MotionName::RestoreLengths).is_ok());
+        releaser.join().unwrap();
+
+        let _stuck = lock.try_acquire(MotionName::TakeUpSlack).unwrap();
+        assert_eq!(
+            lock.try_acquire(MotionName::RestoreLengths).unwrap_err(),
+            Busy { moving: MotionName::TakeUpSlack }
+        );
     }
 }
