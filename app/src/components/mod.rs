@@ -7,6 +7,7 @@ pub mod estop;
 pub mod nav;
 pub mod notices;
 pub mod picture;
+pub mod picture_words;
 pub mod refusal;
 pub mod session;
 pub mod status;

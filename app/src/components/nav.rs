@@ -14,6 +14,10 @@ pub fn Nav(current: Page) -> impl IntoView {
         Locale::en => Locale::fr,
         Locale::fr => Locale::en,
     };
+    let code = move || match other() {
+        Locale::en => "EN",
+        Locale::fr => "FR",
+    };
     view! {
         <header class="topbar">
             <a class="brand" href="/" aria-label="cablebot">
@@ -34,17 +38,15 @@ pub fn Nav(current: Page) -> impl IntoView {
             <button
                 class="language"
                 lang=move || other().as_str()
-                aria-label=move || t_string!(i18n, nav.switch_language)
+                // The name starts with the visible letters, so "click FR" works for a voice user too.
+                aria-label=move || format!("{} · {}", code(), t_string!(i18n, nav.switch_language))
                 on:click=move |_| {
                     let chosen = other();
                     i18n.set_locale(chosen);
                     crate::language::remember(chosen);
                 }
             >
-                {move || match other() {
-                    Locale::en => "EN",
-                    Locale::fr => "FR",
-                }}
+                {code}
             </button>
         </header>
     }

@@ -4,6 +4,7 @@
 
 use super::block::Block;
 use super::ellipse::{enlargement, shadow};
+use super::picture_words::{cable_load, facts, CableLoad, Facts, PictureWords};
 use crate::format::{fixed, newtons};
 use crate::i18n::*;
 use crate::live::use_live;
@@ -104,14 +105,24 @@ impl Scene {
 
     /// Stroke colour of cable `i`: grey and dashed when slack, green (light load) to red (at the limit).
     fn cable_style(&self, i: usize) -> (String, bool) {
-        match self.tensions.as_ref().and_then(|t| t.get(i)) {
-            Some(&t) if t >= self.min_tension => {
-                let load = ((t - self.min_tension) / (self.max_tension - self.min_tension)).clamp(0.0, 1.0);
-                (format!("hsl({:.0} 75% 38%)", 120.0 * (1.0 - load)), false)
-            }
-            Some(_) => ("#8a939e".into(), true),
-            None => ("#5b6470".into(), false),
+        let tension = self.tensions.as_ref().and_then(|t| t.get(i)).copied();
+        match cable_load(tension, self.min_tension, self.max_tension) {
+            CableLoad::Taut(load) => (format!("hsl({:.0} 75% 38%)", 120.0 * (1.0 - load)), false),
+            CableLoad::Slack => ("#8a939e".into(), true),
+            CableLoad::Unknown => ("#5b6470".into(), false),
         }
+    }
+
+    /// What this frame shows, for the words under the picture.
+    fn facts(&self) -> Facts {
+        facts(
+            &self.coils,
+            self.platform,
+            self.tensions.as_deref(),
+            (self.min_tension, self.max_tension),
+            self.ghost,
+            self.goal,
+        )
     }
 }
 
@@ -174,16 +185,17 @@ pub fn PictureBlock(
             path,
         }
     });
+    let words = Memo::new(move |_| scene.with(Scene::facts));
     view! {
         <Block id="picture" title=move || text(i18n, |l| td_string!(l, picture.title))>
             <div class="picture">
                 <figure>
                     <RobotView scene projection=Projection::Top on_click=on_top_click />
-                    <figcaption>{text(i18n, |l| td_string!(l, picture.top))}</figcaption>
+                    <figcaption id="picture-top-caption">{text(i18n, |l| td_string!(l, picture.top))}</figcaption>
                 </figure>
                 <figure>
                     <RobotView scene projection=Projection::Side on_click=None />
-                    <figcaption>{text(i18n, |l| td_string!(l, picture.side))}</figcaption>
+                    <figcaption id="picture-side-caption">{text(i18n, |l| td_string!(l, picture.side))}</figcaption>
                 </figure>
             </div>
             <p class="legend">
@@ -209,6 +221,7 @@ pub fn PictureBlock(
                     </span>
                 </Show>
             </p>
+            <PictureWords facts=words />
         </Block>
     }
 }
@@ -219,9 +232,9 @@ fn RobotView(scene: Memo<Scene>, projection: Projection, on_click: Option<Callba
         let (x, y, w, h) = scene.with(|s| s.bounds(projection));
         format!("{x:.1} {y:.1} {w:.1} {h:.1}")
     };
-    let class = match projection {
-        Projection::Top => "robot-view top",
-        Projection::Side => "robot-view side",
+    let (class, caption) = match projection {
+        Projection::Top => ("robot-view top", "picture-top-caption"),
+        Projection::Side => ("robot-view side", "picture-side-caption"),
     };
     view! {
         <svg
@@ -229,6 +242,9 @@ fn RobotView(scene: Memo<Scene>, projection: Projection, on_click: Option<Callba
             class:pickable=on_click.is_some()
             viewBox=view_box
             role="img"
+            // Named by its caption, described by the words under the picture.
+            aria-labelledby=caption
+            aria-describedby="picture-words"
             preserveAspectRatio="xMidYMid meet"
             on:click=move |event| {
                 if let Some(callback) = on_click {

@@ -67,12 +67,13 @@ pub fn MathsBlock() -> impl IntoView {
                         .filter_map(|c| c.tension.map(|t| c.direction * t))
                         .fold(Vec3::zeros(), |sum, f| sum + f);
                     Either::Right(view! {
-                        <h3>{text(i18n, |l| td_string!(l, maths.pythagoras))}</h3>
-                        <div class="formulas" id="maths-lengths">
+                        // The formulas may scroll sideways on a phone: focusable, so a keyboard can scroll them.
+                        <h3 id="maths-lengths-title">{text(i18n, |l| td_string!(l, maths.pythagoras))}</h3>
+                        <div class="formulas" id="maths-lengths" tabindex="0" role="group" aria-labelledby="maths-lengths-title">
                             {cables.iter().map(|c| length_formula(p, c)).collect_view()}
                         </div>
-                        <h3>{text(i18n, |l| td_string!(l, maths.motor))}</h3>
-                        <div class="formulas" id="maths-steps">
+                        <h3 id="maths-steps-title">{text(i18n, |l| td_string!(l, maths.motor))}</h3>
+                        <div class="formulas" id="maths-steps" tabindex="0" role="group" aria-labelledby="maths-steps-title">
                             {cables.iter().map(motor_formula).collect_view()}
                         </div>
                         <h3>{text(i18n, |l| td_string!(l, maths.consistency))}</h3>
