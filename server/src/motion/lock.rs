@@ -115,7 +115,9 @@ mod tests {
         let _stuck = lock.try_acquire(MotionName::TakeUpSlack).unwrap();
         assert_eq!(
             lock.try_acquire(MotionName::RestoreLengths).unwrap_err(),
-            Busy { moving: MotionName::TakeUpSlack }
+            Busy {
+                moving: MotionName::TakeUpSlack
+            }
         );
     }
 }
