@@ -20,8 +20,8 @@ pub fn shell(options: LeptosOptions) -> impl IntoView {
                 <meta name="viewport" content="width=device-width, initial-scale=1" />
                 <meta name="theme-color" content="#1d3557" />
                 <link rel="icon" href="/favicon.svg" type="image/svg+xml" />
-                // STOP's own look travels with the page: it must work when nothing else has arrived.
-                <style>{include_str!("bundle/estop.css")}</style>
+                // The frame that keeps STOP on screen travels with the page: it must work when nothing else has arrived.
+                <style>{include_str!("bundle/frame.css")}</style>
                 <link rel="stylesheet" href=files.css.clone() />
                 // Both files start downloading with the HTML, before the loader runs.
                 <link rel="modulepreload" href=files.js.clone() />

@@ -4,7 +4,12 @@ import { expect, test } from "@playwright/test";
 import { goHome, open, shot, waitUntilIdle } from "./helpers";
 import { axeViolations, chooseLanguage, LANGUAGES, moving, PAGES, screens, startLongMove, unfoldEverything } from "./a11y";
 
-test.beforeEach(async ({ request }) => {
+// axe is injected as an inline script, which the pages' Content-Security-Policy rightly refuses.
+test.use({ bypassCSP: true });
+
+test.beforeEach(async ({ request }, info) => {
+  // axe walks three long pages per test; on a busy 2-core machine that takes more than the default 30 s.
+  info.setTimeout(180_000);
   await goHome(request);
 });
 

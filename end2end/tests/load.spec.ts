@@ -61,6 +61,8 @@ async function stopWithoutBundle(page: Page, request: APIRequestContext, path: s
   const back = page.waitForResponse(
     (r) => r.request().isNavigationRequest() && r.request().method() === "GET" && new URL(r.url()).pathname === path,
   );
+  // In sight and whole, however wide the page's content is (it scrolls inside its own row).
+  await expect(page.locator("#estop")).toBeInViewport({ ratio: 1 });
   await page.locator("#estop").click();
   expect((await posted).status()).toBe(303);
   expect((await back).status()).toBe(200);
@@ -69,6 +71,8 @@ async function stopWithoutBundle(page: Page, request: APIRequestContext, path: s
   expect(state.moving).toBe(false);
   expect(state.motion).toBeNull();
   await expect(page.locator("main")).toHaveAttribute("data-hydrated", "false");
+  // The page that came back was rendered once the brakes had done their work: nothing shown as moving.
+  await expect(page.locator(".motion-bar .moving")).toHaveCount(0);
 }
 
 test.afterEach(async ({ request }) => {
@@ -76,10 +80,9 @@ test.afterEach(async ({ request }) => {
   await waitUntilIdle(request);
 });
 
-test("STOP stops the robot when neither the script nor the WASM can be fetched", async ({ page, request }, info) => {
-  // The stylesheet still arrives: an unstyled page is wider than a phone, and there STOP ends up out of sight
-  // (docs/PERFORMANCE.md); the STOP style inlined in the page does not reach that far yet.
-  await page.route(/\/pkg\/.*\.(js|wasm)$/, (route) => route.abort());
+test("STOP stops the robot when no file of the bundle can be fetched, not even the stylesheet", async ({ page, request }, info) => {
+  // The unstyled page is wider than a phone; the frame inlined in the page keeps STOP in its own row.
+  await page.route(/\/pkg\/.*\.(js|wasm|css)$/, (route) => route.abort());
   await page.goto("/setup");
   // The page says why nothing but STOP works.
   await expect(page.locator("#bundle-failed")).toBeVisible();
@@ -141,6 +144,8 @@ test("once the page is live, STOP stops through the app without loading a page",
   await page.evaluate(() => ((window as unknown as { marker: number }).marker = 42));
   const stop = page.waitForResponse((response) => response.url().endsWith("/api/stop"));
   const stopped = await listenFor("motion_stopped");
+  // In sight and whole, however wide the page's content is (it scrolls inside its own row).
+  await expect(page.locator("#estop")).toBeInViewport({ ratio: 1 });
   await page.locator("#estop").click();
   expect((await stop).status()).toBe(200);
   await stopped.event;

@@ -29,6 +29,15 @@ pub fn back_to_page(headers: &HeaderMap) -> Redirect {
     Redirect::to(page)
 }
 
+/// The longest a form's answer waits for the brakes: a drive that does not report rest must not hold the page.
+const AT_REST_WAIT: std::time::Duration = std::time::Duration::from_secs(3);
+
+/// Returns once no motor moves and no motion runs (or after [`AT_REST_WAIT`]).
+pub async fn until_at_rest(mut state: tokio::sync::watch::Receiver<cablebot_app::wire::RobotState>) {
+    let at_rest = state.wait_for(|state| !state.moving && state.motion.is_none());
+    let _ = tokio::time::timeout(AT_REST_WAIT, at_rest).await;
+}
+
 /// The app page a referring address names (`http://host:8080/setup?x` → `/setup`), if any: the app's own
 /// reading of an address (`Page::from_path`), so a new page needs no change here beyond its address.
 fn page_path(referer: &str) -> Option<&'static str> {

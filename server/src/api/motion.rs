@@ -98,6 +98,8 @@ pub async fn restore(
 pub async fn stop(State(service): State<MotionService>, headers: HeaderMap) -> Response {
     let failures = service.stop().await;
     if form::is_form(&headers) {
+        // The page the browser goes back to shows the robot at rest, not the braking still under way.
+        form::until_at_rest(service.watch_state()).await;
         return form::back_to_page(&headers).into_response();
     }
     Json(Stopped {

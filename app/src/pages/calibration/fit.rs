@@ -191,8 +191,8 @@ fn ReportView(report: CalibrationReport, stale: bool) -> impl IntoView {
         <div class="fit-report" id="selfcal-report">
             {stale.then(|| view! { <p class="hint stale">{text(i18n, |l| td_string!(l, selfcal.stale))}</p> })}
             <VerdictView verdict=report.verdict.clone() />
-            <h3 class="sub">{text(i18n, |l| td_string!(l, selfcal.coils_title))}</h3>
-            <div class="table-scroll">
+            <h3 class="sub" id="selfcal-coils-title">{text(i18n, |l| td_string!(l, selfcal.coils_title))}</h3>
+            <div class="table-scroll" tabindex="0" role="region" aria-labelledby="selfcal-coils-title">
                 <table class="fit-coils" id="selfcal-coils">
                     <thead>
                         <tr>

@@ -84,12 +84,13 @@ pub fn Results(results: RwSignal<Vec<ChallengeResult>>) -> impl IntoView {
     };
     let summaries = Memo::new(move |_| results.with(|list| MODES.map(|m| ModeSummary::of(list, m))));
     view! {
-        <h3>{text(i18n, |l| td_string!(l, challenge.results))}</h3>
+        <h3 id="challenge-results-title">{text(i18n, |l| td_string!(l, challenge.results))}</h3>
         <Show
             when=move || results.with(|r| !r.is_empty())
             fallback=move || view! { <p class="empty">{text(i18n, |l| td_string!(l, challenge.no_results))}</p> }
         >
-            <div class="table-scroll">
+            // A table that may scroll sideways: reachable by keyboard, named by its heading.
+            <div class="table-scroll" tabindex="0" role="region" aria-labelledby="challenge-results-title">
                 <table class="challenge-results" id="challenge-results">
                     <thead>
                         <tr>
@@ -194,10 +195,15 @@ fn Chart(summaries: Memo<[ModeSummary; 2]>) -> impl IntoView {
     };
     view! {
         <figure class="challenge-chart">
-            <svg id="challenge-chart" viewBox=format!("0 0 {WIDTH} {HEIGHT}") role="img">
+            <svg
+                id="challenge-chart"
+                viewBox=format!("0 0 {WIDTH} {HEIGHT}")
+                role="img"
+                aria-labelledby="challenge-chart-caption"
+            >
                 {bars}
             </svg>
-            <figcaption>{text(i18n, |l| td_string!(l, challenge.chart_caption))}</figcaption>
+            <figcaption id="challenge-chart-caption">{text(i18n, |l| td_string!(l, challenge.chart_caption))}</figcaption>
         </figure>
     }
 }
