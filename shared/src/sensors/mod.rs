@@ -1,0 +1,22 @@
+//! The platform phone's sensors, without I/O: the samples a phone sends, their validation, the last
+//! minute of them, the derived signals (bump, tilt, shake), the alignment of the phone's axes with the
+//! robot's, the planner's commanded acceleration to compare with, a simulated phone and the CSV export.
+//! The server runs the hub with it; the browser can run the same code compiled to WASM.
+
+pub mod detector;
+pub mod detector_config;
+pub mod filter;
+pub mod rate_limit;
+pub mod refusal;
+pub mod ring;
+pub mod sample;
+pub mod signal;
+pub mod validator;
+
+pub use detector::{Detector, DetectorLevels};
+pub use detector_config::DetectorConfig;
+pub use refusal::{RefusalCode, SampleCounts, SampleField, SampleRefusal};
+pub use ring::{SampleRing, TimeRing, Timed};
+pub use sample::{Axes, MotionSample, Orientation, RotationRate, STANDARD_GRAVITY_M_S2};
+pub use signal::Signal;
+pub use validator::{SampleLimits, SampleValidator, ValidSample};
