@@ -3,9 +3,12 @@
 //! robot's, the planner's commanded acceleration to compare with, a simulated phone and the CSV export.
 //! The server runs the hub with it; the browser can run the same code compiled to WASM.
 
+pub mod align;
+pub mod commanded;
 pub mod detector;
 pub mod detector_config;
 pub mod filter;
+pub mod noise;
 pub mod rate_limit;
 pub mod refusal;
 pub mod ring;
@@ -13,8 +16,11 @@ pub mod sample;
 pub mod signal;
 pub mod validator;
 
+pub use align::{align, AlignOptions, AlignRefusal, Alignment, AlignmentPair};
+pub use commanded::{AccelStep, CommandedAcceleration};
 pub use detector::{Detector, DetectorLevels};
 pub use detector_config::DetectorConfig;
+pub use noise::Noise;
 pub use refusal::{RefusalCode, SampleCounts, SampleField, SampleRefusal};
 pub use ring::{SampleRing, TimeRing, Timed};
 pub use sample::{Axes, MotionSample, Orientation, RotationRate, STANDARD_GRAVITY_M_S2};
