@@ -4,6 +4,7 @@
 //! The server runs the hub with it; the browser can run the same code compiled to WASM.
 
 pub mod align;
+pub mod align_plan;
 pub mod commanded;
 pub mod detector;
 pub mod detector_config;
@@ -14,9 +15,11 @@ pub mod refusal;
 pub mod ring;
 pub mod sample;
 pub mod signal;
+pub mod sim_phone;
 pub mod validator;
 
 pub use align::{align, AlignOptions, AlignRefusal, Alignment, AlignmentPair};
+pub use align_plan::{align_moves, AlignAxis, AlignMove, DEFAULT_ALIGN_DISTANCE_M, MAX_ALIGN_DISTANCE_M};
 pub use commanded::{AccelStep, CommandedAcceleration};
 pub use detector::{Detector, DetectorLevels};
 pub use detector_config::DetectorConfig;
@@ -25,4 +28,5 @@ pub use refusal::{RefusalCode, SampleCounts, SampleField, SampleRefusal};
 pub use ring::{SampleRing, TimeRing, Timed};
 pub use sample::{Axes, MotionSample, Orientation, RotationRate, STANDARD_GRAVITY_M_S2};
 pub use signal::Signal;
+pub use sim_phone::{SimPhoneConfig, SimulatedPhone, MAX_PENDING_KNOCKS};
 pub use validator::{SampleLimits, SampleValidator, ValidSample};
