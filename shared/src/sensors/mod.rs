@@ -6,6 +6,7 @@
 pub mod align;
 pub mod align_plan;
 pub mod commanded;
+pub mod config;
 pub mod detector;
 pub mod detector_config;
 pub mod filter;
@@ -16,11 +17,13 @@ pub mod ring;
 pub mod sample;
 pub mod signal;
 pub mod sim_phone;
+pub mod stream;
 pub mod validator;
 
 pub use align::{align, AlignOptions, AlignRefusal, Alignment, AlignmentPair};
 pub use align_plan::{align_moves, AlignAxis, AlignMove, DEFAULT_ALIGN_DISTANCE_M, MAX_ALIGN_DISTANCE_M};
 pub use commanded::{AccelStep, CommandedAcceleration};
+pub use config::{History, SensorConfig, MAX_SPAN_S};
 pub use detector::{Detector, DetectorLevels};
 pub use detector_config::DetectorConfig;
 pub use noise::Noise;
@@ -29,4 +32,5 @@ pub use ring::{SampleRing, TimeRing, Timed};
 pub use sample::{Axes, MotionSample, Orientation, RotationRate, STANDARD_GRAVITY_M_S2};
 pub use signal::Signal;
 pub use sim_phone::{SimPhoneConfig, SimulatedPhone, MAX_PENDING_KNOCKS};
+pub use stream::PhoneStream;
 pub use validator::{SampleLimits, SampleValidator, ValidSample};

@@ -100,6 +100,18 @@ impl MotionSample {
     }
 }
 
+impl MotionSample {
+    /// The acceleration without gravity, phone frame (m/s²): the phone's own if it gives one, else the raw
+    /// reading minus `gravity` (e.g. the detector's estimate), else nothing.
+    pub fn dynamic_acceleration(&self, gravity: Option<&Vec3>) -> Option<Vec3> {
+        match (&self.acceleration, gravity) {
+            (Some(a), _) => Some(a.to_vector()),
+            (None, Some(g)) => Some(self.acceleration_including_gravity.to_vector() - g),
+            (None, None) => None,
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     #[cfg(target_arch = "wasm32")]
@@ -120,5 +132,15 @@ mod tests {
             r#"{"t_ms": 1, "acceleration_including_gravity": {"x": 0, "y": 0, "z": 9.8}, "rotationRate": null}"#
         )
         .is_err());
+    }
+
+    #[test]
+    fn without_the_phones_own_gravity_free_reading_gravity_is_subtracted() {
+        let g = Vec3::new(0.0, 0.0, 9.8);
+        let mut s = MotionSample::raw(0.0, Axes::new(0.5, 0.0, 9.8));
+        assert_eq!(s.dynamic_acceleration(None), None);
+        assert_eq!(s.dynamic_acceleration(Some(&g)), Some(Vec3::new(0.5, 0.0, 0.0)));
+        s.acceleration = Some(Axes::new(0.4, 0.1, 0.0));
+        assert_eq!(s.dynamic_acceleration(Some(&g)), Some(Vec3::new(0.4, 0.1, 0.0)));
     }
 }
