@@ -6,11 +6,17 @@
 //! Moves along x then y command accelerations in two directions of the horizontal plane: enough for
 //! all three angles, since a rotation that maps two directions is fixed. A constant offset of the phone's
 //! accelerometer cancels over a complete move (its speeding-up and braking steps sum to zero).
+//!
+//! The planner's accelerations are small (0.2 m/s²), so the phone's tilt comes out of them only to about
+//! a degree. Gravity measured at rest knows the vertical far better: given, it enters as one more pair
+//! (the phone's gravity ↔ the robot's up, with its full weight of g² ≈ 96 against 0.04 per move pair), and
+//! the moves are left to fix the heading. It does not enter the residual, which stays that of the moves.
 
 use nalgebra::{Matrix3, Rotation3, SymmetricEigen};
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
+use super::sample::STANDARD_GRAVITY_M_S2;
 use crate::point::Vec3;
 
 /// One instant of an alignment run.
@@ -99,6 +105,12 @@ pub enum AlignRefusal {
         /// How many are needed.
         min: usize,
     },
+    /// The gravity given as the vertical is not about g long (not taken at rest, or not a gravity).
+    #[error("the vertical given is {magnitude_m_s2} m/s² long, not about 9.81")]
+    BadVertical {
+        /// Its length (m/s²).
+        magnitude_m_s2: f64,
+    },
     /// The commanded accelerations all lie along one line: the rotation about it is unknown.
     #[error("the commanded accelerations lie along one line (spread {spread:.3}, at least {min_spread} needed)")]
     Collinear {
@@ -123,8 +135,24 @@ fn finite(v: &Vec3) -> bool {
     v.iter().all(|x| x.is_finite())
 }
 
-/// Finds the rotation phone → robot from the pairs of an alignment run.
-pub fn align(pairs: &[AlignmentPair], options: &AlignOptions) -> Result<Alignment, AlignRefusal> {
+/// A vertical is accepted within this fraction of standard gravity.
+const VERTICAL_TOLERANCE: f64 = 0.2;
+
+/// Finds the rotation phone → robot from the pairs of an alignment run and, if known, the gravity the
+/// phone read at rest (phone frame, m/s²: the detector's reference), which pins the vertical.
+pub fn align(
+    pairs: &[AlignmentPair],
+    gravity_at_rest: Option<&Vec3>,
+    options: &AlignOptions,
+) -> Result<Alignment, AlignRefusal> {
+    if let Some(g) = gravity_at_rest {
+        let magnitude = g.norm();
+        if !magnitude.is_finite() || (magnitude / STANDARD_GRAVITY_M_S2 - 1.0).abs() > VERTICAL_TOLERANCE {
+            return Err(AlignRefusal::BadVertical {
+                magnitude_m_s2: magnitude,
+            });
+        }
+    }
     if let Some(index) = pairs
         .iter()
         .position(|p| !finite(&p.commanded_robot_m_s2) || !finite(&p.measured_phone_m_s2))
@@ -161,10 +189,14 @@ pub fn align(pairs: &[AlignmentPair], options: &AlignOptions) -> Result<Alignmen
             min_spread: options.min_spread,
         });
     }
-    let h: Matrix3<f64> = pairs
+    let mut h: Matrix3<f64> = pairs
         .iter()
         .map(|p| p.measured_phone_m_s2 * p.commanded_robot_m_s2.transpose())
         .sum();
+    if let Some(g) = gravity_at_rest {
+        // At rest the phone reads +g along the robot's up.
+        h += g * Vec3::new(0.0, 0.0, g.norm()).transpose();
+    }
     let svd = h.svd(true, true);
     let (Some(u), Some(v_t)) = (svd.u, svd.v_t) else {
         // nalgebra computes both when asked; kept as a refusal rather than a panic.
@@ -243,7 +275,7 @@ mod tests {
         for _ in 0..20 {
             let r = random_rotation(&mut n);
             let commanded: Vec<Vec3> = (0..30).map(|_| n.normal_vector(0.3)).collect();
-            let a = align(&pairs_for(&r, &commanded, 0.0, &mut n), &AlignOptions::default()).unwrap();
+            let a = align(&pairs_for(&r, &commanded, 0.0, &mut n), None, &AlignOptions::default()).unwrap();
             let err = angle_between(&a.phone_to_robot, &r);
             assert!(err < 1e-9, "{err}");
             assert!(a.rms_residual_m_s2 < 1e-9);
@@ -253,8 +285,9 @@ mod tests {
     #[test]
     fn x_then_y_with_noise_is_recovered_within_the_expected_angle() {
         // Steps of ±0.2 m/s² along x then y, 30 samples each (0.5 s at 60 Hz), noise σ = 0.03 m/s² per axis.
-        // Each pair pins the angle to about σ/|a| = 0.15 rad; 120 pairs → ≈ 0.15/√120 ≈ 0.8° per angle.
-        // Accept 3°, well beyond three standard errors.
+        // Each pair pins an angle to about σ/|a| = 0.15 rad; the heading sees all 120 pairs (≈ 0.8°), each
+        // tilt only the 60 across it (≈ 1.1°): ≈ 1.8° in all, typically. Over 20 rotations accept 4.5°,
+        // two and a half times that.
         let mut n = Noise::new(2);
         let mut commanded = Vec::new();
         for axis in [Vec3::x(), Vec3::y()] {
@@ -267,7 +300,7 @@ mod tests {
         let mut worst: f64 = 0.0;
         for _ in 0..20 {
             let r = random_rotation(&mut n);
-            let a = align(&pairs_for(&r, &commanded, 0.03, &mut n), &AlignOptions::default()).unwrap();
+            let a = align(&pairs_for(&r, &commanded, 0.03, &mut n), None, &AlignOptions::default()).unwrap();
             worst = worst.max(angle_between(&a.phone_to_robot, &r).to_degrees());
             assert_eq!(a.pairs_used, 120);
             // The residual is the noise: √3·σ per pair.
@@ -277,7 +310,53 @@ mod tests {
                 a.rms_residual_m_s2
             );
         }
-        assert!(worst < 3.0, "worst error {worst}°");
+        assert!(worst < 4.5, "worst error {worst}°");
+    }
+
+    #[test]
+    fn gravity_at_rest_pins_the_tilt_that_small_moves_barely_show() {
+        // Horizontal steps of 0.2 m/s² with noise 0.05 m/s²: without the vertical the tilt is off by about
+        // σ/(|a|·√N) ≈ 0.25/√60 rad ≈ 1.8° per horizontal axis; gravity, read at rest to within
+        // 0.005 m/s², knows it to ≈ 0.03°, and the moves still pull with their weight (120 · 0.04 = 4.8
+        // against g² ≈ 96): ≈ 1.8° · 4.8/96 ≈ 0.1° typically.
+        let mut n = Noise::new(6);
+        let commanded: Vec<Vec3> = (0..120)
+            .map(|k| {
+                if k % 2 == 0 {
+                    vec3(0.2, 0.0, 0.0)
+                } else {
+                    vec3(0.0, 0.2, 0.0)
+                }
+            })
+            .collect();
+        let (mut tilt_without, mut tilt_with, mut worst_with): (f64, f64, f64) = (0.0, 0.0, 0.0);
+        for _ in 0..20 {
+            let r = random_rotation(&mut n);
+            let pairs = pairs_for(&r, &commanded, 0.05, &mut n);
+            let g = r.inverse() * Vec3::new(0.0, 0.0, STANDARD_GRAVITY_M_S2) + n.normal_vector(0.005);
+            let o = AlignOptions::default();
+            let without = align(&pairs, None, &o).unwrap();
+            let with = align(&pairs, Some(&g), &o).unwrap();
+            let up_error = |a: &Alignment| {
+                (a.phone_to_robot * (r.inverse() * Vec3::z()))
+                    .angle(&Vec3::z())
+                    .to_degrees()
+            };
+            tilt_without = tilt_without.max(up_error(&without));
+            tilt_with = tilt_with.max(up_error(&with));
+            worst_with = worst_with.max(angle_between(&with.phone_to_robot, &r).to_degrees());
+            // The residual is still that of the moves alone.
+            assert!((with.rms_residual_m_s2 - without.rms_residual_m_s2).abs() < 0.01);
+        }
+        assert!(tilt_with < 0.3, "{tilt_with}°");
+        assert!(tilt_without > 5.0 * tilt_with, "{tilt_without}° vs {tilt_with}°");
+        // The heading still comes from the moves: ≈ 0.25/√120 rad ≈ 1.3°, accepted up to 3 standard errors.
+        assert!(worst_with < 4.0, "{worst_with}°");
+        let pairs = pairs_for(&Rotation3::identity(), &commanded, 0.0, &mut n);
+        assert!(matches!(
+            align(&pairs, Some(&vec3(0.0, 0.0, 3.0)), &AlignOptions::default()),
+            Err(AlignRefusal::BadVertical { .. })
+        ));
     }
 
     #[test]
@@ -294,7 +373,7 @@ mod tests {
                 }
             })
             .collect();
-        let a = align(&pairs_for(&r, &commanded, 0.0, &mut n), &AlignOptions::default()).unwrap();
+        let a = align(&pairs_for(&r, &commanded, 0.0, &mut n), None, &AlignOptions::default()).unwrap();
         assert!((a.yaw_deg - 37.0).abs() < 1e-6, "{}", a.yaw_deg);
         assert!((a.tilt_deg - 4.0).abs() < 1e-6, "{}", a.tilt_deg);
         let v = vec3(0.1, 0.2, 0.3);
@@ -310,17 +389,17 @@ mod tests {
             .map(|k| vec3(if k % 2 == 0 { 0.2 } else { -0.2 }, 0.0, 0.0))
             .collect();
         assert!(matches!(
-            align(&pairs_for(&r, &along_x, 0.01, &mut n), &o),
+            align(&pairs_for(&r, &along_x, 0.01, &mut n), None, &o),
             Err(AlignRefusal::Collinear { spread, .. }) if spread < 1e-9
         ));
         let tiny: Vec<Vec3> = (0..60).map(|_| n.normal_vector(0.01)).collect();
         assert!(matches!(
-            align(&pairs_for(&r, &tiny, 0.0, &mut n), &o),
+            align(&pairs_for(&r, &tiny, 0.0, &mut n), None, &o),
             Err(AlignRefusal::TooSmall { largest_m_s2, .. }) if largest_m_s2 < 0.05
         ));
         let few: Vec<Vec3> = (0..10).map(|_| n.normal_vector(0.3)).collect();
         assert_eq!(
-            align(&pairs_for(&r, &few, 0.0, &mut n), &o),
+            align(&pairs_for(&r, &few, 0.0, &mut n), None, &o),
             Err(AlignRefusal::TooFewPairs { got: 10, min: 20 })
         );
         let mut bad = pairs_for(
@@ -330,7 +409,7 @@ mod tests {
             &mut n,
         );
         bad[7].measured_phone_m_s2.y = f64::NAN;
-        assert_eq!(align(&bad, &o), Err(AlignRefusal::NonFinite { index: 7 }));
+        assert_eq!(align(&bad, None, &o), Err(AlignRefusal::NonFinite { index: 7 }));
         // A phone lying beside the robot: it measures only noise.
         let good: Vec<Vec3> = (0..60).map(|_| n.normal_vector(0.3)).collect();
         let still: Vec<AlignmentPair> = good
@@ -341,7 +420,7 @@ mod tests {
             })
             .collect();
         assert!(
-            matches!(align(&still, &o), Err(AlignRefusal::NotFollowing { relative_residual, .. }) if relative_residual > 0.9)
+            matches!(align(&still, None, &o), Err(AlignRefusal::NotFollowing { relative_residual, .. }) if relative_residual > 0.9)
         );
         // The refusals travel as codes.
         assert_eq!(
