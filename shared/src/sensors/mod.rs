@@ -5,6 +5,7 @@
 
 pub mod align;
 pub mod align_plan;
+pub mod clock;
 pub mod commanded;
 pub mod config;
 pub mod csv;
@@ -25,6 +26,7 @@ pub mod validator;
 
 pub use align::{align, AlignOptions, AlignRefusal, Alignment, AlignmentPair};
 pub use align_plan::{align_moves, AlignAxis, AlignMove, DEFAULT_ALIGN_DISTANCE_M, MAX_ALIGN_DISTANCE_M};
+pub use clock::PhoneClock;
 pub use commanded::{AccelStep, CommandedAcceleration};
 pub use config::{History, SensorConfig, MAX_SPAN_S};
 pub use csv::{write_csv, RecordedRow, CSV_HEADER};

@@ -1,6 +1,8 @@
-//! One phone's pipeline, as the server runs it per connected phone: validate, keep, detect. A refused
-//! sample is counted and goes no further, so it can neither enter the plot nor emit a signal.
+//! One phone's pipeline, as the server runs it per connected phone: validate, keep, detect, and learn the
+//! phone's clock. A refused sample is counted and goes no further, so it can neither enter the plot nor
+//! emit a signal.
 
+use super::clock::PhoneClock;
 use super::config::SensorConfig;
 use super::detector::Detector;
 use super::refusal::{SampleCounts, SampleRefusal};
@@ -15,6 +17,7 @@ pub struct PhoneStream {
     validator: SampleValidator,
     ring: SampleRing,
     detector: Detector,
+    clock: PhoneClock,
 }
 
 impl PhoneStream {
@@ -24,13 +27,15 @@ impl PhoneStream {
             validator: SampleValidator::new(config.limits),
             ring: SampleRing::new(config.history.span_s, config.limits.max_samples_per_s),
             detector: Detector::new(config.detector),
+            clock: PhoneClock::new(),
         }
     }
 
-    /// Takes a sample received at `now_ms` (the server's clock, for the rate limit): the edges it caused,
-    /// or why it was refused.
+    /// Takes a sample received at `now_ms` (the server's clock: for the rate limit and to learn the phone's
+    /// clock): the edges it caused, or why it was refused.
     pub fn receive(&mut self, sample: &MotionSample, now_ms: f64) -> Result<Vec<Signal>, SampleRefusal> {
         let valid = self.validator.check(sample, now_ms)?;
+        self.clock.observe(valid.t_ms, now_ms);
         let signals = self.detector.feed(&valid);
         self.ring.push(valid);
         Ok(signals)
@@ -44,6 +49,11 @@ impl PhoneStream {
     /// The accepted samples of the last span.
     pub fn ring(&self) -> &SampleRing {
         &self.ring
+    }
+
+    /// The phone's clock on the server's.
+    pub fn clock(&self) -> &PhoneClock {
+        &self.clock
     }
 
     /// The detector (its levels and gravity reference).
@@ -109,6 +119,9 @@ mod tests {
             (c.out_of_range, c.not_after_previous, c.flood, c.accepted),
             (1, 1, 211, 250)
         );
+        // The clock learnt only from accepted samples: the smallest server − phone time is the 60th rest's
+        // (the refused 250 m/s² sample, 60 − 1000 ms, would have been smaller).
+        assert_eq!(p.clock().offset_ms(), Some(59.0 - 59.0 * dt));
         // The same knock, accepted, is a bump.
         let signals = p.receive(&knock(t + 2.0 * dt), 2000.0).unwrap();
         assert!(matches!(signals[..], [Signal::Bump { .. }]), "{signals:?}");
