@@ -58,7 +58,7 @@ mod tests {
             c.observe(phone, phone + 12_345.6 + delay);
         }
         let offset = c.offset_ms().unwrap();
-        assert!(offset >= 12_348.6 && offset < 12_349.6, "{offset}");
+        assert!((12_348.6..12_349.6).contains(&offset), "{offset}");
         assert!((c.to_server_ms(1000.0).unwrap() - 13_345.6).abs() < 4.0);
         c.observe(f64::NAN, 1.0);
         assert_eq!(c.offset_ms(), Some(offset));
