@@ -378,6 +378,9 @@ mod tests {
         assert!((a.tilt_deg - 4.0).abs() < 1e-6, "{}", a.tilt_deg);
         let v = vec3(0.1, 0.2, 0.3);
         assert!((a.to_robot(&(r.inverse() * v)) - v).norm() < 1e-9);
+        // It travels (to the page, to be stored until the phone leaves) without losing a digit.
+        let back: Alignment = serde_json::from_value(serde_json::to_value(a).unwrap()).unwrap();
+        assert_eq!(back, a);
     }
 
     #[test]

@@ -67,3 +67,31 @@ impl Signal {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
+
+    use super::*;
+
+    #[test]
+    fn edges_travel_with_a_signal_tag() {
+        let b = Signal::Bump {
+            t_ms: 1520.0,
+            magnitude_m_s2: 4.2,
+        };
+        let json = serde_json::to_value(b).unwrap();
+        assert_eq!(
+            json,
+            serde_json::json!({"signal": "bump", "t_ms": 1520.0, "magnitude_m_s2": 4.2})
+        );
+        assert_eq!(serde_json::from_value::<Signal>(json).unwrap(), b);
+        let t = Signal::TiltEntered {
+            t_ms: 3.0,
+            tilt_deg: 10.5,
+        };
+        assert_eq!(serde_json::to_value(t).unwrap()["signal"], "tilt_entered");
+        assert_eq!(t.t_ms(), 3.0);
+    }
+}
