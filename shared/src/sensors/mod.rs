@@ -39,4 +39,4 @@ pub use sample::{Axes, MotionSample, Orientation, RotationRate, STANDARD_GRAVITY
 pub use signal::Signal;
 pub use sim_phone::{SimPhoneConfig, SimulatedPhone, MAX_PENDING_KNOCKS};
 pub use stream::PhoneStream;
-pub use validator::{SampleLimits, SampleValidator, ValidSample};
+pub use validator::{SampleLimits, SampleValidator, ValidSample, MAX_SAMPLES_PER_S};

@@ -18,7 +18,8 @@ impl RateLimiter {
     pub fn new(limit_per_s: u32) -> Self {
         Self {
             limit: limit_per_s,
-            admitted: VecDeque::with_capacity(limit_per_s as usize),
+            // Allocated up front for a sane limit only: an unchecked configuration must not abort the server.
+            admitted: VecDeque::with_capacity((limit_per_s as usize).min(super::validator::MAX_SAMPLES_PER_S as usize)),
         }
     }
 

@@ -31,6 +31,9 @@ impl Timed for ValidSample {
 /// Default span of the ring (s).
 pub const DEFAULT_SPAN_S: f64 = 60.0;
 
+/// Most items allocated up front.
+const PREALLOCATE_MAX: usize = 600 * 1000 + 1;
+
 /// A ring of time-stamped items in increasing time order.
 #[derive(Debug, Clone)]
 pub struct TimeRing<T> {
@@ -46,11 +49,13 @@ impl<T: Timed> TimeRing<T> {
     /// Keeps `span_s` seconds at up to `max_per_s` items per second: capacity ⌈span·rate⌉ + 1.
     pub fn new(span_s: f64, max_per_s: u32) -> Self {
         let span_s = if span_s.is_finite() { span_s.max(0.0) } else { 0.0 };
-        let capacity = (span_s * f64::from(max_per_s)).ceil() as usize + 1;
+        let capacity = ((span_s * f64::from(max_per_s)).ceil() as usize).saturating_add(1);
         Self {
             span_ms: span_s * 1000.0,
             capacity,
-            items: VecDeque::with_capacity(capacity),
+            // Allocated up front within what a valid configuration allows (600 s at 1000 samples/s): an
+            // unchecked one must not abort the server.
+            items: VecDeque::with_capacity(capacity.min(PREALLOCATE_MAX)),
         }
     }
 
@@ -150,6 +155,13 @@ mod tests {
         assert_eq!(r.len(), 15_001);
         assert_eq!(r.newest().unwrap().t_ms, 39_999.0 * 1e-3);
         assert_eq!(r.last_seconds(1e9).next().unwrap().t_ms, (40_000.0 - 15_001.0) * 1e-3);
+    }
+
+    #[test]
+    fn an_absurd_size_does_not_abort() {
+        let mut r: TimeRing<MotionSample> = TimeRing::new(1e12, u32::MAX);
+        r.push(at(0.0));
+        assert_eq!(r.len(), 1);
     }
 
     #[test]

@@ -11,6 +11,10 @@ use super::refusal::{SampleCounts, SampleField, SampleRefusal};
 use super::sample::{Axes, MotionSample};
 use crate::error::{positive, GeometryError};
 
+/// Most samples per second a configuration may allow: no phone sends more than a few hundred, and the
+/// rate window and the ring are sized by it.
+pub const MAX_SAMPLES_PER_S: u32 = 1000;
+
 /// The validation limits, part of the sensor configuration.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -35,11 +39,19 @@ impl Default for SampleLimits {
 }
 
 impl SampleLimits {
-    /// Every limit finite and > 0.
+    /// Every limit finite and > 0, the rate at most [`MAX_SAMPLES_PER_S`].
     pub fn validate(&self) -> Result<(), GeometryError> {
         positive("max_accel_m_s2", self.max_accel_m_s2)?;
         positive("max_rotation_deg_s", self.max_rotation_deg_s)?;
         positive("max_samples_per_s", f64::from(self.max_samples_per_s))?;
+        if self.max_samples_per_s > MAX_SAMPLES_PER_S {
+            return Err(GeometryError::OutOfRange {
+                field: "max_samples_per_s".into(),
+                value: f64::from(self.max_samples_per_s),
+                min: 1.0,
+                max: f64::from(MAX_SAMPLES_PER_S),
+            });
+        }
         Ok(())
     }
 }
@@ -291,6 +303,25 @@ mod tests {
                 flood: 0
             }
         );
+    }
+
+    #[test]
+    fn limits_are_checked_by_name() {
+        SampleLimits::default().validate().unwrap();
+        let e = SampleLimits {
+            max_samples_per_s: 5000,
+            ..SampleLimits::default()
+        }
+        .validate()
+        .unwrap_err();
+        assert!(e.to_string().contains("max_samples_per_s"), "{e}");
+        let e = SampleLimits {
+            max_accel_m_s2: f64::NAN,
+            ..SampleLimits::default()
+        }
+        .validate()
+        .unwrap_err();
+        assert!(e.to_string().contains("max_accel_m_s2"), "{e}");
     }
 
     #[test]
