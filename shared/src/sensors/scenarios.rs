@@ -28,7 +28,7 @@ impl Session {
     fn new(phone: SimPhoneConfig, phone_fusion: bool) -> Self {
         Self {
             phone: SimulatedPhone::new(phone),
-            stream: PhoneStream::new(&SensorConfig::default()),
+            stream: PhoneStream::new(&SensorConfig::default()).unwrap(),
             k: 0,
             signals: Vec::new(),
             pairs: Vec::new(),

@@ -10,6 +10,7 @@ use super::ring::SampleRing;
 use super::sample::MotionSample;
 use super::signal::Signal;
 use super::validator::SampleValidator;
+use crate::error::GeometryError;
 
 /// Validator, ring and detector of one phone.
 #[derive(Debug, Clone)]
@@ -21,14 +22,15 @@ pub struct PhoneStream {
 }
 
 impl PhoneStream {
-    /// A stream for a phone that just connected (`config` validated by the caller).
-    pub fn new(config: &SensorConfig) -> Self {
-        Self {
+    /// A stream for a phone that just connected; refuses a configuration that does not validate.
+    pub fn new(config: &SensorConfig) -> Result<Self, GeometryError> {
+        config.validate()?;
+        Ok(Self {
             validator: SampleValidator::new(config.limits),
             ring: SampleRing::new(config.history.span_s, config.limits.max_samples_per_s),
             detector: Detector::new(config.detector),
             clock: PhoneClock::new(),
-        }
+        })
     }
 
     /// Takes a sample received at `now_ms` (the server's clock: for the rate limit and to learn the phone's
@@ -76,8 +78,16 @@ mod tests {
     use super::*;
 
     #[test]
+    fn a_bad_configuration_is_refused_by_name() {
+        let mut c = SensorConfig::default();
+        c.detector.high_pass_cutoff_hz = 0.0;
+        let e = PhoneStream::new(&c).unwrap_err();
+        assert!(e.to_string().contains("high_pass_cutoff_hz"), "{e}");
+    }
+
+    #[test]
     fn a_refused_sample_never_emits_a_signal_nor_enters_the_ring() {
-        let mut p = PhoneStream::new(&SensorConfig::default());
+        let mut p = PhoneStream::new(&SensorConfig::default()).unwrap();
         let dt = 1000.0 / 60.0;
         let rest = |t: f64| MotionSample::raw(t, Axes::new(0.0, 0.0, 9.81));
         let knock = |t: f64| MotionSample::raw(t, Axes::new(6.0, 0.0, 9.81));
