@@ -142,6 +142,7 @@ pub fn said(locale: Locale, what: &Said) -> String {
         .to_string(),
         Said::ChallengeRunning => td_string!(l, said.challenge_running).to_string(),
         Said::ChallengeNotRunning => td_string!(l, said.challenge_not_running).to_string(),
+        Said::NoChallengeRound => td_string!(l, said.no_challenge_round).to_string(),
         Said::CoilsTooClose { coil, other, min_cm } => td_string!(
             l,
             said.coils_too_close,
@@ -225,6 +226,7 @@ pub fn motion(locale: Locale, motion: &MotionName) -> String {
         MotionName::UndoCalibration => td_string!(l, said.motion.undo_calibration).to_string(),
         MotionName::ResetSimulator => td_string!(l, said.motion.reset_simulator).to_string(),
         MotionName::TakeUpSlack => td_string!(l, said.motion.take_up_slack).to_string(),
+        MotionName::BackToStart => td_string!(l, said.motion.back_to_start).to_string(),
     }
 }
 

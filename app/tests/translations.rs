@@ -166,9 +166,10 @@ fn kind(said: &Said) -> usize {
         Said::Geometry { .. } => 63,
         Said::Detail { .. } => 64,
         Said::DrumRadiusRange { .. } => 65,
+        Said::NoChallengeRound => 66,
     }
 }
-const KINDS: usize = 66;
+const KINDS: usize = 67;
 
 fn below_floor() -> Refusal {
     Refusal::BelowFloor {
@@ -296,6 +297,7 @@ fn examples() -> Vec<Said> {
         },
         Said::ChallengeRunning,
         Said::ChallengeNotRunning,
+        Said::NoChallengeRound,
         Said::CoilsTooClose {
             coil: "D".into(),
             other: "C".into(),
@@ -428,6 +430,7 @@ fn motions() -> Vec<MotionName> {
         MotionName::UndoCalibration,
         MotionName::ResetSimulator,
         MotionName::TakeUpSlack,
+        MotionName::BackToStart,
     ]
 }
 

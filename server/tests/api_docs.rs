@@ -111,6 +111,7 @@ fn acts_on_a_running_motion(command: &str) -> bool {
         "/api/sequences/resume",
         "/api/sequences/abort",
         "/api/challenge/stop",
+        "/api/challenge/success",
     ]
     .contains(&path_of(command))
 }
@@ -121,7 +122,14 @@ fn may_leave_it_moving(command: &str) -> bool {
     acts_on_a_running_motion(command)
         || path.starts_with("/api/jog")
         || path.starts_with("/api/coil/")
-        || ["/api/move", "/api/positions/go", "/api/sequences/run", "/api/sim/reset"].contains(&path)
+        || [
+            "/api/move",
+            "/api/positions/go",
+            "/api/sequences/run",
+            "/api/sim/reset",
+            "/api/challenge/back_to_start",
+        ]
+        .contains(&path)
 }
 
 /// Runs `example` against `server` from `folder` (its cookie jar lives there); returns the HTTP status and body.

@@ -685,7 +685,7 @@ fn in_coils_mode_a_student_has_only_the_coil_buttons_and_a_stopped_round_is_a_fa
     assert_eq!(lines.len(), 2, "{text}");
     assert_eq!(
         lines[0],
-        "student,mode,time_s,success,distance_m,radius_m,target_x,target_y,target_z"
+        "student,mode,time_s,success,judged_by_eye,distance_m,radius_m,target_x,target_y,target_z"
     );
     assert!(lines[1].starts_with("\"Smith, Bob\",coils,"), "{text}");
     assert!(lines[1].contains(",false,"), "{text}");

@@ -65,6 +65,8 @@ fn body_of(path: &str) -> &'static str {
         | "/api/sequences/resume"
         | "/api/sequences/abort"
         | "/api/challenge/stop"
+        | "/api/challenge/success"
+        | "/api/challenge/back_to_start"
         | "/api/calibration/apply"
         | "/api/calibration/undo"
         | "/api/calibration/clear"

@@ -67,6 +67,13 @@ pub struct ChallengeResult {
     pub success: bool,
     pub target: [f64; 3],
     pub radius_m: f64,
-    /// Distance to the target at the end, metres.
+    /// Distance to the target at the end, metres: the one the cable lengths give, also when the teacher
+    /// judged the round.
     pub distance_m: Option<f64>,
+    /// Success pressed by the teacher, who judged it by eye (a real target shown by hand), not detected.
+    #[serde(default)]
+    pub judged: bool,
+    /// Where the platform was when the round started: "back to the start" returns there.
+    #[serde(default)]
+    pub start: Option<[f64; 3]>,
 }

@@ -4,6 +4,7 @@
 mod answers;
 mod calibration;
 mod challenge;
+mod challenge_summary;
 mod events;
 mod requests;
 mod said;
@@ -15,6 +16,7 @@ mod state;
 pub use answers::*;
 pub use calibration::*;
 pub use challenge::{ChallengeMode, ChallengeResult, ChallengeStartRequest, ChallengeState, ChallengeTarget};
+pub use challenge_summary::{ModeSummary, WITHIN_S};
 pub use events::MotionEvent;
 pub use requests::*;
 pub use said::{DriveFault, MotionName, Said, StepLabel};

@@ -162,6 +162,7 @@ pub enum Said {
     },
     ChallengeRunning,
     ChallengeNotRunning,
+    NoChallengeRound,
 
     // Coil coordinates and calibration.
     CoilsTooClose {
@@ -249,6 +250,7 @@ pub enum MotionName {
     UndoCalibration,
     ResetSimulator,
     TakeUpSlack,
+    BackToStart,
 }
 
 /// One step of a running sequence, for what is said about it: `step 2 (repeat 1/3, step 1: wait 1 s)`.

@@ -1,4 +1,5 @@
-//! `/api/challenge/...`: the Pythagoras challenge's start, stop and results (kept for the server's session).
+//! `/api/challenge/...`: the Pythagoras challenge's start, stop, success judged by the teacher, back to the
+//! start, results and class summary (kept for the server's session).
 
 use super::body::Body;
 use super::ApiError;
@@ -7,7 +8,7 @@ use axum::extract::State;
 use axum::http::header::{CONTENT_DISPOSITION, CONTENT_TYPE};
 use axum::response::IntoResponse;
 use axum::Json;
-use cablebot_app::wire::{ChallengeResult, ChallengeStartRequest, ChallengeState};
+use cablebot_app::wire::{ChallengeResult, ChallengeStartRequest, ChallengeState, ModeSummary, Started};
 
 pub async fn start(
     State(service): State<MotionService>,
@@ -18,6 +19,18 @@ pub async fn start(
 
 pub async fn stop(State(service): State<MotionService>) -> Result<Json<ChallengeResult>, ApiError> {
     Ok(Json(service.stop_challenge()?))
+}
+
+pub async fn success(State(service): State<MotionService>) -> Result<Json<ChallengeResult>, ApiError> {
+    Ok(Json(service.judge_challenge_success()?))
+}
+
+pub async fn back_to_start(State(service): State<MotionService>) -> Result<Json<Started>, ApiError> {
+    Ok(Json(service.challenge_back_to_start().await?))
+}
+
+pub async fn summary(State(service): State<MotionService>) -> Json<[ModeSummary; 2]> {
+    Json(ModeSummary::both(&service.challenge_results()))
 }
 
 pub async fn results(State(service): State<MotionService>) -> Json<Vec<ChallengeResult>> {

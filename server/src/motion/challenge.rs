@@ -1,12 +1,13 @@
 //! The Pythagoras challenge (server side): a target, a radius and a mode; a timer; the live distance in the
 //! state; success detected by the monitor when the platform stands still within the radius with no motion
-//! running. Results are kept in memory for the server's session. Which commands a student may send during a
+//! running, or pressed by the teacher who judged a real target by eye; back to the round's start for the next
+//! student. Results are kept in memory for the server's session. Which commands a student may send during a
 //! challenge is the access layer's business (`session::access`), which asks [`MotionService::challenge_mode`].
 
 use super::service::{invalid, not_ready, Inner, MotionService};
-use super::{MotionError, MotionEvent, RobotState};
+use super::{MotionError, MotionEvent, RobotState, Started};
 use cablebot_app::wire::{
-    ChallengeMode, ChallengeResult, ChallengeStartRequest, ChallengeState, ChallengeTarget, Said,
+    ChallengeMode, ChallengeResult, ChallengeStartRequest, ChallengeState, ChallengeTarget, MotionName, Said,
 };
 use cablebot_shared::{RobotDesign, Vec3};
 use std::time::Instant;
@@ -23,6 +24,8 @@ pub(super) struct Active {
     radius_m: f64,
     mode: ChallengeMode,
     student: Option<String>,
+    /// Where the platform was at the start.
+    start: Vec3,
     started: Instant,
 }
 
@@ -39,7 +42,7 @@ impl Active {
         }
     }
 
-    fn result(&self, state: &ChallengeState, success: bool) -> ChallengeResult {
+    fn result(&self, state: &ChallengeState, success: bool, judged: bool) -> ChallengeResult {
         ChallengeResult {
             student: self.student.clone(),
             mode: self.mode,
@@ -48,6 +51,8 @@ impl Active {
             target: state.target,
             radius_m: self.radius_m,
             distance_m: state.distance_m,
+            judged,
+            start: Some(self.start.into()),
         }
     }
 }
@@ -119,6 +124,7 @@ impl MotionService {
             radius_m: request.radius_m,
             mode: request.mode,
             student,
+            start: here,
             started: Instant::now(),
         };
         let state = challenge.state(Some([here.x, here.y, here.z]));
@@ -136,14 +142,41 @@ impl MotionService {
 
     /// Ends the running challenge as a failure (the teacher stopped it); returns its result.
     pub fn stop_challenge(&self) -> Result<ChallengeResult, MotionError> {
+        self.end_challenge(false)
+    }
+
+    /// Ends the running challenge as a success the teacher judged by eye (a real target shown by hand, which
+    /// the robot cannot see); the distance recorded is the one the cable lengths give at that moment.
+    pub fn judge_challenge_success(&self) -> Result<ChallengeResult, MotionError> {
+        self.end_challenge(true)
+    }
+
+    fn end_challenge(&self, judged_success: bool) -> Result<ChallengeResult, MotionError> {
         let position = self.state().position;
         let Some(active) = lock(&self.inner).take() else {
             return Err(not_ready("challenge", Said::ChallengeNotRunning));
         };
-        let result = active.result(&active.state(position), false);
+        let result = active.result(&active.state(position), judged_success, judged_success);
         record(&self.inner, result.clone());
         super::monitor::publish_now(&self.inner);
         Ok(result)
+    }
+
+    /// Takes the platform back, along a straight line under the motion lock, to where the last round started,
+    /// so the next student starts from the same place. Refused while a round runs (it would move the robot
+    /// under the student's hands) and before any round was played.
+    pub async fn challenge_back_to_start(&self) -> Result<Started, MotionError> {
+        if lock(&self.inner).is_some() {
+            return Err(not_ready("challenge", Said::ChallengeRunning));
+        }
+        let start = self
+            .challenge_results()
+            .last()
+            .and_then(|round| round.start)
+            .ok_or_else(|| not_ready("challenge", Said::NoChallengeRound))?;
+        let from = self.current_position()?;
+        self.line(from, Vec3::new(start[0], start[1], start[2]), MotionName::BackToStart)
+            .await
     }
 
     /// The mode of the running challenge, if one runs.
@@ -197,7 +230,7 @@ pub(super) fn detect(inner: &Inner, state: &RobotState) -> bool {
     if !arrived || state.moving || state.motion.is_some() {
         return false;
     }
-    let result = challenge.result(&now, true);
+    let result = challenge.result(&now, true, false);
     *active = None;
     drop(active);
     record(inner, result);
@@ -207,15 +240,17 @@ pub(super) fn detect(inner: &Inner, state: &RobotState) -> bool {
 /// Results as CSV: a header, then one line per round. Text fields are quoted when needed, and a field a
 /// spreadsheet would take for a formula is prefixed with `'`.
 pub fn results_csv(results: &[ChallengeResult]) -> String {
-    let mut csv = String::from("student,mode,time_s,success,distance_m,radius_m,target_x,target_y,target_z\n");
+    let mut csv =
+        String::from("student,mode,time_s,success,judged_by_eye,distance_m,radius_m,target_x,target_y,target_z\n");
     for r in results {
         let distance = r.distance_m.map(|d| format!("{d:.4}")).unwrap_or_default();
         csv.push_str(&format!(
-            "{},{},{:.2},{},{distance},{:.4},{:.4},{:.4},{:.4}\n",
+            "{},{},{:.2},{},{},{distance},{:.4},{:.4},{:.4},{:.4}\n",
             csv_text(r.student.as_deref().unwrap_or("")),
             r.mode.as_str(),
             r.time_s,
             r.success,
+            r.judged,
             r.radius_m,
             r.target[0],
             r.target[1],
@@ -252,6 +287,8 @@ mod tests {
             target: [1.0, 1.5, 0.8],
             radius_m: 0.05,
             distance_m: Some(0.0312),
+            judged: false,
+            start: None,
         };
         let formula = ChallengeResult {
             student: Some("=HYPERLINK(1)".into()),
@@ -263,15 +300,15 @@ mod tests {
         let lines: Vec<&str> = csv.lines().collect();
         assert_eq!(
             lines[0],
-            "student,mode,time_s,success,distance_m,radius_m,target_x,target_y,target_z"
+            "student,mode,time_s,success,judged_by_eye,distance_m,radius_m,target_x,target_y,target_z"
         );
         assert_eq!(
             lines[1],
-            "\"Smith, \"\"Jo\"\"\",coils,12.35,true,0.0312,0.0500,1.0000,1.5000,0.8000"
+            "\"Smith, \"\"Jo\"\"\",coils,12.35,true,false,0.0312,0.0500,1.0000,1.5000,0.8000"
         );
         assert_eq!(
             lines[2],
-            "'=HYPERLINK(1),coils,12.35,false,,0.0500,1.0000,1.5000,0.8000"
+            "'=HYPERLINK(1),coils,12.35,false,false,,0.0500,1.0000,1.5000,0.8000"
         );
     }
 }

@@ -413,7 +413,7 @@ impl MotionService {
     }
 
     /// Plans the line (which checks the workspace), takes the lock and starts streaming.
-    async fn line(&self, from: Vec3, to: Vec3, what: MotionName) -> Result<Started, MotionError> {
+    pub(super) async fn line(&self, from: Vec3, to: Vec3, what: MotionName) -> Result<Started, MotionError> {
         let duration = {
             let design = self.inner.design();
             // A start outside the workspace is not the target's fault: usually a coil was zeroed away from its

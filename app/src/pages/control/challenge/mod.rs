@@ -1,6 +1,7 @@
 //! The Pythagoras challenge: the teacher sets a target and a radius and picks the mode; while it runs every
 //! device sees the timer and the distance to the target, and the student only the mode's controls; the
-//! server detects success. The rounds of the session follow as a table, a chart and a CSV file.
+//! server detects success, or the teacher judges it by eye (a real target shown by hand). Between rounds the
+//! platform goes back to the start. The rounds of the session follow as a table, the class summary and a CSV.
 
 mod results;
 mod setup;
@@ -68,6 +69,9 @@ pub fn ChallengeBlock(
                 <Running />
             </Show>
             {move || last().map(|result| view! { <LastResult result /> })}
+            <Show when=move || !running.get() && live.may_set_up() && results.with(|r| !r.is_empty())>
+                <BackToStart />
+            </Show>
             <Results results />
         </Block>
     }
@@ -135,15 +139,47 @@ fn Running() -> impl IntoView {
                     })
             }}
             <Show when=teacher>
-                <button
-                    type="button"
-                    class="wide danger"
-                    id="challenge-stop"
-                    on:click=move |_| live.send("/api/challenge/stop", serde_json::json!({}))
-                >
-                    {text(i18n, |l| td_string!(l, challenge.stop))}
-                </button>
+                <div class="challenge-judge">
+                    // A real target shown by hand: only the teacher's eye can tell the robot it was reached.
+                    <button
+                        type="button"
+                        class="wide primary"
+                        id="challenge-success"
+                        on:click=move |_| live.send("/api/challenge/success", serde_json::json!({}))
+                    >
+                        {text(i18n, |l| td_string!(l, challenge.judge_success))}
+                    </button>
+                    <button
+                        type="button"
+                        class="wide danger"
+                        id="challenge-stop"
+                        on:click=move |_| live.send("/api/challenge/stop", serde_json::json!({}))
+                    >
+                        {text(i18n, |l| td_string!(l, challenge.stop))}
+                    </button>
+                </div>
             </Show>
+        </div>
+    }
+}
+
+/// Between rounds: the platform back where the last round started, so every student starts from the same place.
+#[component]
+fn BackToStart() -> impl IntoView {
+    let i18n = use_i18n();
+    let live = use_live();
+    view! {
+        <div class="challenge-back">
+            <button
+                type="button"
+                class="wide"
+                id="challenge-back"
+                disabled=move || live.state.with(|state| state.motion.is_some())
+                on:click=move |_| live.send("/api/challenge/back_to_start", serde_json::json!({}))
+            >
+                {text(i18n, |l| td_string!(l, challenge.back_to_start))}
+            </button>
+            <p class="hint">{text(i18n, |l| td_string!(l, challenge.back_hint))}</p>
         </div>
     }
 }

@@ -1,52 +1,12 @@
-//! The rounds of this server session: a table, a chart comparing the two modes (how many made it, how long
-//! the successful ones took), and the CSV file.
+//! The rounds of this server session: a table, the class summary comparing the two modes as the seed reports
+//! them (the share within a minute, the median time), as a table and a chart, and the CSV file.
 
 use super::mode_word;
 use crate::format::fixed;
 use crate::i18n::*;
 use crate::text::text;
-use crate::wire::{ChallengeMode, ChallengeResult};
+use crate::wire::{ChallengeMode, ChallengeResult, ModeSummary};
 use leptos::prelude::*;
-
-/// One mode's figures for the chart.
-#[derive(Debug, Clone, PartialEq)]
-pub struct ModeSummary {
-    pub mode: ChallengeMode,
-    pub rounds: usize,
-    pub successes: usize,
-    /// Median time of the successful rounds, seconds.
-    pub median_s: Option<f64>,
-}
-
-impl ModeSummary {
-    pub fn of(results: &[ChallengeResult], mode: ChallengeMode) -> Self {
-        let rounds: Vec<&ChallengeResult> = results.iter().filter(|r| r.mode == mode).collect();
-        let mut times: Vec<f64> = rounds.iter().filter(|r| r.success).map(|r| r.time_s).collect();
-        times.sort_by(f64::total_cmp);
-        let median_s = match times.len() {
-            0 => None,
-            n if n % 2 == 1 => Some(times[n / 2]),
-            n => Some((times[n / 2 - 1] + times[n / 2]) / 2.0),
-        };
-        Self {
-            mode,
-            rounds: rounds.len(),
-            successes: times.len(),
-            median_s,
-        }
-    }
-
-    /// Share of successful rounds, 0 to 1 (0 when none was played).
-    pub fn success_rate(&self) -> f64 {
-        if self.rounds == 0 {
-            0.0
-        } else {
-            self.successes as f64 / self.rounds as f64
-        }
-    }
-}
-
-const MODES: [ChallengeMode; 2] = [ChallengeMode::Coils, ChallengeMode::Cartesian];
 
 #[component]
 pub fn Results(results: RwSignal<Vec<ChallengeResult>>) -> impl IntoView {
@@ -58,6 +18,7 @@ pub fn Results(results: RwSignal<Vec<ChallengeResult>>) -> impl IntoView {
                 .map(|(i, r)| {
                     let mode = r.mode;
                     let success = r.success;
+                    let judged = r.judged;
                     view! {
                         <tr data-mode=mode.as_str() data-success=success.to_string()>
                             <td>{i + 1}</td>
@@ -66,10 +27,10 @@ pub fn Results(results: RwSignal<Vec<ChallengeResult>>) -> impl IntoView {
                             <td class="time">{fixed(r.time_s, 1)}</td>
                             <td class="success">
                                 {move || {
-                                    if success {
-                                        t_string!(i18n, challenge.yes)
-                                    } else {
-                                        t_string!(i18n, challenge.no)
+                                    match (success, judged) {
+                                        (true, true) => t_string!(i18n, challenge.yes_judged),
+                                        (true, false) => t_string!(i18n, challenge.yes),
+                                        _ => t_string!(i18n, challenge.no),
                                     }
                                 }}
                             </td>
@@ -82,7 +43,7 @@ pub fn Results(results: RwSignal<Vec<ChallengeResult>>) -> impl IntoView {
                 .collect_view()
         })
     };
-    let summaries = Memo::new(move |_| results.with(|list| MODES.map(|m| ModeSummary::of(list, m))));
+    let summaries = Memo::new(move |_| results.with(|list| ModeSummary::both(list)));
     view! {
         <h3 id="challenge-results-title">{text(i18n, |l| td_string!(l, challenge.results))}</h3>
         <Show
@@ -105,6 +66,7 @@ pub fn Results(results: RwSignal<Vec<ChallengeResult>>) -> impl IntoView {
                     <tbody>{rows}</tbody>
                 </table>
             </div>
+            <SummaryTable summaries />
             <Chart summaries />
             <a class="button-link" id="challenge-csv" href="/api/challenge/results.csv" download="challenge-results.csv">
                 {text(i18n, |l| td_string!(l, challenge.csv))}
@@ -169,14 +131,7 @@ fn Chart(summaries: Memo<[ModeSummary; 2]>) -> impl IntoView {
         };
         let rates = figures
             .iter()
-            .map(|s| {
-                let label = if s.rounds == 0 {
-                    "–".to_string()
-                } else {
-                    format!("{:.0} %", s.success_rate() * 100.0)
-                };
-                (s.mode, s.success_rate(), label)
-            })
+            .map(|s| (s.mode, s.within_minute_rate(), share_text(s)))
             .collect();
         let medians = figures
             .iter()
@@ -208,41 +163,52 @@ fn Chart(summaries: Memo<[ModeSummary; 2]>) -> impl IntoView {
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn round(mode: ChallengeMode, time_s: f64, success: bool) -> ChallengeResult {
-        ChallengeResult {
-            student: None,
-            mode,
-            time_s,
-            success,
-            target: [1.0, 1.0, 1.0],
-            radius_m: 0.05,
-            distance_m: Some(0.01),
-        }
+/// The share of rounds won within a minute, as the table and the chart write it.
+fn share_text(summary: &ModeSummary) -> String {
+    if summary.rounds == 0 {
+        "–".to_string()
+    } else {
+        format!("{:.0} %", summary.within_minute_rate() * 100.0)
     }
+}
 
-    #[test]
-    fn each_mode_has_its_success_rate_and_the_median_time_of_its_successes() {
-        use ChallengeMode::{Cartesian, Coils};
-        let results = [
-            round(Coils, 50.0, true),
-            round(Coils, 60.0, false),
-            round(Cartesian, 12.0, true),
-            round(Coils, 30.0, true),
-            round(Cartesian, 8.0, true),
-            round(Cartesian, 20.0, true),
-        ];
-        let coils = ModeSummary::of(&results, Coils);
-        assert_eq!((coils.rounds, coils.successes), (3, 2));
-        assert!((coils.success_rate() - 2.0 / 3.0).abs() < 1e-12);
-        assert_eq!(coils.median_s, Some(40.0), "even count: the mean of the middle two");
-        let cartesian = ModeSummary::of(&results, Cartesian);
-        assert_eq!(cartesian.median_s, Some(12.0));
-        assert_eq!(cartesian.success_rate(), 1.0);
-        let none = ModeSummary::of(&[round(Coils, 5.0, false)], Cartesian);
-        assert_eq!((none.rounds, none.median_s, none.success_rate()), (0, None, 0.0));
+/// The class summary in words and numbers: what the chart draws, readable without it.
+#[component]
+fn SummaryTable(summaries: Memo<[ModeSummary; 2]>) -> impl IntoView {
+    let i18n = use_i18n();
+    let rows = move || {
+        summaries
+            .get()
+            .into_iter()
+            .map(|s| {
+                let mode = s.mode;
+                view! {
+                    <tr data-mode=mode.as_str()>
+                        <th scope="row">{move || mode_word(i18n, mode)}</th>
+                        <td class="rounds">{s.rounds}</td>
+                        <td class="within">{share_text(&s)}</td>
+                        <td class="median">
+                            {s.median_s.map(|t| format!("{} s", fixed(t, 1))).unwrap_or_else(|| "–".into())}
+                        </td>
+                    </tr>
+                }
+            })
+            .collect_view()
+    };
+    view! {
+        <h3 id="challenge-summary-title">{text(i18n, |l| td_string!(l, challenge.summary))}</h3>
+        <div class="table-scroll" tabindex="0" role="region" aria-labelledby="challenge-summary-title">
+            <table class="challenge-summary" id="challenge-summary">
+                <thead>
+                    <tr>
+                        <th scope="col">{text(i18n, |l| td_string!(l, challenge.mode))}</th>
+                        <th scope="col">{text(i18n, |l| td_string!(l, challenge.rounds_col))}</th>
+                        <th scope="col">{text(i18n, |l| td_string!(l, challenge.within_col))}</th>
+                        <th scope="col">{text(i18n, |l| td_string!(l, challenge.median_col))}</th>
+                    </tr>
+                </thead>
+                <tbody>{rows}</tbody>
+            </table>
+        </div>
     }
 }
