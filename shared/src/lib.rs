@@ -17,6 +17,7 @@ pub mod per_cable;
 pub mod planner;
 pub mod point;
 pub mod profile;
+pub mod reactive;
 pub mod slack;
 pub mod small_lp;
 pub mod spheres;

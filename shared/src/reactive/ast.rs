@@ -1,0 +1,254 @@
+//! The syntax tree of a reactive program, with the source span of every statement.
+
+use std::fmt;
+
+use serde::{Deserialize, Serialize};
+
+use super::lang::{Builtin, Lang};
+
+/// A place in the source: 1-based line and column (counted in characters), and the byte offset.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Default, Serialize, Deserialize)]
+pub struct Pos {
+    /// Line, from 1.
+    pub line: u32,
+    /// Column, from 1, in characters (not bytes).
+    pub column: u32,
+    /// Byte offset from the start of the source.
+    pub offset: usize,
+}
+
+/// A stretch of source, from `start` (included) to `end` (excluded).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Default, Serialize, Deserialize)]
+pub struct Span {
+    /// Where it starts.
+    pub start: Pos,
+    /// Just after its last character.
+    pub end: Pos,
+}
+
+impl fmt::Display for Pos {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}:{}", self.line, self.column)
+    }
+}
+
+/// A signal: present or absent in each instant.
+#[derive(Debug, Clone, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Signal {
+    /// One of the host's input signals (`arrived`, `bump`, …).
+    Builtin(Builtin),
+    /// `button NAME`: a button on the program's page (an input).
+    Button(String),
+    /// A name the program itself emits.
+    Emitted(String),
+}
+
+impl Signal {
+    /// True for the signals the host provides; only the program's own names can be emitted.
+    pub fn is_input(&self) -> bool {
+        !matches!(self, Signal::Emitted(_))
+    }
+
+    /// The signal as a program in `lang` writes it (`button red`, `bouton rouge`, `choc`).
+    pub fn written(&self, lang: Lang) -> String {
+        match self {
+            Signal::Builtin(b) => b.word(lang).to_string(),
+            Signal::Button(name) => format!("{} {name}", super::lang::Keyword::Button.word(lang)),
+            Signal::Emitted(name) => name.clone(),
+        }
+    }
+}
+
+impl fmt::Display for Signal {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.written(Lang::En))
+    }
+}
+
+/// Which way a coil turns.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum CoilTurn {
+    /// Winds the cable in (shorter).
+    Wind,
+    /// Pays cable out (longer).
+    Unwind,
+}
+
+/// What a motion statement asks the robot to do. The host plans and checks it (workspace, tension).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case", tag = "kind")]
+pub enum Motion {
+    /// A straight line to an absolute point (metres).
+    MoveTo {
+        /// `[x, y, z]`.
+        target: [f64; 3],
+    },
+    /// A straight line shifted from where the platform is when the statement starts (metres).
+    MoveBy {
+        /// `[dx, dy, dz]`.
+        delta: [f64; 3],
+    },
+    /// A straight line to a saved position.
+    Go {
+        /// The saved position's name.
+        name: String,
+    },
+    /// One coil turned by itself.
+    Coil {
+        /// Coil index from 0 (A = 0).
+        coil: usize,
+        /// Drum turns, signed: positive winds, negative unwinds (`unwind 0.5` is −0.5).
+        turns: f64,
+    },
+}
+
+/// A statement and where it is written.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Stmt {
+    /// What it does.
+    pub kind: StmtKind,
+    /// The whole statement in the source.
+    pub span: Span,
+}
+
+/// A signal test and where its name is written (for causality messages).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SignalRef {
+    /// The signal.
+    pub signal: Signal,
+    /// Where it is named.
+    pub span: Span,
+    /// `immediate`: also tested in the instant the statement starts.
+    pub immediate: bool,
+}
+
+/// The statements of the language.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case", tag = "kind")]
+pub enum StmtKind {
+    /// A motion: starts a line on the host, ends in the instant the host says it arrived.
+    Motion {
+        /// What to do.
+        motion: Motion,
+    },
+    /// Pauses for a duration, counted in instants.
+    Wait {
+        /// Seconds.
+        seconds: f64,
+    },
+    /// Makes a signal present in this instant.
+    Emit {
+        /// The program's own name.
+        name: String,
+    },
+    /// `{ … }`: statements in sequence.
+    Block {
+        /// The statements.
+        body: Vec<Stmt>,
+    },
+    /// `repeat N { … }`.
+    Repeat {
+        /// How many times.
+        count: u32,
+        /// The body.
+        body: Vec<Stmt>,
+    },
+    /// `loop { … }`: for ever (until an enclosing abort).
+    Loop {
+        /// The body.
+        body: Vec<Stmt>,
+    },
+    /// `par { … } and { … }`: all branches run; it ends when the last one has ended.
+    Par {
+        /// Two or more branches.
+        branches: Vec<Vec<Stmt>>,
+    },
+    /// `await S [within T [else { … }]]`.
+    Await {
+        /// The awaited signal.
+        signal: SignalRef,
+        /// The optional timeout.
+        within: Option<Within>,
+    },
+    /// `abort { P } when S [then { Q }]`: strong preemption.
+    Abort {
+        /// P.
+        body: Vec<Stmt>,
+        /// S.
+        signal: SignalRef,
+        /// Q, run only when S preempted P.
+        handler: Option<Vec<Stmt>>,
+    },
+    /// `suspend { P } when S`: P frozen in every instant S is present.
+    Suspend {
+        /// P.
+        body: Vec<Stmt>,
+        /// S.
+        signal: SignalRef,
+    },
+    /// `every S { P }`: at each S, (re)start P, killing the previous one.
+    Every {
+        /// S.
+        signal: SignalRef,
+        /// P.
+        body: Vec<Stmt>,
+    },
+}
+
+/// The timeout of `await S within T else { … }`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Within {
+    /// T, seconds.
+    pub seconds: f64,
+    /// Run when T ran out before S came (none: the await just ends).
+    pub handler: Option<Vec<Stmt>>,
+}
+
+/// A whole program: the statements of its top level, in sequence.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Program {
+    /// The top-level statements.
+    pub body: Vec<Stmt>,
+}
+
+impl Stmt {
+    /// The nested statement lists (bodies, branches, handlers), in source order.
+    pub fn children(&self) -> Vec<&[Stmt]> {
+        match &self.kind {
+            StmtKind::Motion { .. } | StmtKind::Wait { .. } | StmtKind::Emit { .. } => vec![],
+            StmtKind::Block { body }
+            | StmtKind::Repeat { body, .. }
+            | StmtKind::Loop { body }
+            | StmtKind::Suspend { body, .. }
+            | StmtKind::Every { body, .. } => vec![body],
+            StmtKind::Par { branches } => branches.iter().map(Vec::as_slice).collect(),
+            StmtKind::Await { within, .. } => within.iter().filter_map(|w| w.handler.as_deref()).collect(),
+            StmtKind::Abort { body, handler, .. } => {
+                std::iter::once(body.as_slice()).chain(handler.as_deref()).collect()
+            }
+        }
+    }
+
+    /// The signal this statement tests, if any.
+    pub fn tested(&self) -> Option<&SignalRef> {
+        match &self.kind {
+            StmtKind::Await { signal, .. }
+            | StmtKind::Abort { signal, .. }
+            | StmtKind::Suspend { signal, .. }
+            | StmtKind::Every { signal, .. } => Some(signal),
+            _ => None,
+        }
+    }
+}
+
+/// Calls `visit` on every statement of `body`, parents before children, in source order.
+pub fn walk<'a>(body: &'a [Stmt], visit: &mut impl FnMut(&'a Stmt)) {
+    for stmt in body {
+        visit(stmt);
+        for child in stmt.children() {
+            walk(child, visit);
+        }
+    }
+}

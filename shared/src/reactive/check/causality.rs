@@ -1,0 +1,135 @@
+//! Constructiveness: within one instant, a signal the program emits must not have its presence depend on
+//! itself. The rule, simple and sound (it may refuse a program Esterel would accept, never the reverse):
+//!
+//! A test of an emitted signal S (`await`, `abort … when`, `suspend … when`, `every`) *controls* every `emit`
+//! that could run in the same instant because of the test's outcome: the emits in the statement's own bodies
+//! and handlers, and the emits in its continuation (what follows it in its block, what follows the enclosing
+//! statements, the whole body of an enclosing `loop`/`repeat` that restarts, the code after a `par`). Each
+//! controlled `emit T` is an edge S → T. A cycle S → … → S is refused at the first test of S, with the
+//! signals it goes through: `abort { … emit S … } when S`, `loop { await S; emit S }`, or two branches each
+//! waiting for the other's signal.
+//!
+//! Programs without such a cycle react deterministically: the machine finds each instant's signals by
+//! iterating to the one fixed point, whatever order the `par` branches are evaluated in.
+
+use std::collections::{BTreeMap, BTreeSet, VecDeque};
+
+use crate::reactive::ast::{Signal, SignalRef, Span, Stmt, StmtKind};
+use crate::reactive::diagnostic::{Code, Diagnostic};
+
+use super::signals::emitted;
+
+#[derive(Default)]
+struct Graph {
+    edges: BTreeMap<String, BTreeSet<String>>,
+    /// Test sites in source order.
+    tests: Vec<(String, Span)>,
+}
+
+impl Graph {
+    fn test(&mut self, signal: &SignalRef, controlled: BTreeSet<String>) {
+        let Signal::Emitted(name) = &signal.signal else {
+            return; // inputs are known when the instant starts
+        };
+        self.tests.push((name.clone(), signal.span));
+        self.edges.entry(name.clone()).or_default().extend(controlled);
+    }
+
+    /// The shortest path S → … → S, without S at its start.
+    fn cycle(&self, from: &str) -> Option<Vec<String>> {
+        let mut parent: BTreeMap<&str, &str> = BTreeMap::new();
+        let mut queue = VecDeque::from([from]);
+        while let Some(node) = queue.pop_front() {
+            for next in self.edges.get(node).into_iter().flatten() {
+                if next == from {
+                    let mut path = vec![from.to_string()];
+                    let mut at = node;
+                    while at != from {
+                        path.push(at.to_string());
+                        at = parent.get(at).copied().unwrap_or(from);
+                    }
+                    path.reverse(); // [first after S, …, S]
+                    return Some(path);
+                }
+                if !parent.contains_key(next.as_str()) && next != from {
+                    parent.insert(next, node);
+                    queue.push_back(next);
+                }
+            }
+        }
+        None
+    }
+}
+
+fn union(a: &BTreeSet<String>, b: BTreeSet<String>) -> BTreeSet<String> {
+    let mut all = a.clone();
+    all.extend(b);
+    all
+}
+
+/// `after` holds the emits that may run in the same instant once this block ends.
+fn visit(body: &[Stmt], after: &BTreeSet<String>, graph: &mut Graph) {
+    for (k, stmt) in body.iter().enumerate() {
+        let rest = union(after, emitted(&body[k + 1..]));
+        visit_stmt(stmt, &rest, graph);
+    }
+}
+
+fn visit_stmt(stmt: &Stmt, after: &BTreeSet<String>, graph: &mut Graph) {
+    let none = BTreeSet::new();
+    match &stmt.kind {
+        StmtKind::Motion { .. } | StmtKind::Wait { .. } | StmtKind::Emit { .. } => {}
+        StmtKind::Block { body } => visit(body, after, graph),
+        StmtKind::Repeat { body, .. } | StmtKind::Loop { body } => {
+            // The body restarts in the instant it ends.
+            visit(body, &union(after, emitted(body)), graph);
+        }
+        StmtKind::Par { branches } => {
+            for branch in branches {
+                visit(branch, after, graph);
+            }
+        }
+        StmtKind::Await { signal, within } => {
+            let handler = within.as_ref().and_then(|w| w.handler.as_deref()).unwrap_or_default();
+            graph.test(signal, union(after, emitted(handler)));
+            visit(handler, after, graph);
+        }
+        StmtKind::Abort { body, signal, handler } => {
+            let handler = handler.as_deref().unwrap_or_default();
+            graph.test(signal, union(&union(after, emitted(body)), emitted(handler)));
+            visit(body, after, graph);
+            visit(handler, after, graph);
+        }
+        StmtKind::Suspend { body, signal } => {
+            graph.test(signal, union(after, emitted(body)));
+            visit(body, after, graph);
+        }
+        StmtKind::Every { signal, body } => {
+            // `every` never ends; when its body ends, it waits for the next S.
+            graph.test(signal, emitted(body));
+            visit(body, &none, graph);
+        }
+    }
+}
+
+/// One error per causality cycle, at the first test of the first signal on it.
+pub(crate) fn check(program: &[Stmt], out: &mut Vec<Diagnostic>) {
+    let mut graph = Graph::default();
+    visit(program, &BTreeSet::new(), &mut graph);
+    let mut reported = BTreeSet::new();
+    for (name, span) in &graph.tests {
+        if reported.contains(name) {
+            continue;
+        }
+        if let Some(through) = graph.cycle(name) {
+            reported.extend(through.iter().cloned());
+            out.push(Diagnostic::error(
+                *span,
+                Code::CausalityCycle {
+                    signal: name.clone(),
+                    through,
+                },
+            ));
+        }
+    }
+}

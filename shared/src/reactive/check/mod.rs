@@ -1,0 +1,99 @@
+//! The checker: what a program must not do, refused before it runs, each with its line:column.
+//!
+//! - more statements than [`MAX_STATEMENTS`] (the parser already bounds the source and the nesting);
+//! - instantaneous loops ([`instantaneous`]);
+//! - motions in two branches of one `par` ([`concurrent_motion`]);
+//! - causality cycles ([`causality`]);
+//! - and, as warnings, names tested that nothing emits ([`signals`]).
+
+mod causality;
+mod concurrent_motion;
+pub(crate) mod instantaneous;
+mod signals;
+
+use serde::Serialize;
+
+use super::ast::{walk, Motion, Program, Span, StmtKind};
+use super::diagnostic::{Code, Diagnostic};
+use super::limits::MAX_STATEMENTS;
+use super::parser::parse;
+
+/// A program that passed every check: the only thing a [`Machine`](super::machine::Machine) runs.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CheckedProgram {
+    program: Program,
+    warnings: Vec<Diagnostic>,
+    buttons: Vec<String>,
+    emitted: Vec<String>,
+}
+
+impl CheckedProgram {
+    /// The syntax tree.
+    pub fn program(&self) -> &Program {
+        &self.program
+    }
+
+    /// What the checker warned about (the program runs anyway).
+    pub fn warnings(&self) -> &[Diagnostic] {
+        &self.warnings
+    }
+
+    /// The buttons the program tests (`button red` → `red`), sorted: the page shows one for each.
+    pub fn buttons(&self) -> &[String] {
+        &self.buttons
+    }
+
+    /// The names the program emits, sorted: the chronogram's rows beside the inputs.
+    pub fn emitted(&self) -> &[String] {
+        &self.emitted
+    }
+
+    /// Every motion statement, in source order: the host checks absolute targets before the program starts.
+    pub fn motions(&self) -> Vec<(Span, &Motion)> {
+        let mut motions = Vec::new();
+        walk(&self.program.body, &mut |stmt| {
+            if let StmtKind::Motion { motion } = &stmt.kind {
+                motions.push((stmt.span, motion));
+            }
+        });
+        motions
+    }
+}
+
+/// Checks a parsed program. `Err` holds every error found (and the warnings), in source order.
+pub fn check(program: Program) -> Result<CheckedProgram, Vec<Diagnostic>> {
+    let mut out = Vec::new();
+    let mut count = 0;
+    walk(&program.body, &mut |stmt| {
+        count += 1;
+        if count == MAX_STATEMENTS + 1 {
+            out.push(Diagnostic::error(
+                stmt.span,
+                Code::TooManyStatements { max: MAX_STATEMENTS },
+            ));
+        }
+    });
+    if out.is_empty() {
+        instantaneous::check(&program.body, &mut out);
+        concurrent_motion::check(&program.body, &mut out);
+        causality::check(&program.body, &mut out);
+        signals::check(&program.body, &mut out);
+    }
+    out.sort_by_key(|d| d.span.start);
+    if out.iter().any(Diagnostic::is_error) {
+        return Err(out);
+    }
+    let buttons = signals::buttons(&program.body);
+    let emitted = signals::emitted(&program.body).into_iter().collect();
+    Ok(CheckedProgram {
+        program,
+        warnings: out,
+        buttons,
+        emitted,
+    })
+}
+
+/// Parses and checks: what the editor calls on every keystroke.
+pub fn compile(source: &str) -> Result<CheckedProgram, Vec<Diagnostic>> {
+    check(parse(source).map_err(|e| vec![e])?)
+}

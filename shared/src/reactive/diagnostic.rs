@@ -1,0 +1,280 @@
+//! What the parser and the checker say about a program: a code with its arguments and a place, never a
+//! sentence. The app turns a [`Code`] into English or French; [`Display`](fmt::Display) is English, for logs.
+
+use std::fmt;
+
+use serde::{Deserialize, Serialize};
+
+use super::ast::{Pos, Signal, Span};
+use super::lang::{Keyword, Lang};
+
+/// An error refuses the program; a warning lets it run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Severity {
+    /// The program cannot run.
+    Error,
+    /// Probably a mistake, but the program can run.
+    Warning,
+}
+
+/// One message about a program, at a place in its source.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Diagnostic {
+    /// Error or warning.
+    pub severity: Severity,
+    /// Where (`span.start` is the line:column to show).
+    pub span: Span,
+    /// What, with its arguments.
+    pub code: Code,
+}
+
+impl Diagnostic {
+    pub(crate) fn error(span: Span, code: Code) -> Self {
+        Diagnostic {
+            severity: Severity::Error,
+            span,
+            code,
+        }
+    }
+
+    pub(crate) fn warning(span: Span, code: Code) -> Self {
+        Diagnostic {
+            severity: Severity::Warning,
+            span,
+            code,
+        }
+    }
+
+    /// True when this diagnostic refuses the program.
+    pub fn is_error(&self) -> bool {
+        self.severity == Severity::Error
+    }
+}
+
+/// What the parser expected where it found something else.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case", tag = "kind", content = "keyword")]
+pub enum Expected {
+    /// The start of a statement (`move`, `wait`, `par`, …).
+    Statement,
+    /// One keyword (shown in the user's language).
+    Keyword(Keyword),
+    /// A number.
+    Number,
+    /// A signal name, `button NAME` or a built-in.
+    Signal,
+    /// A name (for `emit`, `button`).
+    Name,
+    /// A quoted name, `"home"`.
+    QuotedName,
+    /// `s` or `ms`.
+    TimeUnit,
+    /// A coil letter, `A`.
+    CoilLetter,
+    /// `wind` or `unwind`.
+    WindOrUnwind,
+    /// `to` or `by` after `move`.
+    ToOrBy,
+    /// `{`.
+    OpenBrace,
+    /// `}`.
+    CloseBrace,
+    /// `(`.
+    OpenParen,
+    /// `)`.
+    CloseParen,
+    /// `,`.
+    Comma,
+    /// A new line or `;` between two statements.
+    StatementEnd,
+}
+
+/// What the parser found instead.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case", tag = "kind", content = "text")]
+pub enum Found {
+    /// The source ended.
+    EndOfProgram,
+    /// A word or a character, as written.
+    Text(String),
+}
+
+/// Which repeating construct a message is about.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum LoopKind {
+    /// `loop { }`.
+    Loop,
+    /// `repeat N { }`.
+    Repeat,
+}
+
+/// Every message, with its arguments. Translations key on the variant name (`snake_case` in JSON).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case", tag = "code")]
+pub enum Code {
+    // --- syntax
+    /// Something else was found where `expected` must be.
+    Expected {
+        /// What must come here.
+        expected: Expected,
+        /// What is there.
+        found: Found,
+    },
+    /// A `"` with no closing `"` on its line.
+    UnclosedString,
+    /// A `{` never closed (the span is the `{`).
+    UnclosedBrace,
+    /// A number too big to be a number (`1e999`).
+    NumberNotFinite,
+    /// `repeat 2.5`: a count must be a whole number.
+    NotAWholeNumber,
+    /// A number above what the statement allows.
+    NumberTooLarge {
+        /// The largest value allowed.
+        max: f64,
+    },
+    /// A duration or turn count below zero (`wait -1 s`, `wind -0.5`: write `unwind 0.5`).
+    Negative,
+    /// `coil Z`: no such coil letter.
+    UnknownCoil {
+        /// The letter written.
+        name: String,
+    },
+    /// `go ""`.
+    EmptyName,
+    /// The source is longer than [`MAX_SOURCE_BYTES`](super::limits::MAX_SOURCE_BYTES).
+    SourceTooLong {
+        /// The limit, in bytes.
+        max_bytes: usize,
+    },
+    /// Blocks nested deeper than [`MAX_DEPTH`](super::limits::MAX_DEPTH).
+    TooDeep {
+        /// The limit.
+        max: usize,
+    },
+    /// More statements than [`MAX_STATEMENTS`](super::limits::MAX_STATEMENTS).
+    TooManyStatements {
+        /// The limit.
+        max: usize,
+    },
+    // --- checks
+    /// `emit bump`: input signals come from the host, a program emits only its own names.
+    EmitInput {
+        /// The signal.
+        signal: Signal,
+    },
+    /// A `loop` or `repeat` whose body can end in the instant it starts: the instant would never end.
+    InstantaneousLoop {
+        /// Which construct.
+        kind: LoopKind,
+    },
+    /// Two `par` branches can both be moving in one instant (one robot moves one way at a time).
+    ConcurrentMotions {
+        /// Where the other branch's motion is.
+        other: Pos,
+    },
+    /// The signal's presence in an instant would depend on itself (through the listed signals):
+    /// the program is not constructive.
+    CausalityCycle {
+        /// The signal tested here.
+        signal: String,
+        /// The emitted signals the dependency goes through, ending with `signal`.
+        through: Vec<String>,
+    },
+    // --- warnings
+    /// A name is awaited but nothing emits it.
+    NeverEmitted {
+        /// The name.
+        name: String,
+    },
+}
+
+impl fmt::Display for Expected {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Expected::Statement => f.write_str("a statement"),
+            Expected::Keyword(k) => write!(f, "`{}`", k.word(Lang::En)),
+            Expected::Number => f.write_str("a number"),
+            Expected::Signal => f.write_str("a signal"),
+            Expected::Name => f.write_str("a name"),
+            Expected::QuotedName => f.write_str("a name in quotes"),
+            Expected::TimeUnit => f.write_str("`s` or `ms`"),
+            Expected::CoilLetter => f.write_str("a coil letter"),
+            Expected::WindOrUnwind => f.write_str("`wind` or `unwind`"),
+            Expected::ToOrBy => f.write_str("`to` or `by`"),
+            Expected::OpenBrace => f.write_str("`{`"),
+            Expected::CloseBrace => f.write_str("`}`"),
+            Expected::OpenParen => f.write_str("`(`"),
+            Expected::CloseParen => f.write_str("`)`"),
+            Expected::Comma => f.write_str("`,`"),
+            Expected::StatementEnd => f.write_str("a new line or `;`"),
+        }
+    }
+}
+
+impl fmt::Display for Found {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Found::EndOfProgram => f.write_str("the end of the program"),
+            Found::Text(t) => write!(f, "`{t}`"),
+        }
+    }
+}
+
+impl fmt::Display for Code {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Code::Expected { expected, found } => write!(f, "expected {expected}, found {found}"),
+            Code::UnclosedString => f.write_str("this quote is never closed on its line"),
+            Code::UnclosedBrace => f.write_str("this `{` is never closed"),
+            Code::NumberNotFinite => f.write_str("this number is too large to be a number"),
+            Code::NotAWholeNumber => f.write_str("a count must be a whole number"),
+            Code::NumberTooLarge { max } => write!(f, "this number is above the largest allowed, {max}"),
+            Code::Negative => f.write_str("this number must not be negative"),
+            Code::UnknownCoil { name } => write!(f, "there is no coil `{name}`"),
+            Code::EmptyName => f.write_str("the name is empty"),
+            Code::SourceTooLong { max_bytes } => write!(f, "the program is longer than {max_bytes} bytes"),
+            Code::TooDeep { max } => write!(f, "blocks are nested more than {max} deep"),
+            Code::TooManyStatements { max } => write!(f, "the program has more than {max} statements"),
+            Code::EmitInput { signal } => {
+                write!(
+                    f,
+                    "`{signal}` comes from the robot or the page; a program can only emit its own names"
+                )
+            }
+            Code::InstantaneousLoop { kind } => {
+                let word = match kind {
+                    LoopKind::Loop => "loop",
+                    LoopKind::Repeat => "repeat",
+                };
+                write!(f, "the body of this `{word}` can end in the instant it starts, so the instant would never end (add a `wait` or an `await`)")
+            }
+            Code::ConcurrentMotions { other } => {
+                write!(
+                    f,
+                    "this motion can run at the same time as the one at {other}, in another `par` branch"
+                )
+            }
+            Code::CausalityCycle { signal, through } => write!(
+                f,
+                "whether `{signal}` is present would depend on itself in the same instant (through {})",
+                through.iter().map(|s| format!("`{s}`")).collect::<Vec<_>>().join(" → ")
+            ),
+            Code::NeverEmitted { name } => {
+                write!(f, "nothing emits `{name}` (a button is written `button {name}`)")
+            }
+        }
+    }
+}
+
+impl fmt::Display for Diagnostic {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let what = match self.severity {
+            Severity::Error => "error",
+            Severity::Warning => "warning",
+        };
+        write!(f, "{}: {what}: {}", self.span.start, self.code)
+    }
+}

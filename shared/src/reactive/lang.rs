@@ -1,0 +1,298 @@
+//! The two keyword sets, English and French, of the one grammar.
+//!
+//! Every keyword is one [`Keyword`]; the parser accepts any spelling of it in either language, so a program
+//! may mix them (a French class copying an English example still compiles). Words are matched without regard
+//! to case, because phones capitalise the first word of a line; French words are also accepted without their
+//! accents (`repeter`, `emettre`), because not every keyboard types them easily.
+
+use serde::{Deserialize, Serialize};
+
+/// The language a program (or a message about it) is written in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Lang {
+    /// English keywords.
+    En,
+    /// French keywords.
+    Fr,
+}
+
+/// A reserved word of the language. Multi-word keywords (`move to`, `en parallèle`) are one keyword.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Keyword {
+    /// `move to (x, y, z)`: a straight line to an absolute point.
+    MoveTo,
+    /// `move by (dx, dy, dz)`: a straight line shifted from where it starts.
+    MoveBy,
+    /// `go "name"`: to a saved position.
+    Go,
+    /// `coil A wind 0.5`.
+    Coil,
+    /// `wind` (shortens the cable).
+    Wind,
+    /// `unwind` (pays out cable).
+    Unwind,
+    /// `wait 2 s`.
+    Wait,
+    /// `await SIGNAL`.
+    Await,
+    /// `await S within 5 s`.
+    Within,
+    /// `… else { }`.
+    Else,
+    /// `repeat 3 { }`.
+    Repeat,
+    /// `loop { }`.
+    Loop,
+    /// `par { } and { }`.
+    Par,
+    /// `… and { }` between `par` branches.
+    And,
+    /// `abort { } when S`.
+    Abort,
+    /// `… when S` after `abort` and `suspend`.
+    When,
+    /// `… then { }` after `abort … when S`.
+    Then,
+    /// `suspend { } when S`.
+    Suspend,
+    /// `every S { }`.
+    Every,
+    /// `emit NAME`.
+    Emit,
+    /// `button NAME`.
+    Button,
+    /// `await immediate S`, `abort … when immediate S`: also looks at the instant the statement starts.
+    Immediate,
+}
+
+impl Keyword {
+    /// Every keyword, for tables and tests.
+    pub const ALL: [Keyword; 22] = [
+        Keyword::MoveTo,
+        Keyword::MoveBy,
+        Keyword::Go,
+        Keyword::Coil,
+        Keyword::Wind,
+        Keyword::Unwind,
+        Keyword::Wait,
+        Keyword::Await,
+        Keyword::Within,
+        Keyword::Else,
+        Keyword::Repeat,
+        Keyword::Loop,
+        Keyword::Par,
+        Keyword::And,
+        Keyword::Abort,
+        Keyword::When,
+        Keyword::Then,
+        Keyword::Suspend,
+        Keyword::Every,
+        Keyword::Emit,
+        Keyword::Button,
+        Keyword::Immediate,
+    ];
+
+    /// The keyword as written in `lang` (the form the pretty-printer and the messages use).
+    pub fn word(self, lang: Lang) -> &'static str {
+        let (en, fr) = self.words();
+        match lang {
+            Lang::En => en,
+            Lang::Fr => fr,
+        }
+    }
+
+    fn words(self) -> (&'static str, &'static str) {
+        match self {
+            Keyword::MoveTo => ("move to", "aller à"),
+            Keyword::MoveBy => ("move by", "déplacer de"),
+            Keyword::Go => ("go", "aller"),
+            Keyword::Coil => ("coil", "bobine"),
+            Keyword::Wind => ("wind", "enrouler"),
+            Keyword::Unwind => ("unwind", "dérouler"),
+            Keyword::Wait => ("wait", "attendre"),
+            Keyword::Await => ("await", "attendre"),
+            Keyword::Within => ("within", "dans"),
+            Keyword::Else => ("else", "sinon"),
+            Keyword::Repeat => ("repeat", "répéter"),
+            Keyword::Loop => ("loop", "boucle"),
+            Keyword::Par => ("par", "en parallèle"),
+            Keyword::And => ("and", "et"),
+            Keyword::Abort => ("abort", "interrompre"),
+            Keyword::When => ("when", "quand"),
+            Keyword::Then => ("then", "puis"),
+            Keyword::Suspend => ("suspend", "suspendre"),
+            Keyword::Every => ("every", "chaque"),
+            Keyword::Emit => ("emit", "émettre"),
+            Keyword::Button => ("button", "bouton"),
+            Keyword::Immediate => ("immediate", "immédiat"),
+        }
+    }
+}
+
+/// What a single word means to the parser, before the grammar looks at its neighbours.
+///
+/// `move`, `aller`, `déplacer` and `en` start multi-word keywords; `attendre` is both `wait` and `await` (a
+/// number follows the first, a signal the second).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Word {
+    /// A whole keyword by itself.
+    Keyword(Keyword),
+    /// `move`: `to` or `by` follows.
+    Move,
+    /// `aller`: `à` (move to) or a string (go) follows.
+    Aller,
+    /// `déplacer`: `de` follows.
+    Deplacer,
+    /// `en`: `parallèle` follows.
+    En,
+    /// `attendre`: `wait` before a number, `await` before a signal.
+    Attendre,
+    /// A built-in input signal.
+    Builtin(Builtin),
+    /// A reserved word that starts nothing by itself (`to`, `de`, `s`).
+    Reserved,
+    /// Not a reserved word: a name.
+    Name,
+}
+
+/// Second words of multi-word keywords, and words that only make sense after another one.
+pub(crate) fn is_word(text: &str, expected: &[&str]) -> bool {
+    let folded = fold(text);
+    expected.iter().any(|w| fold(w) == folded)
+}
+
+/// Classifies one word (already split on spaces and punctuation).
+pub(crate) fn classify(text: &str) -> Word {
+    let folded = fold(text);
+    let is = |words: &[&str]| words.iter().any(|w| fold(w) == folded);
+    if is(&["move"]) {
+        return Word::Move;
+    }
+    if is(&["aller"]) {
+        return Word::Aller;
+    }
+    if is(&["déplacer"]) {
+        return Word::Deplacer;
+    }
+    if is(&["en"]) {
+        return Word::En;
+    }
+    if is(&["attendre"]) {
+        return Word::Attendre;
+    }
+    for keyword in Keyword::ALL {
+        let (en, fr) = keyword.words();
+        // Multi-word keywords are recognised from their first word above.
+        if !en.contains(' ') && is(&[en]) || !fr.contains(' ') && is(&[fr]) {
+            return Word::Keyword(keyword);
+        }
+    }
+    for builtin in Builtin::ALL {
+        if is(&[builtin.word(Lang::En), builtin.word(Lang::Fr)]) {
+            return Word::Builtin(builtin);
+        }
+    }
+    // `to`, `by`, `à`, `de`, `parallèle` are reserved too, so that `emit to` reads as the mistake it is.
+    if is(&["to", "by", "à", "de", "parallèle", "s", "ms"]) {
+        return Word::Reserved;
+    }
+    Word::Name
+}
+
+/// Lower case without French accents: the form words are compared in.
+pub(crate) fn fold(text: &str) -> String {
+    text.chars()
+        .flat_map(char::to_lowercase)
+        .map(|c| match c {
+            'à' | 'â' | 'ä' => 'a',
+            'é' | 'è' | 'ê' | 'ë' => 'e',
+            'î' | 'ï' => 'i',
+            'ô' | 'ö' => 'o',
+            'ù' | 'û' | 'ü' => 'u',
+            'ç' => 'c',
+            other => other,
+        })
+        .collect()
+}
+
+/// The input signals the host provides (besides `button NAME`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Builtin {
+    /// A motion of this program ended (reached its target).
+    Arrived,
+    /// The emergency stop was pressed.
+    Stopped,
+    /// A drive reported a fault.
+    Fault,
+    /// Present in every instant (one tick of the motion service).
+    Tick,
+    /// The platform was bumped.
+    Bump,
+    /// The platform was tilted.
+    Tilt,
+    /// The platform was shaken.
+    Shake,
+    /// The Pythagoras challenge's target was reached.
+    ChallengeDone,
+}
+
+impl Builtin {
+    /// Every built-in signal.
+    pub const ALL: [Builtin; 8] = [
+        Builtin::Arrived,
+        Builtin::Stopped,
+        Builtin::Fault,
+        Builtin::Tick,
+        Builtin::Bump,
+        Builtin::Tilt,
+        Builtin::Shake,
+        Builtin::ChallengeDone,
+    ];
+
+    /// The signal's name in `lang`.
+    pub fn word(self, lang: Lang) -> &'static str {
+        let (en, fr) = match self {
+            Builtin::Arrived => ("arrived", "arrivé"),
+            Builtin::Stopped => ("stopped", "arrêté"),
+            Builtin::Fault => ("fault", "panne"),
+            Builtin::Tick => ("tick", "top"),
+            Builtin::Bump => ("bump", "choc"),
+            Builtin::Tilt => ("tilt", "incliné"),
+            Builtin::Shake => ("shake", "secousse"),
+            Builtin::ChallengeDone => ("challenge_done", "défi_réussi"),
+        };
+        match lang {
+            Lang::En => en,
+            Lang::Fr => fr,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_keyword_word_is_recognised_in_both_languages() {
+        for keyword in Keyword::ALL {
+            for lang in [Lang::En, Lang::Fr] {
+                let first = keyword.word(lang).split(' ').next().unwrap_or_default();
+                assert_ne!(classify(first), Word::Name, "{keyword:?} in {lang:?}: {first}");
+            }
+        }
+    }
+
+    #[test]
+    fn words_match_without_case_or_accents() {
+        assert_eq!(classify("Répéter"), Word::Keyword(Keyword::Repeat));
+        assert_eq!(classify("repeter"), Word::Keyword(Keyword::Repeat));
+        assert_eq!(classify("EMETTRE"), Word::Keyword(Keyword::Emit));
+        assert_eq!(classify("choc"), Word::Builtin(Builtin::Bump));
+        assert_eq!(classify("defi_reussi"), Word::Builtin(Builtin::ChallengeDone));
+        assert_eq!(classify("red"), Word::Name);
+        assert_eq!(classify("rouge"), Word::Name);
+    }
+}

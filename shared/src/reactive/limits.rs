@@ -1,0 +1,17 @@
+//! How big a program may be, and how big its numbers. A program is typed by a student on a phone: these
+//! bounds are far above any lesson's needs and keep the parser's recursion and the checker's work small.
+
+/// Longest source accepted, in bytes.
+pub const MAX_SOURCE_BYTES: usize = 64 * 1024;
+/// Deepest nesting of `{ }` blocks.
+pub const MAX_DEPTH: usize = 32;
+/// Most statements in one program (every statement counts, nested ones too).
+pub const MAX_STATEMENTS: usize = 2_000;
+/// Longest `wait` or `within`: a day.
+pub const MAX_SECONDS: f64 = 86_400.0;
+/// Largest `repeat` count.
+pub const MAX_REPEAT: u32 = 1_000_000;
+/// Most drum turns in one `coil` statement.
+pub const MAX_TURNS: f64 = 1_000.0;
+/// Largest coordinate or shift, metres (the geometry layer checks the workspace itself).
+pub const MAX_COORD_M: f64 = 1_000.0;

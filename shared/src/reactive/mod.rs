@@ -1,0 +1,34 @@
+//! Reactive robot programs: a small synchronous language in the style of Esterel and HipHop
+//! (`await`, `abort`, `suspend`, `every`, `par`), with English and French keywords.
+//!
+//! Pure and WASM-compatible: no I/O, no threads, no clock. The host (the server's motion service, or the
+//! browser's [`dry_run`]) calls [`Machine::react`] once per tick, gives the signals of that instant and
+//! carries out the [`Command`]s. The language and its semantics are described in `docs/REACTIVE.md`.
+//!
+//! ```
+//! use cablebot_shared::reactive::{compile, Inputs, Machine, DEFAULT_TICK_S};
+//! let program = compile("emit hello\nwait 20 ms").expect("a valid program");
+//! let mut machine = Machine::new(&program, DEFAULT_TICK_S).expect("a valid tick");
+//! let first = machine.react(&Inputs::none());
+//! assert!(first.present.iter().any(|s| s.to_string() == "hello"));
+//! assert!(machine.react(&Inputs::none()).ended);
+//! ```
+
+pub mod ast;
+pub mod check;
+pub mod diagnostic;
+pub mod dry_run;
+pub mod examples;
+pub mod lang;
+pub mod limits;
+pub mod machine;
+pub mod parser;
+mod step;
+
+pub use ast::{CoilTurn, Motion, Pos, Program, Signal, SignalRef, Span, Stmt, StmtKind, Within};
+pub use check::{check, compile, CheckedProgram};
+pub use diagnostic::{Code, Diagnostic, Expected, Found, LoopKind, Severity};
+pub use dry_run::{dry_run, DryRun, DryRunError, DryRunOptions, InstantTrace, MoveOutcome, PlannedMove, TimedSignal};
+pub use lang::{Builtin, Keyword, Lang};
+pub use machine::{Command, Inputs, Machine, MachineError, MotionId, Reaction, RuntimeError, DEFAULT_TICK_S};
+pub use parser::parse;
