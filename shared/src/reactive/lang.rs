@@ -151,13 +151,12 @@ pub(crate) enum Word {
     Attendre,
     /// A built-in input signal.
     Builtin(Builtin),
-    /// A reserved word that starts nothing by itself (`to`, `de`, `s`).
-    Reserved,
     /// Not a reserved word: a name.
     Name,
 }
 
-/// Second words of multi-word keywords, and words that only make sense after another one.
+/// True when `text` is one of `words` (the second words of multi-word keywords, units): these are not
+/// reserved, they only mean something in their place (`emit to` emits a signal named `to`).
 pub(crate) fn is_word(text: &str, expected: &[&str]) -> bool {
     let folded = fold(text);
     expected.iter().any(|w| fold(w) == folded)
@@ -193,10 +192,6 @@ pub(crate) fn classify(text: &str) -> Word {
         if is(&[builtin.word(Lang::En), builtin.word(Lang::Fr)]) {
             return Word::Builtin(builtin);
         }
-    }
-    // `to`, `by`, `à`, `de`, `parallèle` are reserved too, so that `emit to` reads as the mistake it is.
-    if is(&["to", "by", "à", "de", "parallèle", "s", "ms"]) {
-        return Word::Reserved;
     }
     Word::Name
 }

@@ -328,7 +328,15 @@ fn block(i: &mut In<'_>, depth: usize) -> PResult<Vec<Stmt>> {
 }
 
 fn statement(i: &mut In<'_>, depth: usize) -> PResult<Stmt> {
-    let first = token(i)?;
+    let first = peek(i)?;
+    if first.tok == Tok::Punct('{') {
+        let body = block(i, depth)?;
+        return Ok(Stmt {
+            kind: StmtKind::Block { body },
+            span: i.state.span(first.start, i.current_token_start()),
+        });
+    }
+    token(i)?;
     let Tok::Word(word) = first.tok else {
         return first.unexpected(Expected::Statement);
     };
