@@ -32,3 +32,6 @@ pub use dry_run::{dry_run, DryRun, DryRunError, DryRunOptions, InstantTrace, Mov
 pub use lang::{Builtin, Keyword, Lang};
 pub use machine::{Command, Inputs, Machine, MachineError, MotionId, Reaction, RuntimeError, DEFAULT_TICK_S};
 pub use parser::parse;
+
+#[cfg(test)]
+mod semantics_tests;

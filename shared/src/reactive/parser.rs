@@ -440,7 +440,7 @@ fn statement(i: &mut In<'_>, depth: usize) -> PResult<Stmt> {
                         });
                     }
                     Word::Builtin(b) => Signal::Builtin(b),
-                    Word::Keyword(Keyword::Button) => Signal::Button(name(i)?),
+                    Word::Keyword(Keyword::Button) => Signal::Button(button_name(i)?),
                     _ => return t.unexpected(Expected::Name),
                 },
                 _ => return t.unexpected(Expected::Name),
@@ -491,7 +491,7 @@ fn signal_ref(i: &mut In<'_>) -> PResult<SignalRef> {
     let signal = match t.tok {
         Tok::Word(w) => match classify(w) {
             Word::Builtin(b) => Signal::Builtin(b),
-            Word::Keyword(Keyword::Button) => Signal::Button(name(i)?),
+            Word::Keyword(Keyword::Button) => Signal::Button(button_name(i)?),
             Word::Name => Signal::Emitted(w.to_string()),
             _ => return t.unexpected(Expected::Signal),
         },
@@ -504,11 +504,11 @@ fn signal_ref(i: &mut In<'_>) -> PResult<SignalRef> {
     })
 }
 
-/// A name that is not a reserved word (a button's, an emitted signal's).
-fn name(i: &mut In<'_>) -> PResult<String> {
+/// A button's name: any word, reserved or not (`button go`), since nothing else can stand there.
+fn button_name(i: &mut In<'_>) -> PResult<String> {
     let t = token(i)?;
     match t.tok {
-        Tok::Word(w) if classify(w) == Word::Name => Ok(w.to_string()),
+        Tok::Word(w) => Ok(w.to_string()),
         _ => t.unexpected(Expected::Name),
     }
 }
