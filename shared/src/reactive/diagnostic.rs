@@ -88,6 +88,8 @@ pub enum Expected {
     Comma,
     /// A new line or `;` between two statements.
     StatementEnd,
+    /// `at` (`à`) between a timed input's signal and its time.
+    At,
 }
 
 /// What the parser found instead.
@@ -159,6 +161,11 @@ pub enum Code {
         /// The limit.
         max: usize,
     },
+    /// A timed input names a signal the program emits: only inputs can be given.
+    NotAnInput {
+        /// The name.
+        name: String,
+    },
     // --- checks
     /// `emit bump`: input signals come from the host, a program emits only its own names.
     EmitInput {
@@ -210,6 +217,7 @@ impl fmt::Display for Expected {
             Expected::CloseParen => f.write_str("`)`"),
             Expected::Comma => f.write_str("`,`"),
             Expected::StatementEnd => f.write_str("a new line or `;`"),
+            Expected::At => f.write_str("`at`"),
         }
     }
 }
@@ -238,6 +246,12 @@ impl fmt::Display for Code {
             Code::SourceTooLong { max_bytes } => write!(f, "the program is longer than {max_bytes} bytes"),
             Code::TooDeep { max } => write!(f, "blocks are nested more than {max} deep"),
             Code::TooManyStatements { max } => write!(f, "the program has more than {max} statements"),
+            Code::NotAnInput { name } => {
+                write!(
+                    f,
+                    "`{name}` is not an input signal; inputs are the robot's signals and `button NAME`"
+                )
+            }
             Code::EmitInput { signal } => {
                 write!(
                     f,

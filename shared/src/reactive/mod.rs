@@ -20,10 +20,12 @@ pub mod diagnostic;
 pub mod dry_run;
 pub mod examples;
 pub mod lang;
+mod lexer;
 pub mod limits;
 pub mod machine;
 pub mod parser;
 mod step;
+pub mod timed_inputs;
 
 pub use ast::{CoilTurn, Motion, Pos, Program, Signal, SignalRef, Span, Stmt, StmtKind, Within};
 pub use check::{check, compile, CheckedProgram};
@@ -32,6 +34,7 @@ pub use dry_run::{dry_run, DryRun, DryRunError, DryRunOptions, InstantTrace, Mov
 pub use lang::{Builtin, Keyword, Lang};
 pub use machine::{Command, Inputs, Machine, MachineError, MotionId, Reaction, RuntimeError, DEFAULT_TICK_S};
 pub use parser::parse;
+pub use timed_inputs::parse_timed_signals;
 
 #[cfg(test)]
 mod semantics_tests;
