@@ -24,6 +24,7 @@ mod lexer;
 pub mod limits;
 pub mod machine;
 pub mod parser;
+pub mod pretty;
 mod step;
 pub mod timed_inputs;
 
@@ -34,6 +35,7 @@ pub use dry_run::{dry_run, DryRun, DryRunError, DryRunOptions, InstantTrace, Mov
 pub use lang::{Builtin, Keyword, Lang};
 pub use machine::{Command, Inputs, Machine, MachineError, MotionId, Reaction, RuntimeError, DEFAULT_TICK_S};
 pub use parser::parse;
+pub use pretty::pretty;
 pub use timed_inputs::parse_timed_signals;
 
 #[cfg(test)]

@@ -1,0 +1,233 @@
+//! A program written back as source, in either keyword set: what a "show in French" button needs, and the
+//! other half of the round-trip property (parsing what is printed gives the same program).
+
+use std::fmt::{self, Write};
+
+use super::ast::{Motion, Program, SignalRef, Stmt, StmtKind};
+use super::lang::{Keyword, Lang};
+use crate::point::coil_name;
+
+/// `program` as source in `lang`, indented by two spaces a level. Numbers are printed so that they read
+/// back exactly; comments are not kept (the tree has none).
+pub fn pretty(program: &Program, lang: Lang) -> String {
+    let mut out = String::new();
+    // Writing to a String cannot fail.
+    let _ = program
+        .body
+        .iter()
+        .try_for_each(|stmt| statement(&mut out, stmt, 0, lang));
+    out
+}
+
+fn indent(out: &mut String, level: usize) {
+    out.extend(std::iter::repeat_n("  ", level));
+}
+
+fn block(out: &mut String, body: &[Stmt], level: usize, lang: Lang) -> fmt::Result {
+    out.push_str("{\n");
+    for stmt in body {
+        statement(out, stmt, level + 1, lang)?;
+    }
+    indent(out, level);
+    out.push('}');
+    Ok(())
+}
+
+fn signal(sig: &SignalRef, lang: Lang) -> String {
+    let written = sig.signal.written(lang);
+    if sig.immediate {
+        format!("{} {written}", Keyword::Immediate.word(lang))
+    } else {
+        written
+    }
+}
+
+fn statement(out: &mut String, stmt: &Stmt, level: usize, lang: Lang) -> fmt::Result {
+    let w = |k: Keyword| k.word(lang);
+    indent(out, level);
+    match &stmt.kind {
+        StmtKind::Motion { motion } => match motion {
+            Motion::MoveTo { target: [x, y, z] } => write!(out, "{} ({x}, {y}, {z})", w(Keyword::MoveTo)),
+            Motion::MoveBy { delta: [x, y, z] } => write!(out, "{} ({x}, {y}, {z})", w(Keyword::MoveBy)),
+            Motion::Go { name } => write!(out, "{} \"{name}\"", w(Keyword::Go)),
+            Motion::Coil { coil, turns } => {
+                let way = if *turns < 0.0 { Keyword::Unwind } else { Keyword::Wind };
+                write!(
+                    out,
+                    "{} {} {} {}",
+                    w(Keyword::Coil),
+                    coil_name(*coil),
+                    w(way),
+                    turns.abs()
+                )
+            }
+        },
+        StmtKind::Wait { seconds } => write!(out, "{} {seconds} s", w(Keyword::Wait)),
+        StmtKind::Emit { name } => write!(out, "{} {name}", w(Keyword::Emit)),
+        StmtKind::Block { body } => block(out, body, level, lang),
+        StmtKind::Repeat { count, body } => {
+            write!(out, "{} {count} ", w(Keyword::Repeat))?;
+            block(out, body, level, lang)
+        }
+        StmtKind::Loop { body } => {
+            write!(out, "{} ", w(Keyword::Loop))?;
+            block(out, body, level, lang)
+        }
+        StmtKind::Par { branches } => {
+            write!(out, "{} ", w(Keyword::Par))?;
+            for (k, branch) in branches.iter().enumerate() {
+                if k > 0 {
+                    write!(out, " {} ", w(Keyword::And))?;
+                }
+                block(out, branch, level, lang)?;
+            }
+            Ok(())
+        }
+        StmtKind::Await { signal: s, within } => {
+            write!(out, "{} {}", w(Keyword::Await), signal(s, lang))?;
+            if let Some(within) = within {
+                write!(out, " {} {} s", w(Keyword::Within), within.seconds)?;
+                if let Some(handler) = &within.handler {
+                    write!(out, " {} ", w(Keyword::Else))?;
+                    block(out, handler, level, lang)?;
+                }
+            }
+            Ok(())
+        }
+        StmtKind::Abort {
+            body,
+            signal: s,
+            handler,
+        } => {
+            write!(out, "{} ", w(Keyword::Abort))?;
+            block(out, body, level, lang)?;
+            write!(out, " {} {}", w(Keyword::When), signal(s, lang))?;
+            if let Some(handler) = handler {
+                write!(out, " {} ", w(Keyword::Then))?;
+                block(out, handler, level, lang)?;
+            }
+            Ok(())
+        }
+        StmtKind::Suspend { body, signal: s } => {
+            write!(out, "{} ", w(Keyword::Suspend))?;
+            block(out, body, level, lang)?;
+            write!(out, " {} {}", w(Keyword::When), signal(s, lang))
+        }
+        StmtKind::Every { signal: s, body } => {
+            write!(out, "{} {} ", w(Keyword::Every), signal(s, lang))?;
+            block(out, body, level, lang)
+        }
+    }?;
+    out.push('\n');
+    Ok(())
+}
+
+#[cfg(all(test, not(target_arch = "wasm32")))]
+mod tests {
+    use proptest::prelude::*;
+
+    use super::*;
+    use crate::reactive::ast::{Signal, Span, Within};
+    use crate::reactive::lang::Builtin;
+    use crate::reactive::parser::parse;
+
+    fn tree(program: &Program) -> serde_json::Value {
+        fn strip(value: &mut serde_json::Value) {
+            match value {
+                serde_json::Value::Object(map) => {
+                    map.remove("span");
+                    map.values_mut().for_each(strip);
+                }
+                serde_json::Value::Array(items) => items.iter_mut().for_each(strip),
+                _ => {}
+            }
+        }
+        let mut json = serde_json::to_value(program).expect("json");
+        strip(&mut json);
+        json
+    }
+
+    fn stmt(kind: StmtKind) -> Stmt {
+        Stmt {
+            kind,
+            span: Span::default(),
+        }
+    }
+
+    fn signal() -> impl Strategy<Value = SignalRef> {
+        let signal = prop_oneof![
+            proptest::sample::select(Builtin::ALL.to_vec()).prop_map(Signal::Builtin),
+            proptest::sample::select(vec!["red", "go", "rouge", "loop"]).prop_map(|n| Signal::Button(n.into())),
+            proptest::sample::select(vec!["a", "b", "done", "x_1", "Zèbre"]).prop_map(|n| Signal::Emitted(n.into())),
+        ];
+        (signal, any::<bool>()).prop_map(|(signal, immediate)| SignalRef {
+            signal,
+            span: Span::default(),
+            immediate,
+        })
+    }
+
+    fn leaf() -> impl Strategy<Value = Stmt> {
+        let xyz = || [-5.0..5.0f64, -5.0..5.0f64, -5.0..5.0f64];
+        prop_oneof![
+            xyz().prop_map(|target| stmt(StmtKind::Motion {
+                motion: Motion::MoveTo { target }
+            })),
+            xyz().prop_map(|delta| stmt(StmtKind::Motion {
+                motion: Motion::MoveBy { delta }
+            })),
+            proptest::sample::select(vec!["home", "above the desk", "coin é"]).prop_map(|n| stmt(StmtKind::Motion {
+                motion: Motion::Go { name: n.into() }
+            })),
+            (0..8usize, -10.0..10.0f64).prop_map(|(coil, turns)| stmt(StmtKind::Motion {
+                motion: Motion::Coil { coil, turns }
+            })),
+            (0.0..100.0f64).prop_map(|seconds| stmt(StmtKind::Wait { seconds })),
+            proptest::sample::select(vec!["a", "b", "done", "x_1", "Zèbre"])
+                .prop_map(|n| stmt(StmtKind::Emit { name: n.into() })),
+        ]
+    }
+
+    fn program() -> impl Strategy<Value = Program> {
+        let statement = leaf().prop_recursive(4, 40, 3, |inner| {
+            let body = proptest::collection::vec(inner, 0..3);
+            prop_oneof![
+                body.clone().prop_map(|body| stmt(StmtKind::Block { body })),
+                (0..5u32, body.clone()).prop_map(|(count, body)| stmt(StmtKind::Repeat { count, body })),
+                body.clone().prop_map(|body| stmt(StmtKind::Loop { body })),
+                proptest::collection::vec(body.clone(), 2..4).prop_map(|branches| stmt(StmtKind::Par { branches })),
+                (
+                    signal(),
+                    proptest::option::of((0.0..60.0f64, proptest::option::of(body.clone())))
+                )
+                    .prop_map(|(signal, within)| stmt(StmtKind::Await {
+                        signal,
+                        within: within.map(|(seconds, handler)| Within { seconds, handler })
+                    })),
+                (body.clone(), signal(), proptest::option::of(body.clone()))
+                    .prop_map(|(body, signal, handler)| stmt(StmtKind::Abort { body, signal, handler })),
+                (body.clone(), signal()).prop_map(|(body, signal)| stmt(StmtKind::Suspend { body, signal })),
+                (signal(), body).prop_map(|(signal, body)| stmt(StmtKind::Every { signal, body })),
+            ]
+        });
+        proptest::collection::vec(statement, 0..5).prop_map(|body| Program { body })
+    }
+
+    proptest! {
+        #[test]
+        fn what_is_printed_parses_back_to_the_same_program(p in program()) {
+            for lang in [Lang::En, Lang::Fr] {
+                let source = pretty(&p, lang);
+                let back = parse(&source).map_err(|e| TestCaseError::fail(format!("{e}\n{source}")))?;
+                prop_assert_eq!(tree(&back), tree(&p), "{}", source);
+            }
+        }
+    }
+
+    #[test]
+    fn a_program_reads_the_same_in_the_other_language() {
+        let fr = "interrompre {\n  boucle { aller à (1, 1, 1); attendre 2 s }\n} quand bouton rouge puis {\n  aller \"maison\"\n}\n";
+        let en = pretty(&parse(fr).expect("valid"), Lang::En);
+        assert_eq!(en, "abort {\n  loop {\n    move to (1, 1, 1)\n    wait 2 s\n  }\n} when button rouge then {\n  go \"maison\"\n}\n");
+    }
+}
