@@ -193,12 +193,14 @@ impl Machine {
         self.instant
     }
 
-    /// The motions started and not ended, braked or killed, with whether each is paused.
+    /// The motions started and not arrived, braked or killed, with whether each is paused. (A motion that
+    /// arrived while a `suspend` froze its statement is not running: the statement takes note when it thaws.)
     pub fn running_motions(&self) -> Vec<(MotionId, bool)> {
         let mut out = Vec::new();
         if let Phase::Running(st) = &self.phase {
             st.motions(&mut out);
         }
+        out.retain(|(id, _)| !self.finished.contains(id));
         out
     }
 
@@ -269,8 +271,15 @@ impl Machine {
                 }
             };
             active.sort();
-            let live: BTreeSet<MotionId> = self.running_motions().into_iter().map(|(id, _)| id).collect();
-            self.finished = finished.into_iter().filter(|id| live.contains(id)).collect();
+            // Keep only the arrivals of motions the state still holds (a frozen statement will take note).
+            let mut held = Vec::new();
+            if let Phase::Running(st) = &self.phase {
+                st.motions(&mut held);
+            }
+            self.finished = finished
+                .into_iter()
+                .filter(|id| held.iter().any(|(h, _)| h == id))
+                .collect();
             present.extend(emitted.into_iter().map(Signal::Emitted));
             return Reaction {
                 instant,

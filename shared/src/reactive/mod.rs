@@ -14,6 +14,8 @@
 //! assert!(machine.react(&Inputs::none()).ended);
 //! ```
 
+#[cfg(all(test, not(target_arch = "wasm32")))]
+mod arbitrary;
 pub mod ast;
 pub mod check;
 pub mod diagnostic;

@@ -339,9 +339,66 @@ fn english_and_french_versions_give_the_same_trace() {
 
 #[cfg(not(target_arch = "wasm32"))]
 mod properties {
+    use std::collections::BTreeSet;
+
     use proptest::prelude::*;
 
     use super::*;
+    use crate::reactive::arbitrary::{program, BUTTONS};
+    use crate::reactive::check;
+
+    /// Runs `m` with a host that reports every moving motion arrived when `step.1` says so, and checks the
+    /// host's view at every instant: commands name motions the program started and did not finish, at most
+    /// one motion exists at a time, none is left when the program ends.
+    fn hosted(mut m: Machine, steps: &[(u8, bool)]) -> Result<Vec<Reaction>, TestCaseError> {
+        let mut live: BTreeSet<MotionId> = BTreeSet::new();
+        let mut paused: BTreeSet<MotionId> = BTreeSet::new();
+        let mut trace = Vec::new();
+        for &(what, arrive) in steps {
+            let mut inputs = Inputs::none();
+            match what {
+                0..=5 => inputs
+                    .signals
+                    .push(Signal::Builtin(Builtin::ALL[usize::from(what) + 1])),
+                6..=9 => inputs.signals.push(button(BUTTONS[usize::from(what) - 6])),
+                _ => {}
+            }
+            if arrive {
+                inputs.arrived = live.difference(&paused).copied().collect();
+                live.retain(|id| !inputs.arrived.contains(id));
+            }
+            let r = m.react(&inputs);
+            prop_assert_eq!(&r.error, &None);
+            for c in &r.commands {
+                match c {
+                    Command::Start { id, .. } => prop_assert!(live.insert(*id)),
+                    Command::Brake { id } => {
+                        prop_assert!(live.remove(id), "brake of {:?}", id);
+                        paused.remove(id);
+                    }
+                    Command::Pause { id } => prop_assert!(live.contains(id) && paused.insert(*id)),
+                    Command::Resume { id } => prop_assert!(live.contains(id) && paused.remove(id)),
+                }
+            }
+            prop_assert!(live.len() <= 1, "two motions at once: {:?}", live);
+            let running: BTreeSet<MotionId> = m.running_motions().into_iter().map(|(id, _)| id).collect();
+            prop_assert_eq!(&running, &live);
+            let ended = r.ended;
+            trace.push(r);
+            if ended {
+                prop_assert!(live.is_empty());
+                break;
+            }
+        }
+        let brakes: BTreeSet<MotionId> = m
+            .kill()
+            .into_iter()
+            .filter_map(|c| if let Command::Brake { id } = c { Some(id) } else { None })
+            .collect();
+        prop_assert_eq!(brakes, live);
+        prop_assert!(m.running_motions().is_empty() && m.ended());
+        Ok(trace)
+    }
 
     const PROGRAM: &str = "par {\n  suspend {\n    abort { loop { move by (0.1, 0, 0); emit moved } } when button red then { move to (1, 1, 1) }\n  } when button hold\n} and {\n  every bump { await tilt within 100 ms else { emit late }; emit checked }\n} and {\n  loop { await moved; emit counted }\n}";
 
@@ -366,6 +423,20 @@ mod properties {
     }
 
     proptest! {
+        #![proptest_config(ProptestConfig::with_cases(400))]
+        #[test]
+        fn checked_random_programs_are_deterministic_and_move_one_line_at_a_time(
+            p in program(),
+            steps in proptest::collection::vec((0u8..14, any::<bool>()), 1..60),
+        ) {
+            // Most random programs are refused (instantaneous loops, motions in two branches, cycles).
+            let Ok(checked) = check(p) else { return Ok(()) };
+            let machine = Machine::new(&checked, DEFAULT_TICK_S).expect("tick");
+            let forward = hosted(machine.clone(), &steps)?;
+            let backward = hosted(machine.reversed(), &steps)?;
+            prop_assert_eq!(forward, backward);
+        }
+
         #[test]
         fn same_inputs_give_the_same_trace_in_any_branch_order(steps in inputs()) {
             let a = run(PROGRAM, steps.len() as u64, script(&steps));

@@ -1,0 +1,77 @@
+//! Random well-formed syntax trees, for the property tests (round trip, checker soundness).
+
+use proptest::prelude::*;
+
+use super::ast::{Motion, Program, Signal, SignalRef, Span, Stmt, StmtKind, Within};
+use super::lang::Builtin;
+
+/// The names the generated programs emit and test.
+pub(crate) const NAMES: [&str; 5] = ["a", "b", "done", "x_1", "Zèbre"];
+/// The buttons they test (`go` and `loop` are keywords elsewhere).
+pub(crate) const BUTTONS: [&str; 4] = ["red", "go", "rouge", "loop"];
+
+fn stmt(kind: StmtKind) -> Stmt {
+    Stmt {
+        kind,
+        span: Span::default(),
+    }
+}
+
+fn signal() -> impl Strategy<Value = SignalRef> {
+    let signal = prop_oneof![
+        proptest::sample::select(Builtin::ALL.to_vec()).prop_map(Signal::Builtin),
+        proptest::sample::select(BUTTONS.to_vec()).prop_map(|n| Signal::Button(n.into())),
+        proptest::sample::select(NAMES.to_vec()).prop_map(|n| Signal::Emitted(n.into())),
+    ];
+    (signal, any::<bool>()).prop_map(|(signal, immediate)| SignalRef {
+        signal,
+        span: Span::default(),
+        immediate,
+    })
+}
+
+fn leaf() -> impl Strategy<Value = Stmt> {
+    let xyz = || [-5.0..5.0f64, -5.0..5.0f64, -5.0..5.0f64];
+    prop_oneof![
+        xyz().prop_map(|target| stmt(StmtKind::Motion {
+            motion: Motion::MoveTo { target }
+        })),
+        xyz().prop_map(|delta| stmt(StmtKind::Motion {
+            motion: Motion::MoveBy { delta }
+        })),
+        proptest::sample::select(vec!["home", "above the desk", "coin é"]).prop_map(|n| stmt(StmtKind::Motion {
+            motion: Motion::Go { name: n.into() }
+        })),
+        (0..8usize, -10.0..10.0f64).prop_map(|(coil, turns)| stmt(StmtKind::Motion {
+            motion: Motion::Coil { coil, turns }
+        })),
+        (0.0..100.0f64).prop_map(|seconds| stmt(StmtKind::Wait { seconds })),
+        proptest::sample::select(NAMES.to_vec()).prop_map(|n| stmt(StmtKind::Emit { name: n.into() })),
+    ]
+}
+
+/// A program of up to five statements, nested up to four deep.
+pub(crate) fn program() -> impl Strategy<Value = Program> {
+    let statement = leaf().prop_recursive(4, 40, 3, |inner| {
+        let body = proptest::collection::vec(inner, 0..3);
+        prop_oneof![
+            body.clone().prop_map(|body| stmt(StmtKind::Block { body })),
+            (0..5u32, body.clone()).prop_map(|(count, body)| stmt(StmtKind::Repeat { count, body })),
+            body.clone().prop_map(|body| stmt(StmtKind::Loop { body })),
+            proptest::collection::vec(body.clone(), 2..4).prop_map(|branches| stmt(StmtKind::Par { branches })),
+            (
+                signal(),
+                proptest::option::of((0.0..60.0f64, proptest::option::of(body.clone())))
+            )
+                .prop_map(|(signal, within)| stmt(StmtKind::Await {
+                    signal,
+                    within: within.map(|(seconds, handler)| Within { seconds, handler })
+                })),
+            (body.clone(), signal(), proptest::option::of(body.clone()))
+                .prop_map(|(body, signal, handler)| stmt(StmtKind::Abort { body, signal, handler })),
+            (body.clone(), signal()).prop_map(|(body, signal)| stmt(StmtKind::Suspend { body, signal })),
+            (signal(), body).prop_map(|(signal, body)| stmt(StmtKind::Every { signal, body })),
+        ]
+    });
+    proptest::collection::vec(statement, 0..5).prop_map(|body| Program { body })
+}
