@@ -391,3 +391,23 @@ fn messages_read_in_english_for_logs() {
     let d = compile("move to (1, 2)").expect_err("refused");
     assert_eq!(d[0].to_string(), "1:14: error: expected `,`, found `)`");
 }
+
+#[test]
+fn diagnostics_travel_as_json_codes_with_their_arguments() {
+    let d = compile("abort { wait 1 s } whne bump").expect_err("refused");
+    let json = serde_json::to_value(&d[0]).expect("json");
+    assert_eq!(json["severity"], "error");
+    assert_eq!(json["span"]["start"]["line"], 1);
+    assert_eq!(json["span"]["start"]["column"], 20);
+    assert_eq!(
+        json["code"],
+        serde_json::json!({"code": "expected", "expected": {"kind": "keyword", "keyword": "when"}, "found": {"kind": "text", "text": "whne"}})
+    );
+    let d = compile("emit button red").expect_err("refused");
+    assert_eq!(
+        serde_json::to_value(&d[0].code).expect("json"),
+        serde_json::json!({"code": "emit_input", "signal": {"button": "red"}})
+    );
+    let back: Diagnostic = serde_json::from_value(serde_json::to_value(&d[0]).expect("json")).expect("reads back");
+    assert_eq!(back, d[0]);
+}

@@ -69,9 +69,15 @@ fn union(a: &BTreeSet<String>, b: BTreeSet<String>) -> BTreeSet<String> {
 
 /// `after` holds the emits that may run in the same instant once this block ends.
 fn visit(body: &[Stmt], after: &BTreeSet<String>, graph: &mut Graph) {
-    for (k, stmt) in body.iter().enumerate() {
-        let rest = union(after, emitted(&body[k + 1..]));
-        visit_stmt(stmt, &rest, graph);
+    // What may follow each statement, built from the end so a long block costs one pass.
+    let mut follows = Vec::with_capacity(body.len());
+    let mut rest = after.clone();
+    for stmt in body.iter().rev() {
+        follows.push(rest.clone());
+        rest.extend(emitted(std::slice::from_ref(stmt)));
+    }
+    for (stmt, rest) in body.iter().zip(follows.iter().rev()) {
+        visit_stmt(stmt, rest, graph);
     }
 }
 
