@@ -162,9 +162,8 @@ impl Token<'_> {
     }
 }
 
-/// Skips spaces, tabs, comments and (when `newlines`) line ends; says whether a line end was crossed.
-pub(crate) fn skip(i: &mut In<'_>, newlines: bool) -> PResult<bool> {
-    let mut crossed = false;
+/// Skips spaces, tabs, comments and (when `newlines`) line ends.
+pub(crate) fn skip(i: &mut In<'_>, newlines: bool) -> PResult<()> {
     loop {
         take_while(0.., [' ', '\t', '\r']).parse_next(i)?;
         match i.peek_token() {
@@ -173,9 +172,8 @@ pub(crate) fn skip(i: &mut In<'_>, newlines: bool) -> PResult<bool> {
             }
             Some('\n') if newlines => {
                 i.next_token();
-                crossed = true;
             }
-            _ => return Ok(crossed),
+            _ => return Ok(()),
         }
     }
 }

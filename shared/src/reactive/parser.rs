@@ -1,5 +1,5 @@
-//! Source text → [`Program`]: the grammar, over the tokens of [`lexer`](super::lexer). The first syntax error stops the parse and comes back as a
-//! [`Diagnostic`] with its line:column and a [`Code`].
+//! Source text → [`Program`]: the grammar, over the tokens of the lexer. The first syntax error stops the
+//! parse and comes back as a [`Diagnostic`] with its line:column and a [`Code`].
 //!
 //! Inside a statement, spaces, new lines and comments may stand between any two words, so `} when S` may
 //! start a new line; between two statements there must be a new line or a `;`.
@@ -40,10 +40,9 @@ fn sequence(i: &mut In<'_>, depth: usize, open: Option<usize>) -> PResult<Vec<St
             _ => {}
         }
         body.push(statement(i, depth)?);
-        let crossed = skip(i, false)?;
+        skip(i, false)?;
         let after = peek(i)?;
-        let ends = crossed
-            || at_line_end(i)
+        let ends = at_line_end(i)
             || matches!(after.tok, Tok::End | Tok::Punct(';'))
             || (after.tok == Tok::Punct('}') && open.is_some());
         if !ends {

@@ -40,9 +40,9 @@ fn entries(i: &mut In<'_>) -> PResult<Vec<TimedSignal>> {
             at_s: duration(i)?,
             signal: signal.signal,
         });
-        let crossed = skip(i, false)?;
+        skip(i, false)?;
         let after = peek(i)?;
-        if !(crossed || at_line_end(i) || matches!(after.tok, Tok::End | Tok::Punct(';'))) {
+        if !(at_line_end(i) || matches!(after.tok, Tok::End | Tok::Punct(';'))) {
             return after.unexpected(Expected::StatementEnd);
         }
     }
