@@ -158,14 +158,12 @@ pub(crate) enum Word {
 /// True when `text` is one of `words` (the second words of multi-word keywords, units): these are not
 /// reserved, they only mean something in their place (`emit to` emits a signal named `to`).
 pub(crate) fn is_word(text: &str, expected: &[&str]) -> bool {
-    let folded = fold(text);
-    expected.iter().any(|w| fold(w) == folded)
+    expected.iter().any(|w| same_word(text, w))
 }
 
 /// Classifies one word (already split on spaces and punctuation).
 pub(crate) fn classify(text: &str) -> Word {
-    let folded = fold(text);
-    let is = |words: &[&str]| words.iter().any(|w| fold(w) == folded);
+    let is = |words: &[&str]| words.iter().any(|w| same_word(text, w));
     if is(&["move"]) {
         return Word::Move;
     }
@@ -196,20 +194,22 @@ pub(crate) fn classify(text: &str) -> Word {
     Word::Name
 }
 
-/// Lower case without French accents: the form words are compared in.
-pub(crate) fn fold(text: &str) -> String {
-    text.chars()
-        .flat_map(char::to_lowercase)
-        .map(|c| match c {
-            'à' | 'â' | 'ä' => 'a',
-            'é' | 'è' | 'ê' | 'ë' => 'e',
-            'î' | 'ï' => 'i',
-            'ô' | 'ö' => 'o',
-            'ù' | 'û' | 'ü' => 'u',
-            'ç' => 'c',
-            other => other,
-        })
-        .collect()
+/// True when two words are the same in lower case and without French accents. Compares as it goes,
+/// without building the folded strings: the parser calls it for every keyword on every word.
+pub(crate) fn same_word(a: &str, b: &str) -> bool {
+    fold(a).eq(fold(b))
+}
+
+fn fold(text: &str) -> impl Iterator<Item = char> + '_ {
+    text.chars().flat_map(char::to_lowercase).map(|c| match c {
+        'à' | 'â' | 'ä' => 'a',
+        'é' | 'è' | 'ê' | 'ë' => 'e',
+        'î' | 'ï' => 'i',
+        'ô' | 'ö' => 'o',
+        'ù' | 'û' | 'ü' => 'u',
+        'ç' => 'c',
+        other => other,
+    })
 }
 
 /// The input signals the host provides (besides `button NAME`).
