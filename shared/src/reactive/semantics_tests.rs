@@ -204,6 +204,16 @@ fn every_restarts_its_body_and_kills_the_previous_one() {
 }
 
 #[test]
+fn every_waits_for_a_later_instant_unless_immediate() {
+    let bump = || at(Signal::Builtin(Builtin::Bump), &[0]);
+    assert!(when(&run("every bump { emit round }", 5, bump()), "round").is_empty());
+    assert_eq!(
+        when(&run("every immediate bump { emit round }", 5, bump()), "round"),
+        [0]
+    );
+}
+
+#[test]
 fn par_ends_when_its_last_branch_ends() {
     let trace = run(
         "par { wait 40 ms; emit a } and { wait 100 ms; emit b }\nemit joined",
