@@ -1,0 +1,366 @@
+//! Source text → [`Program`]: the grammar, over the tokens of the lexer. The first syntax error stops the
+//! parse and comes back as a [`Diagnostic`] with its line:column and a [`Code`].
+//!
+//! Inside a statement, spaces, new lines and comments may stand between any two words, so `} when S` may
+//! start a new line; between two statements there must be a new line or a `;`.
+
+use winnow::stream::Location;
+
+use super::ast::{CoilTurn, Motion, Program, Signal, SignalRef, Stmt, StmtKind, Within};
+use super::diagnostic::{Code, Diagnostic, Expected};
+use super::lang::{classify, Keyword, Word};
+use super::lexer::{
+    at_line_end, expect_punct, expect_word, fail, keyword_words, optional_word, peek, run, skip, token, In, PResult,
+    Tok,
+};
+use super::limits::{MAX_COORD_M, MAX_DEPTH, MAX_REPEAT, MAX_SECONDS, MAX_TURNS};
+use crate::point::MAX_COILS;
+
+/// Parses a whole program. Does not check it: see [`check`](super::check::check).
+pub fn parse(source: &str) -> Result<Program, Diagnostic> {
+    run(source, |i| sequence(i, 0, None)).map(|body| Program { body })
+}
+
+/// Statements until the end of the source (`open` none) or the `}` matching the `{` at `open`.
+fn sequence(i: &mut In<'_>, depth: usize, open: Option<usize>) -> PResult<Vec<Stmt>> {
+    let mut body = Vec::new();
+    loop {
+        let t = peek(i)?;
+        match (t.tok, open) {
+            (Tok::End, None) => return Ok(body),
+            (Tok::End, Some(at)) => return fail(at, at + 1, Code::UnclosedBrace),
+            (Tok::Punct('}'), Some(_)) => {
+                token(i)?;
+                return Ok(body);
+            }
+            (Tok::Punct(';'), _) => {
+                token(i)?;
+                continue;
+            }
+            _ => {}
+        }
+        body.push(statement(i, depth)?);
+        skip(i, false)?;
+        let after = peek(i)?;
+        let ends = at_line_end(i)
+            || matches!(after.tok, Tok::End | Tok::Punct(';'))
+            || (after.tok == Tok::Punct('}') && open.is_some());
+        if !ends {
+            return after.unexpected(Expected::StatementEnd);
+        }
+    }
+}
+
+fn block(i: &mut In<'_>, depth: usize) -> PResult<Vec<Stmt>> {
+    let at = expect_punct(i, '{', Expected::OpenBrace)?;
+    if depth + 1 > MAX_DEPTH {
+        return fail(at, at + 1, Code::TooDeep { max: MAX_DEPTH });
+    }
+    sequence(i, depth + 1, Some(at))
+}
+
+fn statement(i: &mut In<'_>, depth: usize) -> PResult<Stmt> {
+    let first = peek(i)?;
+    if first.tok == Tok::Punct('{') {
+        let body = block(i, depth)?;
+        return Ok(Stmt {
+            kind: StmtKind::Block { body },
+            span: i.state.span(first.start, i.current_token_start()),
+        });
+    }
+    token(i)?;
+    let Tok::Word(word) = first.tok else {
+        return first.unexpected(Expected::Statement);
+    };
+    let kind = match classify(word) {
+        Word::Move => {
+            let t = token(i)?;
+            if t.is_word(&["to"]) {
+                StmtKind::Motion {
+                    motion: Motion::MoveTo { target: triple(i)? },
+                }
+            } else if t.is_word(&["by"]) {
+                StmtKind::Motion {
+                    motion: Motion::MoveBy { delta: triple(i)? },
+                }
+            } else {
+                return t.unexpected(Expected::ToOrBy);
+            }
+        }
+        Word::Aller => {
+            let t = peek(i)?;
+            if t.is_word(&["à"]) {
+                token(i)?;
+                StmtKind::Motion {
+                    motion: Motion::MoveTo { target: triple(i)? },
+                }
+            } else if let Tok::Quoted(_) = t.tok {
+                StmtKind::Motion {
+                    motion: Motion::Go { name: quoted(i)? },
+                }
+            } else {
+                return t.unexpected(Expected::QuotedName);
+            }
+        }
+        Word::Deplacer => {
+            expect_word(i, &["de"], Expected::Keyword(Keyword::MoveBy))?;
+            StmtKind::Motion {
+                motion: Motion::MoveBy { delta: triple(i)? },
+            }
+        }
+        Word::En => {
+            expect_word(i, &["parallèle"], Expected::Keyword(Keyword::Par))?;
+            par(i, depth)?
+        }
+        Word::Attendre => {
+            if matches!(peek(i)?.tok, Tok::Number(_)) {
+                StmtKind::Wait { seconds: duration(i)? }
+            } else {
+                await_rest(i, depth)?
+            }
+        }
+        Word::Keyword(Keyword::Go) => StmtKind::Motion {
+            motion: Motion::Go { name: quoted(i)? },
+        },
+        Word::Keyword(Keyword::Coil) => StmtKind::Motion { motion: coil(i)? },
+        Word::Keyword(Keyword::Wait) => StmtKind::Wait { seconds: duration(i)? },
+        Word::Keyword(Keyword::Await) => await_rest(i, depth)?,
+        Word::Keyword(Keyword::Repeat) => {
+            let count = whole_number(i)?;
+            StmtKind::Repeat {
+                count,
+                body: block(i, depth)?,
+            }
+        }
+        Word::Keyword(Keyword::Loop) => StmtKind::Loop { body: block(i, depth)? },
+        Word::Keyword(Keyword::Par) => par(i, depth)?,
+        Word::Keyword(Keyword::Abort) => {
+            let body = block(i, depth)?;
+            expect_word(i, &keyword_words(Keyword::When), Expected::Keyword(Keyword::When))?;
+            let signal = signal_ref(i)?;
+            let handler = if optional_word(i, &keyword_words(Keyword::Then))? {
+                Some(block(i, depth)?)
+            } else {
+                None
+            };
+            StmtKind::Abort { body, signal, handler }
+        }
+        Word::Keyword(Keyword::Suspend) => {
+            let body = block(i, depth)?;
+            expect_word(i, &keyword_words(Keyword::When), Expected::Keyword(Keyword::When))?;
+            StmtKind::Suspend {
+                body,
+                signal: signal_ref(i)?,
+            }
+        }
+        Word::Keyword(Keyword::Every) => {
+            let signal = signal_ref(i)?;
+            StmtKind::Every {
+                signal,
+                body: block(i, depth)?,
+            }
+        }
+        Word::Keyword(Keyword::Emit) => {
+            let t = token(i)?;
+            let signal = match t.tok {
+                Tok::Word(w) => match classify(w) {
+                    Word::Name => {
+                        let span = i.state.span(first.start, t.end);
+                        return Ok(Stmt {
+                            kind: StmtKind::Emit { name: w.to_string() },
+                            span,
+                        });
+                    }
+                    Word::Builtin(b) => Signal::Builtin(b),
+                    Word::Keyword(Keyword::Button) => Signal::Button(button_name(i)?),
+                    _ => return t.unexpected(Expected::Name),
+                },
+                _ => return t.unexpected(Expected::Name),
+            };
+            return fail(first.start, i.current_token_start(), Code::EmitInput { signal });
+        }
+        _ => return first.unexpected(Expected::Statement),
+    };
+    Ok(Stmt {
+        kind,
+        span: i.state.span(first.start, i.current_token_start()),
+    })
+}
+
+fn par(i: &mut In<'_>, depth: usize) -> PResult<StmtKind> {
+    let mut branches = vec![block(i, depth)?];
+    let and = keyword_words(Keyword::And);
+    if !optional_word(i, &and)? {
+        return peek(i)?.unexpected(Expected::Keyword(Keyword::And));
+    }
+    branches.push(block(i, depth)?);
+    while optional_word(i, &and)? {
+        branches.push(block(i, depth)?);
+    }
+    Ok(StmtKind::Par { branches })
+}
+
+/// `await` (or `attendre`) has been read: `[immediate] S [within T [else { … }]]`.
+fn await_rest(i: &mut In<'_>, depth: usize) -> PResult<StmtKind> {
+    let signal = signal_ref(i)?;
+    let within = if optional_word(i, &keyword_words(Keyword::Within))? {
+        let seconds = duration(i)?;
+        let handler = if optional_word(i, &keyword_words(Keyword::Else))? {
+            Some(block(i, depth)?)
+        } else {
+            None
+        };
+        Some(Within { seconds, handler })
+    } else {
+        None
+    };
+    Ok(StmtKind::Await { signal, within })
+}
+
+pub(crate) fn signal_ref(i: &mut In<'_>) -> PResult<SignalRef> {
+    let immediate = optional_word(i, &keyword_words(Keyword::Immediate))?;
+    let t = token(i)?;
+    let signal = match t.tok {
+        Tok::Word(w) => match classify(w) {
+            Word::Builtin(b) => Signal::Builtin(b),
+            Word::Keyword(Keyword::Button) => Signal::Button(button_name(i)?),
+            Word::Name => Signal::Emitted(w.to_string()),
+            _ => return t.unexpected(Expected::Signal),
+        },
+        _ => return t.unexpected(Expected::Signal),
+    };
+    Ok(SignalRef {
+        signal,
+        span: i.state.span(t.start, i.current_token_start()),
+        immediate,
+    })
+}
+
+/// A button's name: any word, reserved or not (`button go`), since nothing else can stand there.
+fn button_name(i: &mut In<'_>) -> PResult<String> {
+    let t = token(i)?;
+    match t.tok {
+        Tok::Word(w) => Ok(w.to_string()),
+        _ => t.unexpected(Expected::Name),
+    }
+}
+
+fn quoted(i: &mut In<'_>) -> PResult<String> {
+    let t = token(i)?;
+    match t.tok {
+        Tok::Quoted(text) if text.trim().is_empty() => fail(t.start, t.end, Code::EmptyName),
+        Tok::Quoted(text) => Ok(text.trim().to_string()),
+        _ => t.unexpected(Expected::QuotedName),
+    }
+}
+
+/// A finite number; `(value, start, end)`.
+fn number(i: &mut In<'_>) -> PResult<(f64, usize, usize)> {
+    let t = token(i)?;
+    let Tok::Number(text) = t.tok else {
+        return t.unexpected(Expected::Number);
+    };
+    match text.parse::<f64>() {
+        Ok(v) if v.is_finite() => Ok((v, t.start, t.end)),
+        _ => fail(t.start, t.end, Code::NumberNotFinite),
+    }
+}
+
+fn bounded(i: &mut In<'_>, min: f64, max: f64) -> PResult<f64> {
+    let (v, start, end) = number(i)?;
+    if v < min {
+        return fail(start, end, Code::Negative);
+    }
+    if v.abs() > max {
+        return fail(start, end, Code::NumberTooLarge { max });
+    }
+    Ok(v)
+}
+
+fn whole_number(i: &mut In<'_>) -> PResult<u32> {
+    let (v, start, end) = number(i)?;
+    if v < 0.0 {
+        return fail(start, end, Code::Negative);
+    }
+    if v.fract() != 0.0 {
+        return fail(start, end, Code::NotAWholeNumber);
+    }
+    if v > f64::from(MAX_REPEAT) {
+        return fail(
+            start,
+            end,
+            Code::NumberTooLarge {
+                max: f64::from(MAX_REPEAT),
+            },
+        );
+    }
+    Ok(v as u32)
+}
+
+/// `2 s`, `500 ms` → seconds.
+pub(crate) fn duration(i: &mut In<'_>) -> PResult<f64> {
+    let (v, start, end) = number(i)?;
+    if v < 0.0 {
+        return fail(start, end, Code::Negative);
+    }
+    let unit = token(i)?;
+    let seconds = if unit.is_word(&["s"]) {
+        v
+    } else if unit.is_word(&["ms"]) {
+        v / 1000.0
+    } else {
+        return unit.unexpected(Expected::TimeUnit);
+    };
+    if seconds > MAX_SECONDS {
+        return fail(start, unit.end, Code::NumberTooLarge { max: MAX_SECONDS });
+    }
+    Ok(seconds)
+}
+
+/// `(x, y, z)`.
+fn triple(i: &mut In<'_>) -> PResult<[f64; 3]> {
+    expect_punct(i, '(', Expected::OpenParen)?;
+    let x = bounded(i, -MAX_COORD_M, MAX_COORD_M)?;
+    expect_punct(i, ',', Expected::Comma)?;
+    let y = bounded(i, -MAX_COORD_M, MAX_COORD_M)?;
+    expect_punct(i, ',', Expected::Comma)?;
+    let z = bounded(i, -MAX_COORD_M, MAX_COORD_M)?;
+    expect_punct(i, ')', Expected::CloseParen)?;
+    Ok([x, y, z])
+}
+
+/// `coil` has been read: `A wind 0.5` / `A unwind 0.5`.
+fn coil(i: &mut In<'_>) -> PResult<Motion> {
+    let t = token(i)?;
+    let Tok::Word(letter) = t.tok else {
+        return t.unexpected(Expected::CoilLetter);
+    };
+    let mut chars = letter.chars();
+    let coil = match (chars.next(), chars.next()) {
+        (Some(c), None) if c.is_ascii_alphabetic() => (c.to_ascii_uppercase() as u8 - b'A') as usize,
+        _ => return t.unexpected(Expected::CoilLetter),
+    };
+    if coil >= MAX_COILS {
+        return fail(
+            t.start,
+            t.end,
+            Code::UnknownCoil {
+                name: letter.to_string(),
+            },
+        );
+    }
+    let way = token(i)?;
+    let turn = if way.is_word(&keyword_words(Keyword::Wind)) {
+        CoilTurn::Wind
+    } else if way.is_word(&keyword_words(Keyword::Unwind)) {
+        CoilTurn::Unwind
+    } else {
+        return way.unexpected(Expected::WindOrUnwind);
+    };
+    let turns = bounded(i, 0.0, MAX_TURNS)?;
+    let turns = match turn {
+        CoilTurn::Wind => turns,
+        CoilTurn::Unwind => -turns,
+    };
+    Ok(Motion::Coil { coil, turns })
+}
