@@ -9,6 +9,7 @@ pub mod language;
 pub mod live;
 pub mod page;
 pub mod pages;
+pub mod program_said;
 pub mod said;
 pub mod shell;
 pub mod text;

@@ -99,6 +99,25 @@ pub fn said(locale: Locale, what: &Said) -> String {
         Said::SequenceNotRunning => td_string!(l, said.sequence_not_running).to_string(),
         Said::SequenceFinished => td_string!(l, said.sequence_finished).to_string(),
         Said::Aborted => td_string!(l, said.aborted).to_string(),
+        Said::ProgramInvalid { diagnostics } => {
+            let mut errors = diagnostics.iter().filter(|d| d.is_error());
+            let first = errors
+                .next()
+                .or(diagnostics.first())
+                .map(|d| crate::program_said::diagnostic(l, d))
+                .unwrap_or_default();
+            match errors.count() {
+                0 => td_string!(l, said.program_invalid, first = first).to_string(),
+                more => td_string!(l, said.program_invalid_more, first = first, more = more.to_string()).to_string(),
+            }
+        }
+        Said::ProgramNotRunning => td_string!(l, said.program_not_running).to_string(),
+        Said::ProgramFinished => td_string!(l, said.program_finished).to_string(),
+        Said::NoSuchButton { name } => td_string!(l, said.no_such_button, name = name.clone()).to_string(),
+        Said::UnknownSignal { name } => td_string!(l, said.unknown_signal, name = name.clone()).to_string(),
+        Said::InLine { line, said: inner } => {
+            td_string!(l, said.in_line, line = line.to_string(), said = said(l, inner)).to_string()
+        }
         Said::AbortedDuring { step } => td_string!(l, said.aborted_during, step = step_label(l, step)).to_string(),
         Said::InStep { step, said: inner } => {
             td_string!(l, said.in_step, step = step_label(l, step), said = said(l, inner)).to_string()
@@ -227,6 +246,7 @@ pub fn motion(locale: Locale, motion: &MotionName) -> String {
         MotionName::ResetSimulator => td_string!(l, said.motion.reset_simulator).to_string(),
         MotionName::TakeUpSlack => td_string!(l, said.motion.take_up_slack).to_string(),
         MotionName::BackToStart => td_string!(l, said.motion.back_to_start).to_string(),
+        MotionName::Program => td_string!(l, said.motion.program).to_string(),
     }
 }
 

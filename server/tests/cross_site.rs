@@ -58,6 +58,9 @@ fn body_of(path: &str) -> &'static str {
         "/api/session/name" => r#"{"name": "Alice"}"#,
         "/api/session/hand" => r#"{"client": "c-00000000"}"#,
         "/api/sim/fault" => r#"{"coil": "A", "fault": "detach"}"#,
+        "/api/sim/signal" => r#"{"signal": "bump"}"#,
+        "/api/programs/check" | "/api/programs/run" => r#"{"source": "move to (1.6, 1.5, 1.0)"}"#,
+        "/api/programs/button" => r#"{"button": "red"}"#,
         "/api/jog/heartbeat"
         | "/api/jog/release"
         | "/api/stop"
@@ -67,6 +70,7 @@ fn body_of(path: &str) -> &'static str {
         | "/api/challenge/stop"
         | "/api/challenge/success"
         | "/api/challenge/back_to_start"
+        | "/api/programs/abort"
         | "/api/calibration/apply"
         | "/api/calibration/undo"
         | "/api/calibration/clear"

@@ -23,6 +23,11 @@ pub enum MotionEvent {
     ChallengeEnded {
         result: super::ChallengeResult,
     },
+    /// An instant of the running program in which something happened.
+    ProgramInstant {
+        #[serde(flatten)]
+        instant: super::ProgramInstant,
+    },
     CoilStatusChanged {
         coil: String,
         status: super::CoilStatus,

@@ -6,6 +6,7 @@ mod calibration;
 mod challenge;
 mod challenge_summary;
 mod events;
+mod program;
 mod requests;
 mod said;
 mod saved_position;
@@ -18,6 +19,10 @@ pub use calibration::*;
 pub use challenge::{ChallengeMode, ChallengeResult, ChallengeStartRequest, ChallengeState, ChallengeTarget};
 pub use challenge_summary::{ModeSummary, WITHIN_S};
 pub use events::MotionEvent;
+pub use program::{
+    ProgramButton, ProgramCause, ProgramChecked, ProgramEnd, ProgramInstant, ProgramRequest, ProgramRun,
+    SimSignalRequest, SimSignaled,
+};
 pub use requests::*;
 pub use said::{DriveFault, MotionName, Said, StepLabel};
 pub use saved_position::SavedPosition;

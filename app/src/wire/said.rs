@@ -112,6 +112,25 @@ pub enum Said {
     SequenceNotRunning,
     SequenceFinished,
     Aborted,
+
+    // Reactive programs.
+    /// The program does not compile: its errors (and warnings), each at its line:column.
+    ProgramInvalid {
+        diagnostics: Vec<cablebot_shared::reactive::Diagnostic>,
+    },
+    ProgramNotRunning,
+    ProgramFinished,
+    NoSuchButton {
+        name: String,
+    },
+    UnknownSignal {
+        name: String,
+    },
+    /// Something said about one line of a running program.
+    InLine {
+        line: u32,
+        said: Box<Said>,
+    },
     AbortedDuring {
         step: StepLabel,
     },
@@ -251,6 +270,7 @@ pub enum MotionName {
     ResetSimulator,
     TakeUpSlack,
     BackToStart,
+    Program,
 }
 
 /// One step of a running sequence, for what is said about it: `step 2 (repeat 1/3, step 1: wait 1 s)`.

@@ -75,6 +75,9 @@ pub struct RobotState {
     /// The running Pythagoras challenge, with the live distance to its target; `null` when none runs.
     #[serde(default)]
     pub challenge: Option<super::ChallengeState>,
+    /// The running reactive program, or how the last one ended (`null` before the first).
+    #[serde(default)]
+    pub program: Option<super::ProgramRun>,
     /// Increases with every new state, so a client can tell fresh from repeated.
     pub sequence: u64,
 }

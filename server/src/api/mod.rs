@@ -9,6 +9,7 @@ mod form;
 mod kinematics;
 mod motion;
 mod positions;
+mod programs;
 mod robot;
 mod sequences;
 mod session;
@@ -57,6 +58,11 @@ pub fn router() -> Router<MotionService> {
         .route("/api/challenge/results.csv", get(challenge::results_as_csv))
         .route("/api/kinematics/ik", post(kinematics::inverse))
         .route("/api/kinematics/fk", post(kinematics::forward))
+        .route("/api/programs/examples", get(programs::examples))
+        .route("/api/programs/check", post(programs::check))
+        .route("/api/programs/run", post(programs::run))
+        .route("/api/programs/button", post(programs::button))
+        .route("/api/programs/abort", post(programs::abort))
         .route("/api/trilaterate", post(kinematics::trilaterate))
         .route("/api/trilaterate/report", post(kinematics::trilateration_report_route))
         .route("/api/calibration", get(calibration::session))

@@ -11,7 +11,10 @@ use axum::extract::State;
 use axum::http::StatusCode;
 use axum::routing::{get, post};
 use axum::{Json, Router};
-use cablebot_app::wire::{SimFault, SimFaultRequest, SimFaulted, SimReset, SimTruth};
+use cablebot_app::wire::{
+    Said, SimFault, SimFaultRequest, SimFaulted, SimReset, SimSignalRequest, SimSignaled, SimTruth,
+};
+use cablebot_shared::reactive::Builtin;
 use cablebot_shared::{coil_name, RobotDesign};
 use std::sync::Arc;
 use std::time::Duration;
@@ -32,11 +35,13 @@ pub fn router(service: MotionService, sim: Option<Arc<SimRobot>>) -> Router {
             .route("/api/sim/fault", post(fault))
             .route("/api/sim/reset", post(reset))
             .route("/api/sim/truth", get(truth))
+            .route("/api/sim/signal", post(signal))
             .with_state(SimState { service, sim }),
         None => Router::new()
             .route("/api/sim/fault", post(not_simulated))
             .route("/api/sim/reset", post(not_simulated))
-            .route("/api/sim/truth", get(not_simulated)),
+            .route("/api/sim/truth", get(not_simulated))
+            .route("/api/sim/signal", post(not_simulated)),
     }
 }
 
@@ -130,4 +135,44 @@ async fn truth(State(state): State<SimState>) -> Json<SimTruth> {
             .map(|s| s.spare_m.iter().map(|m| m * 1000.0).collect())
             .unwrap_or_default(),
     })
+}
+
+/// What a phone on the platform would signal, or a program's button: to the running program's next instant.
+async fn signal(
+    State(state): State<SimState>,
+    Body(request): Body<SimSignalRequest>,
+) -> Result<Json<SimSignaled>, ApiError> {
+    let platform = match request.signal.as_str() {
+        "bump" => Some(Builtin::Bump),
+        "tilt" => Some(Builtin::Tilt),
+        "shake" => Some(Builtin::Shake),
+        "button" => None,
+        other => {
+            return Err(ApiError::new(
+                StatusCode::BAD_REQUEST,
+                "invalid",
+                Some("signal"),
+                Said::UnknownSignal { name: other.into() },
+            ))
+        }
+    };
+    let delivered = match (platform, request.button) {
+        (Some(signal), _) => state.service.platform_signal(signal),
+        (None, Some(button)) => {
+            state.service.press_program_button(&button)?;
+            true
+        }
+        (None, None) => {
+            return Err(ApiError::new(
+                StatusCode::BAD_REQUEST,
+                "invalid",
+                Some("button"),
+                Said::NoSuchButton { name: String::new() },
+            ))
+        }
+    };
+    Ok(Json(SimSignaled {
+        signal: request.signal,
+        delivered,
+    }))
 }

@@ -8,6 +8,7 @@ mod drum;
 mod hold;
 mod lock;
 mod monitor;
+mod program;
 mod sequence;
 mod service;
 mod stream;

@@ -148,6 +148,7 @@ pub(super) fn read(inner: &Inner) -> RobotState {
         restorable,
         sequence_run: inner.sequence_run.lock().ok().and_then(|run| run.clone()),
         challenge: super::challenge::state(inner, position),
+        program: inner.program_run.lock().ok().and_then(|run| run.clone()),
         sequence: 0,
     }
 }

@@ -342,7 +342,12 @@ async fn run_step(
 }
 
 /// The target and the whole line through the workspace check, a too-high tension told apart.
-fn check_line(design: &dyn RobotDesign, from: &Vec3, to: &Vec3, inner: &Inner) -> Result<(), (SequenceCause, Said)> {
+pub(super) fn check_line(
+    design: &dyn RobotDesign,
+    from: &Vec3,
+    to: &Vec3,
+    inner: &Inner,
+) -> Result<(), (SequenceCause, Said)> {
     let classify = |refusal: Refusal| match refusal {
         Refusal::TensionTooHigh { .. } => (SequenceCause::TensionLimit, Said::TensionLimit { refusal }),
         refusal => (SequenceCause::Workspace, Said::WorkspaceRefused { refusal }),
@@ -373,7 +378,7 @@ fn step_target(inner: &Inner, step: &SequenceStep, from: Vec3) -> Result<Vec3, S
 }
 
 /// The platform's position from the drives now (not the last published state), or why it is unknown.
-fn position_now(inner: &Inner) -> Result<Vec3, Said> {
+pub(super) fn position_now(inner: &Inner) -> Result<Vec3, Said> {
     let design = inner.design();
     let mut lengths = Vec::with_capacity(inner.coils.len());
     for (coil, winch) in inner.coils.iter().zip(design.winches()) {

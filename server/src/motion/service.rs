@@ -76,6 +76,10 @@ pub(super) struct Inner {
     pub challenge: Mutex<Option<super::challenge::Active>>,
     /// Every challenge round of this server session.
     pub challenge_results: Mutex<Vec<cablebot_app::wire::ChallengeResult>>,
+    /// The running reactive program's inputs and abort, if one runs.
+    pub program: Mutex<Option<Arc<super::program::ProgramControl>>>,
+    /// The running program's instant, or how the last one ended (the state shows it).
+    pub program_run: Mutex<Option<cablebot_app::wire::ProgramRun>>,
 }
 
 impl Inner {
@@ -113,6 +117,8 @@ impl MotionService {
             sequence_run: Mutex::new(None),
             challenge: Mutex::new(None),
             challenge_results: Mutex::new(Vec::new()),
+            program: Mutex::new(None),
+            program_run: Mutex::new(None),
         });
         // The first state is read now, so the very first request already knows where the platform is.
         inner.state.send_replace(monitor::read(&inner));

@@ -65,10 +65,12 @@ pub fn class(method: &Method, path: &str) -> Class {
         | "/api/session/lock"
         | "/api/session/name"
         | "/api/kinematics/ik"
+        | "/api/programs/check"
         | "/api/kinematics/fk"
         | "/api/trilaterate" => Class::Open,
         _ if control(path).is_some() => Class::Drive,
         "/api/sequences/pause" | "/api/sequences/resume" | "/api/sequences/abort" => Class::Drive,
+        "/api/programs/button" | "/api/programs/abort" => Class::Drive,
         _ => Class::Teach,
     }
 }
@@ -78,7 +80,7 @@ pub fn control(path: &str) -> Option<Control> {
     match path {
         "/api/move" | "/api/jog" | "/api/jog/hold" | "/api/jog/heartbeat" => Some(Control::Cartesian),
         "/api/coil/step" | "/api/coil/run" => Some(Control::Coils),
-        "/api/positions/go" | "/api/sequences/run" => Some(Control::Other),
+        "/api/positions/go" | "/api/sequences/run" | "/api/programs/run" => Some(Control::Other),
         _ => None,
     }
 }

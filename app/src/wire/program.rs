@@ -1,0 +1,104 @@
+//! Reactive robot programs (docs/REACTIVE.md): run one, press its buttons, abort it; the state shows the
+//! running program's instant, and an event carries every instant in which something happened.
+
+use super::Said;
+use cablebot_shared::reactive::{Signal, Span};
+use serde::{Deserialize, Serialize};
+
+/// `POST /api/programs/run` and `POST /api/programs/check`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ProgramRequest {
+    /// The program's text, in English or French keywords.
+    pub source: String,
+}
+
+/// `POST /api/programs/button`: a button of the running program, pressed.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ProgramButton {
+    pub button: String,
+}
+
+/// How a program run ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ProgramCause {
+    /// Its last statement ended.
+    Finished,
+    /// `POST /api/programs/abort`.
+    Aborted,
+    /// The emergency stop.
+    EmergencyStop,
+    /// A motion could not be carried out (outside the workspace, a tension limit, a saved position gone).
+    Refused,
+    /// A coil fault.
+    Fault,
+}
+
+/// The end of a run, as the state keeps it until the next run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ProgramEnd {
+    pub cause: ProgramCause,
+    pub reason: String,
+    pub said: Said,
+}
+
+impl ProgramEnd {
+    /// The end with its reason in English for logs and scripts; `said` is what the page translates.
+    pub fn new(cause: ProgramCause, said: Said) -> Self {
+        ProgramEnd {
+            cause,
+            reason: said.to_string(),
+            said,
+        }
+    }
+}
+
+/// The running program (or the last one) in `RobotState.program`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ProgramRun {
+    pub running: bool,
+    /// The current instant's number (one instant every 20 ms).
+    pub instant: u64,
+    /// The buttons the program awaits, for the page to show.
+    pub buttons: Vec<String>,
+    /// The names the program emits: the chronogram's rows beside the inputs.
+    pub emitted: Vec<String>,
+    /// The statements the program waits in, for highlighting.
+    pub active: Vec<Span>,
+    pub ended: Option<ProgramEnd>,
+}
+
+/// One instant in which more than the tick happened (a signal, a start, a change of active statements).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ProgramInstant {
+    pub instant: u64,
+    /// Every signal present, `tick` left out.
+    pub present: Vec<Signal>,
+    pub active: Vec<Span>,
+}
+
+/// `POST /api/sim/signal`: what a phone on the platform would signal (`bump`, `tilt`, `shake`), or a program's
+/// button (`{"signal": "button", "button": "red"}`), so every program can be tried with no phone.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SimSignalRequest {
+    pub signal: String,
+    #[serde(default)]
+    pub button: Option<String>,
+}
+
+/// The answer: whether a running program was there to get it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SimSignaled {
+    pub signal: String,
+    pub delivered: bool,
+}
+
+/// `POST /api/programs/check`: the checker's errors and warnings (an empty list: the program can run).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ProgramChecked {
+    pub ok: bool,
+    pub diagnostics: Vec<cablebot_shared::reactive::Diagnostic>,
+}

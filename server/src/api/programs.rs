@@ -1,0 +1,46 @@
+//! `/api/programs/...`: reactive robot programs (docs/REACTIVE.md): check one, run it (one motion holding the
+//! lock), press its buttons, abort it. The state's `program` and the `program_instant` events show it running.
+
+use super::body::Body;
+use super::ApiError;
+use crate::motion::{MotionService, Started};
+use axum::extract::State;
+use axum::Json;
+use cablebot_app::wire::{ProgramButton, ProgramChecked, ProgramRequest};
+use cablebot_shared::reactive::examples::EXAMPLES;
+
+pub async fn check(State(service): State<MotionService>, Body(request): Body<ProgramRequest>) -> Json<ProgramChecked> {
+    let diagnostics = service.check_program(&request.source);
+    Json(ProgramChecked {
+        ok: !diagnostics.iter().any(|d| d.is_error()),
+        diagnostics,
+    })
+}
+
+pub async fn run(
+    State(service): State<MotionService>,
+    Body(request): Body<ProgramRequest>,
+) -> Result<Json<Started>, ApiError> {
+    Ok(Json(service.run_program(&request.source)?))
+}
+
+pub async fn abort(State(service): State<MotionService>) -> Result<Json<serde_json::Value>, ApiError> {
+    service.abort_program()?;
+    Ok(Json(serde_json::json!({ "aborted": true })))
+}
+
+pub async fn button(
+    State(service): State<MotionService>,
+    Body(request): Body<ProgramButton>,
+) -> Result<Json<serde_json::Value>, ApiError> {
+    service.press_program_button(&request.button)?;
+    Ok(Json(serde_json::json!({ "pressed": request.button })))
+}
+
+/// The example programs, in English and French, for a teacher to load.
+pub async fn examples() -> Json<serde_json::Value> {
+    Json(serde_json::json!(EXAMPLES
+        .iter()
+        .map(|e| serde_json::json!({ "id": e.id, "en": e.en, "fr": e.fr }))
+        .collect::<Vec<_>>()))
+}

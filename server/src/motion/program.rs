@@ -1,0 +1,499 @@
+//! Reactive robot programs on the robot (docs/REACTIVE.md): a program is one motion that holds the lock while
+//! it runs, driven instant by instant on a 20 ms tick by the geometry layer's `Machine`. The machine decides;
+//! this file carries its commands out — a line or a coil turn at a time (the checker guarantees no more),
+//! braked when an abort kills it, braked and taken up again along the same line when a suspend freezes it —
+//! and feeds it the instant's inputs: the program's buttons, the platform's signals, and `arrived` when a
+//! motion ends. The emergency stop ends everything within one tick.
+
+use super::lock::MotionGuard;
+use super::sequence::{check_line, position_now};
+use super::service::{invalid, not_ready, Inner, MotionService, Running};
+use super::stream::{self, Halt, LineEnd, Verdict};
+use super::{MotionError, MotionEvent, Started};
+use cablebot_app::wire::{MotionName, ProgramCause, ProgramEnd, ProgramInstant, ProgramRun, Said};
+use cablebot_shared::reactive::{
+    compile, Builtin, CheckedProgram, Command, Diagnostic, Inputs, Machine, Motion, MotionId, Signal, DEFAULT_TICK_S,
+};
+use cablebot_shared::{LinePlan, RobotDesign, Vec3};
+use std::collections::HashMap;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Mutex};
+use std::time::{Duration, Instant};
+use tokio::sync::mpsc;
+use tokio::task::JoinHandle;
+
+/// One instant of a program.
+const TICK: Duration = Duration::from_millis(20);
+/// How often a frozen motion or a turning coil is looked at.
+const POLL: Duration = Duration::from_millis(10);
+
+/// What the API hands the running program: signals for its next instant, and the abort.
+#[derive(Debug, Default)]
+pub(super) struct ProgramControl {
+    inputs: Mutex<Vec<Signal>>,
+    aborted: AtomicBool,
+    buttons: Vec<String>,
+}
+
+/// A motion the program started: frozen by a suspend, or killed by an abort.
+#[derive(Debug, Default)]
+struct MotionControl {
+    paused: AtomicBool,
+    killed: AtomicBool,
+}
+
+impl MotionControl {
+    fn verdict(&self) -> Verdict {
+        if self.paused.load(Ordering::SeqCst) || self.killed.load(Ordering::SeqCst) {
+            Verdict::Brake
+        } else {
+            Verdict::Go
+        }
+    }
+}
+
+/// How one of the program's motions ended.
+enum Outcome {
+    Arrived,
+    /// Braked because the program no longer wants it (an abort, the program's end, the emergency stop).
+    Killed,
+    /// It could not be carried out: the program ends, saying why.
+    Halted(ProgramCause, Said),
+}
+
+impl MotionService {
+    /// What the checker says about a program (errors and warnings, each at its line:column), running nothing.
+    pub fn check_program(&self, source: &str) -> Vec<Diagnostic> {
+        match compile(source) {
+            Ok(program) => program.warnings().to_vec(),
+            Err(diagnostics) => diagnostics,
+        }
+    }
+
+    /// Compiles and starts a program: refused with its diagnostics if it does not compile, naming the line
+    /// of a motion that cannot be carried out (a target outside the workspace, a saved position or a coil
+    /// that does not exist), and `busy` while anything else moves.
+    pub fn run_program(&self, source: &str) -> Result<Started, MotionError> {
+        let program = compile(source).map_err(|diagnostics| invalid("source", Said::ProgramInvalid { diagnostics }))?;
+        self.check_motions(&program)?;
+        self.current_position()?;
+        let guard = self.inner.lock.try_acquire(MotionName::Program)?;
+        let control = Arc::new(ProgramControl {
+            buttons: program.buttons().to_vec(),
+            ..ProgramControl::default()
+        });
+        *lock(&self.inner.program) = Some(control.clone());
+        *lock(&self.inner.program_run) = Some(ProgramRun {
+            running: true,
+            instant: 0,
+            buttons: program.buttons().to_vec(),
+            emitted: program.emitted().to_vec(),
+            active: Vec::new(),
+            ended: None,
+        });
+        let what = MotionName::Program.to_string();
+        let _ = self.inner.events.send(MotionEvent::MotionStarted {
+            motion: what.clone(),
+            duration_s: 0.0,
+        });
+        super::monitor::publish_now(&self.inner);
+        tokio::spawn(run(self.inner.clone(), guard, control, program, what.clone()));
+        Ok(Started {
+            motion: what,
+            duration_s: 0.0,
+        })
+    }
+
+    /// Aborts the running program: its line brakes, then it ends.
+    pub fn abort_program(&self) -> Result<(), MotionError> {
+        let control = self.running_program()?;
+        control.aborted.store(true, Ordering::SeqCst);
+        Ok(())
+    }
+
+    /// A button of the running program, pressed: present in its next instant.
+    pub fn press_program_button(&self, name: &str) -> Result<(), MotionError> {
+        let control = self.running_program()?;
+        if !control.buttons.iter().any(|b| b == name) {
+            return Err(invalid("button", Said::NoSuchButton { name: name.into() }));
+        }
+        lock(&control.inputs).push(Signal::Button(name.into()));
+        Ok(())
+    }
+
+    /// A signal from the platform (the phone on it, or the simulator standing in for it), for the running
+    /// program's next instant. Returns whether a program was there to get it.
+    pub fn platform_signal(&self, signal: Builtin) -> bool {
+        match lock(&self.inner.program).as_ref() {
+            Some(control) => {
+                lock(&control.inputs).push(Signal::Builtin(signal));
+                true
+            }
+            None => false,
+        }
+    }
+
+    fn running_program(&self) -> Result<Arc<ProgramControl>, MotionError> {
+        lock(&self.inner.program)
+            .clone()
+            .ok_or_else(|| not_ready("program", Said::ProgramNotRunning))
+    }
+
+    /// Every motion statement that can be checked before the program runs.
+    fn check_motions(&self, program: &CheckedProgram) -> Result<(), MotionError> {
+        let design = self.design();
+        let positions = self.positions();
+        for (span, motion) in program.motions() {
+            let in_line = |said: Said| {
+                invalid(
+                    "source",
+                    Said::InLine {
+                        line: span.start.line,
+                        said: Box::new(said),
+                    },
+                )
+            };
+            match motion {
+                Motion::MoveTo { target: [x, y, z] } => {
+                    if let Err(refusal) = design.check(&Vec3::new(*x, *y, *z)) {
+                        return Err(in_line(Said::WorkspaceRefused { refusal }));
+                    }
+                }
+                Motion::Go { name } if !positions.iter().any(|p| &p.name == name) => {
+                    return Err(in_line(Said::NoSavedPosition { name: name.clone() }));
+                }
+                Motion::Coil { coil, .. } if *coil >= self.inner.coils.len() => {
+                    let names: Vec<_> = self.inner.coils.iter().map(|c| c.name.clone()).collect();
+                    return Err(in_line(Said::NoCoil {
+                        coil: cablebot_shared::coil_name(*coil).to_string(),
+                        coils: names.join(", "),
+                    }));
+                }
+                _ => {}
+            }
+        }
+        Ok(())
+    }
+}
+
+fn lock<T>(mutex: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
+    mutex.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
+}
+
+/// The program's motion now: its control, its source line, and the task that carries it out.
+struct Current {
+    id: MotionId,
+    line: u32,
+    control: Arc<MotionControl>,
+}
+
+async fn run(
+    inner: Arc<Inner>,
+    guard: MotionGuard,
+    control: Arc<ProgramControl>,
+    program: CheckedProgram,
+    what: String,
+) {
+    let mut stops = inner.stops.subscribe();
+    let (done, mut finished) = mpsc::unbounded_channel::<(MotionId, Outcome)>();
+    let mut motions: HashMap<MotionId, Current> = HashMap::new();
+    // Motions are carried out one after the other: a new one waits for the last to have braked.
+    let mut last_task: Option<JoinHandle<()>> = None;
+    let mut ticks = tokio::time::interval(TICK);
+    ticks.set_missed_tick_behavior(tokio::time::MissedTickBehavior::Delay);
+    let mut shown_active = Vec::new();
+    let end = match Machine::new(&program, DEFAULT_TICK_S) {
+        Err(error) => ProgramEnd::new(
+            ProgramCause::Refused,
+            Said::Detail {
+                text: error.to_string(),
+            },
+        ),
+        Ok(mut machine) => loop {
+            tokio::select! {
+                biased;
+                _ = stops.changed() => break ProgramEnd::new(ProgramCause::EmergencyStop, Said::EmergencyStop),
+                _ = ticks.tick() => {}
+            }
+            if control.aborted.load(Ordering::SeqCst) {
+                break ProgramEnd::new(ProgramCause::Aborted, Said::Aborted);
+            }
+            let mut inputs = Inputs::signals(std::mem::take(&mut *lock(&control.inputs)));
+            let mut halted = None;
+            while let Ok((id, outcome)) = finished.try_recv() {
+                let current = motions.remove(&id);
+                match outcome {
+                    Outcome::Arrived => inputs.arrived.push(id),
+                    Outcome::Killed => {}
+                    Outcome::Halted(cause, said) => {
+                        let line = current.map_or(0, |c| c.line);
+                        halted = Some(ProgramEnd::new(
+                            cause,
+                            Said::InLine {
+                                line,
+                                said: Box::new(said),
+                            },
+                        ));
+                    }
+                }
+            }
+            if let Some(end) = halted {
+                break end;
+            }
+            let reaction = machine.react(&inputs);
+            for command in reaction.commands {
+                match command {
+                    Command::Brake { id } => {
+                        if let Some(current) = motions.get(&id) {
+                            current.control.killed.store(true, Ordering::SeqCst);
+                        }
+                    }
+                    Command::Pause { id } => {
+                        if let Some(current) = motions.get(&id) {
+                            current.control.paused.store(true, Ordering::SeqCst);
+                        }
+                    }
+                    Command::Resume { id } => {
+                        if let Some(current) = motions.get(&id) {
+                            current.control.paused.store(false, Ordering::SeqCst);
+                        }
+                    }
+                    Command::Start { id, motion, line, .. } => {
+                        let motion_control = Arc::new(MotionControl::default());
+                        let task = tokio::spawn(carry_out(
+                            inner.clone(),
+                            motion,
+                            motion_control.clone(),
+                            last_task.take(),
+                            done.clone(),
+                            id,
+                        ));
+                        last_task = Some(task);
+                        motions.insert(
+                            id,
+                            Current {
+                                id,
+                                line,
+                                control: motion_control,
+                            },
+                        );
+                    }
+                }
+            }
+            let present: Vec<Signal> = reaction
+                .present
+                .into_iter()
+                .filter(|s| *s != Signal::Builtin(Builtin::Tick))
+                .collect();
+            if !present.is_empty() || reaction.active != shown_active {
+                shown_active = reaction.active.clone();
+                let _ = inner.events.send(MotionEvent::ProgramInstant {
+                    instant: ProgramInstant {
+                        instant: reaction.instant,
+                        present,
+                        active: reaction.active.clone(),
+                    },
+                });
+            }
+            if let Some(run) = lock(&inner.program_run).as_mut() {
+                run.instant = reaction.instant;
+                run.active = reaction.active;
+            }
+            if reaction.ended {
+                break match reaction.error {
+                    Some(error) => ProgramEnd::new(
+                        ProgramCause::Refused,
+                        Said::Detail {
+                            text: error.to_string(),
+                        },
+                    ),
+                    None => ProgramEnd::new(ProgramCause::Finished, Said::ProgramFinished),
+                };
+            }
+        },
+    };
+    // Whatever ended the program, no motion of it goes on: brake them and wait until the robot is still.
+    for current in motions.values() {
+        current.control.killed.store(true, Ordering::SeqCst);
+        tracing::debug!(id = current.id.0, "program motion braked at the end");
+    }
+    if let Some(task) = last_task {
+        let _ = task.await;
+    }
+    *lock(&inner.program) = None;
+    *lock(&inner.running) = None;
+    let outcome = match end.cause {
+        ProgramCause::Finished => Ok(()),
+        ProgramCause::EmergencyStop => Err(Halt::Emergency),
+        _ => Err(Halt::Other(end.said.clone())),
+    };
+    if let Some(run) = lock(&inner.program_run).as_mut() {
+        run.running = false;
+        run.active.clear();
+        run.ended = Some(end);
+    }
+    stream::finish(&inner, guard, what, outcome);
+    super::monitor::publish_now(&inner);
+}
+
+/// Carries out one motion after the previous one has come to rest, and reports how it ended.
+async fn carry_out(
+    inner: Arc<Inner>,
+    motion: Motion,
+    control: Arc<MotionControl>,
+    previous: Option<JoinHandle<()>>,
+    done: mpsc::UnboundedSender<(MotionId, Outcome)>,
+    id: MotionId,
+) {
+    if let Some(previous) = previous {
+        let _ = previous.await;
+    }
+    let outcome = match &motion {
+        Motion::Coil { coil, turns } => turn_coil(&inner, *coil, *turns, &control).await,
+        line => follow_line(&inner, line, &control).await,
+    };
+    let _ = done.send((id, outcome));
+}
+
+/// Waits while the motion is frozen; false once it is killed (or the emergency stop came).
+async fn until_thawed(control: &MotionControl, stops: &mut tokio::sync::watch::Receiver<u64>) -> bool {
+    loop {
+        if control.killed.load(Ordering::SeqCst) {
+            return false;
+        }
+        if !control.paused.load(Ordering::SeqCst) {
+            return true;
+        }
+        tokio::select! {
+            biased;
+            _ = stops.changed() => return false,
+            () = tokio::time::sleep(POLL) => {}
+        }
+    }
+}
+
+/// A straight line, braked on itself while frozen and taken up again to the same target.
+async fn follow_line(inner: &Inner, motion: &Motion, control: &MotionControl) -> Outcome {
+    let mut stops = inner.stops.subscribe();
+    let mut target: Option<Vec3> = None;
+    loop {
+        if !until_thawed(control, &mut stops).await {
+            return Outcome::Killed;
+        }
+        let from = match position_now(inner) {
+            Ok(from) => from,
+            Err(said) => return Outcome::Halted(ProgramCause::Fault, said),
+        };
+        // Fixed when the motion first starts: a relative move taken up after a freeze does not add up.
+        let to = match target {
+            Some(to) => to,
+            None => match line_target(inner, motion, from) {
+                Ok(to) => *target.insert(to),
+                Err(said) => return Outcome::Halted(ProgramCause::Refused, said),
+            },
+        };
+        let design = inner.design();
+        if let Err((_, said)) = check_line(&*design, &from, &to, inner) {
+            return Outcome::Halted(ProgramCause::Refused, said);
+        }
+        let duration_s = LinePlan::new(&*design, &from, &to, &inner.limits)
+            .map(|plan| plan.summary().duration_s)
+            .unwrap_or_default();
+        *lock(&inner.running) = Some(Running {
+            started: Instant::now(),
+            duration_s,
+            line: Some((from, to)),
+        });
+        let outcome = stream::stream_line(inner, from, to, &mut stops, &|| control.verdict()).await;
+        *lock(&inner.running) = None;
+        match outcome {
+            Ok(LineEnd::Arrived) => return Outcome::Arrived,
+            Ok(LineEnd::Braked) => continue,
+            Err(Halt::Emergency) => return Outcome::Killed,
+            Err(Halt::Fault(said)) => return Outcome::Halted(ProgramCause::Fault, said),
+            Err(halt) => return Outcome::Halted(ProgramCause::Refused, halt.said()),
+        }
+    }
+}
+
+fn line_target(inner: &Inner, motion: &Motion, from: Vec3) -> Result<Vec3, Said> {
+    match motion {
+        Motion::MoveTo { target: [x, y, z] } => Ok(Vec3::new(*x, *y, *z)),
+        Motion::MoveBy { delta: [x, y, z] } => Ok(from + Vec3::new(*x, *y, *z)),
+        Motion::Go { name } => inner
+            .config
+            .get()
+            .positions
+            .iter()
+            .find(|p| &p.name == name)
+            .map(|p| p.point())
+            .ok_or_else(|| Said::SavedPositionGone { name: name.clone() }),
+        Motion::Coil { .. } => Ok(from),
+    }
+}
+
+/// One coil turned by itself to a fixed count; stopped while frozen and sent on again to the same count.
+async fn turn_coil(inner: &Inner, index: usize, turns: f64, control: &MotionControl) -> Outcome {
+    let mut stops = inner.stops.subscribe();
+    let coil = &inner.coils[index];
+    let status = coil.drive.status();
+    if !status.attached || status.error.is_some() {
+        return Outcome::Halted(
+            ProgramCause::Fault,
+            Said::CoilFault {
+                coil: coil.name.clone(),
+                fault: crate::drive::status_fault(status.error.as_deref()),
+            },
+        );
+    }
+    // Winding shortens the cable: the count moves against the pay-out direction.
+    let target = status.position - turns * coil.winch.steps_per_turn * coil.winch.direction.sign();
+    let speed = inner.limits.max_cable_speed_m_s * coil.winch.steps_per_metre(coil.winch.home_length_m).abs();
+    let fault = |error| {
+        Outcome::Halted(
+            ProgramCause::Fault,
+            Said::CoilFault {
+                coil: coil.name.clone(),
+                fault: crate::drive::fault_of(&error),
+            },
+        )
+    };
+    loop {
+        if !until_thawed(control, &mut stops).await {
+            return Outcome::Killed;
+        }
+        if let Err(error) = stream::prepare(coil, speed, &inner.limits).await {
+            return fault(error);
+        }
+        if let Err(error) = coil.drive.move_to(target).await {
+            return fault(error);
+        }
+        loop {
+            tokio::select! {
+                biased;
+                _ = stops.changed() => return Outcome::Killed,
+                () = tokio::time::sleep(POLL) => {}
+            }
+            let status = coil.drive.status();
+            if !status.attached || status.error.is_some() {
+                return Outcome::Halted(
+                    ProgramCause::Fault,
+                    Said::CoilFault {
+                        coil: coil.name.clone(),
+                        fault: crate::drive::status_fault(status.error.as_deref()),
+                    },
+                );
+            }
+            if !status.moving && (status.position - target).abs() < 1.0 {
+                return Outcome::Arrived;
+            }
+            if matches!(control.verdict(), Verdict::Brake) {
+                if let Err(error) = coil.drive.stop().await {
+                    return fault(error);
+                }
+                stream::settle(inner).await;
+                break;
+            }
+        }
+    }
+}
