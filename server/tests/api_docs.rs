@@ -112,6 +112,8 @@ fn acts_on_a_running_motion(command: &str) -> bool {
         "/api/sequences/abort",
         "/api/challenge/stop",
         "/api/challenge/success",
+        "/api/programs/button",
+        "/api/programs/abort",
     ]
     .contains(&path_of(command))
 }
@@ -128,6 +130,7 @@ fn may_leave_it_moving(command: &str) -> bool {
             "/api/sequences/run",
             "/api/sim/reset",
             "/api/challenge/back_to_start",
+            "/api/programs/run",
         ]
         .contains(&path)
 }
