@@ -167,9 +167,15 @@ fn kind(said: &Said) -> usize {
         Said::Detail { .. } => 64,
         Said::DrumRadiusRange { .. } => 65,
         Said::NoChallengeRound => 66,
+        Said::ProgramInvalid { .. } => 67,
+        Said::ProgramNotRunning => 68,
+        Said::ProgramFinished => 69,
+        Said::NoSuchButton { .. } => 70,
+        Said::UnknownSignal { .. } => 71,
+        Said::InLine { .. } => 72,
     }
 }
-const KINDS: usize = 67;
+const KINDS: usize = 73;
 
 fn below_floor() -> Refusal {
     Refusal::BelowFloor {
@@ -298,6 +304,17 @@ fn examples() -> Vec<Said> {
         Said::ChallengeRunning,
         Said::ChallengeNotRunning,
         Said::NoChallengeRound,
+        Said::ProgramInvalid {
+            diagnostics: program_diagnostics("abort { move to (1, 1, 1) } whne bump\nloop { emit x }"),
+        },
+        Said::ProgramNotRunning,
+        Said::ProgramFinished,
+        Said::NoSuchButton { name: "red".into() },
+        Said::UnknownSignal { name: "wobble".into() },
+        Said::InLine {
+            line: 3,
+            said: Box::new(Said::NoSavedPosition { name: "desk".into() }),
+        },
         Said::CoilsTooClose {
             coil: "D".into(),
             other: "C".into(),
@@ -431,6 +448,7 @@ fn motions() -> Vec<MotionName> {
         MotionName::ResetSimulator,
         MotionName::TakeUpSlack,
         MotionName::BackToStart,
+        MotionName::Program,
     ]
 }
 
@@ -504,5 +522,85 @@ fn a_said_reads_back_from_its_json() {
         let json = serde_json::to_string(&example).expect("serialises");
         let back: Said = serde_json::from_str(&json).unwrap_or_else(|e| panic!("{json}: {e}"));
         assert_eq!(back, example, "{json}");
+    }
+}
+
+fn program_diagnostics(source: &str) -> Vec<cablebot_shared::reactive::Diagnostic> {
+    cablebot_shared::reactive::compile(source).err().unwrap_or_default()
+}
+
+/// Every message of the program checker, in both languages: a program that makes each one, and the words the
+/// page shows for it.
+#[test]
+fn every_program_checker_message_comes_out_in_french_with_its_place() {
+    use cablebot_app::program_said::diagnostic;
+    let programs = [
+        "move to (1, 1)",
+        "go \"home",
+        "loop {",
+        "wait 1e999 s",
+        "repeat 2.5 { wait 1 s }",
+        "repeat 2000000 { wait 1 s }",
+        "wait -1 s",
+        "coil Z wind 1",
+        "go \"\"",
+        "emit bump",
+        "loop { emit x }",
+        "par { move to (1, 1, 1) } and { move to (2, 2, 1) }",
+        "par { abort { wait 1 s; emit x } when y } and { await x; emit y }",
+        "await lonely",
+        "move sideways",
+        "abort { wait 1 s } whne bump",
+    ];
+    let mut codes = std::collections::BTreeSet::new();
+    for program in programs {
+        let diagnostics = program_diagnostics(program);
+        let found = match cablebot_shared::reactive::compile(program) {
+            Ok(checked) => checked.warnings().to_vec(),
+            Err(_) => diagnostics,
+        };
+        assert!(!found.is_empty(), "{program}: no diagnostic");
+        for d in &found {
+            let (en, fr) = (diagnostic(Locale::en, d), diagnostic(Locale::fr, d));
+            let place = (d.span.start.line, d.span.start.column);
+            assert!(
+                en.starts_with(&format!("line {}, column {}: ", place.0, place.1)),
+                "{program}: {en}"
+            );
+            assert!(
+                fr.starts_with(&format!("ligne {}, colonne {} : ", place.0, place.1)),
+                "{program}: {fr}"
+            );
+            assert!(!en.contains("{{") && !fr.contains("{{"), "{en} / {fr}");
+            assert_ne!(en, fr, "{program}: {en}");
+            assert!(
+                !fr.contains(" the ") && !fr.contains("expected"),
+                "{program}: partly English: {fr}"
+            );
+            codes.insert(
+                serde_json::to_value(&d.code).unwrap()["code"]
+                    .as_str()
+                    .unwrap()
+                    .to_string(),
+            );
+        }
+    }
+    for code in [
+        "expected",
+        "unclosed_string",
+        "unclosed_brace",
+        "number_not_finite",
+        "not_a_whole_number",
+        "number_too_large",
+        "negative",
+        "unknown_coil",
+        "empty_name",
+        "emit_input",
+        "instantaneous_loop",
+        "concurrent_motions",
+        "causality_cycle",
+        "never_emitted",
+    ] {
+        assert!(codes.contains(code), "no program above says {code}: {codes:?}");
     }
 }

@@ -18,13 +18,15 @@ async function afterOneHalfTurnOfA(request: APIRequestContext): Promise<number[]
 
 async function startRound(page: Page, target: number[], mode: "coils" | "cartesian", student: string) {
   const setup = page.locator("#challenge-setup");
-  await setup.locator('input[name="challenge-source"][value="point"]').check({ force: true });
+  // The segmented choices hide their radio buttons: a person taps the label.
+  await setup.locator("label").filter({ has: page.locator('input[name="challenge-source"][value="point"]') }).click();
   for (const [i, axis] of ["x", "y", "z"].entries()) {
     await setup.locator(`#challenge-${axis}`).fill(target[i].toFixed(3));
   }
   await setup.locator("#challenge-radius").fill("2");
   await setup.locator("#challenge-student").fill(student);
-  await setup.locator(`#challenge-mode input[value="${mode}"]`).check({ force: true });
+  await setup.locator("#challenge-mode label").filter({ has: page.locator(`input[value="${mode}"]`) }).click();
+  await expect(setup.locator(`#challenge-mode input[value="${mode}"]`)).toBeChecked();
   await setup.locator("#challenge-start").click();
   await expect(page.locator("#challenge-live")).toBeVisible();
 }

@@ -57,18 +57,25 @@ test("during a move the words change once or twice, not with every state; at res
   expect(changes.words, "the live region spoke at rest only").toBeLessThanOrEqual(4);
 });
 
-test("high up every cable is heavily loaded, and the words say so in French too", async ({ page, request }) => {
-  // 13 cm under the coils' plane each cable pulls about 8 N of the 10 N a winch may take.
-  const answer = await request.post("/api/move", { data: { target: [1.5, 1.5, 1.87] } });
+test("high up by a wall two cables are heavily loaded, and the words say so in French too", async ({ page, request }) => {
+  test.setTimeout(90_000);
+  // 15.5 cm under the coils' plane and 30 cm from the wall of A and D, those two cables pull about 9 N of the
+  // 10 N a winch may take (the statics of the seed's robot); B and C, far and shallow, much less.
+  const answer = await request.post("/api/move", { data: { target: [0.3, 1.5, 1.845] } });
   expect(answer.ok(), await answer.text()).toBeTruthy();
-  await waitUntilIdle(request);
+  await expect
+    .poll(async () => (await (await request.get("/api/state")).json()).motion, { timeout: 40_000 })
+    .toBeNull();
   await chooseLanguage(page, "fr");
   await open(page, "/");
   const words = page.locator("#picture-words");
-  await expect(words).toContainText("La plateforme est en x 1.50, y 1.50, z 1.87 m");
-  for (const cable of ["A", "B", "C", "D"]) {
+  await expect(words).toContainText(/La plateforme est en x 0\.30, y 1\.50, z 1\.8[45] m/);
+  for (const cable of ["A", "D"]) {
     await expect(words).toContainText(new RegExp(`Le câble ${cable} est très chargé : [\\d.]+ N pour 10.00 N au plus.`));
   }
+  for (const cable of ["B", "C"]) {
+    await expect(words).not.toContainText(`Le câble ${cable} est très chargé`);
+  }
   const [x] = await shownPosition(page);
-  expect(x).toBeCloseTo(1.5, 2);
+  expect(x).toBeCloseTo(0.3, 2);
 });

@@ -109,7 +109,12 @@ fn a_button_aborts_the_square_tour_at_once_and_the_then_block_brings_it_home() {
     // The button is present in one instant, which the event stream shows.
     let pressed = loop {
         let instant = next_motion_event(&mut events, "program_instant", Duration::from_secs(5));
-        if instant["present"].as_array().unwrap().iter().any(|s| s["button"] == "red") {
+        if instant["present"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|s| s["button"] == "red")
+        {
             break instant;
         }
     };

@@ -15,6 +15,9 @@ use crate::wire::{RobotInfo, RobotState, SavedPosition, SessionInfo, Snapshot};
 use cablebot_shared::{SuspendedDesign, Vec3};
 use leptos::prelude::*;
 
+/// How many of a program's instants the page keeps for its chronogram.
+pub const TRACE_LIMIT: usize = 600;
+
 #[derive(Clone, Copy)]
 pub struct Live {
     pub state: RwSignal<RobotState>,
@@ -28,6 +31,8 @@ pub struct Live {
     pub ghost: RwSignal<Option<Vec3>>,
     /// Who this device is for the server (demo, teacher, driver, viewer); `None` until it answered.
     pub session: RwSignal<Option<SessionInfo>>,
+    /// The running program's instants in which something happened, newest last (the chronogram's marks).
+    pub program_trace: RwSignal<Vec<crate::wire::ProgramInstant>>,
 }
 
 impl Live {
@@ -41,6 +46,7 @@ impl Live {
             notice: RwSignal::new(None),
             ghost: RwSignal::new(None),
             session: RwSignal::new(None),
+            program_trace: RwSignal::new(Vec::new()),
         };
         provide_context(live);
         stream::follow(live);

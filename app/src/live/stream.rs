@@ -47,6 +47,16 @@ mod browser {
                 match crate::json::parse::<MotionEvent>(&text) {
                     Ok(MotionEvent::MotionStopped { said, .. }) => live.notice.set(Some(Notice::Stopped { said })),
                     Ok(MotionEvent::MotionStarted { .. }) => live.notice.set(None),
+                    Ok(MotionEvent::ProgramInstant { instant }) => live.program_trace.update(|trace| {
+                        // A new run starts counting from 0 again: its marks replace the last run's.
+                        if trace.last().is_some_and(|last| last.instant >= instant.instant) {
+                            trace.clear();
+                        }
+                        if trace.len() >= super::super::TRACE_LIMIT {
+                            trace.remove(0);
+                        }
+                        trace.push(instant);
+                    }),
                     _ => {}
                 }
             }

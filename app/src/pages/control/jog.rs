@@ -56,6 +56,7 @@ pub fn JogBlock() -> impl IntoView {
                     if hold_mode.get_untracked() {
                         // No text selection, no scrolling, no long-press menu while the finger holds it.
                         event.prevent_default();
+                        keep_pointer(&event);
                         press()
                     }
                 }
@@ -129,4 +130,21 @@ pub fn JogBlock() -> impl IntoView {
             </div>
         </Block>
     }
+}
+
+/// The held button keeps the pointer until it is lifted: the page may shift under a still finger or mouse (the
+/// motion bar grows when the move starts), and that must not read as letting go.
+fn keep_pointer(event: &leptos::ev::PointerEvent) {
+    #[cfg(feature = "hydrate")]
+    {
+        use wasm_bindgen::JsCast;
+        if let Some(element) = event
+            .current_target()
+            .and_then(|t| t.dyn_into::<web_sys::Element>().ok())
+        {
+            let _ = element.set_pointer_capture(event.pointer_id());
+        }
+    }
+    #[cfg(not(feature = "hydrate"))]
+    let _ = event;
 }

@@ -7,6 +7,7 @@ mod go_to;
 mod hold;
 mod jog;
 mod maths;
+mod programs;
 mod saved;
 mod sequences;
 
@@ -38,6 +39,7 @@ pub fn ControlPage() -> impl IntoView {
             <SessionBlock />
             <challenge::ChallengeBlock picked />
             <sequences::SequencesBlock />
+            <programs::ProgramsBlock />
             <WorkspaceMapBlock />
             <maths::MathsBlock />
         </div>

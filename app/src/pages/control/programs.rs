@@ -1,0 +1,277 @@
+//! Reactive programs (docs/REACTIVE.md): the editor, checked as the student types by the same compiler the
+//! server runs (in WASM), the three examples, Run and Abort, the buttons the running program awaits, and the
+//! live chronogram — one row per signal, a mark in every instant it was present — with the lines the program
+//! waits in highlighted in the listing.
+
+use crate::components::block::Block;
+use crate::components::session::LockNote;
+use crate::i18n::*;
+use crate::live::{use_live, ControlKind};
+use crate::program_said::{diagnostic, lang};
+use crate::text::text;
+use crate::wire::{ProgramButton, ProgramRequest};
+use cablebot_shared::reactive::{compile, examples::EXAMPLES, Builtin, Diagnostic, Signal};
+use leptos::prelude::*;
+
+/// The chronogram's width in instants (5 s at 20 ms).
+const WINDOW: u64 = 250;
+
+#[component]
+pub fn ProgramsBlock() -> impl IntoView {
+    let i18n = use_i18n();
+    let live = use_live();
+    let source = RwSignal::new(EXAMPLES[0].en.to_string());
+    let diagnostics = Memo::new(move |_| {
+        source.with(|text| match compile(text) {
+            Ok(program) => program.warnings().to_vec(),
+            Err(list) => list,
+        })
+    });
+    let has_errors = move || diagnostics.with(|list| list.iter().any(Diagnostic::is_error));
+    let program = move || live.state.with(|state| state.program.clone());
+    let running = move || program().is_some_and(|p| p.running);
+    let locked = move || live.lock(ControlKind::Other).is_some();
+    let load = move |id: &'static str| {
+        if let Some(example) = EXAMPLES.iter().find(|e| e.id == id) {
+            source.set(example.source(lang(i18n.get_locale())).to_string());
+        }
+    };
+    let example_buttons = EXAMPLES
+        .iter()
+        .map(|example| {
+            let id = example.id;
+            view! {
+                <button type="button" class="example" data-example=id on:click=move |_| load(id)>
+                    {move || example_title(i18n, id)}
+                </button>
+            }
+        })
+        .collect_view();
+    let messages = move || {
+        diagnostics.with(|list| {
+            list.iter()
+                .map(|d| {
+                    let class = if d.is_error() { "error" } else { "warning" };
+                    let words = diagnostic(i18n.get_locale(), d);
+                    view! { <li class=class>{words}</li> }
+                })
+                .collect_view()
+        })
+    };
+    let ended = move || {
+        program()
+            .and_then(|p| p.ended)
+            .map(|end| crate::said::said(i18n.get_locale(), &end.said))
+    };
+    view! {
+        <Block id="programs" title=move || text(i18n, |l| td_string!(l, program.title))>
+            <p class="help">{text(i18n, |l| td_string!(l, program.help))}</p>
+            <LockNote kind=ControlKind::Other />
+            <div class="program-examples" role="group" aria-label=move || t_string!(i18n, program.examples)>
+                {example_buttons}
+            </div>
+            <label for="program-source">{text(i18n, |l| td_string!(l, program.source))}</label>
+            <textarea
+                id="program-source"
+                class="program-source"
+                rows="12"
+                spellcheck="false"
+                autocomplete="off"
+                autocapitalize="off"
+                prop:value=move || source.get()
+                on:input=move |event| source.set(event_target_value(&event))
+                aria-describedby="program-diagnostics"
+            ></textarea>
+            <ul class="program-diagnostics" id="program-diagnostics" aria-live="polite">
+                <Show when=move || diagnostics.with(Vec::is_empty)>
+                    <li class="ok">{text(i18n, |l| td_string!(l, program.no_errors))}</li>
+                </Show>
+                {messages}
+            </ul>
+            <div class="program-actions">
+                <button
+                    type="button"
+                    class="primary"
+                    id="program-run"
+                    disabled=move || has_errors() || running() || locked()
+                    on:click=move |_| live.send("/api/programs/run", ProgramRequest { source: source.get() })
+                >
+                    {text(i18n, |l| td_string!(l, program.run))}
+                </button>
+                <button
+                    type="button"
+                    class="danger"
+                    id="program-abort"
+                    disabled=move || !running() || locked()
+                    on:click=move |_| live.send("/api/programs/abort", serde_json::json!({}))
+                >
+                    {text(i18n, |l| td_string!(l, program.abort))}
+                </button>
+            </div>
+            <Show when=running>
+                <ProgramButtons />
+            </Show>
+            {move || ended().map(|words| view! { <p class="program-ended" id="program-ended">{words}</p> })}
+            <Listing source />
+            <Chronogram />
+        </Block>
+    }
+}
+
+fn example_title(i18n: leptos_i18n::I18nContext<Locale>, id: &str) -> String {
+    match id {
+        "square_tour" => t_string!(i18n, program.example_square_tour),
+        "bump_and_go_on" => t_string!(i18n, program.example_bump_and_go_on),
+        _ => t_string!(i18n, program.example_countdown),
+    }
+    .to_string()
+}
+
+/// The buttons the running program awaits, big enough for a thumb, for every phone that may drive.
+#[component]
+fn ProgramButtons() -> impl IntoView {
+    let i18n = use_i18n();
+    let live = use_live();
+    let buttons = move || {
+        live.state
+            .with(|s| s.program.as_ref().map(|p| p.buttons.clone()).unwrap_or_default())
+    };
+    view! {
+        <div class="program-buttons" role="group" aria-label=move || t_string!(i18n, program.buttons)>
+            <For each=buttons key=|name| name.clone() let:name>
+                {
+                    let (pressed, label) = (name.clone(), name.clone());
+                    view! {
+                        <button
+                            type="button"
+                            class="program-button"
+                            data-button=name
+                            on:click=move |_| live.send("/api/programs/button", ProgramButton { button: pressed.clone() })
+                        >
+                            {label}
+                        </button>
+                    }
+                }
+            </For>
+        </div>
+    }
+}
+
+/// The source with line numbers, the lines the running program waits in marked.
+#[component]
+fn Listing(source: RwSignal<String>) -> impl IntoView {
+    let i18n = use_i18n();
+    let live = use_live();
+    let active_lines = Memo::new(move |_| {
+        live.state.with(|s| {
+            s.program
+                .as_ref()
+                .filter(|p| p.running)
+                .map(|p| p.active.iter().map(|span| span.start.line).collect::<Vec<_>>())
+                .unwrap_or_default()
+        })
+    });
+    let lines = move || {
+        source.with(|text| {
+            text.lines()
+                .enumerate()
+                .map(|(i, line)| {
+                    let number = i as u32 + 1;
+                    let active = move || active_lines.with(|lines| lines.contains(&number));
+                    view! {
+                        <li class:active=active data-line=number>
+                            <code>{line.to_string()}</code>
+                        </li>
+                    }
+                })
+                .collect_view()
+        })
+    };
+    view! {
+        <h3 class="sub">{text(i18n, |l| td_string!(l, program.listing))}</h3>
+        <ol class="program-listing" id="program-listing" tabindex="0" aria-label=move || t_string!(i18n, program.listing)>
+            {lines}
+        </ol>
+    }
+}
+
+/// Chronogram geometry, SVG units.
+const LABEL_W: f64 = 90.0;
+const ROW_H: f64 = 18.0;
+const PLOT_W: f64 = 250.0;
+
+/// One row per signal the program can see, a mark in each instant of the last five seconds it was present.
+#[component]
+fn Chronogram() -> impl IntoView {
+    let i18n = use_i18n();
+    let live = use_live();
+    let rows = Memo::new(move |_| {
+        let mut rows: Vec<Signal> = [Builtin::Arrived, Builtin::Bump, Builtin::Tilt, Builtin::Shake]
+            .into_iter()
+            .map(Signal::Builtin)
+            .collect();
+        live.state.with(|s| {
+            if let Some(p) = &s.program {
+                rows.extend(p.buttons.iter().cloned().map(Signal::Button));
+                rows.extend(p.emitted.iter().cloned().map(Signal::Emitted));
+            }
+        });
+        rows
+    });
+    let marks = move || {
+        let now = live.state.with(|s| s.program.as_ref().map_or(0, |p| p.instant));
+        let first = now.saturating_sub(WINDOW);
+        let language = lang(i18n.get_locale());
+        let rows = rows.get();
+        let labels = rows
+            .iter()
+            .enumerate()
+            .map(|(i, signal)| {
+                view! {
+                    <text class="row-label" x="4" y=(i as f64 + 0.75) * ROW_H>
+                        {signal.written(language)}
+                    </text>
+                }
+            })
+            .collect_view();
+        let dots = live.program_trace.with(|trace| {
+            trace
+                .iter()
+                .filter(|instant| instant.instant >= first)
+                .flat_map(|instant| {
+                    let x = LABEL_W + (instant.instant - first) as f64 * PLOT_W / WINDOW as f64;
+                    instant
+                        .present
+                        .iter()
+                        .filter_map(|signal| rows.iter().position(|row| row == signal))
+                        .map(move |row| {
+                            view! {
+                                <rect class="mark" x=format!("{x:.1}") y=row as f64 * ROW_H + 3.0 width="3" height=ROW_H - 6.0 />
+                            }
+                        })
+                        .collect::<Vec<_>>()
+                })
+                .collect_view()
+        });
+        let height = rows.len() as f64 * ROW_H;
+        view! {
+            <svg
+                class="chronogram"
+                id="program-chronogram"
+                viewBox=format!("0 0 {} {height}", LABEL_W + PLOT_W + 4.0)
+                role="img"
+                aria-labelledby="program-chronogram-caption"
+            >
+                {labels}
+                <line class="axis" x1=LABEL_W y1="0" x2=LABEL_W y2=height />
+                {dots}
+            </svg>
+        }
+    };
+    view! {
+        <figure class="program-chronogram">
+            {marks}
+            <figcaption id="program-chronogram-caption">{text(i18n, |l| td_string!(l, program.chronogram))}</figcaption>
+        </figure>
+    }
+}
