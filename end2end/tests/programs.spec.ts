@@ -57,3 +57,34 @@ test("the square tour runs, the red button aborts it, and the chronogram marks t
   await page.screenshot({ path: shot(info.project.name, "program-ended") });
   expect(errors).toEqual([]);
 });
+
+test("a stored sequence opens in the editor as a program, in the page's language, ready to run", async ({ page, request }) => {
+  const saved = await request.post("/api/sequences/save", {
+    data: { name: "zigzag", steps: [{ kind: "repeat", times: 2, steps: [{ kind: "move_by", delta: [0.1, 0, 0] }, { kind: "wait", seconds: 0.5 }] }] },
+  });
+  expect(saved.ok(), await saved.text()).toBeTruthy();
+  await open(page, "/");
+  await page.locator('#block-sequences li.sequence[data-name="zigzag"] button.as-program').click();
+  const editor = page.locator("#program-source");
+  await expect(editor).toHaveValue(/repeat 2 \{\n  move by \(0\.1, 0, 0\)\n  wait 0\.5 s\n\}/);
+  await expect(editor).toBeInViewport();
+  await expect(page.locator("#program-diagnostics .ok")).toBeVisible();
+  await expect(page.locator("#program-run")).toBeEnabled();
+});
+
+test("a dry run against a timed button shows the line braked and the way home, sending nothing", async ({ page }) => {
+  const sent: string[] = [];
+  page.on("request", (r) => r.method() === "POST" && sent.push(r.url()));
+  await open(page, "/");
+  await page.locator('[data-example="square_tour"]').click();
+  await page.locator("#program-dry-run-inputs").fill("button red at 3 s");
+  await page.locator("#program-dry-run").click();
+  const moves = page.locator("#program-dry-run-moves li");
+  await expect(moves).toHaveCount(2);
+  await expect(moves.nth(0)).toHaveAttribute("data-outcome", "braked");
+  await expect(moves.nth(0)).toContainText("move to (1.2, 1.2, 1)");
+  await expect(moves.nth(1)).toHaveAttribute("data-outcome", "arrived");
+  await expect(moves.nth(1)).toContainText("line 11");
+  await expect(page.locator("#program-dry-run-end")).toContainText("would end");
+  expect(sent).toEqual([]);
+});

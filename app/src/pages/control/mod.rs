@@ -7,7 +7,8 @@ mod go_to;
 mod hold;
 mod jog;
 mod maths;
-mod programs;
+mod program_dry_run;
+pub(crate) mod programs;
 mod saved;
 mod sequences;
 
@@ -25,6 +26,12 @@ pub fn ControlPage() -> impl IntoView {
     // A tap on the picture's top view, for the challenge's target.
     let picked = RwSignal::new(None::<[f64; 2]>);
     let on_top_click = Callback::new(move |point: [f64; 2]| picked.set(Some(point)));
+    // The Programs editor's text, which a stored sequence can be written into.
+    let program = RwSignal::new(
+        cablebot_shared::reactive::examples::EXAMPLES[0]
+            .source(crate::program_said::lang(i18n.get_locale_untracked()))
+            .to_string(),
+    );
     view! {
         <Title text=move || t_string!(i18n, nav.control) />
         <h1>{text(i18n, |l| td_string!(l, nav.control))}</h1>
@@ -38,8 +45,8 @@ pub fn ControlPage() -> impl IntoView {
             <PictureBlock on_top_click />
             <SessionBlock />
             <challenge::ChallengeBlock picked />
-            <sequences::SequencesBlock />
-            <programs::ProgramsBlock />
+            <sequences::SequencesBlock program />
+            <programs::ProgramsBlock source=program />
             <WorkspaceMapBlock />
             <maths::MathsBlock />
         </div>

@@ -16,11 +16,21 @@ use leptos::prelude::*;
 /// The chronogram's width in instants (5 s at 20 ms).
 const WINDOW: u64 = 250;
 
+/// Brings the editor into view (after a sequence was written into it).
+pub fn show_editor() {
+    #[cfg(feature = "hydrate")]
+    if let Some(editor) = document().get_element_by_id("program-source") {
+        editor.scroll_into_view();
+    }
+}
+
 #[component]
-pub fn ProgramsBlock() -> impl IntoView {
+pub fn ProgramsBlock(
+    /// The editor's text; the Sequences block may write a sequence into it.
+    source: RwSignal<String>,
+) -> impl IntoView {
     let i18n = use_i18n();
     let live = use_live();
-    let source = RwSignal::new(EXAMPLES[0].en.to_string());
     let diagnostics = Memo::new(move |_| {
         source.with(|text| match compile(text) {
             Ok(program) => program.warnings().to_vec(),
@@ -114,6 +124,7 @@ pub fn ProgramsBlock() -> impl IntoView {
             {move || ended().map(|words| view! { <p class="program-ended" id="program-ended">{words}</p> })}
             <Listing source />
             <Chronogram />
+            <super::program_dry_run::DryRun source />
         </Block>
     }
 }

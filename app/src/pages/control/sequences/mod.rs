@@ -17,7 +17,10 @@ use leptos::prelude::*;
 use leptos::task::spawn_local;
 
 #[component]
-pub fn SequencesBlock() -> impl IntoView {
+pub fn SequencesBlock(
+    /// The Programs editor's text: "As a program" writes a sequence there.
+    program: RwSignal<String>,
+) -> impl IntoView {
     let i18n = use_i18n();
     let live = use_live();
     let sequences = RwSignal::new(Vec::<Sequence>::new());
@@ -49,6 +52,7 @@ pub fn SequencesBlock() -> impl IntoView {
                 .map(|sequence| {
                     let (for_run, for_delete) = (sequence.name.clone(), sequence.name.clone());
                     let for_edit = sequence.clone();
+                    let as_program = sequence.clone();
                     let steps = sequence.run_steps();
                     view! {
                         <li class="sequence" data-name=sequence.name.clone()>
@@ -65,6 +69,17 @@ pub fn SequencesBlock() -> impl IntoView {
                                 </button>
                                 <button type="button" class="edit" on:click=move |_| editor.load(&for_edit)>
                                     {text(i18n, |l| td_string!(l, sequence.edit))}
+                                </button>
+                                <button
+                                    type="button"
+                                    class="as-program"
+                                    on:click=move |_| {
+                                        let lang = crate::program_said::lang(i18n.get_locale());
+                                        program.set(crate::sequence_program::program_source(&as_program, lang));
+                                        crate::pages::control::programs::show_editor();
+                                    }
+                                >
+                                    {text(i18n, |l| td_string!(l, sequence.as_program))}
                                 </button>
                                 <button
                                     type="button"

@@ -1,0 +1,148 @@
+//! The dry run: what the program in the editor would do against a list of timed inputs ("button red at 3 s"),
+//! computed in the page with the robot's own planner for the moves' durations — nothing is sent to the robot.
+
+use crate::i18n::*;
+use crate::live::use_live;
+use crate::program_said::{diagnostic, lang};
+use crate::text::text;
+use cablebot_shared::reactive::{
+    compile, dry_run, parse_timed_signals, DryRunOptions, Motion, MoveOutcome, PlannedMove,
+};
+use cablebot_shared::{LinePlan, Vec3};
+use leptos::prelude::*;
+
+/// What the dry run shows: the moves, or why there is nothing to show.
+#[derive(Debug, Clone, PartialEq)]
+enum Outcome {
+    Moves {
+        moves: Vec<PlannedMove>,
+        ended: bool,
+        seconds: f64,
+    },
+    Problem(String),
+}
+
+#[component]
+pub fn DryRun(source: RwSignal<String>) -> impl IntoView {
+    let i18n = use_i18n();
+    let live = use_live();
+    let inputs = RwSignal::new(String::new());
+    let outcome = RwSignal::new(None::<Outcome>);
+    let run = move |_| {
+        let locale = i18n.get_locale();
+        let program = match compile(&source.get_untracked()) {
+            Ok(program) => program,
+            Err(diagnostics) => {
+                let first = diagnostics.iter().find(|d| d.is_error()).or(diagnostics.first());
+                outcome.set(first.map(|d| Outcome::Problem(diagnostic(locale, d))));
+                return;
+            }
+        };
+        let timed = match parse_timed_signals(&inputs.get_untracked()) {
+            Ok(timed) => timed,
+            Err(d) => return outcome.set(Some(Outcome::Problem(diagnostic(locale, &d)))),
+        };
+        let (Some(design), Some(mut at)) = (live.design(), live.position()) else {
+            return outcome.set(Some(Outcome::Problem(
+                t_string!(i18n, program.dry_run_no_position).to_string(),
+            )));
+        };
+        let limits = live.robot.with_untracked(|info| info.motion.clone());
+        let positions = live.positions.get_untracked();
+        // Each move from where the last one ended, timed by the planner the robot uses.
+        let seconds_of = |motion: &Motion| {
+            let to = match motion {
+                Motion::MoveTo { target: [x, y, z] } => Vec3::new(*x, *y, *z),
+                Motion::MoveBy { delta: [x, y, z] } => at + Vec3::new(*x, *y, *z),
+                Motion::Go { name } => positions.iter().find(|p| &p.name == name).map_or(at, |p| p.point()),
+                Motion::Coil { turns, .. } => return turns.abs() * 2.0,
+            };
+            let seconds = LinePlan::new(&design, &at, &to, &limits).map_or(0.1, |plan| plan.summary().duration_s);
+            at = to;
+            seconds.max(0.02)
+        };
+        let options = DryRunOptions {
+            tick_s: 0.02,
+            horizon_s: 120.0,
+        };
+        outcome.set(Some(match dry_run(&program, &timed, &options, seconds_of) {
+            Ok(run) => Outcome::Moves {
+                seconds: run.instants.len() as f64 * options.tick_s,
+                moves: run.moves,
+                ended: run.ended,
+            },
+            Err(error) => Outcome::Problem(error.to_string()),
+        }));
+    };
+    let shown = move || {
+        outcome.get().map(|outcome| match outcome {
+            Outcome::Problem(words) => view! { <p class="error">{words}</p> }.into_any(),
+            Outcome::Moves { moves, ended, seconds } => {
+                let language = lang(i18n.get_locale());
+                let rows = moves
+                    .into_iter()
+                    .map(|m| {
+                        let end = m.end_s.map(|t| format!("{t:.1}")).unwrap_or_else(|| "…".into());
+                        let how = match m.outcome {
+                            MoveOutcome::Arrived => t_string!(i18n, program.dry_run_arrived),
+                            MoveOutcome::Braked => t_string!(i18n, program.dry_run_braked),
+                            MoveOutcome::Unfinished => t_string!(i18n, program.dry_run_unfinished),
+                        };
+                        view! {
+                            <li data-outcome=format!("{:?}", m.outcome).to_lowercase()>
+                                {format!("{:.1}–{end} s · ", m.start_s)}
+                                {t!(i18n, program.dry_run_line, line = m.span.start.line.to_string())}
+                                {format!(" · {} · ", motion_words(&m.motion, language))}
+                                {how}
+                            </li>
+                        }
+                    })
+                    .collect_view();
+                let total = format!("{seconds:.1}");
+                view! {
+                    <ol class="dry-run-moves" id="program-dry-run-moves">{rows}</ol>
+                    <p class="hint" id="program-dry-run-end">
+                        {if ended {
+                            t_string!(i18n, program.dry_run_ended, seconds = total).to_string()
+                        } else {
+                            t_string!(i18n, program.dry_run_horizon, seconds = total).to_string()
+                        }}
+                    </p>
+                }
+                .into_any()
+            }
+        })
+    };
+    view! {
+        <h3 class="sub">{text(i18n, |l| td_string!(l, program.dry_run))}</h3>
+        <label for="program-dry-run-inputs">{text(i18n, |l| td_string!(l, program.dry_run_inputs))}</label>
+        <textarea
+            id="program-dry-run-inputs"
+            class="program-source short"
+            rows="3"
+            spellcheck="false"
+            placeholder=move || t_string!(i18n, program.dry_run_placeholder)
+            prop:value=move || inputs.get()
+            on:input=move |event| inputs.set(event_target_value(&event))
+        ></textarea>
+        <button type="button" id="program-dry-run" on:click=run>
+            {text(i18n, |l| td_string!(l, program.dry_run_button))}
+        </button>
+        <div aria-live="polite">{shown}</div>
+    }
+}
+
+/// `move to (1.2, 1.2, 1.0)` as the program's language writes it.
+fn motion_words(motion: &Motion, language: cablebot_shared::reactive::Lang) -> String {
+    use cablebot_shared::reactive::Keyword;
+    match motion {
+        Motion::MoveTo { target: [x, y, z] } => format!("{} ({x}, {y}, {z})", Keyword::MoveTo.word(language)),
+        Motion::MoveBy { delta: [x, y, z] } => format!("{} ({x}, {y}, {z})", Keyword::MoveBy.word(language)),
+        Motion::Go { name } => format!("{} \u{201c}{name}\u{201d}", Keyword::Go.word(language)),
+        Motion::Coil { coil, turns } => format!(
+            "{} {} {turns}",
+            Keyword::Coil.word(language),
+            cablebot_shared::coil_name(*coil)
+        ),
+    }
+}
