@@ -134,7 +134,7 @@ test("a round in each mode, success detected; the table, the chart and the CSV s
   const href = await block.locator("#challenge-csv").getAttribute("href");
   const csv = await (await request.get(href!)).text();
   const lines = csv.trim().split("\n");
-  expect(lines[0]).toBe("student,mode,time_s,success,distance_m,radius_m,target_x,target_y,target_z");
+  expect(lines[0]).toBe("student,mode,time_s,success,judged_by_eye,distance_m,radius_m,target_x,target_y,target_z");
   expect(lines).toHaveLength(before + 4);
   expect(lines[before + 1]).toMatch(/^Ada,coils,[\d.]+,true,/);
   expect(lines[before + 2]).toMatch(/^Bo,cartesian,[\d.]+,true,/);
@@ -154,4 +154,35 @@ test("a target out of reach is refused before the start, naming the field", asyn
   await setup.locator("#challenge-start").click();
   await expect(setup.locator("#challenge-error")).toContainText("z is not a number");
   expect((await (await request.get("/api/state")).json()).challenge).toBeNull();
+});
+
+test("the teacher judges a real target by eye, sends the platform back to the start, and reads the class summary", async ({ page, request }, info) => {
+  const errors = watchErrors(page);
+  await goHome(request);
+  const start = (await (await request.get("/api/state")).json()).position;
+  const round = await request.post("/api/challenge/start", { data: { target: [1.8, 1.5, 1.0], radius_m: 0.01, mode: "cartesian", student: "Eve" } });
+  expect(round.ok(), await round.text()).toBeTruthy();
+  expect((await request.post("/api/move", { data: { target: [1.75, 1.5, 1.0] } })).ok()).toBeTruthy();
+  await waitUntilIdle(request);
+  await open(page, "/");
+  const block = page.locator("#block-challenge");
+  // Five centimetres off by the cable lengths, but the student's pointer touches the real target: success by eye.
+  await block.locator("#challenge-success").click();
+  await expect(block.locator("#challenge-last")).toContainText("Eve");
+  const last = block.locator("#challenge-results tbody tr").last();
+  await expect(last.locator(".success")).toHaveText("yes (by eye)");
+  await expect(last.locator(".distance")).toHaveText(/^(4\.9|5\.0|5\.1)$/);
+  // The summary says it in numbers: the Cartesian row counts the round, won within a minute.
+  const cartesian = block.locator('#challenge-summary tr[data-mode="cartesian"]');
+  await expect(cartesian.locator(".within")).not.toHaveText("–");
+  await page.screenshot({ path: shot(info.project.name, "challenge-judged") });
+  // Back to the start, under the lock: the platform returns where the round began.
+  await block.locator("#challenge-back").click();
+  await expect
+    .poll(async () => {
+      const state = await (await request.get("/api/state")).json();
+      return state.motion === null ? Math.hypot(...state.position.map((v: number, i: number) => v - start[i])) : 1;
+    }, { timeout: 20_000 })
+    .toBeLessThan(0.002);
+  expect(errors).toEqual([]);
 });

@@ -64,12 +64,18 @@ test("high up by a wall two cables are heavily loaded, and the words say so in F
   const answer = await request.post("/api/move", { data: { target: [0.3, 1.5, 1.845] } });
   expect(answer.ok(), await answer.text()).toBeTruthy();
   await expect
-    .poll(async () => (await (await request.get("/api/state")).json()).motion, { timeout: 40_000 })
-    .toBeNull();
+    .poll(
+      async () => {
+        const state = await (await request.get("/api/state")).json();
+        return state.motion === null && state.moving === false;
+      },
+      { timeout: 40_000 },
+    )
+    .toBe(true);
   await chooseLanguage(page, "fr");
   await open(page, "/");
   const words = page.locator("#picture-words");
-  await expect(words).toContainText(/La plateforme est en x 0\.30, y 1\.50, z 1\.8[45] m/);
+  await expect(words).toContainText(/La plateforme est en x 0\.30, y 1\.50, z 1\.8[45] m/, { timeout: 10_000 });
   for (const cable of ["A", "D"]) {
     await expect(words).toContainText(new RegExp(`Le câble ${cable} est très chargé : [\\d.]+ N pour 10.00 N au plus.`));
   }

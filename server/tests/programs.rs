@@ -188,3 +188,28 @@ fn the_countdown_runs_beside_the_move_and_the_program_ends_when_both_have() {
         .unwrap();
     assert!((z - 0.6).abs() < 2e-3, "the move ended too: {z}");
 }
+
+#[test]
+fn a_program_awaits_the_challenge_won_and_moves_on() {
+    let server = Server::start(&temp_config("program-challenge"));
+    // Started before the round (during one, a program is not among the controls a student may use).
+    let started = run(&server, "await challenge_done\nmove by (0, 0.1, 0)");
+    assert_eq!(started.status, 200, "{}", started.text());
+    let round = server.post(
+        "/api/challenge/start",
+        r#"{"target":[1.8,1.5,1.0],"radius_m":0.05,"mode":"cartesian"}"#,
+    );
+    assert_eq!(round.status, 200, "{}", round.text());
+    let waiting = server.wait_for("the program waiting", Duration::from_secs(5), |s| {
+        s["program"]["active"].as_array().is_some_and(|a| !a.is_empty())
+    });
+    assert_eq!(waiting["program"]["active"][0]["start"]["line"], 1, "{waiting}");
+    // The teacher judges the round won: the program's await ends and its move runs.
+    assert_eq!(server.post("/api/challenge/success", "").status, 200);
+    let end = ended(&server, Duration::from_secs(20));
+    assert_eq!(end["cause"], "finished", "{end}");
+    let y = server.wait_until_idle(Duration::from_secs(10))["position"][1]
+        .as_f64()
+        .unwrap();
+    assert!((y - 1.6).abs() < 2e-3, "moved on after the round: {y}");
+}

@@ -210,6 +210,13 @@ fn record(inner: &Inner, result: ChallengeResult) {
         .lock()
         .unwrap_or_else(|poisoned| poisoned.into_inner())
         .push(result.clone());
+    if result.success {
+        // A program may wait for the round to be won (`await challenge_done`).
+        super::program::deliver(
+            inner,
+            cablebot_shared::reactive::Signal::Builtin(cablebot_shared::reactive::Builtin::ChallengeDone),
+        );
+    }
     let _ = inner.events.send(MotionEvent::ChallengeEnded { result });
 }
 

@@ -124,13 +124,7 @@ impl MotionService {
     /// A signal from the platform (the phone on it, or the simulator standing in for it), for the running
     /// program's next instant. Returns whether a program was there to get it.
     pub fn platform_signal(&self, signal: Builtin) -> bool {
-        match lock(&self.inner.program).as_ref() {
-            Some(control) => {
-                lock(&control.inputs).push(Signal::Builtin(signal));
-                true
-            }
-            None => false,
-        }
+        deliver(&self.inner, Signal::Builtin(signal))
     }
 
     fn running_program(&self) -> Result<Arc<ProgramControl>, MotionError> {
@@ -173,6 +167,18 @@ impl MotionService {
             }
         }
         Ok(())
+    }
+}
+
+/// A signal for the running program's next instant, if a program runs (the challenge's success, the platform's
+/// signals). Returns whether one was there to get it.
+pub(super) fn deliver(inner: &Inner, signal: Signal) -> bool {
+    match lock(&inner.program).as_ref() {
+        Some(control) => {
+            lock(&control.inputs).push(signal);
+            true
+        }
+        None => false,
     }
 }
 

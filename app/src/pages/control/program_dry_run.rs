@@ -47,7 +47,7 @@ pub fn DryRun(source: RwSignal<String>) -> impl IntoView {
                 t_string!(i18n, program.dry_run_no_position).to_string(),
             )));
         };
-        let limits = live.robot.with_untracked(|info| info.motion.clone());
+        let limits = live.robot.with_untracked(|info| info.motion);
         let positions = live.positions.get_untracked();
         // Each move from where the last one ended, timed by the planner the robot uses.
         let seconds_of = |motion: &Motion| {
