@@ -154,10 +154,11 @@ fn the_stop_form_stops_a_move_and_sends_the_browser_back_to_its_page() {
 fn the_page_renders_the_stop_form_and_the_bundle_notes() {
     let server = Server::start(&temp_config("stop-form-html"));
     let html = server.get("/").text();
+    // The opening tag of the form whose class is the STOP's (other forms come before it on the page).
     let form = html
         .split("<form ")
-        .find(|form| form.contains("estop-form"))
-        .and_then(|form| form.split('>').next())
+        .filter_map(|form| form.split('>').next())
+        .find(|tag| tag.contains("estop-form"))
         .expect("the STOP form");
     assert!(
         form.contains(r#"method="post""#) && form.contains(r#"action="/api/stop""#),
