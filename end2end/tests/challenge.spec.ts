@@ -163,7 +163,13 @@ test("the teacher judges a real target by eye, sends the platform back to the st
   const round = await request.post("/api/challenge/start", { data: { target: [1.8, 1.5, 1.0], radius_m: 0.01, mode: "cartesian", student: "Eve" } });
   expect(round.ok(), await round.text()).toBeTruthy();
   expect((await request.post("/api/move", { data: { target: [1.75, 1.5, 1.0] } })).ok()).toBeTruthy();
-  await waitUntilIdle(request);
+  // At rest where the student put it, 5 cm short of the target.
+  await expect
+    .poll(async () => {
+      const state = await (await request.get("/api/state")).json();
+      return state.motion === null ? Math.abs(state.position[0] - 1.75) : 1;
+    }, { timeout: 20_000 })
+    .toBeLessThan(0.001);
   await open(page, "/");
   const block = page.locator("#block-challenge");
   // Five centimetres off by the cable lengths, but the student's pointer touches the real target: success by eye.

@@ -61,6 +61,8 @@ test("high up by a wall two cables are heavily loaded, and the words say so in F
   test.setTimeout(90_000);
   // 15.5 cm under the coils' plane and 30 cm from the wall of A and D, those two cables pull about 9 N of the
   // 10 N a winch may take (the statics of the seed's robot); B and C, far and shallow, much less.
+  await chooseLanguage(page, "fr");
+  await open(page, "/");
   const answer = await request.post("/api/move", { data: { target: [0.3, 1.5, 1.845] } });
   expect(answer.ok(), await answer.text()).toBeTruthy();
   await expect
@@ -72,8 +74,6 @@ test("high up by a wall two cables are heavily loaded, and the words say so in F
       { timeout: 40_000 },
     )
     .toBe(true);
-  await chooseLanguage(page, "fr");
-  await open(page, "/");
   const words = page.locator("#picture-words");
   await expect(words).toContainText(/La plateforme est en x 0\.30, y 1\.50, z 1\.8[45] m/, { timeout: 10_000 });
   for (const cable of ["A", "D"]) {
