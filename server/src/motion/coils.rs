@@ -50,6 +50,17 @@ impl Coil {
         }
     }
 
+    /// Counts that turn the drum by `turns` (> 0 winds): winding shortens the cable, so the count moves
+    /// against the pay-out direction.
+    pub fn counts_for_turns(&self, turns: f64) -> f64 {
+        -turns * self.winch.steps_per_turn * self.winch.direction.sign()
+    }
+
+    /// The coil's speed alone (counts/s): the cable speed limit at the home length.
+    pub fn single_speed(&self, motion: &MotionLimits) -> f64 {
+        motion.max_cable_speed_m_s * self.winch.steps_per_metre(self.winch.home_length_m).abs()
+    }
+
     /// Cable length (m) from the drive's reported count through `winch` (the current design's, which a
     /// calibration may have changed since start), `None` before zeroing or on a fault.
     pub fn length(&self, winch: &WinchModel) -> Option<f64> {

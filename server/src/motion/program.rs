@@ -6,7 +6,7 @@
 //! motion ends. The emergency stop ends everything within one tick.
 
 use super::lock::MotionGuard;
-use super::sequence::{check_line, position_now};
+use super::sequence::{check_line, position_now, saved_point};
 use super::service::{invalid, not_ready, Inner, MotionService, Running};
 use super::stream::{self, Halt, LineEnd, Verdict};
 use super::{MotionError, MotionEvent, Started};
@@ -186,9 +186,8 @@ fn lock<T>(mutex: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
     mutex.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
 }
 
-/// The program's motion now: its control, its source line, and the task that carries it out.
+/// A motion the program started and has not heard the end of: its source line and its control.
 struct Current {
-    id: MotionId,
     line: u32,
     control: Arc<MotionControl>,
 }
@@ -278,7 +277,6 @@ async fn run(
                         motions.insert(
                             id,
                             Current {
-                                id,
                                 line,
                                 control: motion_control,
                             },
@@ -321,7 +319,6 @@ async fn run(
     // Whatever ended the program, no motion of it goes on: brake them and wait until the robot is still.
     for current in motions.values() {
         current.control.killed.store(true, Ordering::SeqCst);
-        tracing::debug!(id = current.id.0, "program motion braked at the end");
     }
     if let Some(task) = last_task {
         let _ = task.await;
@@ -426,14 +423,7 @@ fn line_target(inner: &Inner, motion: &Motion, from: Vec3) -> Result<Vec3, Said>
     match motion {
         Motion::MoveTo { target: [x, y, z] } => Ok(Vec3::new(*x, *y, *z)),
         Motion::MoveBy { delta: [x, y, z] } => Ok(from + Vec3::new(*x, *y, *z)),
-        Motion::Go { name } => inner
-            .config
-            .get()
-            .positions
-            .iter()
-            .find(|p| &p.name == name)
-            .map(|p| p.point())
-            .ok_or_else(|| Said::SavedPositionGone { name: name.clone() }),
+        Motion::Go { name } => saved_point(inner, name),
         Motion::Coil { .. } => Ok(from),
     }
 }
@@ -452,9 +442,8 @@ async fn turn_coil(inner: &Inner, index: usize, turns: f64, control: &MotionCont
             },
         );
     }
-    // Winding shortens the cable: the count moves against the pay-out direction.
-    let target = status.position - turns * coil.winch.steps_per_turn * coil.winch.direction.sign();
-    let speed = inner.limits.max_cable_speed_m_s * coil.winch.steps_per_metre(coil.winch.home_length_m).abs();
+    let target = status.position + coil.counts_for_turns(turns);
+    let speed = coil.single_speed(&inner.limits);
     let fault = |error| {
         Outcome::Halted(
             ProgramCause::Fault,

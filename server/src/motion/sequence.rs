@@ -365,16 +365,21 @@ fn step_target(inner: &Inner, step: &SequenceStep, from: Vec3) -> Result<Vec3, S
     match step {
         SequenceStep::GoTo { target: [x, y, z] } => Ok(Vec3::new(*x, *y, *z)),
         SequenceStep::MoveBy { delta: [x, y, z] } => Ok(from + Vec3::new(*x, *y, *z)),
-        SequenceStep::GoToPosition { name } => inner
-            .config
-            .get()
-            .positions
-            .iter()
-            .find(|p| &p.name == name)
-            .map(|p| p.point())
-            .ok_or_else(|| Said::SavedPositionGone { name: name.clone() }),
+        SequenceStep::GoToPosition { name } => saved_point(inner, name),
         SequenceStep::Wait { .. } | SequenceStep::Repeat { .. } => Ok(from),
     }
+}
+
+/// Where a saved position is now, or that it was deleted since the run started.
+pub(super) fn saved_point(inner: &Inner, name: &str) -> Result<Vec3, Said> {
+    inner
+        .config
+        .get()
+        .positions
+        .iter()
+        .find(|p| p.name == name)
+        .map(|p| p.point())
+        .ok_or_else(|| Said::SavedPositionGone { name: name.into() })
 }
 
 /// The platform's position from the drives now (not the last published state), or why it is unknown.

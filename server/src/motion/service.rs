@@ -226,8 +226,7 @@ impl MotionService {
             return Err(invalid("turns", Said::Turns));
         }
         let (index, coil, status) = self.attached_coil(coil)?;
-        // Winding shortens the cable: the count moves against the pay-out direction.
-        let counts = -turns * coil.winch.steps_per_turn * coil.winch.direction.sign();
+        let counts = coil.counts_for_turns(turns);
         let target = status.position + counts;
         let speed = self.coil_speed(coil);
         let what = MotionName::StepCoil {
@@ -403,7 +402,7 @@ impl MotionService {
 
     /// Speed of a single-coil motion, counts/s: the cable speed limit.
     fn coil_speed(&self, coil: &Coil) -> f64 {
-        self.inner.limits.max_cable_speed_m_s * coil.winch.steps_per_metre(coil.winch.home_length_m).abs()
+        coil.single_speed(&self.inner.limits)
     }
 
     /// The platform's position, or why it is unknown, naming the first coil at fault.
