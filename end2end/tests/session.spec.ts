@@ -119,7 +119,12 @@ test("the teacher unlocks, hands control to a named student device, and takes it
   await expect(device).toBeVisible({ timeout: 6_000 });
   await teacher.locator("#block-session").scrollIntoViewIfNeeded();
   await teacher.screenshot({ path: shot(info.project.name, "session-teacher"), fullPage: false });
-  await device.getByRole("button", { name: "Hand control" }).click();
+  // A keyboard user resting on the button keeps the focus while the list refreshes (every two seconds).
+  const handOver = device.getByRole("button", { name: "Hand control" });
+  await handOver.focus();
+  for (let poll = 0; poll < 2; poll++) await teacher.waitForResponse((r) => r.url().endsWith("/api/session/clients"));
+  await expect(handOver).toBeFocused();
+  await teacher.keyboard.press("Enter");
   await expect(teacher.locator("#session-driver")).toContainText(`${studentName} has control.`);
   await expect(device.getByRole("button", { name: "Take control back" })).toBeVisible();
 

@@ -39,10 +39,10 @@ test("every control is at least 44 × 44 px on a phone", async ({ page }) => {
 });
 
 /** Tabs through the whole page once; for each stop: which element, whether it shows a ring, where it is. */
-async function tabThrough(page: Page) {
+async function tabThrough(page: Page, most: number) {
   const stops: { key: string; ring: boolean; onScreen: boolean; index: number }[] = [];
   await page.locator("body").evaluate(() => (document.activeElement as HTMLElement | null)?.blur());
-  for (let i = 0; i < 400; i++) {
+  for (let i = 0; i < most; i++) {
     await page.keyboard.press("Tab");
     const stop = await page.evaluate(() => {
       const el = document.activeElement as HTMLElement | null;
@@ -71,15 +71,7 @@ test("Tab reaches every control in the page's order, each with a visible ring, n
     await open(page, path);
     await unfoldEverything(page);
     expect(await page.locator("[tabindex]:not([tabindex='0']):not([tabindex='-1'])").count(), "no positive tabindex").toBe(0);
-    const stops = await tabThrough(page);
-    expect(stops.length, `${path}: Tab stops`).toBeGreaterThan(10);
-    // The order of the document, which is the order on screen: top bar, the page's blocks, STOP last.
-    const indices = stops.map((s) => s.index);
-    expect(indices, `${path}: Tab follows the page`).toEqual([...indices].sort((a, b) => a - b));
-    expect(stops[stops.length - 1].key, `${path}: STOP last`).toContain("button#estop");
-    expect(stops.filter((s) => !s.ring).map((s) => s.key), `${path}: stops without a ring`).toEqual([]);
-    expect(stops.filter((s) => !s.onScreen).map((s) => s.key), `${path}: stops out of sight`).toEqual([]);
-    // Every enabled control of the page is among the stops (radio groups are one stop each).
+    // Every enabled control of the page (radio groups are one stop each): the Tab stops there must be.
     const reachable = await page.evaluate((selector) => {
       const seen = new Set<string>();
       let count = 0;
@@ -94,6 +86,16 @@ test("Tab reaches every control in the page's order, each with a visible ring, n
       }
       return count;
     }, CONTROLS);
+    // The lists grow as the suite runs (saved positions, sessions, results): tab as far as the page is long.
+    const stops = await tabThrough(page, reachable + 20);
+    expect(stops.length, `${path}: Tab stops`).toBeGreaterThan(10);
+    // The order of the document, which is the order on screen: top bar, the page's blocks, STOP last.
+    const indices = stops.map((s) => s.index);
+    expect(indices, `${path}: Tab follows the page`).toEqual([...indices].sort((a, b) => a - b));
+    const last = stops.slice(-3).map((s) => s.key).join(", ");
+    expect(stops[stops.length - 1].key, `${path}: STOP last (${stops.length} of ${reachable} stops, the last ${last})`).toContain("button#estop");
+    expect(stops.filter((s) => !s.ring).map((s) => s.key), `${path}: stops without a ring`).toEqual([]);
+    expect(stops.filter((s) => !s.onScreen).map((s) => s.key), `${path}: stops out of sight`).toEqual([]);
     expect(stops.length, `${path}: every control reachable`).toBe(reachable);
   }
 });

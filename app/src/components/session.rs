@@ -368,43 +368,60 @@ fn Devices() -> impl IntoView {
             },
         )
     };
+    // A row is keyed by what decides its button, so the poll every two seconds only updates the words:
+    // a keyboard user resting on "Hand over" keeps the focus there.
     let rows = move || {
         let driver = driver_id();
         devices.with(|list| {
             list.iter()
                 .filter(|device| !device.you)
                 .map(|device| {
-                    let id = device.id.clone();
-                    let is_driver = driver.as_deref() == Some(device.id.as_str());
-                    // Another teacher device drives anyway: nothing to hand it.
-                    let action = if is_driver {
-                        EitherOf3::A(view! {
-                            <button type="button" class="take" on:click=move |_| take()>
-                                {text(i18n, |l| td_string!(l, session.take))}
-                            </button>
-                        })
-                    } else if device.role == Role::Teacher {
-                        EitherOf3::B(view! { <span class="hint">{text(i18n, |l| td_string!(l, session.badge_teacher))}</span> })
-                    } else {
-                        EitherOf3::C(view! {
-                            <button type="button" class="hand primary" on:click=move |_| hand(id.clone())>
-                                {text(i18n, |l| td_string!(l, session.hand))}
-                            </button>
-                        })
-                    };
-                    let seen = format!("{:.0}", device.last_seen_s);
-                    view! {
-                        <li class="device" class:driver=is_driver data-id=device.id.clone() data-name=device.name.clone().unwrap_or_default()>
-                            <span class="name">{device_label(device)}</span>
-                            <span class="where">
-                                {device.ip.clone()} " · " {t!(i18n, session.seen, seconds = seen)}
-                            </span>
-                            {action}
-                        </li>
-                    }
+                    (
+                        device.id.clone(),
+                        driver.as_deref() == Some(device.id.as_str()),
+                        device.role,
+                    )
                 })
-                .collect_view()
+                .collect::<Vec<_>>()
         })
+    };
+    let row = move |(id, is_driver, role): (String, bool, Role)| {
+        let this = id.clone();
+        let device = Memo::new(move |_| devices.with(|list| list.iter().find(|d| d.id == this).cloned()));
+        let action = if is_driver {
+            EitherOf3::A(view! {
+                <button type="button" class="take" on:click=move |_| take()>
+                    {text(i18n, |l| td_string!(l, session.take))}
+                </button>
+            })
+        } else if role == Role::Teacher {
+            // Another teacher device drives anyway: nothing to hand it.
+            EitherOf3::B(view! { <span class="hint">{text(i18n, |l| td_string!(l, session.badge_teacher))}</span> })
+        } else {
+            let to = id.clone();
+            EitherOf3::C(view! {
+                <button type="button" class="hand primary" on:click=move |_| hand(to.clone())>
+                    {text(i18n, |l| td_string!(l, session.hand))}
+                </button>
+            })
+        };
+        let name = move || device.get().and_then(|d| d.name).unwrap_or_default();
+        view! {
+            <li class="device" class:driver=is_driver data-id=id data-name=name>
+                <span class="name">{move || device.get().map(|d| device_label(&d)).unwrap_or_default()}</span>
+                <span class="where">
+                    {move || {
+                        device.get()
+                            .map(|d| {
+                                let seen = format!("{:.0}", d.last_seen_s);
+                                format!("{} · {}", d.ip, t_string!(i18n, session.seen, seconds = seen))
+                            })
+                            .unwrap_or_default()
+                    }}
+                </span>
+                {action}
+            </li>
+        }
     };
     view! {
         <h3 class="devices-title">{text(i18n, |l| td_string!(l, session.devices))}</h3>
@@ -412,7 +429,9 @@ fn Devices() -> impl IntoView {
             when=move || devices.with(|list| list.iter().any(|d| !d.you))
             fallback=move || view! { <p class="empty">{text(i18n, |l| td_string!(l, session.no_devices))}</p> }
         >
-            <ul class="device-list" id="device-list">{rows}</ul>
+            <ul class="device-list" id="device-list">
+                <For each=rows key=|key| key.clone() children=row />
+            </ul>
         </Show>
         <Show when=move || driver_id().is_some()>
             <button type="button" class="wide" id="session-take" on:click=move |_| take()>

@@ -3,7 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 /// What a client may do. Without a teacher PIN in the configuration every client is `demo` (may do anything).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Role {
     /// No teacher PIN is set: everyone may drive and set up the robot.
