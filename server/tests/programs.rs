@@ -213,3 +213,30 @@ fn a_program_awaits_the_challenge_won_and_moves_on() {
         .unwrap();
     assert!((y - 1.6).abs() < 2e-3, "moved on after the round: {y}");
 }
+
+#[test]
+fn a_paused_program_brakes_its_line_stops_its_instants_and_takes_the_same_line_up_again() {
+    let server = Server::start(&temp_config("program-pause"));
+    assert_eq!(server.post("/api/programs/pause", "").status, 409, "nothing to pause");
+    let started = run(&server, "move to (1.9, 1.5, 1.0)\nemit there");
+    assert_eq!(started.status, 200, "{}", started.text());
+    server.wait_for("on the way", Duration::from_secs(20), |s| x(s) > 1.6);
+    let paused = server.post("/api/programs/pause", "");
+    assert_eq!(paused.status, 200, "{}", paused.text());
+    assert_eq!(paused.json()["paused"], true);
+    let still = server.wait_for("braked", Duration::from_secs(10), |s| s["moving"] == false);
+    assert!(x(&still) < 1.85, "braked short of the target: {still}");
+    assert_eq!(still["program"]["paused"], true, "{still}");
+    // While paused no instant passes, and the lock stays the program's.
+    let instant = still["program"]["instant"].as_u64().unwrap();
+    std::thread::sleep(Duration::from_millis(300));
+    let later = server.state();
+    assert_eq!(later["program"]["instant"].as_u64(), Some(instant), "{later}");
+    let moving = server.post("/api/move", r#"{"target":[1.0,1.0,1.0]}"#);
+    assert_eq!(moving.status, 409, "{}", moving.text());
+    let resumed = server.post("/api/programs/resume", "");
+    assert_eq!(resumed.json()["paused"], false, "{}", resumed.text());
+    let end = ended(&server, Duration::from_secs(30));
+    assert_eq!(end["cause"], "finished", "{end}");
+    assert!((x(&server.state()) - 1.9).abs() < 2e-3, "the same line, to its end");
+}

@@ -59,6 +59,9 @@ impl ProgramEnd {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ProgramRun {
     pub running: bool,
+    /// Paused by `POST /api/programs/pause`: no instant passes until `resume`.
+    #[serde(default)]
+    pub paused: bool,
     /// The current instant's number (one instant every 20 ms).
     pub instant: u64,
     /// The buttons the program awaits, for the page to show.

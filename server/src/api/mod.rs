@@ -62,6 +62,8 @@ pub fn router() -> Router<MotionService> {
         .route("/api/programs/check", post(programs::check))
         .route("/api/programs/run", post(programs::run))
         .route("/api/programs/button", post(programs::button))
+        .route("/api/programs/pause", post(programs::pause))
+        .route("/api/programs/resume", post(programs::resume))
         .route("/api/programs/abort", post(programs::abort))
         .route("/api/trilaterate", post(kinematics::trilaterate))
         .route("/api/trilaterate/report", post(kinematics::trilateration_report_route))

@@ -1,12 +1,12 @@
 //! `/api/programs/...`: reactive robot programs (docs/REACTIVE.md): check one, run it (one motion holding the
-//! lock), press its buttons, abort it. The state's `program` and the `program_instant` events show it running.
+//! lock), pause and resume it, press its buttons, abort it. The state's `program` and the `program_instant` events show it running.
 
 use super::body::Body;
 use super::ApiError;
 use crate::motion::{MotionService, Started};
 use axum::extract::State;
 use axum::Json;
-use cablebot_app::wire::{ProgramButton, ProgramChecked, ProgramRequest};
+use cablebot_app::wire::{ProgramButton, ProgramChecked, ProgramRequest, ProgramRun};
 use cablebot_shared::reactive::examples::EXAMPLES;
 
 pub async fn check(State(service): State<MotionService>, Body(request): Body<ProgramRequest>) -> Json<ProgramChecked> {
@@ -27,6 +27,14 @@ pub async fn run(
 pub async fn abort(State(service): State<MotionService>) -> Result<Json<serde_json::Value>, ApiError> {
     service.abort_program()?;
     Ok(Json(serde_json::json!({ "aborted": true })))
+}
+
+pub async fn pause(State(service): State<MotionService>) -> Result<Json<ProgramRun>, ApiError> {
+    Ok(Json(service.pause_program(true)?))
+}
+
+pub async fn resume(State(service): State<MotionService>) -> Result<Json<ProgramRun>, ApiError> {
+    Ok(Json(service.pause_program(false)?))
 }
 
 pub async fn button(

@@ -1,10 +1,12 @@
 //! The motion service: the only owner of the drives. One motion at a time; the emergency stop never waits.
 
+mod brakes;
 mod calibration;
 mod challenge;
 mod coils;
 mod coordinates;
 mod drum;
+mod follow;
 mod hold;
 mod lock;
 mod monitor;

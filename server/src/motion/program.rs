@@ -5,51 +5,35 @@
 //! and feeds it the instant's inputs: the program's buttons, the platform's signals, and `arrived` when a
 //! motion ends. The emergency stop ends everything within one tick.
 
+use super::brakes::Brakes;
+use super::follow::{follow_line, saved_point, Followed};
 use super::lock::MotionGuard;
-use super::sequence::{check_line, position_now, saved_point};
-use super::service::{invalid, not_ready, Inner, MotionService, Running};
-use super::stream::{self, Halt, LineEnd, Verdict};
+use super::service::{invalid, not_ready, Inner, MotionService};
+use super::stream::{self, Halt, Verdict};
 use super::{MotionError, MotionEvent, Started};
 use cablebot_app::wire::{MotionName, ProgramCause, ProgramEnd, ProgramInstant, ProgramRun, Said};
 use cablebot_shared::reactive::{
     compile, Builtin, CheckedProgram, Command, Diagnostic, Inputs, Machine, Motion, MotionId, Signal, DEFAULT_TICK_S,
 };
-use cablebot_shared::{LinePlan, RobotDesign, Vec3};
+use cablebot_shared::{RobotDesign, Vec3};
 use std::collections::HashMap;
-use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
-use std::time::{Duration, Instant};
+use std::time::Duration;
 use tokio::sync::mpsc;
 use tokio::task::JoinHandle;
 
 /// One instant of a program.
 const TICK: Duration = Duration::from_millis(20);
-/// How often a frozen motion or a turning coil is looked at.
+/// How often a turning coil is looked at.
 const POLL: Duration = Duration::from_millis(10);
 
-/// What the API hands the running program: signals for its next instant, and the abort.
+/// What the API hands the running program: signals for its next instant, the pause and the abort.
 #[derive(Debug, Default)]
 pub(super) struct ProgramControl {
     inputs: Mutex<Vec<Signal>>,
-    aborted: AtomicBool,
+    /// Frozen: paused (no instant passes, its motion brakes); killed: aborted.
+    brakes: Arc<Brakes>,
     buttons: Vec<String>,
-}
-
-/// A motion the program started: frozen by a suspend, or killed by an abort.
-#[derive(Debug, Default)]
-struct MotionControl {
-    paused: AtomicBool,
-    killed: AtomicBool,
-}
-
-impl MotionControl {
-    fn verdict(&self) -> Verdict {
-        if self.paused.load(Ordering::SeqCst) || self.killed.load(Ordering::SeqCst) {
-            Verdict::Brake
-        } else {
-            Verdict::Go
-        }
-    }
 }
 
 /// How one of the program's motions ended.
@@ -85,6 +69,7 @@ impl MotionService {
         *lock(&self.inner.program) = Some(control.clone());
         *lock(&self.inner.program_run) = Some(ProgramRun {
             running: true,
+            paused: false,
             instant: 0,
             buttons: program.buttons().to_vec(),
             emitted: program.emitted().to_vec(),
@@ -106,9 +91,22 @@ impl MotionService {
 
     /// Aborts the running program: its line brakes, then it ends.
     pub fn abort_program(&self) -> Result<(), MotionError> {
-        let control = self.running_program()?;
-        control.aborted.store(true, Ordering::SeqCst);
+        self.running_program()?.brakes.kill();
         Ok(())
+    }
+
+    /// Pauses the running program (`true`) or resumes it: while paused no instant passes — a `wait` stops
+    /// counting, signals are not heard, as in a `suspend` — and its motion brakes on itself, to be taken up
+    /// again along the same line.
+    pub fn pause_program(&self, paused: bool) -> Result<ProgramRun, MotionError> {
+        let control = self.running_program()?;
+        control.brakes.freeze(paused);
+        let run = lock(&self.inner.program_run).as_mut().map(|run| {
+            run.paused = paused;
+            run.clone()
+        });
+        super::monitor::publish_now(&self.inner);
+        run.ok_or_else(|| not_ready("program", Said::ProgramNotRunning))
     }
 
     /// A button of the running program, pressed: present in its next instant.
@@ -189,7 +187,7 @@ fn lock<T>(mutex: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
 /// A motion the program started and has not heard the end of: its source line and its control.
 struct Current {
     line: u32,
-    control: Arc<MotionControl>,
+    brakes: Arc<Brakes>,
 }
 
 async fn run(
@@ -220,10 +218,15 @@ async fn run(
                 _ = stops.changed() => break ProgramEnd::new(ProgramCause::EmergencyStop, Said::EmergencyStop),
                 _ = ticks.tick() => {}
             }
-            if control.aborted.load(Ordering::SeqCst) {
+            if control.brakes.killed() {
                 break ProgramEnd::new(ProgramCause::Aborted, Said::Aborted);
             }
-            let mut inputs = Inputs::signals(std::mem::take(&mut *lock(&control.inputs)));
+            let signals = std::mem::take(&mut *lock(&control.inputs));
+            // Paused: no instant passes, and what was signalled meanwhile is not heard (as in a `suspend`).
+            if control.brakes.frozen() {
+                continue;
+            }
+            let mut inputs = Inputs::signals(signals);
             let mut halted = None;
             while let Ok((id, outcome)) = finished.try_recv() {
                 let current = motions.remove(&id);
@@ -250,37 +253,31 @@ async fn run(
                 match command {
                     Command::Brake { id } => {
                         if let Some(current) = motions.get(&id) {
-                            current.control.killed.store(true, Ordering::SeqCst);
+                            current.brakes.kill();
                         }
                     }
                     Command::Pause { id } => {
                         if let Some(current) = motions.get(&id) {
-                            current.control.paused.store(true, Ordering::SeqCst);
+                            current.brakes.freeze(true);
                         }
                     }
                     Command::Resume { id } => {
                         if let Some(current) = motions.get(&id) {
-                            current.control.paused.store(false, Ordering::SeqCst);
+                            current.brakes.freeze(false);
                         }
                     }
                     Command::Start { id, motion, line, .. } => {
-                        let motion_control = Arc::new(MotionControl::default());
+                        let brakes = Arc::new(Brakes::under(control.brakes.clone()));
                         let task = tokio::spawn(carry_out(
                             inner.clone(),
                             motion,
-                            motion_control.clone(),
+                            brakes.clone(),
                             last_task.take(),
                             done.clone(),
                             id,
                         ));
                         last_task = Some(task);
-                        motions.insert(
-                            id,
-                            Current {
-                                line,
-                                control: motion_control,
-                            },
-                        );
+                        motions.insert(id, Current { line, brakes });
                     }
                 }
             }
@@ -318,7 +315,7 @@ async fn run(
     };
     // Whatever ended the program, no motion of it goes on: brake them and wait until the robot is still.
     for current in motions.values() {
-        current.control.killed.store(true, Ordering::SeqCst);
+        current.brakes.kill();
     }
     if let Some(task) = last_task {
         let _ = task.await;
@@ -332,6 +329,7 @@ async fn run(
     };
     if let Some(run) = lock(&inner.program_run).as_mut() {
         run.running = false;
+        run.paused = false;
         run.active.clear();
         run.ended = Some(end);
     }
@@ -343,7 +341,7 @@ async fn run(
 async fn carry_out(
     inner: Arc<Inner>,
     motion: Motion,
-    control: Arc<MotionControl>,
+    brakes: Arc<Brakes>,
     previous: Option<JoinHandle<()>>,
     done: mpsc::UnboundedSender<(MotionId, Outcome)>,
     id: MotionId,
@@ -352,71 +350,19 @@ async fn carry_out(
         let _ = previous.await;
     }
     let outcome = match &motion {
-        Motion::Coil { coil, turns } => turn_coil(&inner, *coil, *turns, &control).await,
-        line => follow_line(&inner, line, &control).await,
+        Motion::Coil { coil, turns } => turn_coil(&inner, *coil, *turns, &brakes).await,
+        line => {
+            let mut stops = inner.stops.subscribe();
+            let target = |from| line_target(&inner, line, from);
+            match follow_line(&inner, &brakes, &mut stops, target).await {
+                Followed::Arrived => Outcome::Arrived,
+                Followed::Killed { .. } | Followed::Emergency => Outcome::Killed,
+                Followed::NoPosition(said) | Followed::Fault(said) => Outcome::Halted(ProgramCause::Fault, said),
+                Followed::NoTarget(said) | Followed::Refused(_, said) => Outcome::Halted(ProgramCause::Refused, said),
+            }
+        }
     };
     let _ = done.send((id, outcome));
-}
-
-/// Waits while the motion is frozen; false once it is killed (or the emergency stop came).
-async fn until_thawed(control: &MotionControl, stops: &mut tokio::sync::watch::Receiver<u64>) -> bool {
-    loop {
-        if control.killed.load(Ordering::SeqCst) {
-            return false;
-        }
-        if !control.paused.load(Ordering::SeqCst) {
-            return true;
-        }
-        tokio::select! {
-            biased;
-            _ = stops.changed() => return false,
-            () = tokio::time::sleep(POLL) => {}
-        }
-    }
-}
-
-/// A straight line, braked on itself while frozen and taken up again to the same target.
-async fn follow_line(inner: &Inner, motion: &Motion, control: &MotionControl) -> Outcome {
-    let mut stops = inner.stops.subscribe();
-    let mut target: Option<Vec3> = None;
-    loop {
-        if !until_thawed(control, &mut stops).await {
-            return Outcome::Killed;
-        }
-        let from = match position_now(inner) {
-            Ok(from) => from,
-            Err(said) => return Outcome::Halted(ProgramCause::Fault, said),
-        };
-        // Fixed when the motion first starts: a relative move taken up after a freeze does not add up.
-        let to = match target {
-            Some(to) => to,
-            None => match line_target(inner, motion, from) {
-                Ok(to) => *target.insert(to),
-                Err(said) => return Outcome::Halted(ProgramCause::Refused, said),
-            },
-        };
-        let design = inner.design();
-        if let Err((_, said)) = check_line(&*design, &from, &to, inner) {
-            return Outcome::Halted(ProgramCause::Refused, said);
-        }
-        let duration_s = LinePlan::new(&*design, &from, &to, &inner.limits)
-            .map(|plan| plan.summary().duration_s)
-            .unwrap_or_default();
-        *lock(&inner.running) = Some(Running {
-            started: Instant::now(),
-            duration_s,
-            line: Some((from, to)),
-        });
-        let outcome = stream::stream_line(inner, from, to, &mut stops, &|| control.verdict()).await;
-        *lock(&inner.running) = None;
-        match outcome {
-            Ok(LineEnd::Arrived) => return Outcome::Arrived,
-            Ok(LineEnd::Braked) => continue,
-            Err(Halt::Emergency) => return Outcome::Killed,
-            Err(Halt::Fault(said)) => return Outcome::Halted(ProgramCause::Fault, said),
-            Err(halt) => return Outcome::Halted(ProgramCause::Refused, halt.said()),
-        }
-    }
 }
 
 fn line_target(inner: &Inner, motion: &Motion, from: Vec3) -> Result<Vec3, Said> {
@@ -429,7 +375,7 @@ fn line_target(inner: &Inner, motion: &Motion, from: Vec3) -> Result<Vec3, Said>
 }
 
 /// One coil turned by itself to a fixed count; stopped while frozen and sent on again to the same count.
-async fn turn_coil(inner: &Inner, index: usize, turns: f64, control: &MotionControl) -> Outcome {
+async fn turn_coil(inner: &Inner, index: usize, turns: f64, brakes: &Brakes) -> Outcome {
     let mut stops = inner.stops.subscribe();
     let coil = &inner.coils[index];
     let status = coil.drive.status();
@@ -454,7 +400,7 @@ async fn turn_coil(inner: &Inner, index: usize, turns: f64, control: &MotionCont
         )
     };
     loop {
-        if !until_thawed(control, &mut stops).await {
+        if !brakes.until_free(&mut stops).await {
             return Outcome::Killed;
         }
         if let Err(error) = stream::prepare(coil, speed, &inner.limits).await {
@@ -482,7 +428,7 @@ async fn turn_coil(inner: &Inner, index: usize, turns: f64, control: &MotionCont
             if !status.moving && (status.position - target).abs() < 1.0 {
                 return Outcome::Arrived;
             }
-            if matches!(control.verdict(), Verdict::Brake) {
+            if matches!(brakes.verdict(), Verdict::Brake) {
                 if let Err(error) = coil.drive.stop().await {
                     return fault(error);
                 }

@@ -3,37 +3,21 @@
 //! and says why, in the state and in a `motion_stopped` event — by the emergency stop, by a step the workspace
 //! check refuses, by a step whose target needs more tension than the design allows, and by a coil fault.
 
+use super::brakes::Brakes;
+use super::follow::{follow_line, saved_point, Followed};
 use super::lock::MotionGuard;
-use super::service::{invalid, not_ready, Inner, MotionService, Running};
-use super::stream::{self, Halt, LineEnd, Verdict};
+use super::service::{invalid, not_ready, Inner, MotionService};
+use super::stream::{self, Halt};
 use super::{MotionError, Started};
 use cablebot_app::wire::{
     MotionName, RepeatProgress, Said, Sequence, SequenceCause, SequenceEnd, SequenceRun, SequenceStep, StepLabel,
 };
-use cablebot_shared::{LinePlan, Refusal, RobotDesign, Vec3};
-use std::sync::atomic::{AtomicBool, Ordering};
+use cablebot_shared::{RobotDesign, Vec3};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 /// How often a paused or waiting sequence looks at its controls.
 const POLL: Duration = Duration::from_millis(20);
-
-/// Pause and abort, set by the API, read by the running sequence at every tick.
-#[derive(Debug, Default)]
-pub(super) struct SequenceControl {
-    paused: AtomicBool,
-    aborted: AtomicBool,
-}
-
-impl SequenceControl {
-    fn verdict(&self) -> Verdict {
-        if self.paused.load(Ordering::SeqCst) || self.aborted.load(Ordering::SeqCst) {
-            Verdict::Brake
-        } else {
-            Verdict::Go
-        }
-    }
-}
 
 /// One plain step of a run, with where it sits in the sequence.
 struct Planned {
@@ -123,7 +107,7 @@ impl MotionService {
         };
         let guard = self.inner.lock.try_acquire(what.clone())?;
         let what = what.to_string();
-        let control = Arc::new(SequenceControl::default());
+        let control = Arc::new(Brakes::default());
         *lock(&self.inner.sequence) = Some(control.clone());
         let planned = plan(&sequence);
         *lock(&self.inner.sequence_run) = Some(SequenceRun {
@@ -151,25 +135,25 @@ impl MotionService {
 
     /// Pauses the running sequence: a line brakes smoothly on itself, a wait stops counting.
     pub fn pause_sequence(&self) -> Result<SequenceRun, MotionError> {
-        self.control_sequence(|control| control.paused.store(true, Ordering::SeqCst))
+        self.control_sequence(|control| control.freeze(true))
     }
 
     /// Resumes a paused sequence: the interrupted step is taken up again (a line to the same target).
     pub fn resume_sequence(&self) -> Result<SequenceRun, MotionError> {
-        self.control_sequence(|control| control.paused.store(false, Ordering::SeqCst))
+        self.control_sequence(|control| control.freeze(false))
     }
 
     /// Aborts the running sequence: a line brakes smoothly, then the sequence ends.
     pub fn abort_sequence(&self) -> Result<SequenceRun, MotionError> {
-        self.control_sequence(|control| control.aborted.store(true, Ordering::SeqCst))
+        self.control_sequence(Brakes::kill)
     }
 
-    fn control_sequence(&self, change: impl Fn(&SequenceControl)) -> Result<SequenceRun, MotionError> {
+    fn control_sequence(&self, change: impl Fn(&Brakes)) -> Result<SequenceRun, MotionError> {
         let Some(control) = lock(&self.inner.sequence).clone() else {
             return Err(not_ready("sequence", Said::SequenceNotRunning));
         };
         change(&control);
-        let paused = control.paused.load(Ordering::SeqCst);
+        let paused = control.frozen();
         let mut run = lock(&self.inner.sequence_run);
         let Some(run) = run.as_mut() else {
             return Err(not_ready("sequence", Said::SequenceNotRunning));
@@ -237,13 +221,7 @@ fn plan(sequence: &Sequence) -> Vec<Planned> {
     planned
 }
 
-async fn run(
-    inner: Arc<Inner>,
-    guard: MotionGuard,
-    control: Arc<SequenceControl>,
-    planned: Vec<Planned>,
-    what: String,
-) {
+async fn run(inner: Arc<Inner>, guard: MotionGuard, control: Arc<Brakes>, planned: Vec<Planned>, what: String) {
     let mut stops = inner.stops.subscribe();
     let mut ended = Ended::new(SequenceCause::Finished, Said::SequenceFinished);
     for planned in &planned {
@@ -281,7 +259,7 @@ async fn run(
 /// Runs one plain step to its end, through pauses; `Err` ends the sequence.
 async fn run_step(
     inner: &Inner,
-    control: &SequenceControl,
+    control: &Brakes,
     planned: &Planned,
     stops: &mut tokio::sync::watch::Receiver<u64>,
 ) -> Result<(), Ended> {
@@ -293,70 +271,24 @@ async fn run_step(
     if let SequenceStep::Wait { seconds } = planned.step {
         return wait(control, seconds, stops).await;
     }
-    let mut target: Option<Vec3> = None;
-    loop {
-        wait_while_paused(control, stops).await?;
-        let from = position_now(inner).map_err(|said| Ended::in_step(SequenceCause::CoilFault, &label, said))?;
-        // The target is fixed when the step first starts: a relative move resumed after a pause does not add up.
-        let to = match target {
-            Some(to) => to,
-            None => {
-                let to = step_target(inner, &planned.step, from)
-                    .map_err(|said| Ended::in_step(SequenceCause::Invalid, &label, said))?;
-                target = Some(to);
-                to
-            }
-        };
-        let design = inner.design();
-        check_line(&*design, &from, &to, inner).map_err(|(cause, said)| Ended::in_step(cause, &label, said))?;
-        let duration = LinePlan::new(&*design, &from, &to, &inner.limits)
-            .map(|plan| plan.summary().duration_s)
-            .unwrap_or_default();
-        *lock(&inner.running) = Some(Running {
-            started: Instant::now(),
-            duration_s: duration,
-            line: Some((from, to)),
-        });
-        let outcome = stream::stream_line(inner, from, to, stops, &|| control.verdict()).await;
-        *lock(&inner.running) = None;
-        match outcome {
-            Ok(LineEnd::Arrived) => return Ok(()),
-            Ok(LineEnd::Braked) if control.aborted.load(Ordering::SeqCst) => {
-                return Err(Ended::new(SequenceCause::Aborted, Said::AbortedDuring { step: label }))
-            }
-            // Paused: braked on the line; the loop waits for resume and takes the step up again.
-            Ok(LineEnd::Braked) => continue,
-            Err(Halt::Emergency) => return Err(Ended::new(SequenceCause::EmergencyStop, Said::EmergencyStop)),
-            Err(Halt::Fault(said)) => {
-                return Err(Ended::new(
-                    SequenceCause::CoilFault,
-                    Said::CoilFaultDuring {
-                        step: label,
-                        said: Box::new(said),
-                    },
-                ))
-            }
-            Err(halt) => return Err(Ended::in_step(SequenceCause::Workspace, &label, halt.said())),
+    let target = |from| step_target(inner, &planned.step, from);
+    match follow_line(inner, control, stops, target).await {
+        Followed::Arrived => Ok(()),
+        Followed::Killed { moving: true } => {
+            Err(Ended::new(SequenceCause::Aborted, Said::AbortedDuring { step: label }))
         }
-    }
-}
-
-/// The target and the whole line through the workspace check, a too-high tension told apart.
-pub(super) fn check_line(
-    design: &dyn RobotDesign,
-    from: &Vec3,
-    to: &Vec3,
-    inner: &Inner,
-) -> Result<(), (SequenceCause, Said)> {
-    let classify = |refusal: Refusal| match refusal {
-        Refusal::TensionTooHigh { .. } => (SequenceCause::TensionLimit, Said::TensionLimit { refusal }),
-        refusal => (SequenceCause::Workspace, Said::WorkspaceRefused { refusal }),
-    };
-    design.check(to).map_err(classify)?;
-    match LinePlan::new(design, from, to, &inner.limits) {
-        Ok(_) => Ok(()),
-        Err(cablebot_shared::GeometryError::Refused(refusal)) => Err(classify(refusal)),
-        Err(error) => Err((SequenceCause::Workspace, Said::Geometry { error })),
+        Followed::Killed { moving: false } => Err(Ended::new(SequenceCause::Aborted, Said::Aborted)),
+        Followed::Emergency => Err(Ended::new(SequenceCause::EmergencyStop, Said::EmergencyStop)),
+        Followed::NoPosition(said) => Err(Ended::in_step(SequenceCause::CoilFault, &label, said)),
+        Followed::NoTarget(said) => Err(Ended::in_step(SequenceCause::Invalid, &label, said)),
+        Followed::Refused(cause, said) => Err(Ended::in_step(cause, &label, said)),
+        Followed::Fault(said) => Err(Ended::new(
+            SequenceCause::CoilFault,
+            Said::CoilFaultDuring {
+                step: label,
+                said: Box::new(said),
+            },
+        )),
     }
 }
 
@@ -370,72 +302,19 @@ fn step_target(inner: &Inner, step: &SequenceStep, from: Vec3) -> Result<Vec3, S
     }
 }
 
-/// Where a saved position is now, or that it was deleted since the run started.
-pub(super) fn saved_point(inner: &Inner, name: &str) -> Result<Vec3, Said> {
-    inner
-        .config
-        .get()
-        .positions
-        .iter()
-        .find(|p| p.name == name)
-        .map(|p| p.point())
-        .ok_or_else(|| Said::SavedPositionGone { name: name.into() })
-}
-
-/// The platform's position from the drives now (not the last published state), or why it is unknown.
-pub(super) fn position_now(inner: &Inner) -> Result<Vec3, Said> {
-    let design = inner.design();
-    let mut lengths = Vec::with_capacity(inner.coils.len());
-    for (coil, winch) in inner.coils.iter().zip(design.winches()) {
-        let status = coil.drive.status();
-        if !status.attached || status.error.is_some() {
-            return Err(Said::CoilFault {
-                coil: coil.name.clone(),
-                fault: crate::drive::status_fault(status.error.as_deref()),
-            });
-        }
-        match coil.length(winch) {
-            Some(length) => lengths.push(length),
-            None => {
-                return Err(Said::CoilNotZeroed {
-                    coil: coil.name.clone(),
-                })
-            }
-        }
-    }
-    let p = design
-        .forward(&lengths)
-        .map_err(|error| Said::PositionUnknownBecause { error })?
-        .position;
-    Ok(p)
-}
-
 /// Waits while paused; `Err` on abort or the emergency stop.
-async fn wait_while_paused(
-    control: &SequenceControl,
-    stops: &mut tokio::sync::watch::Receiver<u64>,
-) -> Result<(), Ended> {
-    loop {
-        if control.aborted.load(Ordering::SeqCst) {
-            return Err(Ended::new(SequenceCause::Aborted, Said::Aborted));
-        }
-        if !control.paused.load(Ordering::SeqCst) {
-            return Ok(());
-        }
-        tokio::select! {
-            biased;
-            _ = stops.changed() => return Err(Ended::new(SequenceCause::EmergencyStop, Said::EmergencyStop)),
-            () = tokio::time::sleep(POLL) => {}
-        }
+async fn wait_while_paused(control: &Brakes, stops: &mut tokio::sync::watch::Receiver<u64>) -> Result<(), Ended> {
+    if control.until_free(stops).await {
+        Ok(())
+    } else if control.killed() {
+        Err(Ended::new(SequenceCause::Aborted, Said::Aborted))
+    } else {
+        Err(Ended::new(SequenceCause::EmergencyStop, Said::EmergencyStop))
     }
 }
 
 /// A wait step: counts only while not paused.
-async fn wait(
-    control: &SequenceControl,
-    seconds: f64,
-    stops: &mut tokio::sync::watch::Receiver<u64>,
-) -> Result<(), Ended> {
+async fn wait(control: &Brakes, seconds: f64, stops: &mut tokio::sync::watch::Receiver<u64>) -> Result<(), Ended> {
     let mut left = Duration::from_secs_f64(seconds);
     while !left.is_zero() {
         // Time spent paused does not count.

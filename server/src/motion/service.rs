@@ -69,7 +69,7 @@ pub(super) struct Inner {
     /// The running hold-to-jog's heartbeat and release, if one runs.
     pub hold: Mutex<Option<Arc<super::hold::Hold>>>,
     /// The running sequence's pause and abort, if one runs.
-    pub sequence: Mutex<Option<Arc<super::sequence::SequenceControl>>>,
+    pub sequence: Mutex<Option<Arc<super::brakes::Brakes>>>,
     /// The running sequence's progress, or how the last one ended (the state shows it).
     pub sequence_run: Mutex<Option<cablebot_app::wire::SequenceRun>>,
     /// The running challenge, if one runs.

@@ -70,7 +70,7 @@ pub fn class(method: &Method, path: &str) -> Class {
         | "/api/trilaterate" => Class::Open,
         _ if control(path).is_some() => Class::Drive,
         "/api/sequences/pause" | "/api/sequences/resume" | "/api/sequences/abort" => Class::Drive,
-        "/api/programs/button" | "/api/programs/abort" => Class::Drive,
+        "/api/programs/button" | "/api/programs/pause" | "/api/programs/resume" | "/api/programs/abort" => Class::Drive,
         _ => Class::Teach,
     }
 }

@@ -1,0 +1,115 @@
+//! Why a running motion should not go on now: frozen (a pause, a `suspend`: it goes on later) or killed (an
+//! abort: it ends). A sequence has one; each motion of a program has its own, under the program's, so that
+//! pausing the program freezes whatever it moves.
+
+use super::stream::Verdict;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+use std::time::Duration;
+use tokio::sync::watch;
+
+/// How often a frozen motion looks whether it may go on.
+const POLL: Duration = Duration::from_millis(10);
+
+#[derive(Debug, Default)]
+pub(super) struct Brakes {
+    frozen: AtomicBool,
+    killed: AtomicBool,
+    /// The brakes of what this motion belongs to (a program's motion: the program's).
+    outer: Option<Arc<Brakes>>,
+}
+
+impl Brakes {
+    /// Brakes under `outer`'s: frozen or killed whenever those are, too.
+    pub fn under(outer: Arc<Brakes>) -> Self {
+        Self {
+            outer: Some(outer),
+            ..Self::default()
+        }
+    }
+
+    pub fn freeze(&self, frozen: bool) {
+        self.frozen.store(frozen, Ordering::SeqCst);
+    }
+
+    pub fn kill(&self) {
+        self.killed.store(true, Ordering::SeqCst);
+    }
+
+    pub fn frozen(&self) -> bool {
+        self.frozen.load(Ordering::SeqCst) || self.outer.as_ref().is_some_and(|outer| outer.frozen())
+    }
+
+    pub fn killed(&self) -> bool {
+        self.killed.load(Ordering::SeqCst) || self.outer.as_ref().is_some_and(|outer| outer.killed())
+    }
+
+    /// What a streaming line asks at every tick.
+    pub fn verdict(&self) -> Verdict {
+        if self.frozen() || self.killed() {
+            Verdict::Brake
+        } else {
+            Verdict::Go
+        }
+    }
+
+    /// Waits while frozen: true when the motion may go on, false once killed or at the emergency stop.
+    pub async fn until_free(&self, stops: &mut watch::Receiver<u64>) -> bool {
+        loop {
+            if self.killed() {
+                return false;
+            }
+            if !self.frozen() {
+                return true;
+            }
+            tokio::select! {
+                biased;
+                _ = stops.changed() => return false,
+                () = tokio::time::sleep(POLL) => {}
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_motion_under_a_paused_program_brakes_and_goes_on_when_the_program_resumes() {
+        let program = Arc::new(Brakes::default());
+        let motion = Brakes::under(program.clone());
+        assert!(matches!(motion.verdict(), Verdict::Go));
+        program.freeze(true);
+        assert!(motion.frozen() && matches!(motion.verdict(), Verdict::Brake));
+        program.freeze(false);
+        assert!(matches!(motion.verdict(), Verdict::Go));
+        // Its own freeze (a `suspend`) holds whatever the program does.
+        motion.freeze(true);
+        assert!(!program.frozen() && motion.frozen());
+        program.kill();
+        assert!(motion.killed() && !Brakes::under(Arc::new(Brakes::default())).killed());
+    }
+
+    #[tokio::test]
+    async fn until_free_returns_at_a_thaw_a_kill_or_the_emergency_stop() {
+        let (stop, mut stops) = watch::channel(0u64);
+        let brakes = Arc::new(Brakes::default());
+        assert!(brakes.until_free(&mut stops).await, "not frozen: goes on at once");
+        brakes.freeze(true);
+        let thaw = {
+            let brakes = brakes.clone();
+            tokio::spawn(async move {
+                tokio::time::sleep(Duration::from_millis(30)).await;
+                brakes.freeze(false);
+            })
+        };
+        assert!(brakes.until_free(&mut stops).await, "thawed");
+        thaw.await.unwrap();
+        brakes.freeze(true);
+        stop.send_modify(|generation| *generation += 1);
+        assert!(!brakes.until_free(&mut stops).await, "the emergency stop ends the wait");
+        brakes.kill();
+        assert!(!brakes.until_free(&mut stops).await, "killed");
+    }
+}
