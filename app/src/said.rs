@@ -112,6 +112,7 @@ pub fn said(locale: Locale, what: &Said) -> String {
             }
         }
         Said::ProgramNotRunning => td_string!(l, said.program_not_running).to_string(),
+        Said::NoProgram { name } => td_string!(l, said.no_program, name = name.clone()).to_string(),
         Said::ProgramFinished => td_string!(l, said.program_finished).to_string(),
         Said::NoSuchButton { name } => td_string!(l, said.no_such_button, name = name.clone()).to_string(),
         Said::UnknownSignal { name } => td_string!(l, said.unknown_signal, name = name.clone()).to_string(),

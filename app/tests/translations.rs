@@ -173,9 +173,10 @@ fn kind(said: &Said) -> usize {
         Said::NoSuchButton { .. } => 70,
         Said::UnknownSignal { .. } => 71,
         Said::InLine { .. } => 72,
+        Said::NoProgram { .. } => 73,
     }
 }
-const KINDS: usize = 73;
+const KINDS: usize = 74;
 
 fn below_floor() -> Refusal {
     Refusal::BelowFloor {
@@ -309,6 +310,7 @@ fn examples() -> Vec<Said> {
         },
         Said::ProgramNotRunning,
         Said::ProgramFinished,
+        Said::NoProgram { name: "square".into() },
         Said::NoSuchButton { name: "red".into() },
         Said::UnknownSignal { name: "wobble".into() },
         Said::InLine {

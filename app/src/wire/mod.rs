@@ -20,8 +20,8 @@ pub use challenge::{ChallengeMode, ChallengeResult, ChallengeStartRequest, Chall
 pub use challenge_summary::{ModeSummary, WITHIN_S};
 pub use events::MotionEvent;
 pub use program::{
-    ProgramButton, ProgramCause, ProgramChecked, ProgramEnd, ProgramInstant, ProgramRequest, ProgramRun,
-    SimSignalRequest, SimSignaled,
+    ListedProgram, ProgramButton, ProgramCause, ProgramChecked, ProgramEnd, ProgramInstant, ProgramName,
+    ProgramRequest, ProgramRun, SavedProgram, SimSignalRequest, SimSignaled,
 };
 pub use requests::*;
 pub use said::{DriveFault, MotionName, Said, StepLabel};

@@ -13,6 +13,31 @@ pub struct ProgramRequest {
     pub source: String,
 }
 
+/// A program kept in the configuration (`[[programs]]`), as `POST /api/programs/save` takes it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SavedProgram {
+    /// 1 to 60 characters, no spaces at either end.
+    pub name: String,
+    pub source: String,
+}
+
+/// `GET /api/programs`: every saved program, then every stored sequence written as a program.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ListedProgram {
+    pub name: String,
+    pub source: String,
+    /// Written from the sequence of this name (`[[sequences]]`); it is changed or deleted as a sequence.
+    pub from_sequence: bool,
+}
+
+/// `POST /api/programs/delete`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ProgramName {
+    pub name: String,
+}
+
 /// `POST /api/programs/button`: a button of the running program, pressed.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]

@@ -120,6 +120,9 @@ pub enum Said {
     },
     ProgramNotRunning,
     ProgramFinished,
+    NoProgram {
+        name: String,
+    },
     NoSuchButton {
         name: String,
     },

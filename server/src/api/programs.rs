@@ -6,7 +6,9 @@ use super::ApiError;
 use crate::motion::{MotionService, Started};
 use axum::extract::State;
 use axum::Json;
-use cablebot_app::wire::{ProgramButton, ProgramChecked, ProgramRequest, ProgramRun};
+use cablebot_app::wire::{
+    ListedProgram, ProgramButton, ProgramChecked, ProgramName, ProgramRequest, ProgramRun, SavedProgram,
+};
 use cablebot_shared::reactive::examples::EXAMPLES;
 
 pub async fn check(State(service): State<MotionService>, Body(request): Body<ProgramRequest>) -> Json<ProgramChecked> {
@@ -43,6 +45,26 @@ pub async fn button(
 ) -> Result<Json<serde_json::Value>, ApiError> {
     service.press_program_button(&request.button)?;
     Ok(Json(serde_json::json!({ "pressed": request.button })))
+}
+
+/// Every saved program, then every stored sequence written as a program.
+pub async fn list(State(service): State<MotionService>) -> Json<Vec<ListedProgram>> {
+    Json(service.programs())
+}
+
+pub async fn save(
+    State(service): State<MotionService>,
+    Body(program): Body<SavedProgram>,
+) -> Result<Json<SavedProgram>, ApiError> {
+    Ok(Json(service.save_program(program)?))
+}
+
+pub async fn delete(
+    State(service): State<MotionService>,
+    Body(request): Body<ProgramName>,
+) -> Result<Json<serde_json::Value>, ApiError> {
+    service.delete_program(&request.name)?;
+    Ok(Json(serde_json::json!({ "deleted": request.name })))
 }
 
 /// The example programs, in English and French, for a teacher to load.

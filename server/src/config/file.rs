@@ -269,6 +269,31 @@ mod tests {
     }
 
     #[test]
+    fn programs_that_compile_are_read_and_one_that_does_not_is_refused_naming_its_line() {
+        let path = temp_path("programs");
+        let doc = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../docs/CONFIG.md")).unwrap();
+        let example = doc
+            .split("```toml\n[[programs]]")
+            .nth(1)
+            .and_then(|rest| rest.split("```").next())
+            .unwrap();
+        std::fs::write(&path, format!("[[programs]]{example}")).unwrap();
+        let read = ConfigStore::open(&path).unwrap().get();
+        assert_eq!(read.programs[0].name, "bump and go on");
+        assert!(read.programs[0].source.contains("every bump"));
+        std::fs::write(
+            &path,
+            "[[programs]]\nname = \"p\"\nsource = \"wait 1 s\\nmove to (1, 1)\"\n",
+        )
+        .unwrap();
+        let error = ConfigStore::open(&path).unwrap_err().to_string();
+        assert!(
+            error.contains("programs[0].source") && error.contains("line 2"),
+            "{error}"
+        );
+    }
+
+    #[test]
     fn reading_never_waits_for_a_change_being_written() {
         let path = temp_path("readers");
         let store = ConfigStore::open(&path).unwrap();

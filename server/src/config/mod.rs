@@ -4,7 +4,7 @@ mod file;
 mod phidget;
 mod web_names;
 
-pub use cablebot_app::wire::{SavedPosition, Sequence};
+pub use cablebot_app::wire::{SavedPosition, SavedProgram, Sequence};
 pub use file::{ConfigError, ConfigStore};
 pub use phidget::PhidgetConfig;
 
@@ -30,6 +30,9 @@ pub struct Config {
     /// Programmed sequences (`[[sequences]]`), in the order they were saved.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub sequences: Vec<Sequence>,
+    /// Reactive programs (`[[programs]]`, docs/REACTIVE.md), in the order they were saved.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub programs: Vec<SavedProgram>,
     /// The teacher's PIN, stored as typed. Absent: demo mode, everyone may drive.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub teacher_pin: Option<String>,
@@ -58,6 +61,12 @@ pub struct CalibrationHistoryEntry {
     pub coils: Vec<Vec3>,
     /// One winch per coil.
     pub winches: Vec<WinchModel>,
+}
+
+/// A program's name: 1 to 60 characters, no spaces at either end (as a sequence's).
+pub fn valid_program_name(name: &str) -> bool {
+    let count = name.chars().count();
+    (1..=60).contains(&count) && name.trim() == name
 }
 
 /// Length bounds of the teacher PIN, in characters.
@@ -98,6 +107,23 @@ impl Config {
                 .map_err(|error| format!("sequences[{i}].{}: {}", error.field, error.reason))?;
             if self.sequences[..i].iter().any(|other| other.name == sequence.name) {
                 return Err(format!("sequences[{i}].name: {:?} is used twice", sequence.name));
+            }
+        }
+        for (i, program) in self.programs.iter().enumerate() {
+            if !valid_program_name(&program.name) {
+                return Err(format!(
+                    "programs[{i}].name: must have 1 to 60 characters, no spaces at either end"
+                ));
+            }
+            if self.programs[..i].iter().any(|other| other.name == program.name) {
+                return Err(format!("programs[{i}].name: {:?} is used twice", program.name));
+            }
+            if let Err(errors) = cablebot_shared::reactive::compile(&program.source) {
+                let first = errors.iter().find(|d| d.is_error()).or(errors.first());
+                let why = first.map_or_else(String::new, |d| {
+                    format!("line {}, column {}: {}", d.span.start.line, d.span.start.column, d.code)
+                });
+                return Err(format!("programs[{i}].source does not compile: {why}"));
             }
         }
         if let Some(pin) = &self.teacher_pin {

@@ -11,6 +11,7 @@ mod hold;
 mod lock;
 mod monitor;
 mod program;
+mod program_store;
 mod sequence;
 mod service;
 mod stream;

@@ -132,7 +132,7 @@ impl MotionService {
     }
 
     /// Every motion statement that can be checked before the program runs.
-    fn check_motions(&self, program: &CheckedProgram) -> Result<(), MotionError> {
+    pub(super) fn check_motions(&self, program: &CheckedProgram) -> Result<(), MotionError> {
         let design = self.design();
         let positions = self.positions();
         for (span, motion) in program.motions() {
@@ -327,13 +327,14 @@ async fn run(
         ProgramCause::EmergencyStop => Err(Halt::Emergency),
         _ => Err(Halt::Other(end.said.clone())),
     };
+    // The lock first: a client that reads "not running" may move at once.
+    stream::finish(&inner, guard, what, outcome);
     if let Some(run) = lock(&inner.program_run).as_mut() {
         run.running = false;
         run.paused = false;
         run.active.clear();
         run.ended = Some(end);
     }
-    stream::finish(&inner, guard, what, outcome);
     super::monitor::publish_now(&inner);
 }
 

@@ -243,6 +243,8 @@ async fn run(inner: Arc<Inner>, guard: MotionGuard, control: Arc<Brakes>, planne
         SequenceCause::EmergencyStop => Err(Halt::Emergency),
         _ => Err(Halt::Other(ended.said.clone())),
     };
+    // The lock first: a client that reads "not running" may move at once.
+    stream::finish(&inner, guard, what, outcome);
     if let Some(run) = lock(&inner.sequence_run).as_mut() {
         run.running = false;
         run.paused = false;
@@ -252,7 +254,6 @@ async fn run(inner: Arc<Inner>, guard: MotionGuard, control: Arc<Brakes>, planne
             said: ended.said,
         });
     }
-    stream::finish(&inner, guard, what, outcome);
     super::monitor::publish_now(&inner);
 }
 
