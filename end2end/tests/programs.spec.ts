@@ -13,7 +13,8 @@ test("a typing mistake is shown at its line and column before anything is sent, 
   const page = await context.newPage();
   const errors = watchErrors(page);
   const sent: string[] = [];
-  page.on("request", (r) => r.url().includes("/api/programs") && sent.push(r.url()));
+  // The saved programs are listed (a GET); nothing of what is typed is sent to be checked or run.
+  page.on("request", (r) => r.method() === "POST" && r.url().includes("/api/programs") && sent.push(r.url()));
   await open(page, "/");
   const block = page.locator("#block-programs");
   await block.locator('[data-example="countdown"]').click();
@@ -87,4 +88,46 @@ test("a dry run against a timed button shows the line braked and the way home, s
   await expect(moves.nth(1)).toContainText("line 11");
   await expect(page.locator("#program-dry-run-end")).toContainText("would end");
   expect(sent).toEqual([]);
+});
+
+test("a program is saved under a name, loaded back, paused and resumed, then deleted", async ({ page, request }, info) => {
+  const errors = watchErrors(page);
+  const name = `there and back ${info.project.name}`;
+  const source = "move to (1.8, 1.5, 1.0)\nmove to (1.5, 1.5, 1.0)";
+  await open(page, "/");
+  const block = page.locator("#block-programs");
+  await block.locator("#program-source").fill(source);
+  await block.locator("#program-name").fill(name);
+  await block.locator("#program-save").click();
+  const saved = block.locator(`#program-list li.program[data-name="${name}"]`);
+  await expect(saved).toBeVisible();
+  // Kept by the robot: another program in the editor, then Load brings it back.
+  await block.locator("#program-source").fill("wait 1 s");
+  await saved.getByRole("button", { name: "Load" }).click();
+  await expect(block.locator("#program-source")).toHaveValue(source);
+  // Brought into view inside the page: the frame itself never scrolls, the top bar stays where it is.
+  expect(await page.evaluate(() => [document.documentElement.scrollTop, document.body.scrollTop])).toEqual([0, 0]);
+  expect((await page.locator(".topbar").boundingBox())!.y).toBe(0);
+
+  await block.locator("#program-run").click();
+  await expect.poll(async () => (await (await request.get("/api/state")).json()).moving).toBe(true);
+  const pause = block.locator("#program-pause");
+  await pause.click();
+  await expect(pause).toHaveText("Resume");
+  await expect(pause).toHaveAttribute("aria-pressed", "true");
+  await expect.poll(async () => (await (await request.get("/api/state")).json()).moving, { timeout: 10_000 }).toBe(false);
+  const paused = await (await request.get("/api/state")).json();
+  expect(paused.program.paused).toBe(true);
+  expect(paused.program.running).toBe(true);
+  await page.screenshot({ path: shot(info.project.name, "program-paused") });
+  await pause.click();
+  await expect(pause).toHaveText("Pause");
+  await expect(block.locator("#program-ended")).toContainText("the program ended", { timeout: 30_000 });
+  await waitUntilIdle(request);
+  const state = await (await request.get("/api/state")).json();
+  expect(Math.hypot(state.position[0] - 1.5, state.position[1] - 1.5)).toBeLessThan(0.002);
+
+  await saved.getByRole("button", { name: "Delete" }).click();
+  await expect(saved).toHaveCount(0);
+  expect(errors).toEqual([]);
 });

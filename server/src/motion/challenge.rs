@@ -1,5 +1,5 @@
 //! The Pythagoras challenge (server side): a target, a radius and a mode; a timer; the live distance in the
-//! state; success detected by the monitor when the platform stands still within the radius with no motion
+//! state; success detected — by a watcher of the published state, one per round — when the platform stands still within the radius with no motion
 //! running, or pressed by the teacher who judged a real target by eye; back to the round's start for the next
 //! student. Results are kept in memory for the server's session. Which commands a student may send during a
 //! challenge is the access layer's business (`session::access`), which asks [`MotionService::challenge_mode`].
@@ -10,7 +10,9 @@ use cablebot_app::wire::{
     ChallengeMode, ChallengeResult, ChallengeStartRequest, ChallengeState, ChallengeTarget, MotionName, Said,
 };
 use cablebot_shared::{RobotDesign, Vec3};
+use std::sync::Arc;
 use std::time::Instant;
+use tokio::sync::watch;
 
 /// Radius bounds, metres.
 const MIN_RADIUS_M: f64 = 0.001;
@@ -128,8 +130,14 @@ impl MotionService {
             started: Instant::now(),
         };
         let state = challenge.state(Some([here.x, here.y, here.z]));
+        let round = challenge.started;
         *active = Some(challenge);
         drop(active);
+        tokio::spawn(watch_for_success(
+            self.inner.clone(),
+            self.inner.state.subscribe(),
+            round,
+        ));
         tracing::info!(
             mode = request.mode.as_str(),
             ?target,
@@ -210,13 +218,6 @@ fn record(inner: &Inner, result: ChallengeResult) {
         .lock()
         .unwrap_or_else(|poisoned| poisoned.into_inner())
         .push(result.clone());
-    if result.success {
-        // A program may wait for the round to be won (`await challenge_done`).
-        super::program::deliver(
-            inner,
-            cablebot_shared::reactive::Signal::Builtin(cablebot_shared::reactive::Builtin::ChallengeDone),
-        );
-    }
     let _ = inner.events.send(MotionEvent::ChallengeEnded { result });
 }
 
@@ -225,23 +226,37 @@ pub(super) fn state(inner: &Inner, position: Option<[f64; 3]>) -> Option<Challen
     lock(inner).as_ref().map(|active| active.state(position))
 }
 
-/// Called by the monitor with every state it reads: success when the platform stands still within the radius
-/// and no motion runs. Returns whether the challenge ended.
-pub(super) fn detect(inner: &Inner, state: &RobotState) -> bool {
+/// Watches every published state of the round that started at `round` until it ends: success when the
+/// platform stands still within the radius and no motion runs.
+async fn watch_for_success(inner: Arc<Inner>, mut states: watch::Receiver<RobotState>, round: Instant) {
+    while states.changed().await.is_ok() {
+        let state = states.borrow_and_update().clone();
+        match detect(&inner, &state, round) {
+            Some(true) => {
+                super::monitor::publish_now(&inner);
+                return;
+            }
+            Some(false) => {}
+            // Ended otherwise (stopped, judged): nothing more to watch.
+            None => return,
+        }
+    }
+}
+
+/// Whether this state wins the round that started at `round`: `None` once that round is over.
+fn detect(inner: &Inner, state: &RobotState, round: Instant) -> Option<bool> {
     let mut active = lock(inner);
-    let Some(challenge) = active.as_ref() else {
-        return false;
-    };
+    let challenge = active.as_ref().filter(|challenge| challenge.started == round)?;
     let now = challenge.state(state.position);
     let arrived = now.distance_m.is_some_and(|d| d <= challenge.radius_m);
     if !arrived || state.moving || state.motion.is_some() {
-        return false;
+        return Some(false);
     }
     let result = challenge.result(&now, true, false);
     *active = None;
     drop(active);
     record(inner, result);
-    true
+    Some(true)
 }
 
 /// Results as CSV: a header, then one line per round. Text fields are quoted when needed, and a field a

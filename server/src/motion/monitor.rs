@@ -40,10 +40,6 @@ fn publish(inner: &Inner, force: bool) -> bool {
     let mut changes = Vec::new();
     let sent = inner.state.send_if_modified(|state| {
         let mut next = read(inner);
-        // A challenge that succeeds with this state leaves it at once.
-        if super::challenge::detect(inner, &next) {
-            next.challenge = None;
-        }
         for (before, after) in state.coils.iter().zip(&next.coils) {
             if before.status != after.status || before.message != after.message {
                 changes.push(MotionEvent::CoilStatusChanged {

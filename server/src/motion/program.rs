@@ -19,7 +19,7 @@ use cablebot_shared::{RobotDesign, Vec3};
 use std::collections::HashMap;
 use std::sync::{Arc, Mutex};
 use std::time::Duration;
-use tokio::sync::mpsc;
+use tokio::sync::{broadcast, mpsc};
 use tokio::task::JoinHandle;
 
 /// One instant of a program.
@@ -122,7 +122,13 @@ impl MotionService {
     /// A signal from the platform (the phone on it, or the simulator standing in for it), for the running
     /// program's next instant. Returns whether a program was there to get it.
     pub fn platform_signal(&self, signal: Builtin) -> bool {
-        deliver(&self.inner, Signal::Builtin(signal))
+        match lock(&self.inner.program).as_ref() {
+            Some(control) => {
+                lock(&control.inputs).push(Signal::Builtin(signal));
+                true
+            }
+            None => false,
+        }
     }
 
     fn running_program(&self) -> Result<Arc<ProgramControl>, MotionError> {
@@ -168,18 +174,6 @@ impl MotionService {
     }
 }
 
-/// A signal for the running program's next instant, if a program runs (the challenge's success, the platform's
-/// signals). Returns whether one was there to get it.
-pub(super) fn deliver(inner: &Inner, signal: Signal) -> bool {
-    match lock(&inner.program).as_ref() {
-        Some(control) => {
-            lock(&control.inputs).push(signal);
-            true
-        }
-        None => false,
-    }
-}
-
 fn lock<T>(mutex: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
     mutex.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
 }
@@ -198,6 +192,8 @@ async fn run(
     what: String,
 ) {
     let mut stops = inner.stops.subscribe();
+    // What other motions tell everyone: a won challenge round is the program's `challenge_done`.
+    let mut events = inner.events.subscribe();
     let (done, mut finished) = mpsc::unbounded_channel::<(MotionId, Outcome)>();
     let mut motions: HashMap<MotionId, Current> = HashMap::new();
     // Motions are carried out one after the other: a new one waits for the last to have braked.
@@ -221,7 +217,16 @@ async fn run(
             if control.brakes.killed() {
                 break ProgramEnd::new(ProgramCause::Aborted, Said::Aborted);
             }
-            let signals = std::mem::take(&mut *lock(&control.inputs));
+            let mut signals = std::mem::take(&mut *lock(&control.inputs));
+            loop {
+                match events.try_recv() {
+                    Ok(MotionEvent::ChallengeEnded { result }) if result.success => {
+                        signals.push(Signal::Builtin(Builtin::ChallengeDone))
+                    }
+                    Ok(_) | Err(broadcast::error::TryRecvError::Lagged(_)) => {}
+                    Err(_) => break,
+                }
+            }
             // Paused: no instant passes, and what was signalled meanwhile is not heard (as in a `suspend`).
             if control.brakes.frozen() {
                 continue;

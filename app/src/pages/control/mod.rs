@@ -8,6 +8,7 @@ mod hold;
 mod jog;
 mod maths;
 mod program_dry_run;
+mod program_library;
 pub(crate) mod programs;
 mod saved;
 mod sequences;

@@ -1,5 +1,5 @@
 //! Reactive programs (docs/REACTIVE.md): the editor, checked as the student types by the same compiler the
-//! server runs (in WASM), the three examples, Run and Abort, the buttons the running program awaits, and the
+//! server runs (in WASM), the three examples, the saved programs, Run, Pause and Abort, the buttons the running program awaits, and the
 //! live chronogram — one row per signal, a mark in every instant it was present — with the lines the program
 //! waits in highlighted in the listing.
 
@@ -40,6 +40,7 @@ pub fn ProgramsBlock(
     let has_errors = move || diagnostics.with(|list| list.iter().any(Diagnostic::is_error));
     let program = move || live.state.with(|state| state.program.clone());
     let running = move || program().is_some_and(|p| p.running);
+    let paused = move || program().is_some_and(|p| p.running && p.paused);
     let locked = move || live.lock(ControlKind::Other).is_some();
     let load = move |id: &'static str| {
         if let Some(example) = EXAMPLES.iter().find(|e| e.id == id) {
@@ -110,6 +111,24 @@ pub fn ProgramsBlock(
                 </button>
                 <button
                     type="button"
+                    id="program-pause"
+                    aria-pressed=move || paused().to_string()
+                    disabled=move || !running() || locked()
+                    on:click=move |_| {
+                        let path = if paused() { "/api/programs/resume" } else { "/api/programs/pause" };
+                        live.send(path, serde_json::json!({}))
+                    }
+                >
+                    {move || {
+                        if paused() {
+                            text(i18n, |l| td_string!(l, program.resume))
+                        } else {
+                            text(i18n, |l| td_string!(l, program.pause))
+                        }
+                    }}
+                </button>
+                <button
+                    type="button"
                     class="danger"
                     id="program-abort"
                     disabled=move || !running() || locked()
@@ -122,6 +141,7 @@ pub fn ProgramsBlock(
                 <ProgramButtons />
             </Show>
             {move || ended().map(|words| view! { <p class="program-ended" id="program-ended">{words}</p> })}
+            <super::program_library::ProgramLibrary source />
             <Listing source />
             <Chronogram />
             <super::program_dry_run::DryRun source />
