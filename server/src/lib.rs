@@ -1,5 +1,6 @@
 //! The cablebot server: the web layer's HTTP side, the motion service and the drive layer.
 
+pub mod addresses;
 pub mod api;
 pub mod backend;
 pub mod cli;

@@ -2,7 +2,7 @@
 
 use cablebot::config::ConfigStore;
 use cablebot::motion::MotionService;
-use cablebot::{backend, cli, site};
+use cablebot::{addresses, backend, cli, site};
 use clap::Parser;
 use std::process::ExitCode;
 use tracing_subscriber::EnvFilter;
@@ -48,13 +48,14 @@ async fn run(args: cli::Args) -> Result<(), Box<dyn std::error::Error>> {
     if let Some(simulation) = simulation.as_ref().filter(|s| s.keeps_taut) {
         backend::SimRobot::spawn_slack_keeper(simulation.clone(), service.clone());
     }
-    let router = site::router(args.leptos_options(), service, simulation);
     let listener = tokio::net::TcpListener::bind(args.addr)
         .await
         .map_err(|error| format!("cannot listen on {}: {error}", args.addr))?;
     let addr = listener.local_addr()?;
-    // One plain line on stdout, so scripts and tests that ask for port 0 learn the real one.
-    println!("cablebot listening on http://{addr}");
+    let mut options = args.leptos_options();
+    options.site_addr = addr;
+    let router = site::router(options, service, simulation);
+    say_where(addr);
     tracing::info!(%addr, site_root = %args.site_root, "serving");
     // The client's address is known to every request (the PIN attempts are limited per address).
     axum::serve(
@@ -65,6 +66,19 @@ async fn run(args: cli::Args) -> Result<(), Box<dyn std::error::Error>> {
     .await?;
     tracing::info!("stopped");
     Ok(())
+}
+
+/// The address on stdout, first as one plain line (scripts and tests that ask for port 0 learn the real one),
+/// then every address a phone may open. One write: a reader that stops after the first line cannot make a
+/// later line fail, and a closed stdout is no reason to stop serving.
+fn say_where(addr: std::net::SocketAddr) {
+    use std::io::Write;
+    let mut text = format!("cablebot listening on http://{addr}\n");
+    for url in addresses::current(addr) {
+        text.push_str(&format!("open in a browser: {url}\n"));
+    }
+    let mut stdout = std::io::stdout().lock();
+    let _ = stdout.write_all(text.as_bytes()).and_then(|()| stdout.flush());
 }
 
 /// Resolves on Ctrl-C (SIGINT) or SIGTERM, so that open requests finish before the process ends.

@@ -19,7 +19,8 @@ use tower_http::services::ServeDir;
 use tower_http::set_header::SetResponseHeaderLayer;
 use tower_http::trace::TraceLayer;
 
-/// Every route; `sim` is the simulated robot when the backend is the simulator (fault injection).
+/// Every route; `sim` is the simulated robot when the backend is the simulator (fault injection);
+/// `options.site_addr` is where the server listens (what `GET /api/addresses` starts from).
 pub fn router(options: LeptosOptions, service: MotionService, sim: Option<Arc<SimRobot>>) -> Router {
     let pkg = Path::new(options.site_root.as_ref()).join(options.site_pkg_dir.as_ref());
     let pkg_route = options.site_pkg_dir_route_base();
@@ -29,6 +30,7 @@ pub fn router(options: LeptosOptions, service: MotionService, sim: Option<Arc<Si
     // Each page is rendered with the robot as it is now, so its first paint shows the status.
     let snapshot_service = service.clone();
     let guard = crate::guard::Guard::new(&service.config().get());
+    let listening = crate::addresses::Listening(options.site_addr);
     let page = leptos_axum::render_app_to_stream_with_context(
         move || {
             leptos::prelude::provide_context(snapshot(&snapshot_service));
@@ -73,6 +75,7 @@ pub fn router(options: LeptosOptions, service: MotionService, sim: Option<Arc<Si
         .with_state(options)
         .merge(crate::api::sim::router(service.clone(), sim))
         .merge(crate::api::router().with_state(service.clone()))
+        .layer(axum::Extension(listening))
         // Every request is tied to a client and checked against its role before any handler runs.
         .layer(axum::middleware::from_fn_with_state(
             Access {

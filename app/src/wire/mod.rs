@@ -1,6 +1,7 @@
 //! The JSON API's types, shared by the server (which answers) and the browser (which asks). Student scripts see
 //! the same shapes; docs/API.md shows them.
 
+mod addresses;
 mod answers;
 mod calibration;
 mod challenge;
@@ -14,6 +15,7 @@ mod sequence;
 mod session;
 mod state;
 
+pub use addresses::Addresses;
 pub use answers::*;
 pub use calibration::*;
 pub use challenge::{ChallengeMode, ChallengeResult, ChallengeStartRequest, ChallengeState, ChallengeTarget};

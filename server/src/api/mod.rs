@@ -1,5 +1,6 @@
 //! The JSON API (`/api/...`): what the UI and student scripts call. Documented in docs/API.md.
 
+mod addresses;
 mod body;
 mod calibration;
 mod challenge;
@@ -26,6 +27,7 @@ pub fn router() -> Router<MotionService> {
     Router::new()
         .route("/api/state", get(motion::state))
         .route("/api/robot", get(robot::info))
+        .route("/api/addresses", get(addresses::list))
         .route("/api/robot/coils", post(robot::set_coils))
         .route("/api/robot/drum", post(robot::set_drum))
         .route("/api/move", post(motion::move_to))

@@ -5,12 +5,17 @@
 
 /// Every name a browser on the local network may use for this machine.
 pub fn names() -> Vec<String> {
-    let read = ["/proc/sys/kernel/hostname", "/etc/hostname"].iter().find_map(|path| {
+    host_name().map(|name| names_of(&name)).unwrap_or_default()
+}
+
+/// The kernel's host name as it is set (also what the start prints for a phone to type), if any.
+pub fn host_name() -> Option<String> {
+    ["/proc/sys/kernel/hostname", "/etc/hostname"].iter().find_map(|path| {
         std::fs::read_to_string(path)
             .ok()
-            .filter(|text| !text.trim().is_empty())
-    });
-    read.map(|text| names_of(text.trim())).unwrap_or_default()
+            .map(|text| text.trim().to_string())
+            .filter(|name| !name.is_empty())
+    })
 }
 
 /// `robot.school.example` → itself, `robot` and `robot.local`.

@@ -19,6 +19,7 @@ mod refusal;
 
 pub use headers::{provide_nonce, CspNonce};
 pub use host::HostNames;
+pub use machine_name::host_name;
 pub use origin::Origin;
 
 use crate::config::Config;

@@ -55,6 +55,11 @@ impl Server {
         Server { child, addr }
     }
 
+    /// A server started by the test itself (to read its output), talked to at `addr` and killed when dropped.
+    pub fn adopt(child: Child, addr: String) -> Server {
+        Server { child, addr }
+    }
+
     pub fn start(config: &Path) -> Server {
         Self::start_with(config, 1.0)
     }
