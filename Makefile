@@ -11,6 +11,7 @@ export CARGO_TARGET_DIR ?= $(ROOT)/target
 export PATH := $(TOOLS)/node_modules/.bin:$(HOME)/.cargo/bin:$(PATH)
 
 CARGO_LEPTOS_VERSION := 0.3.5
+CARGO_DEB_VERSION := 3.8.0
 BINARYEN_VERSION := 132
 # The wasm-bindgen CLI must be exactly the version of the crate in Cargo.lock.
 WASM_BINDGEN_VERSION := $(shell awk '/^name = "wasm-bindgen"$$/ { getline; gsub(/version = |"/, ""); print }' Cargo.lock)
@@ -18,14 +19,17 @@ CHROMIUM ?= /usr/bin/chromium
 # cargo-leptos always writes the site under the workspace, whatever CARGO_TARGET_DIR says.
 SITE_ROOT := $(ROOT)/target/site
 SERVER := $(CARGO_TARGET_DIR)/release/cablebot
+# The Raspberry Pi's (64-bit Raspberry Pi OS) target, for `make dist-arm64`.
+ARM64 := aarch64-unknown-linux-gnu
 
-.PHONY: help tools run build test fmt-check clippy unit wasm-test api-release e2e bench bench-geometry bench-fk \
-        bench-load bench-web clean
+.PHONY: help tools run build dist dist-arm64 test fmt-check clippy unit wasm-test api-release install-test e2e bench \
+        bench-geometry bench-fk bench-load bench-web clean
 
 help:
 	@echo "make run    install what is missing, build, serve the simulated robot on http://localhost:8080"
 	@echo "make test   install what is missing, then format, lint, unit, wasm, build and browser tests"
 	@echo "make bench  benchmarks (figures go to docs/PERFORMANCE.md): geometry, FK side by side, load"
+	@echo "make dist   the Debian package (amd64) in target/debian/; make dist-arm64 for a Raspberry Pi"
 
 # ---- tools: each step checks first and does nothing when the right version is there ----
 
@@ -54,6 +58,21 @@ $(TOOLS)/node_modules/.bin/wasm-opt:
 	npm install --prefix $(TOOLS) --no-save --no-audit --no-fund binaryen@$(BINARYEN_VERSION)
 	@test -x $@
 
+$(TOOLS)/.cargo-deb-$(CARGO_DEB_VERSION):
+	@mkdir -p $(TOOLS)
+	cargo deb --version 2>/dev/null | grep -qw $(CARGO_DEB_VERSION) \
+	  || cargo install --locked cargo-deb@$(CARGO_DEB_VERSION)
+	@touch $@
+
+# Cross-compiling for the Pi: the target's standard library for this very toolchain (from rustup) and Debian's
+# cross linker.
+$(TOOLS)/.$(ARM64):
+	@mkdir -p $(TOOLS)
+	rustup target list --installed | grep -qx $(ARM64) || rustup target add $(ARM64)
+	command -v aarch64-linux-gnu-gcc >/dev/null || \
+	  (apt-get update && apt-get install -y --no-install-recommends gcc-aarch64-linux-gnu libc6-dev-arm64-cross)
+	@touch $@
+
 end2end/node_modules/.installed: end2end/package.json end2end/package-lock.json
 	cd end2end && npm ci --no-audit --no-fund
 	@touch $@
@@ -70,10 +89,22 @@ build: tools
 run: build
 	$(SERVER) --addr 0.0.0.0:8080 --site-root $(SITE_ROOT)
 
+# The Debian package of the release build (packaging/, server/Cargo.toml's [package.metadata.deb]):
+# target/debian/cablebot_<version>_amd64.deb. Install it with `sudo apt install ./target/debian/cablebot_*.deb`.
+dist: build $(TOOLS)/.cargo-deb-$(CARGO_DEB_VERSION)
+	cargo deb -p cablebot --no-build
+
+# The same for a Raspberry Pi (arm64): the server cross-compiled, the site as `build` made it (the browser's
+# WASM is the same on every machine), and the bundle's hash list beside the arm64 binary.
+dist-arm64: build $(TOOLS)/.cargo-deb-$(CARGO_DEB_VERSION) $(TOOLS)/.$(ARM64)
+	CARGO_TARGET_AARCH64_UNKNOWN_LINUX_GNU_LINKER=aarch64-linux-gnu-gcc cargo build --release -p cablebot --target $(ARM64)
+	cp $(CARGO_TARGET_DIR)/release/hash.txt $(CARGO_TARGET_DIR)/$(ARM64)/release/hash.txt
+	cargo deb -p cablebot --no-build --target $(ARM64)
+
 # ---- tests ----
 
-test: tools end2end/node_modules/.installed $(CHROMIUM)
-	$(MAKE) fmt-check clippy unit wasm-test build api-release e2e
+test: tools end2end/node_modules/.installed $(CHROMIUM) $(TOOLS)/.cargo-deb-$(CARGO_DEB_VERSION)
+	$(MAKE) fmt-check clippy unit wasm-test build api-release install-test e2e
 	@echo "make test: all checks passed"
 
 fmt-check:
@@ -97,6 +128,12 @@ wasm-test:
 api-release:
 	test -x $(SERVER) || { echo "no release server at $(SERVER): run make build first" >&2; exit 1; }
 	CABLEBOT_SERVER=$(SERVER) cargo test -p cablebot --test api
+
+# The Debian package of that release build installed on this machine (as root; skipped otherwise), served,
+# upgraded, downgraded and purged (packaging/test-install.sh).
+install-test: $(TOOLS)/.cargo-deb-$(CARGO_DEB_VERSION)
+	test -x $(SERVER) || { echo "no release server at $(SERVER): run make build first" >&2; exit 1; }
+	packaging/test-install.sh
 
 # Playwright starts the release servers on free ports (the demo one and, on the next two, two with a teacher PIN)
 # and stops them afterwards, also when a test fails.
