@@ -97,7 +97,8 @@ dist: build $(TOOLS)/.cargo-deb-$(CARGO_DEB_VERSION)
 # The same for a Raspberry Pi (arm64): the server cross-compiled, the site as `build` made it (the browser's
 # WASM is the same on every machine), and the bundle's hash list beside the arm64 binary.
 dist-arm64: build $(TOOLS)/.cargo-deb-$(CARGO_DEB_VERSION) $(TOOLS)/.$(ARM64)
-	CARGO_TARGET_AARCH64_UNKNOWN_LINUX_GNU_LINKER=aarch64-linux-gnu-gcc cargo build --release -p cablebot --target $(ARM64)
+	CARGO_TARGET_AARCH64_UNKNOWN_LINUX_GNU_LINKER=aarch64-linux-gnu-gcc CC_aarch64_unknown_linux_gnu=aarch64-linux-gnu-gcc \
+	  cargo build --release -p cablebot --target $(ARM64)
 	cp $(CARGO_TARGET_DIR)/release/hash.txt $(CARGO_TARGET_DIR)/$(ARM64)/release/hash.txt
 	cargo deb -p cablebot --no-build --target $(ARM64)
 
