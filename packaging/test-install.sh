@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # The Debian package on this machine, as a teacher gets it: install it, run the installed binary with the
 # installed configuration exactly as the systemd unit does (its user, its environment, its first-start copy of
-# the configuration; no systemd needed), serve a page and a move, save a position, upgrade and downgrade (the
-# position and an edited /etc file survive both), remove (data kept), purge (nothing left but the system user,
-# which Debian keeps). Loopback only. Needs root, the release build (`make build`) and cargo-deb.
+# the configuration; no systemd needed), serve a page and a move, save a position and a sequence, upgrade and
+# downgrade (they and an edited /etc file survive both), remove (data kept), purge (nothing left but the
+# system user, which Debian keeps). Loopback only. Needs root, the release build (`make build`) and cargo-deb.
 # Use: packaging/test-install.sh   (`make install-test`, part of `make test`)
 set -euo pipefail
 
@@ -112,9 +112,12 @@ post() { curl -sS --max-time 10 -o "$WORK/body" -w '%{http_code}' -H 'Content-Ty
 # A Python expression on the JSON body `j`, printed.
 json() { python3 -c 'import json, sys; j = json.load(open(sys.argv[1])); print(eval(sys.argv[2]))' "$WORK/body" "$1"; }
 
-has_position() {
+# What the teacher saved: a position and a sequence going back to it.
+robot_data_kept() {
     [ "$(get /api/positions)" = 200 ] || fail "GET /api/positions"
-    [ "$(json "'by the window' in [p['name'] for p in j]")" = True ]
+    [ "$(json "'by the window' in [p['name'] for p in j]")" = True ] || return 1
+    [ "$(get /api/sequences)" = 200 ] || fail "GET /api/sequences"
+    [ "$(json "'back to the window' in [s['name'] for s in j]")" = True ]
 }
 
 # ---- install ----
@@ -160,6 +163,9 @@ for _ in $(seq 300); do
 done
 at_rest_at_target || fail "the platform did not come to rest at the target within 30 s: $(cat "$WORK/body")"
 [ "$(post /api/positions/save '{"name": "by the window"}')" = 200 ] || fail "saving a position: $(cat "$WORK/body")"
+[ "$(post /api/sequences/save '{"name": "back to the window", "steps": [{"kind": "wait", "seconds": 1},
+    {"kind": "go_to_position", "name": "by the window"}]}')" = 200 ] || fail "saving a sequence: $(cat "$WORK/body")"
+robot_data_kept || fail "the saved position and sequence are not listed"
 stop_server
 [ "$(stat -c '%U %a' /var/lib/cablebot/cablebot.toml)" = "cablebot 600" ] || fail "the live configuration is readable by others"
 echo "# kept by the install test" >>/etc/cablebot/cablebot.toml
@@ -171,7 +177,7 @@ for next in "next.deb 0.1.0-2 upgrade" "old.deb 0.1.0-1 downgrade"; do
     install_deb "$WORK/$deb" "$version"
     grep -q '^# kept by the install test$' /etc/cablebot/cablebot.toml || fail "the $what replaced the edited /etc/cablebot/cablebot.toml"
     start_server
-    has_position || fail "the saved position did not survive the $what"
+    robot_data_kept || fail "the saved position and sequence did not survive the $what"
     stop_server
 done
 
