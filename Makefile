@@ -22,7 +22,7 @@ SERVER := $(CARGO_TARGET_DIR)/release/cablebot
 # The Raspberry Pi's (64-bit Raspberry Pi OS) target, for `make dist-arm64`.
 ARM64 := aarch64-unknown-linux-gnu
 
-.PHONY: help tools run build dist dist-arm64 test fmt-check clippy unit wasm-test api-release install-test e2e bench \
+.PHONY: help tools run build dist dist-arm64 test fmt-check clippy unit wasm-test api-release install-test e2e bench bench-programs \
         bench-geometry bench-fk bench-load bench-web clean
 
 help:
@@ -143,7 +143,7 @@ e2e: end2end/node_modules/.installed $(CHROMIUM)
 	  CABLEBOT_PORT=$$(python3 $(CURDIR)/end2end/free_ports.py 3) \
 	  npx playwright test
 
-bench: bench-geometry bench-fk bench-load bench-web
+bench: bench-geometry bench-fk bench-load bench-programs bench-web
 
 bench-geometry:
 	cargo bench -p cablebot-shared --bench geometry -- --warm-up-time 1 --measurement-time 3
@@ -164,6 +164,12 @@ bench-fk: $(VENV)/.installed
 bench-load: build
 	cargo build --release -p cablebot-benches --bin loadgen
 	$(CARGO_TARGET_DIR)/release/loadgen --server $(SERVER) --clients 40 --rate 10 --seconds 60
+
+# A program's button from a second client: press sent → the instant that heard it (the line braked), with 40
+# more clients on the event stream.
+bench-programs: build
+	cargo build --release -p cablebot-benches --bin program_abort
+	$(CARGO_TARGET_DIR)/release/program_abort --server $(SERVER) --rounds 50 --clients 40
 
 # What a phone feels: the Control page cold and warm under Chrome's "Slow 4G" preset with the CPU 4x slower
 # (Playwright over the DevTools protocol), then 30 simultaneous cold loads of the page and its bundle.

@@ -6,6 +6,7 @@ mod coil_steps;
 mod go_to;
 mod hold;
 mod jog;
+mod join;
 mod maths;
 mod program_dry_run;
 mod program_library;
@@ -45,6 +46,7 @@ pub fn ControlPage() -> impl IntoView {
             <saved::SavedBlock />
             <PictureBlock on_top_click />
             <SessionBlock />
+            <join::JoinBlock />
             <challenge::ChallengeBlock picked />
             <sequences::SequencesBlock program />
             <programs::ProgramsBlock source=program />

@@ -1,0 +1,42 @@
+//! Where the other devices of the class reach the robot: every address the server listens on, as a teacher
+//! types it into a phone on the same Wi-Fi (the server prints the same list when it starts).
+
+use crate::client;
+use crate::components::block::Block;
+use crate::i18n::*;
+use crate::text::text;
+use crate::wire::Addresses;
+use leptos::prelude::*;
+use leptos::task::spawn_local;
+
+#[component]
+pub fn JoinBlock() -> impl IntoView {
+    let i18n = use_i18n();
+    let urls = RwSignal::new(None::<Vec<String>>);
+    // Only the browser asks; the list can change when the computer joins another network.
+    Effect::new(move |_| {
+        spawn_local(async move {
+            if let Ok(addresses) = client::get::<Addresses>("/api/addresses").await {
+                urls.set(Some(addresses.urls));
+            }
+        })
+    });
+    let rows = move || {
+        urls.get()
+            .unwrap_or_default()
+            .into_iter()
+            .map(|url| view! { <li><a href=url.clone() class="join-url">{url.clone()}</a></li> })
+            .collect_view()
+    };
+    view! {
+        <Block id="join" title=move || text(i18n, |l| td_string!(l, join.title))>
+            <p class="help">{text(i18n, |l| td_string!(l, join.help))}</p>
+            <Show
+                when=move || urls.with(|list| list.as_ref().is_none_or(|list| !list.is_empty()))
+                fallback=move || view! { <p class="empty">{text(i18n, |l| td_string!(l, join.none))}</p> }
+            >
+                <ul class="join-list" id="join-list">{rows}</ul>
+            </Show>
+        </Block>
+    }
+}
