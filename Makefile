@@ -20,7 +20,7 @@ SITE_ROOT := $(ROOT)/target/site
 SERVER := $(CARGO_TARGET_DIR)/release/cablebot
 
 .PHONY: help tools run build test fmt-check clippy unit wasm-test api-release e2e bench bench-geometry bench-fk \
-        bench-load bench-web clean
+        bench-load bench-web bench-platform clean
 
 help:
 	@echo "make run    install what is missing, build, serve the simulated robot on http://localhost:8080"
@@ -105,7 +105,7 @@ e2e: end2end/node_modules/.installed $(CHROMIUM)
 	  CABLEBOT_PORT=$$(python3 $(CURDIR)/end2end/free_ports.py 3) \
 	  npx playwright test
 
-bench: bench-geometry bench-fk bench-load bench-web
+bench: bench-geometry bench-fk bench-load bench-web bench-platform
 
 bench-geometry:
 	cargo bench -p cablebot-shared --bench geometry -- --warm-up-time 1 --measurement-time 3
@@ -126,6 +126,11 @@ bench-fk: $(VENV)/.installed
 bench-load: build
 	cargo build --release -p cablebot-benches --bin loadgen
 	$(CARGO_TARGET_DIR)/release/loadgen --server $(SERVER) --clients 40 --rate 10 --seconds 60
+
+# The obstacle stop: a knock from a WebSocket phone to the motion_stopped event, 100 bumps, alone and with 40
+# other event-stream clients, against the release server.
+bench-platform: build
+	CABLEBOT_SERVER=$(SERVER) cargo test -p cablebot --test platform -- --ignored --nocapture bench_
 
 # What a phone feels: the Control page cold and warm under Chrome's "Slow 4G" preset with the CPU 4x slower
 # (Playwright over the DevTools protocol), then 30 simultaneous cold loads of the page and its bundle.

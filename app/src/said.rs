@@ -198,6 +198,16 @@ pub fn said(locale: Locale, what: &Said) -> String {
         .to_string(),
         Said::Geometry { error } => geometry(l, error),
         Said::Detail { text } => text.clone(),
+        Said::Bump { magnitude_m_s2 } => td_string!(l, said.bump, magnitude = f1(*magnitude_m_s2)).to_string(),
+        Said::PlatformPhoneLost { silent_s, max_s } => {
+            td_string!(l, said.platform_phone_lost, silent = f2(*silent_s), max = f1(*max_s)).to_string()
+        }
+        Said::PlatformTaken { client } => td_string!(l, said.platform_taken, client = client.clone()).to_string(),
+        Said::SimulatedPhoneOnPlatform => td_string!(l, said.simulated_phone_on_platform).to_string(),
+        Said::PlatformNotDesignated => td_string!(l, said.platform_not_designated).to_string(),
+        Said::PlatformReplaced => td_string!(l, said.platform_replaced).to_string(),
+        Said::PlatformUndesignated => td_string!(l, said.platform_undesignated).to_string(),
+        Said::NoPlatformPhone => td_string!(l, said.no_platform_phone).to_string(),
     }
 }
 

@@ -173,9 +173,17 @@ fn kind(said: &Said) -> usize {
         Said::NoSuchButton { .. } => 70,
         Said::UnknownSignal { .. } => 71,
         Said::InLine { .. } => 72,
+        Said::Bump { .. } => 73,
+        Said::PlatformPhoneLost { .. } => 74,
+        Said::PlatformTaken { .. } => 75,
+        Said::SimulatedPhoneOnPlatform => 76,
+        Said::PlatformNotDesignated => 77,
+        Said::PlatformReplaced => 78,
+        Said::PlatformUndesignated => 79,
+        Said::NoPlatformPhone => 80,
     }
 }
-const KINDS: usize = 73;
+const KINDS: usize = 81;
 
 fn below_floor() -> Refusal {
     Refusal::BelowFloor {
@@ -315,6 +323,17 @@ fn examples() -> Vec<Said> {
             line: 3,
             said: Box::new(Said::NoSavedPosition { name: "desk".into() }),
         },
+        Said::Bump { magnitude_m_s2: 4.2 },
+        Said::PlatformPhoneLost {
+            silent_s: 0.52,
+            max_s: 0.5,
+        },
+        Said::PlatformTaken { client: "c-1".into() },
+        Said::SimulatedPhoneOnPlatform,
+        Said::PlatformNotDesignated,
+        Said::PlatformReplaced,
+        Said::PlatformUndesignated,
+        Said::NoPlatformPhone,
         Said::CoilsTooClose {
             coil: "D".into(),
             other: "C".into(),
@@ -511,6 +530,10 @@ fn the_json_reason_keeps_the_english_words_scripts_know() {
         .to_string(),
         "step 2 (repeat 1/3, step 1: move by (+0.300, +0.000, +0.000)): refused by the workspace check: the \
          target is -0.200 m high, below the floor at 0.000 m"
+    );
+    assert_eq!(
+        Said::Bump { magnitude_m_s2: 4.2 }.to_string(),
+        "bump: 4.2 m/s² measured on the platform"
     );
     assert_eq!(step(Locale::en, &SequenceStep::Wait { seconds: 1.5 }), "wait 1.5 s");
     assert_eq!(step(Locale::fr, &SequenceStep::Wait { seconds: 1.5 }), "attendre 1.5 s");

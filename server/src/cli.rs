@@ -39,6 +39,12 @@ pub struct Args {
     )]
     pub sim_coil_error_m: f64,
 
+    /// With the simulator, a virtual phone lies on the simulated platform and feeds the platform phone's
+    /// hub (bump, tilt, the obstacle stop work with no phone). `false` leaves the platform free for a real
+    /// phone over the WebSocket.
+    #[arg(long, env = "CABLEBOT_SIM_PHONE", default_value_t = true, action = clap::ArgAction::Set)]
+    pub sim_phone: bool,
+
     /// Folder with the built site (the WASM bundle, CSS and assets) made by `cargo leptos build`.
     #[arg(long, env = "LEPTOS_SITE_ROOT", default_value = "target/site")]
     pub site_root: String,

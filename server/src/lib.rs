@@ -7,5 +7,6 @@ pub mod config;
 pub mod drive;
 pub mod guard;
 pub mod motion;
+pub mod platform;
 pub mod session;
 pub mod site;

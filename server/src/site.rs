@@ -19,8 +19,14 @@ use tower_http::services::ServeDir;
 use tower_http::set_header::SetResponseHeaderLayer;
 use tower_http::trace::TraceLayer;
 
-/// Every route; `sim` is the simulated robot when the backend is the simulator (fault injection).
-pub fn router(options: LeptosOptions, service: MotionService, sim: Option<Arc<SimRobot>>) -> Router {
+/// Every route; `sim` is the simulated robot when the backend is the simulator (fault injection), `platform`
+/// the platform phone's hub.
+pub fn router(
+    options: LeptosOptions,
+    service: MotionService,
+    sim: Option<Arc<SimRobot>>,
+    platform: crate::platform::Hub,
+) -> Router {
     let pkg = Path::new(options.site_root.as_ref()).join(options.site_pkg_dir.as_ref());
     let pkg_route = options.site_pkg_dir_route_base();
     // Rendering runs reactive tasks on tokio (leptos_axum's route helpers would do this; the page routes here are
@@ -71,7 +77,8 @@ pub fn router(options: LeptosOptions, service: MotionService, sim: Option<Arc<Si
             shell,
         ))
         .with_state(options)
-        .merge(crate::api::sim::router(service.clone(), sim))
+        .merge(crate::api::sim::router(service.clone(), sim, platform.clone()))
+        .merge(crate::platform::router(platform))
         .merge(crate::api::router().with_state(service.clone()))
         // Every request is tied to a client and checked against its role before any handler runs.
         .layer(axum::middleware::from_fn_with_state(

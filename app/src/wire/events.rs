@@ -33,4 +33,22 @@ pub enum MotionEvent {
         status: super::CoilStatus,
         message: Option<String>,
     },
+    /// An edge of the platform phone's signals (`bump`, `bump_ended`, `tilt_entered`, …) with its numbers,
+    /// `at_ms` on the server's clock: `{"event": "platform_signal", "signal": "bump", "t_ms": 1520.0,
+    /// "magnitude_m_s2": 4.2, "at_ms": 81234.0}`.
+    PlatformSignal {
+        #[serde(flatten)]
+        signal: cablebot_shared::sensors::Signal,
+        at_ms: f64,
+    },
+    /// A phone became the platform phone (`connected`), or left it.
+    PlatformPhone {
+        connected: bool,
+        client: String,
+        simulated: bool,
+    },
+    /// The switch "stop the robot on a bump" changed.
+    ObstacleStop {
+        on: bool,
+    },
 }

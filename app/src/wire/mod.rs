@@ -6,6 +6,7 @@ mod calibration;
 mod challenge;
 mod challenge_summary;
 mod events;
+mod platform;
 mod program;
 mod requests;
 mod said;
@@ -19,6 +20,10 @@ pub use calibration::*;
 pub use challenge::{ChallengeMode, ChallengeResult, ChallengeStartRequest, ChallengeState, ChallengeTarget};
 pub use challenge_summary::{ModeSummary, WITHIN_S};
 pub use events::MotionEvent;
+pub use platform::{
+    PlatformBump, PlatformCounts, PlatformDesignateRequest, PlatformMessage, PlatformObstacleRequest, PlatformPhone,
+    PlatformSample, PlatformState, PlatformThresholds,
+};
 pub use program::{
     ProgramButton, ProgramCause, ProgramChecked, ProgramEnd, ProgramInstant, ProgramRequest, ProgramRun,
     SimSignalRequest, SimSignaled,

@@ -221,6 +221,31 @@ pub enum Said {
     Detail {
         text: String,
     },
+
+    // The phone on the platform.
+    /// The obstacle stop: a bump of `magnitude_m_s2` during a motion.
+    Bump {
+        magnitude_m_s2: f64,
+    },
+    /// The obstacle stop: the platform phone sent nothing for `silent_s` during a motion.
+    PlatformPhoneLost {
+        silent_s: f64,
+        max_s: f64,
+    },
+    /// Another device is the platform phone.
+    PlatformTaken {
+        client: String,
+    },
+    /// The simulator's virtual phone lies on the platform.
+    SimulatedPhoneOnPlatform,
+    /// With a teacher PIN, a device the teacher did not designate.
+    PlatformNotDesignated,
+    /// The same device connected again: this older connection ends.
+    PlatformReplaced,
+    /// The teacher designated another device (or none).
+    PlatformUndesignated,
+    /// The obstacle stop cannot be switched on without a phone on the platform.
+    NoPlatformPhone,
 }
 
 /// What went wrong with a coil's drive.

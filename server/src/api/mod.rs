@@ -1,6 +1,6 @@
 //! The JSON API (`/api/...`): what the UI and student scripts call. Documented in docs/API.md.
 
-mod body;
+pub(crate) mod body;
 mod calibration;
 mod challenge;
 mod error;

@@ -7,6 +7,7 @@ use super::ApiError;
 use crate::backend::SimRobot;
 use crate::drive::DriveError;
 use crate::motion::MotionService;
+use crate::platform::Hub;
 use axum::extract::State;
 use axum::http::StatusCode;
 use axum::routing::{get, post};
@@ -22,21 +23,26 @@ use std::time::Duration;
 /// Longest reply delay a `slow` fault may ask for.
 const MAX_DELAY_MS: u64 = 10_000;
 
+/// How long `POST /api/sim/signal {"signal": "bump"}` waits for the simulated phone's knock to come out of
+/// the hub's detector as a bump.
+const KNOCK_WAIT: Duration = Duration::from_secs(1);
+
 #[derive(Clone)]
 struct SimState {
     service: MotionService,
     sim: Arc<SimRobot>,
+    platform: Hub,
 }
 
 /// The `/api/sim/...` routes: real ones over the simulator, or 404s that say why there are none.
-pub fn router(service: MotionService, sim: Option<Arc<SimRobot>>) -> Router {
+pub fn router(service: MotionService, sim: Option<Arc<SimRobot>>, platform: Hub) -> Router {
     match sim {
         Some(sim) => Router::new()
             .route("/api/sim/fault", post(fault))
             .route("/api/sim/reset", post(reset))
             .route("/api/sim/truth", get(truth))
             .route("/api/sim/signal", post(signal))
-            .with_state(SimState { service, sim }),
+            .with_state(SimState { service, sim, platform }),
         None => Router::new()
             .route("/api/sim/fault", post(not_simulated))
             .route("/api/sim/reset", post(not_simulated))
@@ -138,6 +144,9 @@ async fn truth(State(state): State<SimState>) -> Json<SimTruth> {
 }
 
 /// What a phone on the platform would signal, or a program's button: to the running program's next instant.
+/// A bump is a knock on the simulated phone when it lies on the platform, so it goes through the hub's
+/// detector (and the obstacle stop) as a real phone's would; `delivered` then says whether the bump came out
+/// and a running program got it.
 async fn signal(
     State(state): State<SimState>,
     Body(request): Body<SimSignalRequest>,
@@ -157,6 +166,7 @@ async fn signal(
         }
     };
     let delivered = match (platform, request.button) {
+        (Some(Builtin::Bump), _) if state.platform.has_simulated_phone() => knock(&state.platform).await,
         (Some(signal), _) => state.service.platform_signal(signal),
         (None, Some(button)) => {
             state.service.press_program_button(&button)?;
@@ -175,4 +185,24 @@ async fn signal(
         signal: request.signal,
         delivered,
     }))
+}
+
+/// Knocks on the simulated phone and waits for the hub to report the bump: whether a running program got it.
+async fn knock(platform: &Hub) -> bool {
+    let mut edges = platform.edges();
+    if !platform.knock() {
+        return false;
+    }
+    let bump = async {
+        loop {
+            match edges.recv().await {
+                Ok(edge) if matches!(edge.signal, cablebot_shared::sensors::Signal::Bump { .. }) => {
+                    return edge.delivered
+                }
+                Ok(_) | Err(tokio::sync::broadcast::error::RecvError::Lagged(_)) => continue,
+                Err(tokio::sync::broadcast::error::RecvError::Closed) => return false,
+            }
+        }
+    };
+    tokio::time::timeout(KNOCK_WAIT, bump).await.unwrap_or(false)
 }

@@ -25,6 +25,9 @@ pub struct Config {
     pub positions: Vec<SavedPosition>,
     /// Where the stepper boards are plugged (`--backend phidget`).
     pub phidget: PhidgetConfig,
+    /// The phone on the platform: which samples are accepted, the bump, tilt and shake thresholds, the
+    /// alignment's checks and the history kept (`[platform.limits]`, `[platform.detector]`, …).
+    pub platform: cablebot_shared::sensors::SensorConfig,
     /// Cable lengths (metres) when the server last saw the robot, so a restart can offer to restore them.
     pub last_lengths: Option<Vec<f64>>,
     /// Programmed sequences (`[[sequences]]`), in the order they were saved.
@@ -80,6 +83,7 @@ impl Config {
             position.validate(i, design.coils().len())?;
         }
         self.phidget.validate(design.coils().len())?;
+        self.platform.validate().map_err(|error| format!("platform: {error}"))?;
         if let Some(lengths) = &self.last_lengths {
             if lengths.len() != design.coils().len() {
                 return Err(format!(

@@ -8,6 +8,7 @@ mod drum;
 mod hold;
 mod lock;
 mod monitor;
+mod platform_hooks;
 mod program;
 mod sequence;
 mod service;

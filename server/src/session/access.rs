@@ -71,6 +71,8 @@ pub fn class(method: &Method, path: &str) -> Class {
         _ if control(path).is_some() => Class::Drive,
         "/api/sequences/pause" | "/api/sequences/resume" | "/api/sequences/abort" => Class::Drive,
         "/api/programs/button" | "/api/programs/abort" => Class::Drive,
+        // The obstacle stop: whoever may move the robot may make it stop on a bump.
+        "/api/platform/obstacle" => Class::Drive,
         _ => Class::Teach,
     }
 }
