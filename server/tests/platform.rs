@@ -526,11 +526,7 @@ fn with_a_teacher_pin_only_the_device_the_teacher_designated_is_the_platform_pho
     let teacher = unlocked
         .head
         .lines()
-        .find_map(|line| {
-            line.to_ascii_lowercase()
-                .starts_with("set-cookie: cablebot_teacher=")
-                .then_some(line)
-        })
+        .find(|line| line.to_ascii_lowercase().starts_with("set-cookie: cablebot_teacher="))
         .map(|line| line["set-cookie: ".len()..].split(';').next().unwrap().to_string())
         .unwrap();
     let cookie = format!("Cookie: {teacher}\r\n");

@@ -12,27 +12,27 @@ use cablebot_app::wire::{PlatformDesignateRequest, PlatformObstacleRequest, Plat
 
 /// `GET /api/platform?since_ms=…`: the samples after `since_ms` (server clock), else those of the last 5 s.
 pub async fn state(State(hub): State<Hub>, RawQuery(query): RawQuery) -> Result<Json<PlatformState>, ApiError> {
-    let since_ms = since_ms(query.as_deref())?;
+    let since_ms = since_ms(query.as_deref()).map_err(|error| *error)?;
     Ok(Json(hub.snapshot(since_ms)))
 }
 
-fn since_ms(query: Option<&str>) -> Result<Option<f64>, ApiError> {
+fn since_ms(query: Option<&str>) -> Result<Option<f64>, Box<ApiError>> {
     let mut since = None;
     for pair in query.unwrap_or_default().split('&').filter(|pair| !pair.is_empty()) {
         let (key, value) = pair.split_once('=').unwrap_or((pair, ""));
         if key != "since_ms" {
-            return Err(ApiError::bad_request(
+            return Err(Box::new(ApiError::bad_request(
                 key,
                 "is not a parameter of /api/platform (since_ms is)",
-            ));
+            )));
         }
         match value.parse::<f64>() {
             Ok(ms) if ms.is_finite() => since = Some(ms),
             _ => {
-                return Err(ApiError::bad_request(
+                return Err(Box::new(ApiError::bad_request(
                     "since_ms",
                     format!("{value:?} is not a number of milliseconds"),
-                ))
+                )))
             }
         }
     }
