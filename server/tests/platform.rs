@@ -567,16 +567,28 @@ fn with_a_teacher_pin_only_the_device_the_teacher_designated_is_the_platform_pho
 
 /// Milliseconds from the knock's arrival at the server to every drive having taken the stop, as the server
 /// measured it (`stop_ms` of the bump). A bench, not a test: `make bench-platform` prints p50/p99 over 100 bumps,
-/// alone and with 40 other event-stream clients.
-fn bump_to_stop_ms(server: &Server, events: &mut BufReader<TcpStream>, streaming: &Streaming, target: f64) -> f64 {
+/// alone and with 40 other event-stream clients. Paced by the answers, not by the event stream, which 40
+/// clients may slow down.
+fn bump_to_stop_ms(server: &Server, streaming: &Streaming, target: f64) -> f64 {
+    let bumps_before = platform(server)["bumps"].as_array().unwrap().len();
     let moved = server.post("/api/move", &json!({ "target": [target, 1.5, 1.0] }).to_string());
     assert_eq!(moved.status, 200, "{}", moved.text());
-    next_motion_event(events, "motion_started", Duration::from_secs(10));
+    // The move takes seconds; knocks closer than the refractory 0.5 s would be one bump (a bench's pacing).
+    std::thread::sleep(Duration::from_millis(600));
     streaming.knock.store(true, Ordering::SeqCst);
-    stopped_because(events, "bump");
+    let deadline = Instant::now() + Duration::from_secs(10);
+    let stop_ms = loop {
+        let state = platform(server);
+        let bumps = state["bumps"].as_array().unwrap();
+        let newest = bumps.last().filter(|_| bumps.len() > bumps_before || bumps.len() == 20);
+        if let Some(ms) = newest.and_then(|bump| bump["stop_ms"].as_f64()) {
+            break ms;
+        }
+        assert!(Instant::now() < deadline, "no stopping bump: {state}");
+        std::thread::sleep(Duration::from_millis(20));
+    };
     server.wait_until_idle(Duration::from_secs(10));
-    let bumps = platform(server)["bumps"].clone();
-    bumps.as_array().unwrap().last().unwrap()["stop_ms"].as_f64().unwrap()
+    stop_ms
 }
 
 fn percentile(sorted: &[f64], p: f64) -> f64 {
@@ -590,7 +602,6 @@ fn bench_bump_to_stop_latency() {
     let (phone, _) = Phone::connect(&server, None);
     let streaming = Streaming::start(phone);
     assert_eq!(obstacle(&server, true).status, 200);
-    let mut events = server.events();
     for clients in [0, 40] {
         // Other devices watching: their streams are read on threads, as browsers would.
         let _watchers: Vec<_> = (0..clients)
@@ -605,7 +616,7 @@ fn bench_bump_to_stop_latency() {
             })
             .collect();
         let mut latencies: Vec<f64> = (0..100)
-            .map(|k| bump_to_stop_ms(&server, &mut events, &streaming, if k % 2 == 0 { 1.6 } else { 1.4 }))
+            .map(|k| bump_to_stop_ms(&server, &streaming, if k % 2 == 0 { 1.8 } else { 1.2 }))
             .collect();
         latencies.sort_by(f64::total_cmp);
         println!(
