@@ -22,8 +22,8 @@ SERVER := $(CARGO_TARGET_DIR)/release/cablebot
 # The Raspberry Pi's (64-bit Raspberry Pi OS) target, for `make dist-arm64`.
 ARM64 := aarch64-unknown-linux-gnu
 
-.PHONY: help tools run build dist dist-arm64 test fmt-check clippy unit wasm-test api-release install-test e2e bench bench-programs \
-        bench-geometry bench-fk bench-load bench-web clean
+.PHONY: help tools run build dist dist-arm64 test fmt-check clippy unit wasm-test api-release install-test e2e bench \
+        bench-geometry bench-fk bench-load bench-programs bench-platform bench-web clean
 
 help:
 	@echo "make run    install what is missing, build, serve the simulated robot on http://localhost:8080"
@@ -143,7 +143,7 @@ e2e: end2end/node_modules/.installed $(CHROMIUM)
 	  CABLEBOT_PORT=$$(python3 $(CURDIR)/end2end/free_ports.py 3) \
 	  npx playwright test
 
-bench: bench-geometry bench-fk bench-load bench-programs bench-web
+bench: bench-geometry bench-fk bench-load bench-programs bench-platform bench-web
 
 bench-geometry:
 	cargo bench -p cablebot-shared --bench geometry -- --warm-up-time 1 --measurement-time 3
@@ -170,6 +170,11 @@ bench-load: build
 bench-programs: build
 	cargo build --release -p cablebot-benches --bin program_abort
 	$(CARGO_TARGET_DIR)/release/program_abort --server $(SERVER) --rounds 50 --clients 40
+
+# The obstacle stop: a knock from a WebSocket phone to the motion_stopped event, 100 bumps, alone and with 40
+# other event-stream clients, against the release server.
+bench-platform: build
+	CABLEBOT_SERVER=$(SERVER) cargo test -p cablebot --test platform -- --ignored --nocapture bench_
 
 # What a phone feels: the Control page cold and warm under Chrome's "Slow 4G" preset with the CPU 4x slower
 # (Playwright over the DevTools protocol), then 30 simultaneous cold loads of the page and its bundle.

@@ -48,13 +48,18 @@ async fn run(args: cli::Args) -> Result<(), Box<dyn std::error::Error>> {
     if let Some(simulation) = simulation.as_ref().filter(|s| s.keeps_taut) {
         backend::SimRobot::spawn_slack_keeper(simulation.clone(), service.clone());
     }
+    let platform = cablebot::platform::Hub::start(service.clone())
+        .map_err(|error| format!("the configuration is not valid: platform: {error}"))?;
+    if let Some(simulation) = simulation.as_ref().filter(|_| args.sim_phone) {
+        cablebot::platform::sim_phone::spawn(platform.clone(), simulation.clone())?;
+    }
     let listener = tokio::net::TcpListener::bind(args.addr)
         .await
         .map_err(|error| format!("cannot listen on {}: {error}", args.addr))?;
     let addr = listener.local_addr()?;
     let mut options = args.leptos_options();
     options.site_addr = addr;
-    let router = site::router(options, service, simulation);
+    let router = site::router(options, service, simulation, platform);
     say_where(addr);
     tracing::info!(%addr, site_root = %args.site_root, "serving");
     // The client's address is known to every request (the PIN attempts are limited per address).

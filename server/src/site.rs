@@ -19,9 +19,15 @@ use tower_http::services::ServeDir;
 use tower_http::set_header::SetResponseHeaderLayer;
 use tower_http::trace::TraceLayer;
 
-/// Every route; `sim` is the simulated robot when the backend is the simulator (fault injection);
-/// `options.site_addr` is where the server listens (what `GET /api/addresses` starts from).
-pub fn router(options: LeptosOptions, service: MotionService, sim: Option<Arc<SimRobot>>) -> Router {
+/// Every route; `sim` is the simulated robot when the backend is the simulator (fault injection), `platform`
+/// the platform phone's hub; `options.site_addr` is where the server listens (what `GET /api/addresses` starts
+/// from).
+pub fn router(
+    options: LeptosOptions,
+    service: MotionService,
+    sim: Option<Arc<SimRobot>>,
+    platform: crate::platform::Hub,
+) -> Router {
     let pkg = Path::new(options.site_root.as_ref()).join(options.site_pkg_dir.as_ref());
     let pkg_route = options.site_pkg_dir_route_base();
     // Rendering runs reactive tasks on tokio (leptos_axum's route helpers would do this; the page routes here are
@@ -73,7 +79,8 @@ pub fn router(options: LeptosOptions, service: MotionService, sim: Option<Arc<Si
             shell,
         ))
         .with_state(options)
-        .merge(crate::api::sim::router(service.clone(), sim))
+        .merge(crate::api::sim::router(service.clone(), sim, platform.clone()))
+        .merge(crate::platform::router(platform))
         .merge(crate::api::router().with_state(service.clone()))
         .layer(axum::Extension(listening))
         // Every request is tied to a client and checked against its role before any handler runs.

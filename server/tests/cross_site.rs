@@ -13,7 +13,11 @@ use std::time::Duration;
 /// Every `POST` route of the server, read from the routers' source, so a new endpoint is covered (or this
 /// test asks for its body).
 fn post_routes() -> Vec<String> {
-    let sources = [include_str!("../src/api/mod.rs"), include_str!("../src/api/sim.rs")];
+    let sources = [
+        include_str!("../src/api/mod.rs"),
+        include_str!("../src/api/sim.rs"),
+        include_str!("../src/platform/mod.rs"),
+    ];
     let mut routes: Vec<String> = sources
         .iter()
         .flat_map(|source| source.lines())
@@ -61,6 +65,10 @@ fn body_of(path: &str) -> &'static str {
         "/api/sim/signal" => r#"{"signal": "bump"}"#,
         "/api/programs/check" | "/api/programs/run" => r#"{"source": "move to (1.6, 1.5, 1.0)"}"#,
         "/api/programs/button" => r#"{"button": "red"}"#,
+        "/api/programs/save" => r#"{"name": "tour", "source": "move to (1.6, 1.5, 1.0)"}"#,
+        "/api/programs/delete" => r#"{"name": "tour"}"#,
+        "/api/platform/obstacle" => r#"{"on": false}"#,
+        "/api/platform/designate" => r#"{"client": null}"#,
         "/api/jog/heartbeat"
         | "/api/jog/release"
         | "/api/stop"
@@ -71,6 +79,8 @@ fn body_of(path: &str) -> &'static str {
         | "/api/challenge/success"
         | "/api/challenge/back_to_start"
         | "/api/programs/abort"
+        | "/api/programs/pause"
+        | "/api/programs/resume"
         | "/api/calibration/apply"
         | "/api/calibration/undo"
         | "/api/calibration/clear"

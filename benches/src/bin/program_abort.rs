@@ -41,7 +41,7 @@ fn main() {
     }
 }
 
-fn run(binary: &PathBuf, rounds: usize, clients: usize) -> Result<(), String> {
+fn run(binary: &std::path::Path, rounds: usize, clients: usize) -> Result<(), String> {
     let server = Server::start(binary, "program-abort", &[])?;
     let addr = server.addr.clone();
     // The other devices of the class, reading the stream as fast as it comes.

@@ -1,7 +1,7 @@
 //! The JSON API (`/api/...`): what the UI and student scripts call. Documented in docs/API.md.
 
 mod addresses;
-mod body;
+pub(crate) mod body;
 mod calibration;
 mod challenge;
 mod error;

@@ -10,6 +10,7 @@ mod follow;
 mod hold;
 mod lock;
 mod monitor;
+mod platform_hooks;
 mod program;
 mod program_store;
 mod sequence;

@@ -211,7 +211,7 @@ async fn run(
         Ok(mut machine) => loop {
             tokio::select! {
                 biased;
-                _ = stops.changed() => break ProgramEnd::new(ProgramCause::EmergencyStop, Said::EmergencyStop),
+                _ = stops.changed() => break ProgramEnd::new(ProgramCause::EmergencyStop, inner.stop_said()),
                 _ = ticks.tick() => {}
             }
             if control.brakes.killed() {

@@ -270,7 +270,7 @@ async fn run_step(
         step: planned.step.clone(),
     };
     if let SequenceStep::Wait { seconds } = planned.step {
-        return wait(control, seconds, stops).await;
+        return wait(inner, control, seconds, stops).await;
     }
     let target = |from| step_target(inner, &planned.step, from);
     match follow_line(inner, control, stops, target).await {
@@ -279,7 +279,7 @@ async fn run_step(
             Err(Ended::new(SequenceCause::Aborted, Said::AbortedDuring { step: label }))
         }
         Followed::Killed { moving: false } => Err(Ended::new(SequenceCause::Aborted, Said::Aborted)),
-        Followed::Emergency => Err(Ended::new(SequenceCause::EmergencyStop, Said::EmergencyStop)),
+        Followed::Emergency => Err(Ended::new(SequenceCause::EmergencyStop, inner.stop_said())),
         Followed::NoPosition(said) => Err(Ended::in_step(SequenceCause::CoilFault, &label, said)),
         Followed::NoTarget(said) => Err(Ended::in_step(SequenceCause::Invalid, &label, said)),
         Followed::Refused(cause, said) => Err(Ended::in_step(cause, &label, said)),
@@ -304,27 +304,36 @@ fn step_target(inner: &Inner, step: &SequenceStep, from: Vec3) -> Result<Vec3, S
 }
 
 /// Waits while paused; `Err` on abort or the emergency stop.
-async fn wait_while_paused(control: &Brakes, stops: &mut tokio::sync::watch::Receiver<u64>) -> Result<(), Ended> {
+async fn wait_while_paused(
+    inner: &Inner,
+    control: &Brakes,
+    stops: &mut tokio::sync::watch::Receiver<u64>,
+) -> Result<(), Ended> {
     if control.until_free(stops).await {
         Ok(())
     } else if control.killed() {
         Err(Ended::new(SequenceCause::Aborted, Said::Aborted))
     } else {
-        Err(Ended::new(SequenceCause::EmergencyStop, Said::EmergencyStop))
+        Err(Ended::new(SequenceCause::EmergencyStop, inner.stop_said()))
     }
 }
 
 /// A wait step: counts only while not paused.
-async fn wait(control: &Brakes, seconds: f64, stops: &mut tokio::sync::watch::Receiver<u64>) -> Result<(), Ended> {
+async fn wait(
+    inner: &Inner,
+    control: &Brakes,
+    seconds: f64,
+    stops: &mut tokio::sync::watch::Receiver<u64>,
+) -> Result<(), Ended> {
     let mut left = Duration::from_secs_f64(seconds);
     while !left.is_zero() {
         // Time spent paused does not count.
-        wait_while_paused(control, stops).await?;
+        wait_while_paused(inner, control, stops).await?;
         let slice = left.min(POLL);
         let started = Instant::now();
         tokio::select! {
             biased;
-            _ = stops.changed() => return Err(Ended::new(SequenceCause::EmergencyStop, Said::EmergencyStop)),
+            _ = stops.changed() => return Err(Ended::new(SequenceCause::EmergencyStop, inner.stop_said())),
             () = tokio::time::sleep(slice) => {}
         }
         left = left.saturating_sub(started.elapsed());

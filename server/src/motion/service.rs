@@ -58,6 +58,8 @@ pub(super) struct Inner {
     pub lock: MotionLock,
     /// Bumped by every emergency stop; running motions watch it.
     pub stops: watch::Sender<u64>,
+    /// Why the last emergency stop came (the STOP button, a bump on the platform…): what a stopped motion says.
+    pub stop_reason: Mutex<Said>,
     pub state: watch::Sender<RobotState>,
     pub events: broadcast::Sender<MotionEvent>,
     /// The running motion's start, planned duration and line, for its progress and every client's preview.
@@ -83,6 +85,14 @@ pub(super) struct Inner {
 }
 
 impl Inner {
+    /// Why the last emergency stop came, as every motion it ended says it.
+    pub fn stop_said(&self) -> Said {
+        self.stop_reason
+            .lock()
+            .unwrap_or_else(|poisoned| poisoned.into_inner())
+            .clone()
+    }
+
     pub fn design(&self) -> Arc<SuspendedDesign> {
         self.design
             .read()
@@ -107,6 +117,7 @@ impl MotionService {
             config,
             lock: MotionLock::default(),
             stops: watch::channel(0).0,
+            stop_reason: Mutex::new(Said::EmergencyStop),
             state: watch::channel(RobotState::default()).0,
             events: broadcast::channel(256).0,
             running: Mutex::new(None),
@@ -170,12 +181,23 @@ impl MotionService {
     /// the motion lock; returns when every drive has taken the stop, or after [`stream::STOP_WAIT`] naming
     /// the drives that did not (a hung link cannot hold the answer back).
     pub async fn stop(&self) -> Vec<(String, DriveError)> {
+        self.stop_because(Said::EmergencyStop).await
+    }
+
+    /// The emergency stop for another reason than the STOP button (a bump on the platform, a phone gone
+    /// silent): the same stop, and every motion it ends says `said`.
+    pub async fn stop_because(&self, said: Said) -> Vec<(String, DriveError)> {
+        *self
+            .inner
+            .stop_reason
+            .lock()
+            .unwrap_or_else(|poisoned| poisoned.into_inner()) = said.clone();
         self.inner.stops.send_modify(|generation| *generation += 1);
         let failures = stream::stop_drives(&self.inner).await;
         let _ = self.inner.events.send(MotionEvent::MotionStopped {
             motion: self.inner.lock.current().map(|motion| motion.to_string()),
-            reason: Said::EmergencyStop.to_string(),
-            said: Said::EmergencyStop,
+            reason: said.to_string(),
+            said,
         });
         failures
     }

@@ -300,12 +300,17 @@ pub(super) fn finish(inner: &Inner, guard: MotionGuard, what: String, outcome: R
     let event = match outcome {
         Ok(()) => MotionEvent::MotionFinished { motion: what },
         Err(halt) => {
-            let reason = halt.to_string();
+            // Stopped: why the stop came (the STOP button, a bump…), not only that it came.
+            let said = match halt {
+                Halt::Emergency => inner.stop_said(),
+                halt => halt.said(),
+            };
+            let reason = said.to_string();
             tracing::warn!(motion = %what, %reason, "motion ended early");
             MotionEvent::MotionStopped {
                 motion: Some(what),
                 reason,
-                said: halt.said(),
+                said,
             }
         }
     };
