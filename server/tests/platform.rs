@@ -141,16 +141,15 @@ impl Streaming {
     }
 }
 
-/// The next `motion_stopped` event with the reason `code`. The stopped motion's own end comes first and says
-/// `emergency_stop` (it knows only that the stop counter moved); the reason follows it.
+/// The stop's `motion_stopped` event, which must give the reason `code`, and the stopped motion's own end,
+/// which must give the same reason (not only "emergency stop").
 fn stopped_because(events: &mut BufReader<TcpStream>, code: &str) -> Value {
-    loop {
-        let stopped = next_motion_event(events, "motion_stopped", Duration::from_secs(10));
-        if stopped["said"]["code"] == code {
-            return stopped;
-        }
-        assert_eq!(stopped["said"]["code"], "emergency_stop", "{stopped}");
-    }
+    let stopped = next_motion_event(events, "motion_stopped", Duration::from_secs(10));
+    assert_eq!(stopped["said"]["code"], code, "{stopped}");
+    let ended = next_motion_event(events, "motion_stopped", Duration::from_secs(10));
+    assert_eq!(ended["said"]["code"], code, "the motion's own end: {ended}");
+    assert_eq!(ended["motion"], stopped["motion"], "{ended}");
+    stopped
 }
 
 /// The next `platform_signal` event whose `signal` is `name`.
