@@ -32,7 +32,7 @@ test("a typing mistake is shown at its line and column before anything is sent, 
   await context.close();
 });
 
-test("the square tour runs, the red button aborts it, and the chronogram marks the press", async ({ page, request }, info) => {
+test("the square tour runs, the red button pressed on a second device aborts it, and the chronogram marks the press", async ({ page, request, browser }, info) => {
   const errors = watchErrors(page);
   await open(page, "/");
   const block = page.locator("#block-programs");
@@ -47,7 +47,11 @@ test("the square tour runs, the red button aborts it, and the chronogram marks t
   const box = (await red.boundingBox())!;
   expect(Math.min(box.width, box.height), "a thumb's size").toBeGreaterThanOrEqual(44);
   await page.screenshot({ path: shot(info.project.name, "program-running") });
-  await red.click();
+  // A student's phone: the same program's button, pressed there.
+  const phone = await (await browser.newContext({ viewport: info.project.use.viewport })).newPage();
+  await open(phone, "/");
+  await phone.locator('#block-programs .program-button[data-button="red"]').click();
+  await phone.context().close();
   // The press is one instant's mark in the button's row; then the then-block brings the platform home.
   await expect(block.locator("#program-chronogram rect.mark").first()).toBeAttached();
   await expect(block.locator("#program-ended")).toContainText("the program ended", { timeout: 30_000 });
