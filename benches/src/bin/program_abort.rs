@@ -88,7 +88,10 @@ fn run(binary: &std::path::Path, rounds: usize, clients: usize) -> Result<(), St
         post(&addr, "/api/move", r#"{"target":[1.5,1.5,1.0]}"#)?;
         wait_state(
             &addr,
-            |s| s["moving"] == false && s["motion"].is_null(),
+            |s| {
+                let x = s["position"][0].as_f64().unwrap_or(0.0);
+                s["moving"] == false && s["motion"].is_null() && (x - 1.5).abs() < 2e-3
+            },
             "back at the start",
         )?;
     }
