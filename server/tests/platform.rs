@@ -368,7 +368,7 @@ fn refused_samples_are_counted_by_reason_and_never_make_a_signal() {
 
 #[test]
 fn a_bump_on_the_simulated_phone_stops_a_running_move_with_its_reason() {
-    let server = Server::start(&temp_config("platform-obstacle"));
+    let server = Server::start_args(&temp_config("platform-obstacle"), &["--sim-phone", "true"], &[]);
     // The simulator's virtual phone lies on the platform, and a real one is refused.
     assert_eq!(platform(&server)["phone"]["simulated"], true);
     let (mut real, refused) = Phone::connect(&server, None);
