@@ -91,7 +91,48 @@ test("a dry run against a timed button shows the line braked and the way home, s
   await expect(moves.nth(1)).toHaveAttribute("data-outcome", "arrived");
   await expect(moves.nth(1)).toContainText("line 11");
   await expect(page.locator("#program-dry-run-end")).toContainText("would end");
+  // On the picture: from the platform to the braked line's end, then home; each end numbered.
+  for (const view of ["top", "side"]) {
+    const svg = page.locator(`#block-picture svg.${view}`);
+    const points = (await svg.locator("polyline.dry-run-path").getAttribute("points"))!.split(" ");
+    expect(points, `${view}: start, braked end, home`).toHaveLength(3);
+    const platform = svg.locator("circle.platform");
+    const [cx, cy] = [Number(await platform.getAttribute("cx")), Number(await platform.getAttribute("cy"))];
+    const [x0, y0] = points[0].split(",").map(Number);
+    expect(Math.hypot(x0 - cx, y0 - cy), `${view}: the path starts at the platform`).toBeLessThan(0.2);
+    const [x2, y2] = points[2].split(",").map(Number);
+    expect(Math.hypot(x2 - x0, y2 - y0), `${view}: and ends home, where it started`).toBeLessThan(0.2);
+    await expect(svg.locator(".dry-run-label")).toHaveText(["1", "2"]);
+  }
+  await expect(page.locator("#block-picture .legend")).toContainText("dry run's path");
+  // A path drawn for another text would mislead: an edit takes it away.
+  await page.locator("#program-source").press("End");
+  await page.locator("#program-source").type(" ");
+  await expect(page.locator("#block-picture polyline.dry-run-path")).toHaveCount(0);
   expect(sent).toEqual([]);
+});
+
+test("the editor numbers its lines beside the text, and the numbers scroll with it", async ({ page }) => {
+  await open(page, "/");
+  const source = page.locator("#program-source");
+  const gutter = page.locator("#program-gutter");
+  const long = Array.from({ length: 30 }, (_, i) => `wait ${i + 1} s`).join("\n");
+  await source.fill(long);
+  await expect(gutter).toHaveText(Array.from({ length: 30 }, (_, i) => `${i + 1}`).join("\n"));
+  // Each number level with its line: same line height, same top.
+  const [gutterBox, sourceBox] = [await gutter.boundingBox(), await source.boundingBox()];
+  expect(Math.abs(gutterBox!.y - sourceBox!.y)).toBeLessThan(1);
+  const heights = await page.evaluate(() =>
+    ["program-gutter", "program-source"].map((id) => getComputedStyle(document.getElementById(id)!).lineHeight),
+  );
+  expect(heights[0]).toBe(heights[1]);
+  await source.evaluate((el) => {
+    el.scrollTop = 200;
+    el.dispatchEvent(new Event("scroll"));
+  });
+  await expect.poll(() => gutter.evaluate((el) => el.scrollTop)).toBe(await source.evaluate((el) => el.scrollTop));
+  await source.fill("wait 1 s");
+  await expect(gutter).toHaveText("1");
 });
 
 test("a program is saved under a name, loaded back, paused and resumed, then deleted", async ({ page, request }, info) => {

@@ -104,6 +104,33 @@ test("Tab reaches every control in the page's order, each with a visible ring, n
   }
 });
 
+test("a keyboard user resting on a formula keeps the focus while the robot moves under it", async ({ page, request }) => {
+  await open(page, "/");
+  await unfoldEverything(page);
+  const lengths = page.locator("#maths-lengths");
+  const before = await lengths.textContent();
+  // Every element of the block is watched: the formulas' numbers may change, their elements must stay.
+  await page.evaluate(() => {
+    const w = window as unknown as { removed: string[] };
+    w.removed = [];
+    new MutationObserver((records) => {
+      for (const r of records)
+        for (const n of r.removedNodes) if (n instanceof Element) w.removed.push(`${n.tagName}#${n.id}.${n.className}`);
+    }).observe(document.getElementById("block-maths")!, { childList: true, subtree: true });
+  });
+  await lengths.focus();
+  const answer = await request.post("/api/move", { data: { target: [1.6, 1.4, 0.9] } });
+  expect(answer.ok(), await answer.text()).toBeTruthy();
+  await expect.poll(async () => lengths.textContent(), { timeout: 15_000 }).not.toBe(before);
+  await waitUntilIdle(request);
+  const removed = await page.evaluate(() => (window as unknown as { removed: string[] }).removed);
+  expect(removed.filter((r) => r.startsWith("DIV")), "no region of the block was rebuilt").toEqual([]);
+  await expect(lengths).toBeFocused();
+  await page.keyboard.press("Tab");
+  await expect(page.locator("#maths-steps")).toBeFocused();
+  await goHome(request);
+});
+
 test("the keyboard alone unfolds a block, jogs the robot and stops it", async ({ page, request }) => {
   await open(page, "/");
   const jogTitle = page.locator("#block-jog .block-title");

@@ -62,6 +62,8 @@ struct Scene {
     /// The running challenge's target and its success radius (m): the circle students must reach.
     goal: Option<(Vec3, f64)>,
     path: Option<(Vec3, Vec3)>,
+    /// The dry run's path: where the program in the editor would take the platform, move by move.
+    dry_run: Vec<Vec3>,
     /// Fitted coils with the covariance of each (m²), drawn as 95 % ellipses.
     fitted: Vec<(Vec3, [[f64; 3]; 3])>,
     /// How much the ellipses are enlarged, and the words that say so.
@@ -81,6 +83,7 @@ impl Scene {
             .chain(self.platform)
             .chain(self.ghost)
             .chain(self.goal.map(|(target, _)| target))
+            .chain(self.dry_run.iter().copied())
             .chain(self.fitted.iter().map(|(c, _)| *c))
             .map(|p| projection.project(&p))
             .collect();
@@ -183,6 +186,7 @@ pub fn PictureBlock(
                     .map(|c| (Vec3::new(c.target[0], c.target[1], c.target[2]), c.radius_m))
             }),
             path,
+            dry_run: live.dry_run_path.get(),
         }
     });
     let words = Memo::new(move |_| scene.with(Scene::facts));
@@ -210,6 +214,10 @@ pub fn PictureBlock(
                 <Show when=move || scene.with(|s| s.goal.is_some())>
                     <span class="swatch goal"></span>
                     {text(i18n, |l| td_string!(l, picture.legend_goal))}
+                </Show>
+                <Show when=move || scene.with(|s| !s.dry_run.is_empty())>
+                    <span class="swatch dry-run"></span>
+                    {text(i18n, |l| td_string!(l, picture.legend_dry_run))}
                 </Show>
                 <Show when=move || scene.with(|s| !s.fitted.is_empty())>
                     <span class="swatch ellipse"></span>
@@ -355,6 +363,7 @@ fn draw(scene: &Scene, projection: Projection) -> impl IntoView + use<> {
             <circle class="ghost" cx=gx cy=gy r="7" />
         }
     });
+    let dry_run = draw_dry_run(&scene.dry_run, projection);
     // A sphere of the success radius seen from any side is a circle of that radius.
     let goal = scene.goal.map(|(target, radius)| {
         let (x, y) = projection.project(&target);
@@ -375,9 +384,42 @@ fn draw(scene: &Scene, projection: Projection) -> impl IntoView + use<> {
         {cables}
         {path}
         {ghost}
+        {dry_run}
         {goal}
         {platform}
     }
+}
+
+/// The dry run's path, dashed, with each move's end numbered in the order the program would reach it.
+fn draw_dry_run(path: &[Vec3], projection: Projection) -> Option<impl IntoView + use<>> {
+    if path.len() < 2 {
+        return None;
+    }
+    let points: Vec<(f64, f64)> = path.iter().map(|p| projection.project(p)).collect();
+    let line = points
+        .iter()
+        .map(|(x, y)| format!("{x:.1},{y:.1}"))
+        .collect::<Vec<_>>()
+        .join(" ");
+    let ends = points
+        .iter()
+        .enumerate()
+        .skip(1)
+        .map(|(i, &(x, y))| {
+            view! {
+                <circle class="dry-run-end" cx=format!("{x:.1}") cy=format!("{y:.1}") r="4" />
+                <text class="dry-run-label" x=format!("{:.1}", x + 6.0) y=format!("{:.1}", y + 12.0)>
+                    {i.to_string()}
+                </text>
+            }
+        })
+        .collect_view();
+    Some(view! {
+        <g class="dry-run">
+            <polyline class="dry-run-path" points=line />
+            {ends}
+        </g>
+    })
 }
 
 /// Each fitted coil: a small cross where the fit puts it, and the shadow of its 95 % ellipsoid, enlarged;

@@ -33,6 +33,9 @@ pub struct Live {
     pub session: RwSignal<Option<SessionInfo>>,
     /// The running program's instants in which something happened, newest last (the chronogram's marks).
     pub program_trace: RwSignal<Vec<crate::wire::ProgramInstant>>,
+    /// Where the program in the editor would take the platform, as its dry run found: the start, then the end
+    /// of each move; drawn on the picture, nothing sent.
+    pub dry_run_path: RwSignal<Vec<Vec3>>,
 }
 
 impl Live {
@@ -47,6 +50,7 @@ impl Live {
             ghost: RwSignal::new(None),
             session: RwSignal::new(None),
             program_trace: RwSignal::new(Vec::new()),
+            dry_run_path: RwSignal::new(Vec::new()),
         };
         provide_context(live);
         stream::follow(live);

@@ -7,7 +7,6 @@ use crate::i18n::*;
 use crate::live::use_live;
 use crate::text::text;
 use cablebot_shared::{coil_name, RobotDesign, Vec3, WinchModel};
-use leptos::either::Either;
 use leptos::prelude::*;
 
 /// One cable's numbers at the current pose.
@@ -56,75 +55,103 @@ pub fn MathsBlock() -> impl IntoView {
     let residual = move || live.state.with(|s| s.residual_mm);
     let statics = move || live.robot.with(|info| info.robot.statics);
 
+    // The block's elements are made once and only their numbers follow the pose: rebuilding an element
+    // drops its attributes for an instant (tabindex included), which takes a keyboard user's focus away.
+    let known = move || maths.with(Option::is_some);
+    let lengths = move || {
+        maths.with(|m| {
+            m.as_ref()
+                .map(|(p, cables, _)| cables.iter().map(|c| length_formula(*p, c)).collect_view())
+        })
+    };
+    let steps = move || maths.with(|m| m.as_ref().map(|(_, cables, _)| cables.iter().map(motor_formula).collect_view()));
+    let sigma = move || maths.with(|m| m.as_ref().map_or(f64::NAN, |(_, _, sigma)| *sigma));
+    let pull = move || {
+        maths.with(|m| {
+            m.as_ref().map_or(Vec3::zeros(), |(_, cables, _)| {
+                cables
+                    .iter()
+                    .filter_map(|c| c.tension.map(|t| c.direction * t))
+                    .fold(Vec3::zeros(), |sum, f| sum + f)
+            })
+        })
+    };
+    let pull_text = move || {
+        let pull = pull();
+        format!("({}, {}, {})", fixed(pull.x, 2), fixed(pull.y, 2), fixed(pull.z, 2))
+    };
+    let weight = move || format!("{:.2}", statics().weight_n());
+    let tensions = move || {
+        maths.with(|m| {
+            m.as_ref()
+                .map(|(_, cables, _)| {
+                    cables
+                        .iter()
+                        .map(|c| {
+                            format!(
+                                "t{} = {}",
+                                c.name,
+                                c.tension.map(|t| format!("{t:.2} N")).unwrap_or_else(|| "–".into()),
+                            )
+                        })
+                        .collect::<Vec<_>>()
+                        .join(" · ")
+                })
+                .unwrap_or_default()
+        })
+    };
+
     view! {
         <Block id="maths" title=move || text(i18n, |l| td_string!(l, maths.title))>
-            {move || match maths.get() {
-                None => Either::Left(view! { <p class="empty">{text(i18n, |l| td_string!(l, maths.unknown))}</p> }),
-                Some((p, cables, sigma)) => {
-                    let weight = statics().weight_n();
-                    let pull = cables
-                        .iter()
-                        .filter_map(|c| c.tension.map(|t| c.direction * t))
-                        .fold(Vec3::zeros(), |sum, f| sum + f);
-                    Either::Right(view! {
-                        // The formulas may scroll sideways on a phone: focusable, so a keyboard can scroll them.
-                        <h3 id="maths-lengths-title">{text(i18n, |l| td_string!(l, maths.pythagoras))}</h3>
-                        <div class="formulas" id="maths-lengths" tabindex="0" role="group" aria-labelledby="maths-lengths-title">
-                            {cables.iter().map(|c| length_formula(p, c)).collect_view()}
-                        </div>
-                        <h3 id="maths-steps-title">{text(i18n, |l| td_string!(l, maths.motor))}</h3>
-                        <div class="formulas" id="maths-steps" tabindex="0" role="group" aria-labelledby="maths-steps-title">
-                            {cables.iter().map(motor_formula).collect_view()}
-                        </div>
-                        <h3>{text(i18n, |l| td_string!(l, maths.consistency))}</h3>
-                        <p id="maths-residual">
-                            {t!(i18n, maths.residual, mm = format!("{:.1}", residual().unwrap_or(f64::NAN)))}
-                            " "
-                            {t!(i18n, maths.sigma, sigma = format!("{sigma:.2}"), mm = format!("{:.1}", 1.0 / sigma))}
-                        </p>
-                        <h3>{text(i18n, |l| td_string!(l, maths.equilibrium))}</h3>
-                        <math display="block" class="formula" id="maths-equilibrium">
-                            <munder>
-                                <mo>"∑"</mo>
-                                <mi>"i"</mi>
-                            </munder>
-                            <msub>
-                                <mi>"t"</mi>
-                                <mi>"i"</mi>
-                            </msub>
-                            <msub>
-                                <mover>
-                                    <mi>"u"</mi>
-                                    <mo>"→"</mo>
-                                </mover>
-                                <mi>"i"</mi>
-                            </msub>
-                            <mo>"="</mo>
-                            <mn>{format!("({}, {}, {})", fixed(pull.x, 2), fixed(pull.y, 2), fixed(pull.z, 2))}</mn>
-                            <mtext>" N "</mtext>
-                            <mo>"≈"</mo>
-                            <mi>"m"</mi>
-                            <mi>"g"</mi>
-                            <mo>"="</mo>
-                            <mn>{format!("{weight:.2}")}</mn>
-                            <mtext>" N"</mtext>
-                        </math>
-                        <p class="hint">
-                            {cables
-                                .iter()
-                                .map(|c| {
-                                    format!(
-                                        "t{} = {}",
-                                        c.name,
-                                        c.tension.map(|t| format!("{t:.2} N")).unwrap_or_else(|| "–".into()),
-                                    )
-                                })
-                                .collect::<Vec<_>>()
-                                .join(" · ")}
-                        </p>
-                    })
-                }
-            }}
+            <p class="empty" hidden=known>{text(i18n, |l| td_string!(l, maths.unknown))}</p>
+            <div class="maths-known" hidden=move || !known()>
+                // The formulas may scroll sideways on a phone: focusable, so a keyboard can scroll them.
+                <h3 id="maths-lengths-title">{text(i18n, |l| td_string!(l, maths.pythagoras))}</h3>
+                <div class="formulas" id="maths-lengths" tabindex="0" role="group" aria-labelledby="maths-lengths-title">
+                    {lengths}
+                </div>
+                <h3 id="maths-steps-title">{text(i18n, |l| td_string!(l, maths.motor))}</h3>
+                <div class="formulas" id="maths-steps" tabindex="0" role="group" aria-labelledby="maths-steps-title">
+                    {steps}
+                </div>
+                <h3>{text(i18n, |l| td_string!(l, maths.consistency))}</h3>
+                <p id="maths-residual">
+                    {move || t!(i18n, maths.residual, mm = format!("{:.1}", residual().unwrap_or(f64::NAN)))}
+                    " "
+                    {move || {
+                        let sigma = sigma();
+                        t!(i18n, maths.sigma, sigma = format!("{sigma:.2}"), mm = format!("{:.1}", 1.0 / sigma))
+                    }}
+                </p>
+                <h3>{text(i18n, |l| td_string!(l, maths.equilibrium))}</h3>
+                <math display="block" class="formula" id="maths-equilibrium">
+                    <munder>
+                        <mo>"∑"</mo>
+                        <mi>"i"</mi>
+                    </munder>
+                    <msub>
+                        <mi>"t"</mi>
+                        <mi>"i"</mi>
+                    </msub>
+                    <msub>
+                        <mover>
+                            <mi>"u"</mi>
+                            <mo>"→"</mo>
+                        </mover>
+                        <mi>"i"</mi>
+                    </msub>
+                    <mo>"="</mo>
+                    <mn>{pull_text}</mn>
+                    <mtext>" N "</mtext>
+                    <mo>"≈"</mo>
+                    <mi>"m"</mi>
+                    <mi>"g"</mi>
+                    <mo>"="</mo>
+                    <mn>{weight}</mn>
+                    <mtext>" N"</mtext>
+                </math>
+                <p class="hint">{tensions}</p>
+            </div>
         </Block>
     }
 }

@@ -1,12 +1,13 @@
 //! The dry run: what the program in the editor would do against a list of timed inputs ("button red at 3 s"),
 //! computed in the page with the robot's own planner for the moves' durations — nothing is sent to the robot.
 
+use crate::format::fixed;
 use crate::i18n::*;
 use crate::live::use_live;
 use crate::program_said::{diagnostic, lang};
 use crate::text::text;
 use cablebot_shared::reactive::{
-    compile, dry_run, parse_timed_signals, DryRunOptions, Motion, MoveOutcome, PlannedMove,
+    compile, dry_run, parse_timed_signals, DryRunError, DryRunOptions, Motion, MoveOutcome, PlannedMove,
 };
 use cablebot_shared::{LinePlan, Vec3};
 use leptos::prelude::*;
@@ -28,29 +29,39 @@ pub fn DryRun(source: RwSignal<String>) -> impl IntoView {
     let live = use_live();
     let inputs = RwSignal::new(String::new());
     let outcome = RwSignal::new(None::<Outcome>);
+    // A path drawn for another text would mislead: an edit takes it off the picture.
+    Effect::new(move |_| {
+        source.track();
+        live.dry_run_path.set(Vec::new());
+    });
+    let problem = move |words: String| {
+        live.dry_run_path.set(Vec::new());
+        outcome.set(Some(Outcome::Problem(words)));
+    };
     let run = move |_| {
         let locale = i18n.get_locale();
         let program = match compile(&source.get_untracked()) {
             Ok(program) => program,
             Err(diagnostics) => {
                 let first = diagnostics.iter().find(|d| d.is_error()).or(diagnostics.first());
-                outcome.set(first.map(|d| Outcome::Problem(diagnostic(locale, d))));
+                if let Some(d) = first {
+                    problem(diagnostic(locale, d));
+                }
                 return;
             }
         };
         let timed = match parse_timed_signals(&inputs.get_untracked()) {
             Ok(timed) => timed,
-            Err(d) => return outcome.set(Some(Outcome::Problem(diagnostic(locale, &d)))),
+            Err(d) => return problem(diagnostic(locale, &d)),
         };
         let (Some(design), Some(mut at)) = (live.design(), live.position()) else {
-            return outcome.set(Some(Outcome::Problem(
-                t_string!(i18n, program.dry_run_no_position).to_string(),
-            )));
+            return problem(t_string!(i18n, program.dry_run_no_position).to_string());
         };
         let limits = live.robot.with_untracked(|info| info.motion);
         let positions = live.positions.get_untracked();
-        // Each move from where the last one ended, timed by the planner the robot uses.
-        let seconds_of = |motion: &Motion| {
+        // Each move from where the last one ended, timed by the planner the robot uses; its end joins the path.
+        let mut path = vec![at];
+        let mut seconds_of = |motion: &Motion| {
             let to = match motion {
                 Motion::MoveTo { target: [x, y, z] } => Vec3::new(*x, *y, *z),
                 Motion::MoveBy { delta: [x, y, z] } => at + Vec3::new(*x, *y, *z),
@@ -58,6 +69,9 @@ pub fn DryRun(source: RwSignal<String>) -> impl IntoView {
                 Motion::Coil { turns, .. } => return turns.abs() * 2.0,
             };
             let seconds = LinePlan::new(&design, &at, &to, &limits).map_or(0.1, |plan| plan.summary().duration_s);
+            if to != at {
+                path.push(to);
+            }
             at = to;
             seconds.max(0.02)
         };
@@ -65,14 +79,28 @@ pub fn DryRun(source: RwSignal<String>) -> impl IntoView {
             tick_s: 0.02,
             horizon_s: 120.0,
         };
-        outcome.set(Some(match dry_run(&program, &timed, &options, seconds_of) {
-            Ok(run) => Outcome::Moves {
-                seconds: run.instants.len() as f64 * options.tick_s,
-                moves: run.moves,
-                ended: run.ended,
-            },
-            Err(error) => Outcome::Problem(error.to_string()),
-        }));
+        match dry_run(&program, &timed, &options, &mut seconds_of) {
+            Ok(run) => {
+                live.dry_run_path.set(path);
+                outcome.set(Some(Outcome::Moves {
+                    seconds: run.instants.len() as f64 * options.tick_s,
+                    moves: run.moves,
+                    ended: run.ended,
+                }));
+            }
+            Err(DryRunError::InputTime { index, at_s }) => problem(
+                t_string!(
+                    i18n,
+                    program.dry_run_input_late,
+                    number = (index + 1).to_string(),
+                    at = fixed(at_s, 1),
+                    horizon = fixed(options.horizon_s, 0)
+                )
+                .to_string(),
+            ),
+            // The page's own tick and horizon are valid: this cannot come from what a person typed.
+            Err(error) => problem(error.to_string()),
+        }
     };
     let shown = move || {
         outcome.get().map(|outcome| match outcome {
@@ -101,6 +129,7 @@ pub fn DryRun(source: RwSignal<String>) -> impl IntoView {
                 let total = format!("{seconds:.1}");
                 view! {
                     <ol class="dry-run-moves" id="program-dry-run-moves">{rows}</ol>
+                    <p class="hint">{text(i18n, |l| td_string!(l, program.dry_run_on_picture))}</p>
                     <p class="hint" id="program-dry-run-end">
                         {if ended {
                             t_string!(i18n, program.dry_run_ended, seconds = total).to_string()

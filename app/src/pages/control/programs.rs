@@ -74,6 +74,11 @@ pub fn ProgramsBlock(
             .and_then(|p| p.ended)
             .map(|end| crate::said::said(i18n.get_locale(), &end.said))
     };
+    let gutter = NodeRef::<leptos::html::Pre>::new();
+    let line_numbers = move || {
+        let lines = source.with(|text| text.split('\n').count());
+        (1..=lines).map(|n| n.to_string()).collect::<Vec<_>>().join("\n")
+    };
     view! {
         <Block id="programs" title=move || text(i18n, |l| td_string!(l, program.title))>
             <p class="help">{text(i18n, |l| td_string!(l, program.help))}</p>
@@ -82,17 +87,26 @@ pub fn ProgramsBlock(
                 {example_buttons}
             </div>
             <label for="program-source">{text(i18n, |l| td_string!(l, program.source))}</label>
-            <textarea
-                id="program-source"
-                class="program-source"
-                rows="12"
-                spellcheck="false"
-                autocomplete="off"
-                autocapitalize="off"
-                prop:value=move || source.get()
-                on:input=move |event| source.set(event_target_value(&event))
-                aria-describedby="program-diagnostics"
-            ></textarea>
+            // Line numbers beside the text, for the line:column of every message; the lines do not wrap,
+            // so each number stays level with its line, and the numbers scroll with the text.
+            <div class="program-editor">
+                <pre class="program-gutter" id="program-gutter" aria-hidden="true" node_ref=gutter>
+                    {line_numbers}
+                </pre>
+                <textarea
+                    id="program-source"
+                    class="program-source"
+                    rows="12"
+                    wrap="off"
+                    spellcheck="false"
+                    autocomplete="off"
+                    autocapitalize="off"
+                    prop:value=move || source.get()
+                    on:input=move |event| source.set(event_target_value(&event))
+                    on:scroll=move |event| follow_scroll(&event, gutter)
+                    aria-describedby="program-diagnostics"
+                ></textarea>
+            </div>
             <ul class="program-diagnostics" id="program-diagnostics" aria-live="polite">
                 <Show when=move || diagnostics.with(Vec::is_empty)>
                     <li class="ok">{text(i18n, |l| td_string!(l, program.no_errors))}</li>
@@ -147,6 +161,16 @@ pub fn ProgramsBlock(
             <super::program_dry_run::DryRun source />
         </Block>
     }
+}
+
+/// Keeps the line numbers level with the text as it scrolls.
+fn follow_scroll(event: &leptos::ev::Event, gutter: NodeRef<leptos::html::Pre>) {
+    #[cfg(feature = "hydrate")]
+    if let Some(gutter) = gutter.get_untracked() {
+        gutter.set_scroll_top(event_target::<web_sys::Element>(event).scroll_top());
+    }
+    #[cfg(not(feature = "hydrate"))]
+    let _ = (event, gutter);
 }
 
 fn example_title(i18n: leptos_i18n::I18nContext<Locale>, id: &str) -> String {
