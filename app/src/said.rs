@@ -197,6 +197,16 @@ pub fn said(locale: Locale, what: &Said) -> String {
             max = plain(*max_mm)
         )
         .to_string(),
+        Said::FewGoodPoses { available, min_sigma } => td_string!(
+            l,
+            said.few_good_poses,
+            available = *available,
+            min_sigma = plain(*min_sigma)
+        )
+        .to_string(),
+        Said::ConfigNotSaved { path, detail } => {
+            td_string!(l, said.config_not_saved, path = path.clone(), detail = detail.clone()).to_string()
+        }
         Said::Geometry { error } => geometry(l, error),
         Said::Detail { text } => text.clone(),
         Said::Bump { magnitude_m_s2 } => td_string!(l, said.bump, magnitude = f1(*magnitude_m_s2)).to_string(),

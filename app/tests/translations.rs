@@ -182,9 +182,11 @@ fn kind(said: &Said) -> usize {
         Said::PlatformUndesignated => 79,
         Said::NoPlatformPhone => 80,
         Said::NoProgram { .. } => 81,
+        Said::FewGoodPoses { .. } => 82,
+        Said::ConfigNotSaved { .. } => 83,
     }
 }
-const KINDS: usize = 82;
+const KINDS: usize = 84;
 
 fn below_floor() -> Refusal {
     Refusal::BelowFloor {
@@ -356,6 +358,14 @@ fn examples() -> Vec<Said> {
             value_mm: 500.0,
             min_mm: 2.0,
             max_mm: 200.0,
+        },
+        Said::FewGoodPoses {
+            available: 12,
+            min_sigma: 0.4,
+        },
+        Said::ConfigNotSaved {
+            path: "/var/lib/cablebot/cablebot.toml".into(),
+            detail: "No space left on device (os error 28)".into(),
         },
         Said::Geometry {
             error: GeometryError::TriangleInequality {

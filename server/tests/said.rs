@@ -165,3 +165,49 @@ fn the_drum_radius_is_checked_saved_and_used_for_the_next_motion() {
         0.02
     );
 }
+
+#[test]
+fn too_few_good_poses_and_a_configuration_that_cannot_be_saved_carry_their_codes() {
+    let config = temp_config("said-unsaved");
+    // A floor 60 cm below the coils: the workspace is a thin slab.
+    std::fs::write(&config, "[robot.limits]\nfloor_z_m = 1.4\n").unwrap();
+    let server = Server::start(&config);
+
+    // The Calibration page's largest count, more poses than that slab holds: how many there are, as a code.
+    let propose = server.post("/api/calibration/propose", r#"{"count":60}"#);
+    assert_eq!(
+        (propose.status, code(&propose).as_str()),
+        (400, "few_good_poses"),
+        "{}",
+        propose.text()
+    );
+    let available = propose.json()["said"]["available"].as_u64().unwrap();
+    assert!(available > 0 && available < 60, "{}", propose.text());
+    assert_eq!(
+        propose.json()["reason"],
+        format!("only {available} well-conditioned reachable poses exist (σ_min ≥ 0.4): ask for fewer")
+    );
+    assert_eq!(propose.json()["field"], "count");
+
+    // The configuration's folder turns into a file: no write can land there, even as root. The save is
+    // refused as a code naming the file, and nothing changed.
+    let folder = config.parent().unwrap().to_path_buf();
+    std::fs::remove_dir_all(&folder).unwrap();
+    std::fs::write(&folder, "not a folder").unwrap();
+    let save = server.post("/api/positions/save", r#"{"name":"desk"}"#);
+    std::fs::remove_file(&folder).unwrap();
+    assert_eq!(
+        (save.status, code(&save).as_str()),
+        (500, "config_not_saved"),
+        "{}",
+        save.text()
+    );
+    assert_eq!(save.json()["error"], "config");
+    assert_eq!(save.json()["said"]["path"], config.display().to_string());
+    let reason = save.json()["reason"].as_str().unwrap().to_string();
+    assert!(
+        reason.starts_with(&format!("cannot save the configuration file {}: ", config.display())),
+        "{reason}"
+    );
+    assert_eq!(server.get("/api/positions").json(), serde_json::json!([]));
+}

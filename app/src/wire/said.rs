@@ -212,6 +212,16 @@ pub enum Said {
         min_mm: f64,
         max_mm: f64,
     },
+    /// Fewer well-conditioned reachable poses (σ_min ≥ `min_sigma`) exist than were asked for.
+    FewGoodPoses {
+        available: usize,
+        min_sigma: f64,
+    },
+    /// The configuration file could not be written, so the change was not made: the system's reason.
+    ConfigNotSaved {
+        path: String,
+        detail: String,
+    },
 
     /// The geometry layer refused (tape distances that cannot be solved, calibration data that cannot determine
     /// the robot).

@@ -85,7 +85,18 @@ impl From<MotionError> for ApiError {
                 },
             ),
             MotionError::Config(error) => {
-                ApiError::new(StatusCode::INTERNAL_SERVER_ERROR, "config", None, error.to_string())
+                // A file that cannot be written (a full or read-only disk) can meet anyone's save on the page.
+                let said = match &error {
+                    crate::config::ConfigError::Write { path, reason } => Said::ConfigNotSaved {
+                        path: path.clone(),
+                        detail: reason.clone(),
+                    },
+                    other => other.to_string().into(),
+                };
+                ApiError {
+                    reason: error.to_string(),
+                    ..ApiError::new(StatusCode::INTERNAL_SERVER_ERROR, "config", None, said)
+                }
             }
         }
     }

@@ -75,8 +75,10 @@ impl MotionService {
         propose_poses(&*self.design(), count, min_sigma).map_err(|error| match error {
             GeometryError::WrongCount { got, .. } => MotionError::Invalid {
                 field: "count".into(),
-                said: format!("only {got} well-conditioned reachable poses exist (σ_min ≥ {min_sigma}): ask for fewer")
-                    .into(),
+                said: Said::FewGoodPoses {
+                    available: got,
+                    min_sigma,
+                },
             },
             other => invalid("body", other.to_string()),
         })
