@@ -4,6 +4,7 @@ pub mod bundle;
 pub mod client;
 pub mod components;
 pub mod format;
+pub mod geometry_said;
 pub mod json;
 pub mod language;
 pub mod live;

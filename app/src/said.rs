@@ -3,9 +3,9 @@
 //! `locales/*.json`; a code without a translation does not compile (every match here is exhaustive).
 
 use crate::components::refusal::refusal_text;
+pub use crate::geometry_said::geometry;
 use crate::i18n::*;
 use crate::wire::{DriveFault, MotionName, Said, SequenceStep, StepLabel};
-use cablebot_shared::GeometryError;
 
 fn f1(v: f64) -> String {
     format!("{v:.1}")
@@ -330,81 +330,5 @@ pub fn step_label(locale: Locale, label: &StepLabel) -> String {
         )
         .to_string(),
         None => td_string!(l, said.step.label, number = label.number, doing = doing).to_string(),
-    }
-}
-
-/// A refusal of the geometry layer, in `locale`; its own English words for the kinds only a script can cause.
-pub fn geometry(locale: Locale, error: &GeometryError) -> String {
-    let l = locale;
-    match error {
-        GeometryError::TriangleInequality {
-            face,
-            longest_m,
-            other_sum_m,
-        } => td_string!(
-            l,
-            said.geometry.triangle,
-            face = face.to_string(),
-            longest = format!("{longest_m:.4}"),
-            sum = format!("{other_sum_m:.4}")
-        )
-        .to_string(),
-        GeometryError::CayleyMenger {
-            z_d_squared_m2,
-            tolerance_m2,
-        } => td_string!(
-            l,
-            said.geometry.cayley_menger,
-            z = format!("{z_d_squared_m2:.4}"),
-            tolerance = format!("{tolerance_m2:.4}")
-        )
-        .to_string(),
-        GeometryError::DistanceBelowHeightDifference {
-            pair,
-            distance_m,
-            height_difference_m,
-        } => td_string!(
-            l,
-            said.geometry.below_height_difference,
-            pair = pair.to_string(),
-            distance = format!("{distance_m:.4}"),
-            difference = format!("{height_difference_m:.4}")
-        )
-        .to_string(),
-        GeometryError::TooFewPoses { needed, given } => td_string!(
-            l,
-            said.geometry.too_few_poses,
-            needed = *needed,
-            given = *given,
-            missing = needed.saturating_sub(*given)
-        )
-        .to_string(),
-        GeometryError::PosesBunched { spread_m, needed_m } => td_string!(
-            l,
-            said.geometry.poses_bunched,
-            spread = f3(*spread_m),
-            needed = f3(*needed_m)
-        )
-        .to_string(),
-        GeometryError::PoorlyDetermined {
-            mode,
-            uncertainty_m,
-            advice,
-        } => td_string!(
-            l,
-            said.geometry.poorly_determined,
-            mode = mode.to_string(),
-            uncertainty = f3(*uncertainty_m),
-            advice = advice.to_string()
-        )
-        .to_string(),
-        GeometryError::NonFinite { field } => {
-            td_string!(l, said.geometry.non_finite, field = field.to_string()).to_string()
-        }
-        GeometryError::NoCommonPoint { detail } => {
-            td_string!(l, said.geometry.no_common_point, detail = detail.to_string()).to_string()
-        }
-        GeometryError::Refused(refusal) => refusal_text(l, refusal),
-        other => other.to_string(),
     }
 }

@@ -10,8 +10,10 @@ use crate::workspace::Refusal;
 /// Why a geometry function refused its input or could not produce an answer.
 ///
 /// Messages are written for a teacher: they say which quantity, which cable and which numbers.
+///
+/// Not `#[non_exhaustive]`: the app translates every variant with an exhaustive match, so a new variant
+/// cannot reach a French page in English without failing to compile.
 #[derive(Debug, Clone, PartialEq, Error, Serialize, Deserialize)]
-#[non_exhaustive]
 pub enum GeometryError {
     /// An input (or an intermediate result) is NaN or infinite.
     #[error("{field} is not a finite number")]
