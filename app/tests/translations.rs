@@ -2,9 +2,9 @@
 //! French sentence is left in English, and every code the server can say comes out in French on the page.
 
 use cablebot_app::i18n::Locale;
-use cablebot_app::said::{fault, motion, said, step};
+use cablebot_app::said::{fault, geometry, motion, said, step};
 use cablebot_app::wire::{DriveFault, MotionName, Said, SequenceStep, StepLabel};
-use cablebot_shared::{GeometryError, Refusal};
+use cablebot_shared::{vec3, GeometryError, Refusal, TetraDistances, TrilaterationOptions, WinchModel};
 use serde_json::Value;
 use std::collections::BTreeMap;
 
@@ -230,9 +230,15 @@ fn examples() -> Vec<Said> {
         },
         Said::PositionUnknown,
         Said::PositionUnknownBecause {
-            error: GeometryError::NoCommonPoint {
-                detail: "A and B".into(),
-            },
+            error: cablebot_shared::lowest_point_in_balls(
+                &[
+                    cablebot_shared::vec3(0.0, 0.0, 2.0),
+                    cablebot_shared::vec3(3.0, 0.0, 2.0),
+                    cablebot_shared::vec3(3.0, 3.0, 2.0),
+                ],
+                &[0.5; 3],
+            )
+            .unwrap_err(),
         },
         Said::HeartbeatLost {
             silent_s: 0.52,
@@ -502,6 +508,145 @@ fn every_code_the_server_can_say_comes_out_in_french() {
         .filter(|f| !matches!(f, DriveFault::Communication { .. }))
     {
         assert_ne!(fault(Locale::en, f), fault(Locale::fr, f), "{f:?}");
+    }
+}
+
+/// The index of each kind of [`GeometryError`]: no `_` arm, so a new kind cannot be left out of
+/// [`geometry_examples`] (nor, since `said::geometry` matches the same way, out of the translations).
+fn geometry_kind(error: &GeometryError) -> usize {
+    match error {
+        GeometryError::NonFinite { .. } => 0,
+        GeometryError::NonPositive { .. } => 1,
+        GeometryError::OutOfRange { .. } => 2,
+        GeometryError::CoilCount { .. } => 3,
+        GeometryError::WrongCount { .. } => 4,
+        GeometryError::DegenerateLayout { .. } => 5,
+        GeometryError::TriangleInequality { .. } => 6,
+        GeometryError::CayleyMenger { .. } => 7,
+        GeometryError::DistanceBelowHeightDifference { .. } => 8,
+        GeometryError::NoCommonPoint { .. } => 9,
+        GeometryError::NotConverged { .. } => 10,
+        GeometryError::TooFewPoses { .. } => 11,
+        GeometryError::PosesBunched { .. } => 12,
+        GeometryError::PoorlyDetermined { .. } => 13,
+        GeometryError::Refused(_) => 14,
+    }
+}
+const GEOMETRY_KINDS: usize = 15;
+
+/// Refusals made by the geometry layer itself where a page can cause them, so their field names, counts and
+/// reasons are the words it really writes (a change of wording there shows up here, not on a French page).
+fn geometry_examples() -> Vec<GeometryError> {
+    let square = [
+        vec3(0.0, 0.0, 2.0),
+        vec3(3.0, 0.0, 2.0),
+        vec3(3.0, 3.0, 2.0),
+        vec3(0.0, 3.0, 2.0),
+    ];
+    let six = TetraDistances::from_coils(&square).to_pairs();
+    let heights = [2.0; 4];
+    // Setup's trilateration with AB + BC = AC: A, B and C on one line.
+    let collinear = TetraDistances {
+        ab: 1.0,
+        ac: 2.0,
+        ad: 1.5,
+        bc: 1.0,
+        bd: 1.2,
+        cd: 1.3,
+    };
+    let mut errors = vec![
+        cablebot_shared::trilaterate(&collinear, &TrilaterationOptions::default()).unwrap_err(),
+        // Setup's coordinate check with every coil on one line.
+        cablebot_shared::spheres::ThreeSphereFrame::best(&[
+            vec3(0.0, 0.0, 2.0),
+            vec3(1.0, 0.0, 2.0),
+            vec3(2.0, 0.0, 2.0),
+        ])
+        .unwrap_err(),
+        cablebot_shared::trilaterate_with_heights(&six, &[f64::NAN, 2.0, 2.0, 2.0]).unwrap_err(),
+        cablebot_shared::trilaterate_with_heights(&six, &[2.0e7, 2.0, 2.0, 2.0]).unwrap_err(),
+        cablebot_shared::trilaterate_with_heights(&[1.0, 1.0, 1.0, 1.0, 1.0, -1.0], &heights).unwrap_err(),
+        cablebot_shared::trilaterate_with_heights(&six, &heights[..3]).unwrap_err(),
+        cablebot_shared::trilaterate_with_heights(&six[..5], &heights).unwrap_err(),
+        cablebot_shared::forward_kinematics(&square, &[1.0; 3]).unwrap_err(),
+        cablebot_shared::forward_kinematics(&square, &[1.0, -1.0, 1.0, 1.0]).unwrap_err(),
+        cablebot_shared::forward_kinematics(&square, &[1.0, 1.0, f64::NAN, 1.0]).unwrap_err(),
+        cablebot_shared::point::check_coils(&square[..2]).unwrap_err(),
+        cablebot_shared::point::check_coils(&[square[0], square[1], vec3(0.0, f64::NAN, 2.0)]).unwrap_err(),
+        WinchModel {
+            drum_radius_m: -0.01,
+            ..WinchModel::default()
+        }
+        .validate(1)
+        .unwrap_err(),
+        cablebot_shared::lowest_point_in_balls(&square, &[0.5; 4]).unwrap_err(),
+        GeometryError::NotConverged {
+            what: "forward kinematics".into(),
+            iterations: 50,
+        },
+        GeometryError::DegenerateLayout {
+            reason: "the distances do not fix the horizontal layout (coils on one line?)".into(),
+        },
+        GeometryError::PoorlyDetermined {
+            mode: "a weak shape mode moving coil C.z, offset C, drum radius A together".into(),
+            uncertainty_m: 0.02,
+            advice: "the coil heights measured from the floor, or tape distances between the coils, or more poses \
+                     spread over the workspace (near its edges and at different heights)"
+                .into(),
+        },
+        GeometryError::PoorlyDetermined {
+            mode: "a rotation of the whole robot about the vertical".into(),
+            uncertainty_m: f64::INFINITY,
+            advice: "a known platform position (the home mark)".into(),
+        },
+    ];
+    for example in examples() {
+        if let Said::Geometry { error } | Said::PositionUnknownBecause { error } = example {
+            errors.push(error);
+        }
+    }
+    errors
+}
+
+#[test]
+fn every_geometry_refusal_comes_out_in_french_and_in_the_servers_english() {
+    let examples = geometry_examples();
+    let mut covered = [false; GEOMETRY_KINDS];
+    for example in &examples {
+        covered[geometry_kind(example)] = true;
+    }
+    let missing: Vec<usize> = (0..GEOMETRY_KINDS).filter(|&k| !covered[k]).collect();
+    assert!(missing.is_empty(), "geometry kinds without an example: {missing:?}");
+    // Words of the geometry layer's English that no French sentence has.
+    let english = [
+        " is ",
+        " the ",
+        "coil ",
+        "coils ",
+        "height",
+        "length",
+        "must",
+        "expected",
+        "got ",
+        "winch",
+        "degenerate",
+        "converge",
+        "reach",
+        "lie on",
+        "offset",
+        "drum radius",
+        "shape mode",
+        "whole robot",
+        "tape",
+        "poses spread",
+    ];
+    for example in &examples {
+        let (en, fr) = (geometry(Locale::en, example), geometry(Locale::fr, example));
+        // The page in English reads as the server's `reason` does (with a real ² for the reason's `^2`).
+        assert_eq!(en, example.to_string().replace("^2", "²"), "{example:?}");
+        assert!(!fr.contains("{{"), "{example:?}: {fr}");
+        let left: Vec<_> = english.iter().filter(|w| fr.contains(*w)).collect();
+        assert!(left.is_empty(), "{example:?} is partly English ({left:?}): {fr}");
     }
 }
 
