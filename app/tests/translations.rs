@@ -96,6 +96,19 @@ fn no_french_sentence_is_left_in_english() {
     );
 }
 
+/// The refusal a geometry call must give (a call it accepts fails the test).
+trait Refused {
+    fn refused(self) -> GeometryError;
+}
+impl<T> Refused for Result<T, GeometryError> {
+    fn refused(self) -> GeometryError {
+        match self {
+            Err(error) => error,
+            Ok(_) => panic!("the geometry layer accepted what it must refuse"),
+        }
+    }
+}
+
 /// The index of each kind of [`Said`]: this match must name every kind, so a new one cannot be left out of
 /// [`examples`] (the test below checks that each index has an example).
 fn kind(said: &Said) -> usize {
@@ -238,7 +251,7 @@ fn examples() -> Vec<Said> {
                 ],
                 &[0.5; 3],
             )
-            .unwrap_err(),
+            .refused(),
         },
         Said::HeartbeatLost {
             silent_s: 0.52,
@@ -555,31 +568,31 @@ fn geometry_examples() -> Vec<GeometryError> {
         cd: 1.3,
     };
     let mut errors = vec![
-        cablebot_shared::trilaterate(&collinear, &TrilaterationOptions::default()).unwrap_err(),
+        cablebot_shared::trilaterate(&collinear, &TrilaterationOptions::default()).refused(),
         // Setup's coordinate check with every coil on one line.
         cablebot_shared::spheres::ThreeSphereFrame::best(&[
             vec3(0.0, 0.0, 2.0),
             vec3(1.0, 0.0, 2.0),
             vec3(2.0, 0.0, 2.0),
         ])
-        .unwrap_err(),
-        cablebot_shared::trilaterate_with_heights(&six, &[f64::NAN, 2.0, 2.0, 2.0]).unwrap_err(),
-        cablebot_shared::trilaterate_with_heights(&six, &[2.0e7, 2.0, 2.0, 2.0]).unwrap_err(),
-        cablebot_shared::trilaterate_with_heights(&[1.0, 1.0, 1.0, 1.0, 1.0, -1.0], &heights).unwrap_err(),
-        cablebot_shared::trilaterate_with_heights(&six, &heights[..3]).unwrap_err(),
-        cablebot_shared::trilaterate_with_heights(&six[..5], &heights).unwrap_err(),
-        cablebot_shared::forward_kinematics(&square, &[1.0; 3]).unwrap_err(),
-        cablebot_shared::forward_kinematics(&square, &[1.0, -1.0, 1.0, 1.0]).unwrap_err(),
-        cablebot_shared::forward_kinematics(&square, &[1.0, 1.0, f64::NAN, 1.0]).unwrap_err(),
-        cablebot_shared::point::check_coils(&square[..2]).unwrap_err(),
-        cablebot_shared::point::check_coils(&[square[0], square[1], vec3(0.0, f64::NAN, 2.0)]).unwrap_err(),
+        .refused(),
+        cablebot_shared::trilaterate_with_heights(&six, &[f64::NAN, 2.0, 2.0, 2.0]).refused(),
+        cablebot_shared::trilaterate_with_heights(&six, &[2.0e7, 2.0, 2.0, 2.0]).refused(),
+        cablebot_shared::trilaterate_with_heights(&[1.0, 1.0, 1.0, 1.0, 1.0, -1.0], &heights).refused(),
+        cablebot_shared::trilaterate_with_heights(&six, &heights[..3]).refused(),
+        cablebot_shared::trilaterate_with_heights(&six[..5], &heights).refused(),
+        cablebot_shared::forward_kinematics(&square, &[1.0; 3]).refused(),
+        cablebot_shared::forward_kinematics(&square, &[1.0, -1.0, 1.0, 1.0]).refused(),
+        cablebot_shared::forward_kinematics(&square, &[1.0, 1.0, f64::NAN, 1.0]).refused(),
+        cablebot_shared::point::check_coils(&square[..2]).refused(),
+        cablebot_shared::point::check_coils(&[square[0], square[1], vec3(0.0, f64::NAN, 2.0)]).refused(),
         WinchModel {
             drum_radius_m: -0.01,
             ..WinchModel::default()
         }
         .validate(1)
-        .unwrap_err(),
-        cablebot_shared::lowest_point_in_balls(&square, &[0.5; 4]).unwrap_err(),
+        .refused(),
+        cablebot_shared::lowest_point_in_balls(&square, &[0.5; 4]).refused(),
         GeometryError::NotConverged {
             what: "forward kinematics".into(),
             iterations: 50,
