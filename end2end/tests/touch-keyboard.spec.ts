@@ -67,10 +67,6 @@ async function tabThrough(page: Page, most: number) {
 }
 
 test("Tab reaches every control in the page's order, each with a visible ring, none hidden", async ({ page }) => {
-  // Known bug, to fix first: the maths block re-renders its whole body (the focusable formula regions
-  // included) whenever the computed position changes, so under load a Tab that rests there loses the focus to
-  // the body and STOP is never reached (CI, tablet: "79 of 81 stops, the last div#maths-lengths").
-  test.fixme(true, "the maths block takes the focus away when the position changes (app/src/pages/control/maths.rs)");
   for (const { path } of PAGES) {
     await open(page, path);
     await unfoldEverything(page);

@@ -14,7 +14,7 @@ pub fn follow(live: Live) {
 mod browser {
     use super::super::{Live, Notice};
     use crate::wire::{MotionEvent, RobotState};
-    use futures::StreamExt;
+    use futures::{FutureExt, StreamExt};
     use gloo_net::eventsource::futures::EventSource;
     use leptos::prelude::*;
     use leptos::task::spawn_local;
@@ -28,7 +28,14 @@ mod browser {
             return;
         };
         spawn_local(async move {
-            while let Some(message) = states.next().await {
+            while let Some(first) = states.next().await {
+                // Let the states that came meanwhile arrive, then show only the newest: a phone that cannot
+                // draw fifty states a second skips to the present instead of falling further behind it.
+                next_task().await;
+                let mut message = first;
+                while let Some(Some(newer)) = states.next().now_or_never() {
+                    message = newer;
+                }
                 match message {
                     Ok((_, event)) => {
                         let text = event.data().as_string().unwrap_or_default();
@@ -63,5 +70,17 @@ mod browser {
             // Keep the source open as long as its streams are read.
             drop(source);
         });
+    }
+
+    /// Resolves after the browser's next task: every event already queued has been delivered by then.
+    async fn next_task() {
+        let (done, wait) = futures::channel::oneshot::channel::<()>();
+        set_timeout(
+            move || {
+                let _ = done.send(());
+            },
+            std::time::Duration::ZERO,
+        );
+        let _ = wait.await;
     }
 }
