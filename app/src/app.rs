@@ -4,9 +4,9 @@ use crate::components::{estop::EmergencyStop, nav::Nav, notices::MotionBar};
 use crate::i18n::*;
 use crate::live::{initial_snapshot, Live};
 use crate::page::Page;
-use crate::pages::{calibration::CalibrationPage, control::ControlPage, setup::SetupPage};
+use crate::pages::{calibration::CalibrationPage, control::ControlPage, platform::PlatformPage, setup::SetupPage};
 use crate::text::text;
-use leptos::either::EitherOf4;
+use leptos::either::EitherOf5;
 use leptos::prelude::*;
 use leptos_meta::{provide_meta_context, Title};
 
@@ -27,10 +27,11 @@ pub fn App() -> impl IntoView {
             <MotionBar />
             <main data-hydrated=move || hydrated.get().to_string()>
                 {match page {
-                    Page::Control => EitherOf4::A(view! { <ControlPage /> }),
-                    Page::Setup => EitherOf4::B(view! { <SetupPage /> }),
-                    Page::Calibration => EitherOf4::C(view! { <CalibrationPage /> }),
-                    Page::NotFound => EitherOf4::D(view! { <NotFound /> }),
+                    Page::Control => EitherOf5::A(view! { <ControlPage /> }),
+                    Page::Setup => EitherOf5::B(view! { <SetupPage /> }),
+                    Page::Calibration => EitherOf5::C(view! { <CalibrationPage /> }),
+                    Page::Platform => EitherOf5::D(view! { <PlatformPage /> }),
+                    Page::NotFound => EitherOf5::E(view! { <NotFound /> }),
                 }}
             </main>
             <EmergencyStop />

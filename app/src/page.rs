@@ -1,4 +1,4 @@
-//! Which of the three pages an address shows. A plain `match` instead of a router: the router erases each page's
+//! Which page an address shows. A plain `match` instead of a router: the router erases each page's
 //! view, which compiles every page once more into the browser bundle.
 
 /// The pages of the app, and the answer for any other address.
@@ -7,6 +7,9 @@ pub enum Page {
     Control,
     Setup,
     Calibration,
+    /// The phone laid on the platform streams its motion sensors from here (not in the navigation: a phone
+    /// opens it from Control's link or QR code).
+    Platform,
     NotFound,
 }
 
@@ -17,6 +20,7 @@ impl Page {
             "" => Page::Control,
             "/setup" => Page::Setup,
             "/calibration" => Page::Calibration,
+            "/platform" => Page::Platform,
             _ => Page::NotFound,
         }
     }
@@ -49,6 +53,7 @@ mod tests {
         assert_eq!(Page::from_path("/setup"), Page::Setup);
         assert_eq!(Page::from_path("/setup/"), Page::Setup);
         assert_eq!(Page::from_path("/calibration"), Page::Calibration);
+        assert_eq!(Page::from_path("/platform"), Page::Platform);
         assert_eq!(Page::from_path("/setupx"), Page::NotFound);
         assert_eq!(Page::from_path("/setup/more"), Page::NotFound);
         assert_eq!(Page::from_path("/favicon.ico"), Page::NotFound);

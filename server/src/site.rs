@@ -15,7 +15,7 @@ use leptos::prelude::LeptosOptions;
 use std::path::Path;
 use std::sync::Arc;
 use tower_http::compression::CompressionLayer;
-use tower_http::services::ServeDir;
+use tower_http::services::{ServeDir, ServeFile};
 use tower_http::set_header::SetResponseHeaderLayer;
 use tower_http::trace::TraceLayer;
 
@@ -52,7 +52,8 @@ pub fn router(
     let pages = Router::new()
         .route("/", get(page.clone()))
         .route("/setup", get(page.clone()))
-        .route("/calibration", get(page))
+        .route("/calibration", get(page.clone()))
+        .route("/platform", get(page))
         .layer(SetResponseHeaderLayer::overriding(
             CACHE_CONTROL,
             HeaderValue::from_static("no-cache"),
@@ -70,8 +71,19 @@ pub fn router(
             move |response: &Response<_>| response.status().is_success().then(|| bundle_cache.clone()),
         ))
         .service(ServeDir::new(pkg).precompressed_br().precompressed_gzip());
+    // The platform phone's script (public/platform.js) has no content name: checked again at every load, so
+    // that after an upgrade a phone never streams with yesterday's script against today's page.
+    let platform_script = tower::ServiceBuilder::new()
+        .layer(SetResponseHeaderLayer::overriding(
+            CACHE_CONTROL,
+            HeaderValue::from_static("no-cache"),
+        ))
+        .service(ServeFile::new(
+            Path::new(options.site_root.as_ref()).join("platform.js"),
+        ));
     Router::new()
         .merge(pages)
+        .route_service("/platform.js", platform_script)
         .nest_service(pkg_route.trim_end_matches('/'), bundle)
         // Other files of the site root (favicon, images); anything else is rendered by the app as "not found".
         .fallback(leptos_axum::file_and_error_handler_with_context(

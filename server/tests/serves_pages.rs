@@ -27,6 +27,51 @@ fn pages_are_rendered_on_the_server_with_the_navigation_bar() {
 }
 
 #[test]
+fn the_platform_phones_page_carries_its_texts_in_the_readers_language_and_loads_its_script() {
+    let site = temp_config("platform-site").with_file_name("site");
+    std::fs::create_dir_all(&site).expect("site folder");
+    std::fs::write(site.join("platform.js"), "// the script").expect("script");
+    let server = Server::start_args(
+        &temp_config("platform-page"),
+        &["--site-root", site.to_str().expect("utf-8 path")],
+        &[],
+    );
+    let page = server.get("/platform");
+    assert_eq!(page.status, 200);
+    let html = page.text();
+    assert!(
+        html.contains("<title>Phone on the platform · cablebot</title>"),
+        "{html}"
+    );
+    for part in [
+        r#"id="platform-start""#,
+        r#"src="/platform.js""#,
+        r#"data-text="out_of_range""#,
+        "{field} = {value} is beyond ±{limit}",
+        r#"class="estop""#,
+    ] {
+        assert!(html.contains(part), "/platform lacks {part}");
+    }
+    let french = server.request("GET", "/platform", "Accept-Language: fr-FR,fr;q=0.9\r\n", "");
+    let html = french.text();
+    assert!(
+        html.contains("<title>Téléphone sur la plateforme · cablebot</title>"),
+        "{html}"
+    );
+    assert!(html.contains("{field} = {value} dépasse ±{limit}"), "{html}");
+
+    // The script is checked again at every load: after an upgrade no phone keeps yesterday's.
+    let script = server.get("/platform.js");
+    assert_eq!(script.status, 200);
+    assert_eq!(script.text(), "// the script");
+    assert!(
+        script.head.to_ascii_lowercase().contains("cache-control: no-cache"),
+        "{}",
+        script.head
+    );
+}
+
+#[test]
 fn unknown_pages_answer_404_inside_the_app() {
     let server = Server::start(&temp_config("404"));
     let response = server.get("/no-such-page");

@@ -2,5 +2,6 @@
 
 pub mod calibration;
 pub mod control;
+pub mod platform;
 pub mod setup;
 pub mod tape;

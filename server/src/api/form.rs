@@ -47,6 +47,7 @@ fn page_path(referer: &str) -> Option<&'static str> {
         Page::Control => Some("/"),
         Page::Setup => Some("/setup"),
         Page::Calibration => Some("/calibration"),
+        Page::Platform => Some("/platform"),
         Page::NotFound => None,
     }
 }
@@ -91,6 +92,7 @@ mod tests {
             location("http://localhost:8080/calibration?x=1#y").as_deref(),
             Some("/calibration")
         );
+        assert_eq!(location("http://localhost:8080/platform").as_deref(), Some("/platform"));
         assert_eq!(location("http://localhost:8080/").as_deref(), Some("/"));
         assert_eq!(location("http://evil.example//evil.example/").as_deref(), Some("/"));
         assert_eq!(location("http://localhost:8080/api/state").as_deref(), Some("/"));
