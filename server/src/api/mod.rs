@@ -28,6 +28,7 @@ pub fn router() -> Router<MotionService> {
         .route("/api/state", get(motion::state))
         .route("/api/robot", get(robot::info))
         .route("/api/addresses", get(addresses::list))
+        .route("/api/addresses/qr.svg", get(addresses::qr))
         .route("/api/robot/coils", post(robot::set_coils))
         .route("/api/robot/drum", post(robot::set_drum))
         .route("/api/move", post(motion::move_to))
