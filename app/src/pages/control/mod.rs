@@ -1,5 +1,6 @@
 //! Control: move the platform — go to a point, jog an axis (or hold to move), turn one coil, revisit saved
-//! positions, run sequences — and the classroom: who drives, the Pythagoras challenge, the workspace map.
+//! positions, run sequences — and the classroom: who drives, the phone on the platform, the Pythagoras challenge,
+//! the workspace map.
 
 mod challenge;
 mod coil_steps;
@@ -8,6 +9,9 @@ mod hold;
 mod jog;
 mod join;
 mod maths;
+mod platform;
+mod platform_designate;
+mod platform_plot;
 mod program_dry_run;
 mod program_library;
 pub(crate) mod programs;
@@ -47,6 +51,7 @@ pub fn ControlPage() -> impl IntoView {
             <PictureBlock on_top_click />
             <SessionBlock />
             <join::JoinBlock />
+            <platform::PlatformBlock />
             <challenge::ChallengeBlock picked />
             <sequences::SequencesBlock program />
             <programs::ProgramsBlock source=program />

@@ -1,0 +1,96 @@
+//! With a teacher PIN, the teacher chooses which device may be the platform phone (its signals can stop the
+//! robot and drive programs): the connected devices, each with "make it the platform phone", and "none".
+
+use crate::client::{self, Failure};
+use crate::i18n::*;
+use crate::text::text;
+use crate::wire::{ClientInfo, PlatformDesignateRequest, PlatformState, Said};
+use leptos::prelude::*;
+use leptos::task::spawn_local;
+
+/// How often the list of devices is read again (as the hand-off's list).
+const DEVICES_POLL_MS: u64 = 2000;
+
+#[component]
+pub fn DesignateList(state: RwSignal<Option<PlatformState>>) -> impl IntoView {
+    let i18n = use_i18n();
+    let devices = RwSignal::new(Vec::<ClientInfo>::new());
+    let error = RwSignal::new(None::<Said>);
+    let refresh = move || {
+        spawn_local(async move {
+            if let Ok(list) = client::get::<Vec<ClientInfo>>("/api/session/clients").await {
+                devices.set(list);
+            }
+        })
+    };
+    Effect::new(move |_| {
+        refresh();
+        if let Ok(handle) = set_interval_with_handle(refresh, std::time::Duration::from_millis(DEVICES_POLL_MS)) {
+            on_cleanup(move || handle.clear());
+        }
+    });
+    let designate = move |device: Option<String>| {
+        error.set(None);
+        spawn_local(async move {
+            let request = PlatformDesignateRequest { client: device };
+            match client::post::<_, PlatformState>("/api/platform/designate", &request).await {
+                Ok(mut answer) => {
+                    answer.samples.clear();
+                    state.set(Some(answer));
+                }
+                Err(Failure::Refused(body)) => error.set(Some(body.said)),
+                Err(Failure::Network(reason)) => error.set(Some(reason.into())),
+            }
+        })
+    };
+    let designated = move || state.with(|s| s.as_ref().and_then(|s| s.designated.clone()));
+    let rows = move || {
+        let chosen = designated();
+        devices
+            .get()
+            .into_iter()
+            .map(|device| {
+                let is_chosen = chosen.as_deref() == Some(device.id.as_str());
+                let id = device.id.clone();
+                let label = device.name.clone().unwrap_or_else(|| device.id.clone());
+                view! {
+                    <li class="device" class:designated=is_chosen data-id=device.id.clone()>
+                        <span class="name">{label}</span>
+                        <button
+                            type="button"
+                            class="designate"
+                            disabled=is_chosen
+                            on:click=move |_| designate(Some(id.clone()))
+                        >
+                            {text(i18n, |l| td_string!(l, platform.designate))}
+                        </button>
+                    </li>
+                }
+            })
+            .collect_view()
+    };
+    view! {
+        <div class="platform-designate" id="platform-designate">
+            <p class="hint">{text(i18n, |l| td_string!(l, platform.designate_label))}</p>
+            <p id="platform-designated">
+                {move || match designated() {
+                    Some(client) => t_string!(i18n, platform.designated, client = client).to_string(),
+                    None => t_string!(i18n, platform.designated_none).to_string(),
+                }}
+            </p>
+            <ul class="device-list">{rows}</ul>
+            <button type="button" id="platform-designate-none" on:click=move |_| designate(None)>
+                {text(i18n, |l| td_string!(l, platform.designate_nobody))}
+            </button>
+            {move || {
+                error.get().map(|said| {
+                    view! {
+                        <p class="refused form-error" role="alert">
+                            {move || crate::said::said(i18n.get_locale(), &said)}
+                        </p>
+                    }
+                })
+            }}
+        </div>
+    }
+}
