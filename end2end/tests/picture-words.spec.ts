@@ -57,10 +57,7 @@ test("during a move the words change once or twice, not with every state; at res
   expect(changes.words, "the live region spoke at rest only").toBeLessThanOrEqual(4);
 });
 
-// FIXME (reported in the session note): after this 15 s move the page's words stay "Le robot se déplace" on the
-// phone although the server is at rest (motion null, moving false), in two runs of three; the cause is not
-// found yet. The load words themselves are pinned by the unit tests of app/src/components/picture_words.rs.
-test.fixme("high up by a wall two cables are heavily loaded, and the words say so in French too", async ({ page, request }) => {
+test("high up by a wall two cables are heavily loaded, and the words say so in French too", async ({ page, request }) => {
   test.setTimeout(90_000);
   // 15.5 cm under the coils' plane and 30 cm from the wall of A and D, those two cables pull about 9 N of the
   // 10 N a winch may take (the statics of the seed's robot); B and C, far and shallow, much less.

@@ -77,7 +77,7 @@ test("a stored sequence opens in the editor as a program, in the page's language
   await expect(page.locator("#program-run")).toBeEnabled();
 });
 
-test("a dry run against a timed button shows the line braked and the way home, sending nothing", async ({ page }) => {
+test("a dry run against a timed button shows the line braked and the way home, sending nothing", async ({ page }, info) => {
   const sent: string[] = [];
   page.on("request", (r) => r.method() === "POST" && sent.push(r.url()));
   await open(page, "/");
@@ -105,6 +105,8 @@ test("a dry run against a timed button shows the line braked and the way home, s
     await expect(svg.locator(".dry-run-label")).toHaveText(["1", "2"]);
   }
   await expect(page.locator("#block-picture .legend")).toContainText("dry run's path");
+  await page.locator("#block-picture").scrollIntoViewIfNeeded();
+  await page.screenshot({ path: shot(info.project.name, "program-dry-run-picture") });
   // A path drawn for another text would mislead: an edit takes it away.
   await page.locator("#program-source").press("End");
   await page.locator("#program-source").type(" ");

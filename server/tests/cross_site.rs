@@ -426,20 +426,28 @@ fn every_answer_carries_the_security_headers_and_a_page_its_scripts_nonce() {
 fn open_platform_socket(server: &Server, origin: Option<&str>) -> (u16, String) {
     use tungstenite::client::IntoClientRequest;
     let stream = std::net::TcpStream::connect(&server.addr).expect("connected");
-    stream.set_read_timeout(Some(Duration::from_secs(20))).expect("a timeout");
+    stream
+        .set_read_timeout(Some(Duration::from_secs(20)))
+        .expect("a timeout");
     let mut request = format!("ws://{}/api/platform/ws", server.addr)
         .into_client_request()
         .expect("a request");
     if let Some(origin) = origin {
-        request.headers_mut().insert("Origin", origin.parse().expect("a header"));
+        request
+            .headers_mut()
+            .insert("Origin", origin.parse().expect("a header"));
     }
     match tungstenite::client(request, stream) {
         Ok((mut socket, response)) => {
             let _ = socket.close(None);
             (response.status().as_u16(), String::new())
         }
-        Err(tungstenite::Error::Http(response)) => {
-            let body = response.body().as_deref().map(String::from_utf8_lossy).unwrap_or_default();
+        Err(tungstenite::HandshakeError::Failure(tungstenite::Error::Http(response))) => {
+            let body = response
+                .body()
+                .as_deref()
+                .map(String::from_utf8_lossy)
+                .unwrap_or_default();
             (response.status().as_u16(), body.to_string())
         }
         Err(other) => panic!("the handshake failed otherwise: {other}"),
@@ -457,7 +465,10 @@ fn the_platform_phones_socket_is_refused_to_another_site_and_opens_for_the_robot
     let answer: Value = serde_json::from_str(&body).expect("a JSON refusal");
     assert_eq!(answer["error"], "cross_site", "{answer}");
     assert_eq!(answer["field"], "origin", "{answer}");
-    assert!(server.get("/api/platform").json()["phone"].is_null(), "no phone was taken on");
+    assert!(
+        server.get("/api/platform").json()["phone"].is_null(),
+        "no phone was taken on"
+    );
 
     let own = format!("http://{}", server.addr);
     assert_eq!(open_platform_socket(&server, Some(&own)).0, 101, "the robot's own page");

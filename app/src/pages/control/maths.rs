@@ -64,7 +64,12 @@ pub fn MathsBlock() -> impl IntoView {
                 .map(|(p, cables, _)| cables.iter().map(|c| length_formula(*p, c)).collect_view())
         })
     };
-    let steps = move || maths.with(|m| m.as_ref().map(|(_, cables, _)| cables.iter().map(motor_formula).collect_view()));
+    let steps = move || {
+        maths.with(|m| {
+            m.as_ref()
+                .map(|(_, cables, _)| cables.iter().map(motor_formula).collect_view())
+        })
+    };
     let sigma = move || maths.with(|m| m.as_ref().map_or(f64::NAN, |(_, _, sigma)| *sigma));
     let pull = move || {
         maths.with(|m| {
