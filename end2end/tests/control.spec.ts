@@ -37,11 +37,12 @@ test("go to an absolute point, then shift by a relative vector", async ({ page }
 
 test("the preview changes while typing, before any request, and explains an unreachable target", async ({ page }, info) => {
   await open(page, "/");
-  // Every request the page makes from here on (the event stream was opened before; the session poll is the
-  // one request that comes by itself, every 2 s).
+  // Every request the page makes from here on (the event stream was opened before; the session poll, every
+  // 2 s, and the platform phone block's, every second, are the requests that come by themselves).
   const sent: string[] = [];
   page.on("request", (r) => {
-    if (!r.url().endsWith("/api/session")) sent.push(`${r.method()} ${r.url()}`);
+    const polled = r.url().endsWith("/api/session") || new URL(r.url()).pathname === "/api/platform";
+    if (!polled) sent.push(`${r.method()} ${r.url()}`);
   });
   const preview = page.locator("#goto-preview");
   const lengthA = preview.locator('tr[data-cable="A"] .length');

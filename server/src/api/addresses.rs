@@ -22,7 +22,7 @@ pub async fn list(Extension(Listening(addr)): Extension<Listening>) -> Json<Addr
 /// bundle nothing. Only a page of this robot at one of its own addresses (`http://192.168.1.23:8080/platform`):
 /// the robot is not a QR code maker for any link someone types.
 pub async fn qr(Extension(Listening(addr)): Extension<Listening>, uri: Uri) -> Result<impl IntoResponse, ApiError> {
-    let url = url_parameter(&uri)?;
+    let url = url_parameter(&uri).map_err(|(field, reason)| ApiError::bad_request(&field, reason))?;
     allowed(&url, &addresses::current(addr)).map_err(|reason| ApiError::bad_request("url", reason))?;
     let code = qrcode::QrCode::new(url.as_bytes())
         .map_err(|error| ApiError::bad_request("url", format!("cannot be a QR code: {error}")))?;
@@ -34,23 +34,24 @@ pub async fn qr(Extension(Listening(addr)): Extension<Listening>, uri: Uri) -> R
     Ok(([(CONTENT_TYPE, "image/svg+xml"), (CACHE_CONTROL, "no-cache")], svg))
 }
 
-/// The one `url` parameter of the query.
-fn url_parameter(uri: &Uri) -> Result<String, ApiError> {
+/// The one `url` parameter of the query; or the field that is wrong and why.
+fn url_parameter(uri: &Uri) -> Result<String, (String, String)> {
+    let refused = |field: &str, reason: String| (field.to_string(), reason);
     let Query(pairs) = Query::<Vec<(String, String)>>::try_from_uri(uri)
-        .map_err(|error| ApiError::bad_request("url", format!("the query is not readable: {error}")))?;
+        .map_err(|error| refused("url", format!("the query is not readable: {error}")))?;
     let mut url = None;
     for (key, value) in pairs {
         if key != "url" {
-            return Err(ApiError::bad_request(
+            return Err(refused(
                 &key,
-                "is not a parameter of /api/addresses/qr.svg (url is)",
+                "is not a parameter of /api/addresses/qr.svg (url is)".into(),
             ));
         }
         if url.replace(value).is_some() {
-            return Err(ApiError::bad_request("url", "is given twice"));
+            return Err(refused("url", "is given twice".into()));
         }
     }
-    url.ok_or_else(|| ApiError::bad_request("url", "is missing: ?url=<one of GET /api/addresses>/platform"))
+    url.ok_or_else(|| refused("url", "is missing: ?url=<one of GET /api/addresses>/platform".into()))
 }
 
 /// Whether `url` is one of `own` addresses, alone or followed by the path of one of the app's pages.
