@@ -325,11 +325,9 @@ fn NameForm() -> impl IntoView {
     }
 }
 
-/// The teacher's list of connected devices, each with "Hand control" (or "Take back" for the driver).
-#[component]
-fn Devices() -> impl IntoView {
-    let i18n = use_i18n();
-    let live = use_live();
+/// The devices the server has seen lately, read again every [`DEVICES_POLL_MS`] while the caller lives (the
+/// hand-off's list, and the platform phone's designate); and the reading once more at once, after a change.
+pub fn polled_devices() -> (RwSignal<Vec<ClientInfo>>, impl Fn() + Copy + 'static) {
     let devices = RwSignal::new(Vec::<ClientInfo>::new());
     let refresh = move || {
         spawn_local(async move {
@@ -344,6 +342,15 @@ fn Devices() -> impl IntoView {
             on_cleanup(move || handle.clear());
         }
     });
+    (devices, refresh)
+}
+
+/// The teacher's list of connected devices, each with "Hand control" (or "Take back" for the driver).
+#[component]
+fn Devices() -> impl IntoView {
+    let i18n = use_i18n();
+    let live = use_live();
+    let (devices, refresh) = polled_devices();
     let driver_id = move || {
         live.session
             .with(|s| s.as_ref().and_then(|s| s.driver.as_ref().map(|d| d.id.clone())))

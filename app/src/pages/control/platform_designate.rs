@@ -2,33 +2,18 @@
 //! robot and drive programs): the connected devices, each with "make it the platform phone", and "none".
 
 use crate::client::{self, Failure};
+use crate::components::session::polled_devices;
 use crate::i18n::*;
 use crate::text::text;
-use crate::wire::{ClientInfo, PlatformDesignateRequest, PlatformState, Said};
+use crate::wire::{PlatformDesignateRequest, PlatformState, Said};
 use leptos::prelude::*;
 use leptos::task::spawn_local;
-
-/// How often the list of devices is read again (as the hand-off's list).
-const DEVICES_POLL_MS: u64 = 2000;
 
 #[component]
 pub fn DesignateList(state: RwSignal<Option<PlatformState>>) -> impl IntoView {
     let i18n = use_i18n();
-    let devices = RwSignal::new(Vec::<ClientInfo>::new());
+    let (devices, _) = polled_devices();
     let error = RwSignal::new(None::<Said>);
-    let refresh = move || {
-        spawn_local(async move {
-            if let Ok(list) = client::get::<Vec<ClientInfo>>("/api/session/clients").await {
-                devices.set(list);
-            }
-        })
-    };
-    Effect::new(move |_| {
-        refresh();
-        if let Ok(handle) = set_interval_with_handle(refresh, std::time::Duration::from_millis(DEVICES_POLL_MS)) {
-            on_cleanup(move || handle.clear());
-        }
-    });
     let designate = move |device: Option<String>| {
         error.set(None);
         spawn_local(async move {
