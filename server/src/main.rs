@@ -57,6 +57,13 @@ async fn run(args: cli::Args) -> Result<(), Box<dyn std::error::Error>> {
         .await
         .map_err(|error| format!("cannot listen on {}: {error}", args.addr))?;
     let addr = listener.local_addr()?;
+    // Every event is a small write: with Nagle's algorithm on, one could wait for the phone's delayed ACK
+    // (40 ms) behind the last, so a program's instant or a stop's answer arrived two ticks late.
+    let listener = axum::serve::ListenerExt::tap_io(listener, |tcp| {
+        if let Err(error) = tcp.set_nodelay(true) {
+            tracing::warn!("cannot set TCP_NODELAY: {error}");
+        }
+    });
     let mut options = args.leptos_options();
     options.site_addr = addr;
     let router = site::router(options, service, simulation, platform);

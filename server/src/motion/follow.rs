@@ -73,7 +73,8 @@ pub(super) async fn follow_line(
             }),
         );
         moving = true;
-        let outcome = stream::stream_line(inner, from, to, stops, &|| brakes.verdict()).await;
+        let woken = Some(brakes.changes());
+        let outcome = stream::stream_line(inner, from, to, stops, &|| brakes.verdict(), woken).await;
         set_running(inner, None);
         match outcome {
             Ok(LineEnd::Arrived) => return Followed::Arrived,

@@ -143,7 +143,7 @@ impl MotionService {
 
 async fn run(inner: Arc<Inner>, guard: MotionGuard, hold: Arc<Hold>, from: Vec3, to: Vec3, what: String, reason: Said) {
     let mut stops = inner.stops.subscribe();
-    let outcome = stream::stream_line(&inner, from, to, &mut stops, &|| hold.verdict()).await;
+    let outcome = stream::stream_line(&inner, from, to, &mut stops, &|| hold.verdict(), None).await;
     *inner.hold.lock().unwrap_or_else(|poisoned| poisoned.into_inner()) = None;
     let outcome = match outcome {
         Ok(LineEnd::Braked) => Ok(()),

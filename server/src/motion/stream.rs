@@ -103,25 +103,26 @@ pub(super) enum LineEnd {
 /// platform stays on the line.
 pub(super) async fn run_line(inner: Arc<Inner>, guard: MotionGuard, from: Vec3, to: Vec3, what: String) {
     let mut stops = inner.stops.subscribe();
-    let outcome = stream_line(&inner, from, to, &mut stops, &|| Verdict::Go)
+    let outcome = stream_line(&inner, from, to, &mut stops, &|| Verdict::Go, None)
         .await
         .map(|_| ());
     finish(&inner, guard, what, outcome);
 }
 
 /// Plans and streams one line with the current geometry (the caller holds the motion lock, so the geometry
-/// cannot change meanwhile), asking `supervise` at every tick.
+/// cannot change meanwhile), asking `supervise` at every tick, and at once whenever `woken` is told.
 pub(super) async fn stream_line(
     inner: &Inner,
     from: Vec3,
     to: Vec3,
     stops: &mut tokio::sync::watch::Receiver<u64>,
     supervise: &(dyn Fn() -> Verdict + Sync),
+    woken: Option<tokio::sync::watch::Receiver<()>>,
 ) -> Result<LineEnd, Halt> {
     let design = inner.design();
     let plan =
         LinePlan::new(&*design, &from, &to, &inner.limits).map_err(|error| Halt::Planner(Said::Geometry { error }))?;
-    let outcome = stream_plan(inner, plan, stops, supervise).await;
+    let outcome = stream_plan(inner, plan, stops, supervise, woken).await;
     if outcome.is_err() {
         // However the line ended early (a fault, a refused setpoint, the emergency stop, a lost heartbeat), no
         // drive may go on to the setpoint it was last sent. After an emergency stop this tells them again: a
@@ -157,6 +158,7 @@ async fn stream_plan(
     mut plan: LinePlan<'_>,
     stops: &mut tokio::sync::watch::Receiver<u64>,
     supervise: &(dyn Fn() -> Verdict + Sync),
+    mut woken: Option<tokio::sync::watch::Receiver<()>>,
 ) -> Result<LineEnd, Halt> {
     let dt = 1.0 / inner.limits.rate_hz;
     for coil in &inner.coils {
@@ -178,6 +180,8 @@ async fn stream_plan(
         tokio::select! {
             biased;
             _ = stops.changed() => return Err(Halt::Emergency),
+            // An abort or a pause brakes the line now, not up to a tick later.
+            () = told(&mut woken), if end == LineEnd::Arrived => {}
             _ = ticks.tick() => {}
         }
         if end == LineEnd::Arrived {
@@ -219,6 +223,16 @@ async fn stream_plan(
     let all: Vec<usize> = (0..inner.coils.len()).collect();
     wait_until_still(inner, &all, stops).await?;
     Ok(end)
+}
+
+/// Resolves when `woken` is told; never without one (or once its sender is gone).
+async fn told(woken: &mut Option<tokio::sync::watch::Receiver<()>>) {
+    if let Some(receiver) = woken {
+        if receiver.changed().await.is_ok() {
+            return;
+        }
+    }
+    std::future::pending().await
 }
 
 /// Tells every drive to stop at once (their own deceleration), without waiting for the lock: all orders go
