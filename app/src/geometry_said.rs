@@ -175,6 +175,11 @@ pub fn field(locale: Locale, field: &str) -> String {
             return td_string!(l, said.geometry.field.coil_axis, coil = coil, axis = axis.to_string()).to_string();
         }
     }
+    if let Some((pose, rest)) = field.strip_prefix("pose ").and_then(|rest| rest.split_once(' ')) {
+        if let Some(said) = pose_field(l, pose, rest) {
+            return said;
+        }
+    }
     if let Some((coil, quantity)) = field.strip_prefix("winch ").and_then(|rest| rest.split_once(' ')) {
         if let (Some(coil), Some(quantity)) = (letter(coil), winch_quantity(l, quantity)) {
             return td_string!(l, said.geometry.field.winch, coil = coil, quantity = quantity).to_string();
@@ -194,9 +199,29 @@ pub fn field(locale: Locale, field: &str) -> String {
         "cable length" => td_string!(l, said.geometry.field.cable_length),
         "motor position" => td_string!(l, said.geometry.field.motor_position),
         "run distance" => td_string!(l, said.geometry.field.run_distance),
+        "direction length" => td_string!(l, said.geometry.field.direction_length),
+        "cable number" => td_string!(l, said.geometry.field.cable_number),
+        "cable length (more than the drum holds)" => td_string!(l, said.geometry.field.more_than_the_drum),
+        "motor position (drum would be empty)" => td_string!(l, said.geometry.field.drum_empty),
+        "tape distance coil" => td_string!(l, said.geometry.field.tape_coil),
         other => return other.to_string(),
     };
     named.to_string()
+}
+
+/// A number of calibration pose `pose` (`counts B`, `known position.z`, `known position σ`), in `locale`.
+fn pose_field(l: Locale, pose: &str, what: &str) -> Option<String> {
+    let pose = pose.parse::<u32>().ok()?;
+    if let Some(coil) = what.strip_prefix("counts ").and_then(letter) {
+        return Some(td_string!(l, said.geometry.field.pose_counts, pose = pose, coil = coil).to_string());
+    }
+    if what == "known position σ" {
+        return Some(td_string!(l, said.geometry.field.pose_known_sigma, pose = pose).to_string());
+    }
+    let axis = what
+        .strip_prefix("known position.")
+        .filter(|a| matches!(*a, "x" | "y" | "z"))?;
+    Some(td_string!(l, said.geometry.field.pose_known, pose = pose, axis = axis.to_string()).to_string())
 }
 
 /// One of a winch's numbers (`drum radius`), in `locale`.
@@ -226,7 +251,18 @@ fn counted(l: Locale, what: &str) -> String {
         "coils for 3-D trilateration without heights (at least 4)" => {
             td_string!(l, said.geometry.counted.coils_without_heights)
         }
-        other => return other.to_string(),
+        "well-conditioned reachable poses (grid candidates that pass)" => {
+            td_string!(l, said.geometry.counted.good_poses)
+        }
+        other => {
+            if let Some(pose) = other
+                .strip_prefix("motor counts in pose ")
+                .and_then(|p| p.parse::<u32>().ok())
+            {
+                return td_string!(l, said.geometry.counted.pose_counts, pose = pose).to_string();
+            }
+            return other.to_string();
+        }
     };
     text.to_string()
 }
@@ -241,7 +277,16 @@ fn degenerate(l: Locale, reason: &str) -> String {
             td_string!(l, said.geometry.degenerate_because.horizontal_layout_free)
         }
         "no unknowns" => td_string!(l, said.geometry.degenerate_because.no_unknowns),
-        other => return other.to_string(),
+        other => {
+            let coil = other
+                .strip_prefix("tape distance from coil ")
+                .and_then(|rest| rest.strip_suffix(" to itself"))
+                .and_then(letter);
+            return match coil {
+                Some(coil) => td_string!(l, said.geometry.degenerate_because.tape_to_itself, coil = coil).to_string(),
+                None => other.to_string(),
+            };
+        }
     };
     text.to_string()
 }

@@ -208,6 +208,9 @@ pub fn said(locale: Locale, what: &Said) -> String {
             td_string!(l, said.config_not_saved, path = path.clone(), detail = detail.clone()).to_string()
         }
         Said::Geometry { error } => geometry(l, error),
+        Said::NoAnswer => td_string!(l, said.no_answer).to_string(),
+        Said::AnswerNotUnderstood => td_string!(l, said.answer_not_understood).to_string(),
+        Said::HttpStatus { status } => td_string!(l, said.http_status, status = *status).to_string(),
         Said::Detail { text } => text.clone(),
         Said::Bump { magnitude_m_s2 } => td_string!(l, said.bump, magnitude = f1(*magnitude_m_s2)).to_string(),
         Said::PlatformPhoneLost { silent_s, max_s } => {

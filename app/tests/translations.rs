@@ -197,9 +197,12 @@ fn kind(said: &Said) -> usize {
         Said::NoProgram { .. } => 81,
         Said::FewGoodPoses { .. } => 82,
         Said::ConfigNotSaved { .. } => 83,
+        Said::NoAnswer => 84,
+        Said::AnswerNotUnderstood => 85,
+        Said::HttpStatus { .. } => 86,
     }
 }
-const KINDS: usize = 84;
+const KINDS: usize = 87;
 
 fn below_floor() -> Refusal {
     Refusal::BelowFloor {
@@ -436,6 +439,12 @@ fn examples() -> Vec<Said> {
     for moving in motions() {
         all.push(Said::Busy { moving });
     }
+    // The page's own, when no answer it understands came back.
+    all.extend([
+        Said::NoAnswer,
+        Said::AnswerNotUnderstood,
+        Said::HttpStatus { status: 502 },
+    ]);
     all
 }
 
@@ -606,6 +615,52 @@ fn geometry_examples() -> Vec<GeometryError> {
         GeometryError::NotConverged {
             what: "forward kinematics".into(),
             iterations: 50,
+        },
+        // The calibration data's own names, as `calibration::data` and `calibration::poses` write them.
+        GeometryError::WrongCount {
+            what: "motor counts in pose 3".into(),
+            expected: 4,
+            got: 3,
+        },
+        GeometryError::WrongCount {
+            what: "well-conditioned reachable poses (grid candidates that pass)".into(),
+            expected: 12,
+            got: 7,
+        },
+        GeometryError::non_finite("pose 2 counts B"),
+        GeometryError::non_finite("pose 4 known position.z"),
+        GeometryError::non_finite("pose 1 known position σ"),
+        GeometryError::OutOfRange {
+            field: "tape distance coil".into(),
+            value: 5.0,
+            min: 0.0,
+            max: 3.0,
+        },
+        GeometryError::DegenerateLayout {
+            reason: "tape distance from coil C to itself".into(),
+        },
+        // The planner's and the winch's.
+        GeometryError::NonPositive {
+            field: "direction length".into(),
+            value: 0.0,
+        },
+        GeometryError::OutOfRange {
+            field: "cable number".into(),
+            value: 4.0,
+            min: 0.0,
+            max: 3.0,
+        },
+        GeometryError::OutOfRange {
+            field: "cable length (more than the drum holds)".into(),
+            value: 7.5,
+            min: 0.0,
+            max: 6.0,
+        },
+        GeometryError::OutOfRange {
+            field: "motor position (drum would be empty)".into(),
+            value: 250000.0,
+            min: -10.0,
+            max: 200000.0,
         },
         GeometryError::DegenerateLayout {
             reason: "the distances do not fix the horizontal layout (coils on one line?)".into(),

@@ -156,6 +156,26 @@ test.describe("on the demo server", () => {
     await post(page, "/api/robot/drum", { drum_radius_m: 0.035 / Math.PI });
   });
 
+  test("the robot out of reach, an answer not understood, an error from between", async ({ page, baseURL }) => {
+    await openFrench(page, "/", baseURL!);
+    const jog = page.locator("#jog-plus-x");
+    // The Wi-Fi lost: the request never gets an answer. The browser's own English stays in the console.
+    await page.route("**/api/jog", (route) => route.abort("internetdisconnected"));
+    await jog.click();
+    await expectFrench(page.locator(".notice.failed"), "Échec : le robot n'a pas répondu");
+    await page.unroute("**/api/jog");
+    // A page older or newer than the server: an answer that is not what it expects.
+    await page.route("**/api/jog", (route) => route.fulfill({ status: 200, contentType: "application/json", body: "[1, 2" }));
+    await jog.click();
+    await expectFrench(page.locator(".notice.failed"), "la réponse du robot n'a pas été comprise");
+    await page.unroute("**/api/jog");
+    // A proxy or a captive portal answering in the robot's place.
+    await page.route("**/api/jog", (route) => route.fulfill({ status: 502, contentType: "text/html", body: "<h1>Bad Gateway</h1>" }));
+    await jog.click();
+    await expectFrench(page.locator(".notice.failed"), "l'erreur 502");
+    await page.unroute("**/api/jog");
+  });
+
   test("a hold-to-jog whose heartbeats stop", async ({ page, baseURL }) => {
     await openFrench(page, "/", baseURL!);
     await page.locator("#jog-hold").check();

@@ -111,6 +111,13 @@ test("a dry run against a timed button shows the line braked and the way home, s
   await page.locator("#program-source").press("End");
   await page.locator("#program-source").type(" ");
   await expect(page.locator("#block-picture polyline.dry-run-path")).toHaveCount(0);
+  // Nor does it follow the class to another page's picture: it belongs to the editor on Control.
+  await page.locator("#program-dry-run").click();
+  await expect(page.locator("#block-picture polyline.dry-run-path")).toHaveCount(1);
+  await page.getByRole("navigation", { name: "Pages" }).getByRole("link", { name: "Calibration" }).click();
+  await expect(page.locator("#block-picture")).toBeVisible();
+  await expect(page.locator("#block-picture polyline.dry-run-path")).toHaveCount(0);
+  await expect(page.locator("#block-picture .legend")).not.toContainText("dry run's path");
   expect(sent).toEqual([]);
 });
 
@@ -166,9 +173,13 @@ test("a program is saved under a name, loaded back, paused and resumed, then del
   const paused = await (await request.get("/api/state")).json();
   expect(paused.program.paused).toBe(true);
   expect(paused.program.running).toBe(true);
+  // The motion bar says it is paused, not moving, and shows no progress that does not advance.
+  await expect(page.locator(".motion-bar .moving.paused .what")).toContainText("Paused:");
+  await expect(page.locator(".motion-bar progress")).toHaveCount(0);
   await page.screenshot({ path: shot(info.project.name, "program-paused") });
   await pause.click();
   await expect(pause).toHaveText("Pause");
+  await expect(page.locator(".motion-bar .moving.paused")).toHaveCount(0);
   await expect(block.locator("#program-ended")).toContainText("the program ended", { timeout: 30_000 });
   await waitUntilIdle(request);
   const state = await (await request.get("/api/state")).json();

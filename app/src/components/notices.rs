@@ -18,12 +18,24 @@ pub fn MotionBar() -> impl IntoView {
             None => state.motion.clone(),
         })
     };
-    let progress = move || live.state.with(|state| state.progress.clone());
+    // A paused program or sequence still holds the motion, but nothing moves: the bar says so.
+    let paused = move || {
+        live.state.with(|state| {
+            state.program.as_ref().is_some_and(|p| p.running && p.paused)
+                || state.sequence_run.as_ref().is_some_and(|s| s.running && s.paused)
+        })
+    };
+    let progress = move || live.state.with(|state| state.progress.clone()).filter(|_| !paused());
     view! {
         <div class="motion-bar" role="status" aria-live="polite">
             <Show when=move || motion().is_some()>
-                <div class="moving">
-                    <span class="what">{text(i18n, |l| td_string!(l, motion.moving))} " " {move || motion().unwrap_or_default()}</span>
+                <div class="moving" class:paused=paused>
+                    <span class="what">
+                        {move || {
+                            let l = i18n.get_locale();
+                            if paused() { td_string!(l, motion.paused) } else { td_string!(l, motion.moving) }
+                        }} " " {move || motion().unwrap_or_default()}
+                    </span>
                     {move || {
                         progress()
                             .map(|p| {

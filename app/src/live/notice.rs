@@ -32,9 +32,7 @@ impl From<Failure> for Notice {
                 },
                 (_, said, _) => Notice::Failed { said },
             },
-            Failure::Network(reason) => Notice::Failed {
-                said: Said::Detail { text: reason },
-            },
+            Failure::Network(failure) => Notice::Failed { said: failure.into() },
         }
     }
 }

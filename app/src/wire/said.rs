@@ -228,6 +228,16 @@ pub enum Said {
     Geometry {
         error: cablebot_shared::GeometryError,
     },
+    // What the page says itself when no answer it understands came back (never sent by the server).
+    /// The request did not reach the robot, or its answer never came (the Wi-Fi lost, the server stopped).
+    NoAnswer,
+    /// The robot answered something this page does not understand (a page older or newer than the server).
+    AnswerNotUnderstood,
+    /// An HTTP error without the API's error body (something between the phone and the robot answered).
+    HttpStatus {
+        status: u16,
+    },
+
     /// A detail in the server's words, not translated: what only a script can cause (a body that is not
     /// JSON, a wrong count, a number that is not finite — the page checks these before it sends) and texts
     /// from outside (a drive library's error, a fault message typed into the simulator).

@@ -162,7 +162,7 @@ pub fn refusal_body(failure: &Failure) -> Option<ErrorBody> {
         Failure::Refused(body)
             if body.error == "invalid" && matches!(body.field.as_deref(), Some("poses" | "priors")) =>
         {
-            Some(body.clone())
+            Some(ErrorBody::clone(body))
         }
         _ => None,
     }
