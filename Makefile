@@ -33,6 +33,10 @@ help:
 
 # ---- tools: each step checks first and does nothing when the right version is there ----
 
+# The tools are built without their own release profiles' fat LTO and single codegen unit (cargo-leptos's): on a
+# 2-core machine that last step ran alone on one core for minutes, and the tools' speed hardly matters.
+TOOL_BUILD := CARGO_PROFILE_RELEASE_LTO=false CARGO_PROFILE_RELEASE_CODEGEN_UNITS=16 CARGO_PROFILE_RELEASE_OPT_LEVEL=2
+
 tools: $(TOOLS)/.wasm32 $(TOOLS)/.cargo-leptos-$(CARGO_LEPTOS_VERSION) \
        $(TOOLS)/.wasm-bindgen-$(WASM_BINDGEN_VERSION) $(TOOLS)/node_modules/.bin/wasm-opt
 
@@ -44,13 +48,13 @@ $(TOOLS)/.wasm32:
 $(TOOLS)/.cargo-leptos-$(CARGO_LEPTOS_VERSION):
 	@mkdir -p $(TOOLS)
 	cargo leptos --version 2>/dev/null | grep -qw $(CARGO_LEPTOS_VERSION) \
-	  || cargo install --locked cargo-leptos@$(CARGO_LEPTOS_VERSION) --features no_downloads
+	  || $(TOOL_BUILD) cargo install --locked cargo-leptos@$(CARGO_LEPTOS_VERSION) --features no_downloads
 	@touch $@
 
 $(TOOLS)/.wasm-bindgen-$(WASM_BINDGEN_VERSION):
 	@mkdir -p $(TOOLS)
 	wasm-bindgen --version 2>/dev/null | grep -qw $(WASM_BINDGEN_VERSION) \
-	  || cargo install wasm-bindgen-cli --version $(WASM_BINDGEN_VERSION)
+	  || $(TOOL_BUILD) cargo install wasm-bindgen-cli --version $(WASM_BINDGEN_VERSION)
 	@touch $@
 
 $(TOOLS)/node_modules/.bin/wasm-opt:
@@ -61,7 +65,7 @@ $(TOOLS)/node_modules/.bin/wasm-opt:
 $(TOOLS)/.cargo-deb-$(CARGO_DEB_VERSION):
 	@mkdir -p $(TOOLS)
 	cargo deb --version 2>/dev/null | grep -qw $(CARGO_DEB_VERSION) \
-	  || cargo install --locked cargo-deb@$(CARGO_DEB_VERSION)
+	  || $(TOOL_BUILD) cargo install --locked cargo-deb@$(CARGO_DEB_VERSION)
 	@touch $@
 
 # Cross-compiling for the Pi: the target's standard library for this very toolchain (from rustup) and Debian's
@@ -119,7 +123,11 @@ clippy:
 unit:
 	cargo test --workspace
 	cargo test -p cablebot --features phidget-double --test phidget_double
-	phidget-double/install-real-libphidget22.sh $(TOOLS)/libphidget22 && PHIDGET_ROOT=$(TOOLS)/libphidget22 LD_LIBRARY_PATH=$(TOOLS)/libphidget22 CARGO_TARGET_DIR=$(CARGO_TARGET_DIR)/real-libphidget22 cargo test -p cablebot --features phidget --test phidget_real
+	phidget-double/install-real-libphidget22.sh $(TOOLS)/libphidget22
+# The real library is found through the linker's own search path (LIBRARY_PATH), not phidget-sys's PHIDGET_ROOT:
+# cargo does not run that build script again when PHIDGET_ROOT changes, so PHIDGET_ROOT would need a target
+# directory of its own, a second debug build of every dependency.
+	LIBRARY_PATH=$(TOOLS)/libphidget22 LD_LIBRARY_PATH=$(TOOLS)/libphidget22 cargo test -p cablebot --features phidget --test phidget_real
 
 wasm-test:
 	cargo build -p cablebot-shared --target wasm32-unknown-unknown

@@ -1,6 +1,6 @@
 //! The Phidget backend linked against the REAL libphidget22 with no board attached: every coil must say
 //! "motor not detected", commands must fail cleanly, nothing may panic. Build and run with
-//! `PHIDGET_ROOT=<dir> LD_LIBRARY_PATH=<dir> cargo test -p cablebot --features phidget --test phidget_real`
+//! `LIBRARY_PATH=<dir> LD_LIBRARY_PATH=<dir> cargo test -p cablebot --features phidget --test phidget_real`
 //! (`phidget-double/install-real-libphidget22.sh <dir>` installs the library from the PyPI wheel).
 #![cfg(all(feature = "phidget", not(feature = "phidget-double")))]
 
