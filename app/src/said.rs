@@ -219,6 +219,8 @@ pub fn said(locale: Locale, what: &Said) -> String {
         Said::PlatformReplaced => td_string!(l, said.platform_replaced).to_string(),
         Said::PlatformUndesignated => td_string!(l, said.platform_undesignated).to_string(),
         Said::NoPlatformPhone => td_string!(l, said.no_platform_phone).to_string(),
+        Said::AlignRefused { refusal } => align_refusal(l, refusal),
+        Said::AlignPhoneChanged => td_string!(l, said.align_phone_changed).to_string(),
     }
 }
 
@@ -268,6 +270,37 @@ pub fn motion(locale: Locale, motion: &MotionName) -> String {
         MotionName::TakeUpSlack => td_string!(l, said.motion.take_up_slack).to_string(),
         MotionName::BackToStart => td_string!(l, said.motion.back_to_start).to_string(),
         MotionName::Program => td_string!(l, said.motion.program).to_string(),
+        MotionName::AlignPlatform => td_string!(l, said.motion.align_platform).to_string(),
+    }
+}
+
+/// Why the alignment was not trusted, in `locale`.
+pub fn align_refusal(locale: Locale, refusal: &cablebot_shared::sensors::AlignRefusal) -> String {
+    use cablebot_shared::sensors::AlignRefusal as R;
+    let l = locale;
+    match refusal {
+        R::NonFinite { index } => td_string!(l, said.align.non_finite, index = *index).to_string(),
+        R::TooSmall { largest_m_s2, min_m_s2 } => td_string!(
+            l,
+            said.align.too_small,
+            largest = f2(*largest_m_s2),
+            min = f2(*min_m_s2)
+        )
+        .to_string(),
+        R::TooFewPairs { got, min } => td_string!(l, said.align.too_few_pairs, got = *got, min = *min).to_string(),
+        R::BadVertical { magnitude_m_s2 } => {
+            td_string!(l, said.align.bad_vertical, magnitude = f2(*magnitude_m_s2)).to_string()
+        }
+        R::Collinear { spread, min_spread } => {
+            td_string!(l, said.align.collinear, spread = f2(*spread), min = f2(*min_spread)).to_string()
+        }
+        R::NotFollowing { relative_residual, max } => td_string!(
+            l,
+            said.align.not_following,
+            residual = f2(*relative_residual),
+            max = f2(*max)
+        )
+        .to_string(),
     }
 }
 

@@ -4,6 +4,7 @@
 use cablebot_app::i18n::Locale;
 use cablebot_app::said::{fault, geometry, motion, said, step};
 use cablebot_app::wire::{DriveFault, MotionName, Said, SequenceStep, StepLabel};
+use cablebot_shared::sensors::AlignRefusal;
 use cablebot_shared::{vec3, GeometryError, Refusal, TetraDistances, TrilaterationOptions, WinchModel};
 use serde_json::Value;
 use std::collections::BTreeMap;
@@ -197,9 +198,11 @@ fn kind(said: &Said) -> usize {
         Said::NoProgram { .. } => 81,
         Said::FewGoodPoses { .. } => 82,
         Said::ConfigNotSaved { .. } => 83,
+        Said::AlignRefused { .. } => 84,
+        Said::AlignPhoneChanged => 85,
     }
 }
-const KINDS: usize = 84;
+const KINDS: usize = 86;
 
 fn below_floor() -> Refusal {
     Refusal::BelowFloor {
@@ -357,6 +360,34 @@ fn examples() -> Vec<Said> {
         Said::PlatformReplaced,
         Said::PlatformUndesignated,
         Said::NoPlatformPhone,
+        Said::AlignPhoneChanged,
+        Said::AlignRefused {
+            refusal: AlignRefusal::NonFinite { index: 12 },
+        },
+        Said::AlignRefused {
+            refusal: AlignRefusal::TooSmall {
+                largest_m_s2: 0.01,
+                min_m_s2: 0.05,
+            },
+        },
+        Said::AlignRefused {
+            refusal: AlignRefusal::TooFewPairs { got: 3, min: 20 },
+        },
+        Said::AlignRefused {
+            refusal: AlignRefusal::BadVertical { magnitude_m_s2: 4.0 },
+        },
+        Said::AlignRefused {
+            refusal: AlignRefusal::Collinear {
+                spread: 0.01,
+                min_spread: 0.2,
+            },
+        },
+        Said::AlignRefused {
+            refusal: AlignRefusal::NotFollowing {
+                relative_residual: 0.9,
+                max: 0.5,
+            },
+        },
         Said::CoilsTooClose {
             coil: "D".into(),
             other: "C".into(),
@@ -499,6 +530,7 @@ fn motions() -> Vec<MotionName> {
         MotionName::TakeUpSlack,
         MotionName::BackToStart,
         MotionName::Program,
+        MotionName::AlignPlatform,
     ]
 }
 

@@ -69,6 +69,7 @@ fn body_of(path: &str) -> &'static str {
         "/api/programs/delete" => r#"{"name": "tour"}"#,
         "/api/platform/obstacle" => r#"{"on": false}"#,
         "/api/platform/designate" => r#"{"client": null}"#,
+        "/api/platform/record" => r#"{"on": false}"#,
         "/api/jog/heartbeat"
         | "/api/jog/release"
         | "/api/stop"
@@ -86,6 +87,7 @@ fn body_of(path: &str) -> &'static str {
         | "/api/calibration/clear"
         | "/api/session/lock"
         | "/api/session/take"
+        | "/api/platform/align"
         | "/api/sim/reset" => "",
         other => panic!("add a valid body for {other} to body_of"),
     }

@@ -628,3 +628,220 @@ fn bench_bump_to_stop_latency() {
     }
     drop(streaming.stop());
 }
+
+/// The `[x, y, z]` of a JSON position.
+fn position(state: &Value) -> [f64; 3] {
+    let p = state["position"].as_array().unwrap();
+    [0, 1, 2].map(|i| p[i].as_f64().unwrap())
+}
+
+fn distance(a: [f64; 3], b: [f64; 3]) -> f64 {
+    (0..3).map(|i| (a[i] - b[i]).powi(2)).sum::<f64>().sqrt()
+}
+
+/// The rows of a CSV export: the header's names and the numbers of each line.
+fn csv_rows(text: &str) -> (Vec<String>, Vec<Vec<f64>>) {
+    let mut lines = text.lines();
+    let header = lines.next().unwrap().split(',').map(str::to_string).collect();
+    let rows = lines
+        .map(|line| line.split(',').map(|value| value.parse().unwrap()).collect())
+        .collect();
+    (header, rows)
+}
+
+#[test]
+fn the_align_run_finds_the_simulated_phones_yaw_and_then_samples_and_recordings_are_in_the_robots_axes() {
+    let server = Server::start_args(&temp_config("platform-align"), &["--sim-phone", "true"], &[]);
+    let before = platform(&server);
+    assert_eq!(before["frame"], "phone", "{}", before["frame"]);
+    assert!(before["alignment"].is_null());
+    // The virtual phone has lain still since the start: the detector knows its gravity at rest.
+    std::thread::sleep(Duration::from_millis(1200));
+    let start = position(&server.state());
+    let mut events = server.events();
+    let aligned = server.post("/api/platform/align", "");
+    assert_eq!(aligned.status, 200, "{}", aligned.text());
+    let alignment = aligned.json();
+    // The simulated phone lies at yaw 33°, tilted 1.5° and −1° (SimPhoneConfig's defaults), with noise
+    // 0.02 m/s²: the pure core finds the heading within 1.5°; over HTTP the phone's clock and the simulated
+    // drives' lag add a little, so 3°.
+    let yaw = alignment["yaw_deg"].as_f64().unwrap();
+    assert!((yaw - 33.0).abs() < 3.0, "{alignment}");
+    let tilt = alignment["tilt_deg"].as_f64().unwrap();
+    assert!((0.5..3.0).contains(&tilt), "{alignment}");
+    let residual = alignment["rms_residual_m_s2"].as_f64().unwrap();
+    assert!(residual < 0.1, "{alignment}");
+    assert!(alignment["pairs_used"].as_u64().unwrap() > 100, "{alignment}");
+    // A motion like any other: started and finished under its name, back where it started.
+    let started = next_motion_event(&mut events, "motion_started", Duration::from_secs(5));
+    assert_eq!(started["motion"], "align the platform phone", "{started}");
+    let published = next_motion_event(&mut events, "platform_aligned", Duration::from_secs(5));
+    assert_eq!(published["yaw_deg"], alignment["yaw_deg"], "{published}");
+    let home = server.wait_until_idle(Duration::from_secs(10));
+    assert!(distance(position(&home), start) < 2e-3, "{home}");
+
+    // The hub's state: aligned, samples in the robot's axes (gravity straight up), the run's lines commanded.
+    let after = platform(&server);
+    assert_eq!(after["frame"], "robot");
+    assert_eq!(after["alignment"]["yaw_deg"], alignment["yaw_deg"]);
+    let samples = after["samples"].as_array().unwrap();
+    assert!(samples.len() > 100, "{}", samples.len());
+    let mean = |axis: &str| {
+        samples
+            .iter()
+            .map(|s| s["acceleration_including_gravity"][axis].as_f64().unwrap())
+            .sum::<f64>()
+            / samples.len() as f64
+    };
+    assert!(
+        mean("x").abs() < 0.1 && mean("y").abs() < 0.1,
+        "{} {}",
+        mean("x"),
+        mean("y")
+    );
+    assert!((mean("z") - G).abs() < 0.1, "{}", mean("z"));
+    let commanded = after["commanded"].as_array().unwrap();
+    assert!(
+        commanded.len() >= 3,
+        "the run's last moves, in the last 5 s: {commanded:?}"
+    );
+    let step = &commanded.last().unwrap()["steps"][0];
+    let a: Vec<f64> = step["accel_m_s2"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect();
+    assert!(
+        a[1].abs() > 0.1 && a[0].abs() < 1e-3 && a[2].abs() < 1e-3,
+        "the last move runs along y: {step}"
+    );
+
+    // A recording of a move along x: measured in the robot's axes, it follows the commanded steps.
+    assert_eq!(server.post("/api/platform/record", r#"{"on": true}"#).status, 200);
+    let moved = server.post("/api/jog", r#"{"axis": "x", "delta": 0.08}"#);
+    assert_eq!(moved.status, 200, "{}", moved.text());
+    server.wait_until_idle(Duration::from_secs(20));
+    std::thread::sleep(Duration::from_millis(300));
+    let stopped = server.post("/api/platform/record", r#"{"on": false}"#).json();
+    assert_eq!(stopped["recording"]["on"], false, "{stopped}");
+    assert_eq!(stopped["recording"]["frame"], "robot", "{stopped}");
+    let csv = server.get("/api/platform/record.csv");
+    assert_eq!(csv.status, 200);
+    assert!(csv.head.to_ascii_lowercase().contains("text/csv"), "{}", csv.head);
+    assert!(
+        csv.head.contains("attachment; filename=\"platform-robot-axes.csv\""),
+        "{}",
+        csv.head
+    );
+    let (header, rows) = csv_rows(&csv.text());
+    assert_eq!(
+        header.join(","),
+        "t_s,measured_x_m_s2,measured_y_m_s2,measured_z_m_s2,commanded_x_m_s2,commanded_y_m_s2,commanded_z_m_s2"
+    );
+    assert_eq!(rows.len() as u64, stopped["recording"]["rows"].as_u64().unwrap());
+    assert!(rows.windows(2).all(|w| w[1][0] > w[0][0]), "time runs on");
+    let speeding: Vec<&Vec<f64>> = rows.iter().filter(|row| row[4] > 0.1).collect();
+    let braking: Vec<&Vec<f64>> = rows.iter().filter(|row| row[4] < -0.1).collect();
+    // 0.5 s of each at 60 Hz.
+    assert!(
+        speeding.len() > 20 && braking.len() > 20,
+        "{} {}",
+        speeding.len(),
+        braking.len()
+    );
+    let mean_of =
+        |rows: &[&Vec<f64>], column: usize| rows.iter().map(|row| row[column]).sum::<f64>() / rows.len() as f64;
+    for rows in [&speeding, &braking] {
+        let (measured, commanded) = (mean_of(rows, 1), mean_of(rows, 4));
+        assert!(
+            (measured - commanded).abs() < 0.06,
+            "measured {measured} against {commanded}"
+        );
+        assert!(mean_of(rows, 2).abs() < 0.06, "nothing along y: {}", mean_of(rows, 2));
+    }
+}
+
+#[test]
+fn align_with_no_phone_is_refused_by_its_code_and_nothing_moves() {
+    let server = server_without_sim_phone("platform-align-none", "");
+    let start = server.state();
+    let refused = server.post("/api/platform/align", "");
+    assert_eq!(refused.status, 409, "{}", refused.text());
+    let body = refused.json();
+    assert_eq!(
+        (
+            body["error"].as_str(),
+            body["field"].as_str(),
+            body["said"]["code"].as_str()
+        ),
+        (Some("not_ready"), Some("platform"), Some("no_platform_phone")),
+        "{body}"
+    );
+    std::thread::sleep(Duration::from_millis(200));
+    let now = server.state();
+    assert_eq!(now["motion"], Value::Null, "{now}");
+    assert_eq!(now["position"], start["position"]);
+    // Recording without a phone is refused the same way.
+    let record = server.post("/api/platform/record", r#"{"on": true}"#);
+    assert_eq!(
+        (record.status, record.json()["said"]["code"].as_str()),
+        (409, Some("no_platform_phone"))
+    );
+    let csv = server.get("/api/platform/record.csv");
+    assert_eq!((csv.status, csv.text().lines().count()), (200, 1), "the header alone");
+
+    // With a teacher PIN, a device that may not drive may not align either.
+    let config = temp_config("platform-align-pin");
+    std::fs::write(&config, "teacher_pin = \"2468\"\n").unwrap();
+    let with_pin = Server::start_args(&config, &["--sim-phone", "true"], &[]);
+    let viewer = with_pin.post("/api/platform/align", "");
+    assert_eq!((viewer.status, viewer.json()["error"].as_str()), (403, Some("viewer")));
+}
+
+#[test]
+fn while_the_align_run_moves_another_motion_is_busy_and_stop_ends_it() {
+    let server = Server::start_args(&temp_config("platform-align-stop"), &["--sim-phone", "true"], &[]);
+    // While a move runs, aligning is busy (and moves nothing of its own).
+    assert_eq!(server.post("/api/move", r#"{"target": [1.6, 1.5, 1.0]}"#).status, 200);
+    let busy = server.post("/api/platform/align", "");
+    assert_eq!(
+        (busy.status, busy.json()["error"].as_str()),
+        (409, Some("busy")),
+        "{}",
+        busy.text()
+    );
+    server.wait_until_idle(Duration::from_secs(20));
+
+    let start = position(&server.state());
+    let mut events = server.events();
+    let (status, answer) = std::thread::scope(|scope| {
+        let run = scope.spawn(|| {
+            let answer = server.post("/api/platform/align", "");
+            (answer.status, answer.json())
+        });
+        server.wait_for("the align run moving", Duration::from_secs(10), |s| {
+            distance(position(s), start) > 0.01
+        });
+        let other = server.post("/api/move", r#"{"target": [1.5, 1.6, 1.0]}"#);
+        assert_eq!(other.status, 409, "{}", other.text());
+        assert_eq!(other.json()["moving"], "align the platform phone");
+        assert_eq!(server.post("/api/stop", "").status, 200);
+        run.join().unwrap()
+    });
+    assert_eq!(status, 409, "{answer}");
+    assert_eq!(
+        (answer["error"].as_str(), answer["said"]["code"].as_str()),
+        (Some("stopped"), Some("emergency_stop")),
+        "{answer}"
+    );
+    let stopped = stopped_because(&mut events, "emergency_stop");
+    assert_eq!(stopped["motion"], "align the platform phone", "{stopped}");
+    let refused = next_motion_event(&mut events, "platform_align_refused", Duration::from_secs(5));
+    assert_eq!(refused["said"]["code"], "emergency_stop", "{refused}");
+    let rest = server.wait_until_idle(Duration::from_secs(10));
+    // Stopped on its first move, 5 cm out: not back at the start, and not aligned.
+    assert!(distance(position(&rest), start) > 0.005, "{rest}");
+    assert!(platform(&server)["alignment"].is_null());
+    assert_eq!(platform(&server)["frame"], "phone");
+}

@@ -51,4 +51,13 @@ pub enum MotionEvent {
     ObstacleStop {
         on: bool,
     },
+    /// The align run found how the phone lies on the platform.
+    PlatformAligned {
+        #[serde(flatten)]
+        alignment: super::PlatformAlignment,
+    },
+    /// The align run's data could not be trusted (or the run was stopped): why.
+    PlatformAlignRefused {
+        said: super::Said,
+    },
 }

@@ -23,8 +23,9 @@ pub use challenge::{ChallengeMode, ChallengeResult, ChallengeStartRequest, Chall
 pub use challenge_summary::{ModeSummary, WITHIN_S};
 pub use events::MotionEvent;
 pub use platform::{
-    PlatformBump, PlatformCounts, PlatformDesignateRequest, PlatformMessage, PlatformObstacleRequest, PlatformPhone,
-    PlatformSample, PlatformState, PlatformThresholds,
+    PlatformAlignment, PlatformBump, PlatformCommandedLine, PlatformCounts, PlatformDesignateRequest, PlatformFrame,
+    PlatformMessage, PlatformObstacleRequest, PlatformPhone, PlatformRecordRequest, PlatformRecording, PlatformSample,
+    PlatformState, PlatformThresholds,
 };
 pub use program::{
     ListedProgram, ProgramButton, ProgramCause, ProgramChecked, ProgramEnd, ProgramInstant, ProgramName,

@@ -28,8 +28,77 @@ pub struct PlatformState {
     pub thresholds: PlatformThresholds,
     /// The last bumps (at most 20), oldest first, kept when the phone leaves.
     pub bumps: Vec<PlatformBump>,
-    /// The phone's accepted samples after `since_ms` (default: the last 5 s), oldest first, at most 1500.
+    /// The phone's accepted samples after `since_ms` (default: the last 5 s), oldest first, at most 1500, in
+    /// `frame`.
     pub samples: Vec<PlatformSample>,
+    /// The axes of the samples: the phone's until an alignment exists, then the robot's.
+    pub frame: PlatformFrame,
+    /// How the connected phone lies on the platform, once the align run found it (forgotten when it leaves).
+    pub alignment: Option<PlatformAlignment>,
+    /// The planner's commanded acceleration of the lines that moved in the samples' span (robot frame),
+    /// oldest first.
+    pub commanded: Vec<PlatformCommandedLine>,
+    /// The recording for the CSV export.
+    pub recording: PlatformRecording,
+}
+
+/// Which axes the samples are given in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PlatformFrame {
+    /// The phone's (x right of the screen, y up it, z out of it): no alignment yet.
+    #[default]
+    Phone,
+    /// The robot's, turned by the alignment.
+    Robot,
+}
+
+/// What the align run found (`POST /api/platform/align`'s answer, and the hub's state).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct PlatformAlignment {
+    /// The phone's heading: the angle from the robot's x to the phone's x, seen from above (°).
+    pub yaw_deg: f64,
+    /// The angle between the phone's z and the vertical (°).
+    pub tilt_deg: f64,
+    /// √(mean |R·measured − commanded|²) over the run's pairs (m/s²).
+    pub rms_residual_m_s2: f64,
+    /// The residual over the commanded RMS.
+    pub relative_residual: f64,
+    /// Pairs with a usable commanded acceleration.
+    pub pairs_used: usize,
+    /// The rotation phone → robot, rows of the matrix.
+    pub phone_to_robot: [[f64; 3]; 3],
+    /// When it was found (server clock, ms).
+    pub at_ms: f64,
+}
+
+/// One streamed line's commanded acceleration: its steps from `start_at_ms` (server clock).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PlatformCommandedLine {
+    pub start_at_ms: f64,
+    /// Time since `start_at_ms` (s) and the acceleration vector, robot frame.
+    pub steps: Vec<cablebot_shared::sensors::AccelStep>,
+}
+
+/// The recording: on or not, and what it holds.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct PlatformRecording {
+    pub on: bool,
+    /// Rows recorded (one per accepted sample).
+    pub rows: usize,
+    /// From its first row to its last (s).
+    pub duration_s: f64,
+    /// The axes of its measured columns (those of the alignment when it started).
+    pub frame: PlatformFrame,
+    /// It stopped by itself at its largest size.
+    pub full: bool,
+}
+
+/// `POST /api/platform/record`: start (a new recording, the old one dropped) or stop recording.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PlatformRecordRequest {
+    pub on: bool,
 }
 
 /// The connected platform phone.

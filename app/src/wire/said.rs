@@ -257,8 +257,14 @@ pub enum Said {
     PlatformReplaced,
     /// The teacher designated another device (or none).
     PlatformUndesignated,
-    /// The obstacle stop cannot be switched on without a phone on the platform.
+    /// No phone is on the platform: the obstacle stop cannot be switched on, the alignment cannot run.
     NoPlatformPhone,
+    /// The alignment's data could not be trusted: which check failed, with its numbers.
+    AlignRefused {
+        refusal: cablebot_shared::sensors::AlignRefusal,
+    },
+    /// The platform phone left (or another took its place) during the align run: its samples are gone.
+    AlignPhoneChanged,
 }
 
 /// What went wrong with a coil's drive.
@@ -291,15 +297,35 @@ pub enum DriveFault {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum MotionName {
-    MoveTo { target: [f64; 3] },
-    Jog { axis: String, delta_m: f64 },
-    GoToPosition { name: String },
-    StepCoil { coil: String, turns: f64 },
-    RunCoil { coil: String, wind: bool },
-    ZeroCoil { coil: String },
+    MoveTo {
+        target: [f64; 3],
+    },
+    Jog {
+        axis: String,
+        delta_m: f64,
+    },
+    GoToPosition {
+        name: String,
+    },
+    StepCoil {
+        coil: String,
+        turns: f64,
+    },
+    RunCoil {
+        coil: String,
+        wind: bool,
+    },
+    ZeroCoil {
+        coil: String,
+    },
     RestoreLengths,
-    HoldJog { axis: String, forward: bool },
-    Sequence { name: String },
+    HoldJog {
+        axis: String,
+        forward: bool,
+    },
+    Sequence {
+        name: String,
+    },
     ChangeCoils,
     ChangeDrum,
     RecordPose,
@@ -309,6 +335,8 @@ pub enum MotionName {
     TakeUpSlack,
     BackToStart,
     Program,
+    /// The platform phone's align run (small moves along x and y).
+    AlignPlatform,
 }
 
 /// One step of a running sequence, for what is said about it: `step 2 (repeat 1/3, step 1: wait 1 s)`.

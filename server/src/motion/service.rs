@@ -82,6 +82,8 @@ pub(super) struct Inner {
     pub program: Mutex<Option<Arc<super::program::ProgramControl>>>,
     /// The running program's instant, or how the last one ended (the state shows it).
     pub program_run: Mutex<Option<cablebot_app::wire::ProgramRun>>,
+    /// The commanded acceleration of the recent lines (the platform phone compares with it).
+    pub commanded: Mutex<super::commanded_log::CommandedLog>,
 }
 
 impl Inner {
@@ -130,6 +132,7 @@ impl MotionService {
             challenge_results: Mutex::new(Vec::new()),
             program: Mutex::new(None),
             program_run: Mutex::new(None),
+            commanded: Mutex::new(Default::default()),
         });
         // The first state is read now, so the very first request already knows where the platform is.
         inner.state.send_replace(monitor::read(&inner));

@@ -171,8 +171,32 @@ async fn stream_plan(
     let mut previous: Vec<f64> = inner.coils.iter().map(|coil| coil.drive.status().position).collect();
     let mut ticks = interval(Duration::from_secs_f64(dt));
     ticks.set_missed_tick_behavior(MissedTickBehavior::Delay);
+    // What the platform phone's plot and the align run compare with: amended where this line brakes or ends.
+    let line = commanded(inner).begin(plan.summary(), dt);
+    let outcome = stream_setpoints(inner, &mut plan, &mut previous, &mut ticks, stops, supervise, line).await;
+    if outcome.is_err() {
+        commanded(inner).cut(line);
+    }
+    outcome
+}
+
+fn commanded(inner: &Inner) -> std::sync::MutexGuard<'_, super::commanded_log::CommandedLog> {
+    inner.commanded.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
+}
+
+async fn stream_setpoints(
+    inner: &Inner,
+    plan: &mut LinePlan<'_>,
+    previous: &mut [f64],
+    ticks: &mut tokio::time::Interval,
+    stops: &mut tokio::sync::watch::Receiver<u64>,
+    supervise: &(dyn Fn() -> Verdict + Sync),
+    line: u64,
+) -> Result<LineEnd, Halt> {
+    let dt = 1.0 / inner.limits.rate_hz;
     // The first setpoint is where the platform already is; each tick sends the next one.
     plan.next();
+    let mut taken: u64 = 1;
     let mut end = LineEnd::Arrived;
     loop {
         tokio::select! {
@@ -185,6 +209,7 @@ async fn stream_plan(
                 Verdict::Go => {}
                 Verdict::Brake => {
                     plan.stop();
+                    commanded(inner).brake(line, taken.saturating_sub(1) as f64 * dt);
                     end = LineEnd::Braked;
                 }
                 Verdict::Halt(halt) => {
@@ -196,6 +221,8 @@ async fn stream_plan(
             }
         }
         let Some(setpoint) = plan.next() else { break };
+        taken += 1;
+        commanded(inner).sent(line);
         let setpoint = setpoint.map_err(|error| Halt::Planner(Said::Geometry { error }))?;
         for ((coil, target), last) in inner
             .coils

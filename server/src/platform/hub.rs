@@ -2,16 +2,17 @@
 //! obstacle switch and the last bumps. Every phone goes through it, a WebSocket one or the simulator's.
 
 use super::reaction::{self, Decided};
+use super::recording::Recording;
 use crate::motion::MotionService;
 use cablebot_app::wire::{
-    MotionEvent, PlatformBump, PlatformCounts, PlatformPhone, PlatformSample, PlatformState, PlatformThresholds, Role,
-    Said,
+    MotionEvent, PlatformAlignment, PlatformBump, PlatformCommandedLine, PlatformCounts, PlatformFrame, PlatformPhone,
+    PlatformSample, PlatformState, PlatformThresholds, Role, Said,
 };
-use cablebot_shared::sensors::{MotionSample, PhoneStream, SampleRefusal, SensorConfig, Signal};
-use cablebot_shared::GeometryError;
+use cablebot_shared::sensors::{Alignment, Axes, MotionSample, PhoneStream, SampleRefusal, SensorConfig, Signal};
+use cablebot_shared::{GeometryError, Vec3};
 use std::collections::VecDeque;
 use std::sync::{Arc, Mutex, MutexGuard};
-use std::time::Instant;
+use std::time::{Duration, Instant};
 use tokio::sync::{broadcast, oneshot};
 
 /// Bumps kept for the page, the newest last.
@@ -55,6 +56,17 @@ struct State {
     bumps: VecDeque<PlatformBump>,
     /// The last accepted sample, or the claim before the first: what the silence watch measures from.
     last_heard: Option<Instant>,
+    /// How the connected phone lies on the platform, once aligned; forgotten when it leaves.
+    alignment: Option<Aligned>,
+    /// The recording for the CSV export (kept after it stops, until the next one starts).
+    recording: Recording,
+}
+
+/// An alignment, and the connection of the phone it belongs to.
+struct Aligned {
+    connection: Connection,
+    alignment: Alignment,
+    at_ms: f64,
 }
 
 struct Phone {
@@ -64,6 +76,14 @@ struct Phone {
     stream: PhoneStream,
     /// Tells the phone's WebSocket task to close, and why.
     kick: Option<oneshot::Sender<Said>>,
+}
+
+/// The samples of a span of time, for the align run.
+pub struct RunSamples {
+    /// Each sample's time (server clock, ms) and acceleration without gravity (phone frame), oldest first.
+    pub samples: Vec<(f64, Vec3)>,
+    /// The detector's gravity at rest (phone frame), if known.
+    pub gravity: Option<Vec3>,
 }
 
 /// An edge of the platform's signals, as it went out.
@@ -128,6 +148,99 @@ impl Hub {
         self.inner.epoch.elapsed().as_secs_f64() * 1000.0
     }
 
+    /// An instant on the server's clock (ms).
+    pub fn ms_of(&self, instant: Instant) -> f64 {
+        match instant.checked_duration_since(self.inner.epoch) {
+            Some(after) => after.as_secs_f64() * 1000.0,
+            None => -(self.inner.epoch.duration_since(instant).as_secs_f64() * 1000.0),
+        }
+    }
+
+    /// The instant of a time on the server's clock (ms; none before the hub started is told apart).
+    pub fn instant_of(&self, at_ms: f64) -> Instant {
+        self.inner.epoch + Duration::from_secs_f64((at_ms / 1000.0).clamp(0.0, 1e9))
+    }
+
+    /// The platform phone's connection now, if one is on the platform.
+    pub fn phone_connection(&self) -> Option<Connection> {
+        self.state().phone.as_ref().map(|phone| phone.connection)
+    }
+
+    /// The samples of the phone of `connection` taken between `from_ms` and `to_ms` (server clock): their time
+    /// and acceleration without gravity (phone frame), with the detector's gravity at rest, if known. None
+    /// when that phone is no longer the platform phone.
+    pub fn samples_between(&self, connection: Connection, from_ms: f64, to_ms: f64) -> Option<RunSamples> {
+        let state = self.state();
+        let phone = state.phone.as_ref().filter(|phone| phone.connection == connection)?;
+        let reference = phone.stream.detector().reference();
+        let clock = phone.stream.clock();
+        let samples = phone
+            .stream
+            .ring()
+            .last_seconds(self.inner.config.history.span_s)
+            .filter_map(|valid| {
+                let sample = valid.sample();
+                let at_ms = clock.to_server_ms(sample.t_ms)?;
+                let measured = sample.dynamic_acceleration(reference.as_ref())?;
+                (from_ms..=to_ms).contains(&at_ms).then_some((at_ms, measured))
+            })
+            .collect();
+        Some(RunSamples {
+            samples,
+            gravity: reference,
+        })
+    }
+
+    /// Keeps the alignment of the phone of `connection` (and tells every client), unless that phone left
+    /// meanwhile: then false.
+    pub fn set_alignment(&self, connection: Connection, alignment: Alignment) -> Option<PlatformAlignment> {
+        let mut state = self.state();
+        if state.phone.as_ref().map(|phone| phone.connection) != Some(connection) {
+            return None;
+        }
+        let at_ms = self.now_ms();
+        let aligned = Aligned {
+            connection,
+            alignment,
+            at_ms,
+        };
+        let summary = summary(&aligned);
+        state.alignment = Some(aligned);
+        drop(state);
+        tracing::info!(
+            yaw_deg = summary.yaw_deg,
+            tilt_deg = summary.tilt_deg,
+            "platform phone aligned"
+        );
+        self.inner
+            .service
+            .publish(MotionEvent::PlatformAligned { alignment: summary });
+        Some(summary)
+    }
+
+    /// Starts a new recording (the old one dropped) of the phone on the platform, in the axes of its
+    /// alignment if it has one, or stops the one running.
+    pub fn set_recording(&self, on: bool) -> Result<(), Said> {
+        let mut state = self.state();
+        if !on {
+            state.recording.stop();
+            return Ok(());
+        }
+        let Some(phone) = &state.phone else {
+            return Err(Said::NoPlatformPhone);
+        };
+        let rotation = alignment_of(&state, phone.connection).map(|aligned| aligned.phone_to_robot);
+        let most = self.inner.config.limits.max_samples_per_s as usize * super::recording::MAX_RECORD_S;
+        state.recording = Recording::start(rotation, most);
+        Ok(())
+    }
+
+    /// The recording as CSV, and the axes of its measured columns.
+    pub fn recording_csv(&self) -> (String, PlatformFrame) {
+        let state = self.state();
+        (state.recording.csv(), state.recording.summary().frame)
+    }
+
     /// Makes `client` the platform phone, or says why not: another phone is (the same device connecting
     /// again replaces its older connection), or with a teacher PIN the teacher designated another device.
     pub fn claim(&self, client: &str, role: Role, simulated: bool) -> Result<Claim, Said> {
@@ -166,6 +279,9 @@ impl Hub {
             stream,
             kick: Some(kick),
         });
+        // A new phone (or the same one reconnecting, perhaps picked up meanwhile) lies some new way.
+        state.alignment = None;
+        state.recording.stop();
         state.last_heard = Some(Instant::now());
         drop(state);
         tracing::info!(client, simulated, "platform phone connected");
@@ -183,6 +299,8 @@ impl Hub {
         let Some(phone) = state.phone.take_if(|phone| phone.connection == connection) else {
             return;
         };
+        state.alignment = None;
+        state.recording.stop();
         drop(state);
         tracing::info!(client = %phone.client, "platform phone left");
         self.inner.service.publish(MotionEvent::PlatformPhone {
@@ -212,6 +330,14 @@ impl Hub {
                     Ok(signals) => {
                         accepted += 1;
                         state.last_heard = Some(now);
+                        if state.recording.on {
+                            let at_ms = phone.stream.clock().to_server_ms(sample.t_ms).unwrap_or(now_ms);
+                            let reference = phone.stream.detector().reference();
+                            if let Some(measured) = sample.dynamic_acceleration(reference.as_ref()) {
+                                let commanded = self.inner.service.commanded_at(self.instant_of(at_ms));
+                                state.recording.push(at_ms, measured, commanded);
+                            }
+                        }
                         edges.extend(signals.into_iter().map(|signal| (signal, now_ms, now)));
                     }
                     Err(refusal) => refused.push(refusal),
@@ -269,6 +395,8 @@ impl Hub {
         };
         if !stays {
             if let Some(mut phone) = state.phone.take() {
+                state.alignment = None;
+                state.recording.stop();
                 drop(state);
                 if let Some(kick) = phone.kick.take() {
                     let _ = kick.send(Said::PlatformUndesignated);
@@ -368,9 +496,33 @@ impl Hub {
             },
             bumps: state.bumps.iter().copied().collect(),
             samples: Vec::new(),
+            frame: PlatformFrame::Phone,
+            alignment: None,
+            commanded: Vec::new(),
+            recording: state.recording.summary(),
         };
+        let since_ms = since_ms.unwrap_or(now_ms - DEFAULT_PLOT_S * 1000.0);
+        snapshot.commanded = self
+            .inner
+            .service
+            .commanded_lines(self.instant_of(since_ms))
+            .into_iter()
+            .map(|line| PlatformCommandedLine {
+                start_at_ms: self.ms_of(line.started),
+                steps: line.steps(),
+            })
+            .collect();
         let Some(phone) = &state.phone else {
             return snapshot;
+        };
+        let rotation = alignment_of(&state, phone.connection).map(|aligned| aligned.phone_to_robot);
+        if let Some(aligned) = state.alignment.as_ref().filter(|a| a.connection == phone.connection) {
+            snapshot.alignment = Some(summary(aligned));
+            snapshot.frame = PlatformFrame::Robot;
+        }
+        let turn = |axes: Axes| match &rotation {
+            Some(rotation) => Axes::from_vector(&(rotation * axes.to_vector())),
+            None => axes,
         };
         snapshot.counts = counts(&state, phone.connection);
         let ring = phone.stream.ring();
@@ -386,7 +538,6 @@ impl Hub {
             snapshot.shake_rms_m_s2 = Some(levels.shake_rms_m_s2);
         }
         let clock = phone.stream.clock();
-        let since_ms = since_ms.unwrap_or(now_ms - DEFAULT_PLOT_S * 1000.0);
         let mut samples: Vec<PlatformSample> = ring
             .last_seconds(self.inner.config.history.span_s)
             .filter_map(|valid| {
@@ -395,8 +546,8 @@ impl Hub {
                 (at_ms > since_ms).then_some(PlatformSample {
                     at_ms,
                     t_ms: sample.t_ms,
-                    acceleration_including_gravity: sample.acceleration_including_gravity,
-                    acceleration: sample.acceleration,
+                    acceleration_including_gravity: turn(sample.acceleration_including_gravity),
+                    acceleration: sample.acceleration.map(turn),
                 })
             })
             .collect();
@@ -404,6 +555,30 @@ impl Hub {
         samples.drain(..extra);
         snapshot.samples = samples;
         snapshot
+    }
+}
+
+/// The alignment of the phone of `connection`, if it has one.
+fn alignment_of(state: &State, connection: Connection) -> Option<&Alignment> {
+    state
+        .alignment
+        .as_ref()
+        .filter(|aligned| aligned.connection == connection)
+        .map(|aligned| &aligned.alignment)
+}
+
+/// What the page and the event say of an alignment.
+fn summary(aligned: &Aligned) -> PlatformAlignment {
+    let a = &aligned.alignment;
+    let m = a.phone_to_robot.matrix();
+    PlatformAlignment {
+        yaw_deg: a.yaw_deg,
+        tilt_deg: a.tilt_deg,
+        rms_residual_m_s2: a.rms_residual_m_s2,
+        relative_residual: a.relative_residual,
+        pairs_used: a.pairs_used,
+        phone_to_robot: [0, 1, 2].map(|row| [0, 1, 2].map(|column| m[(row, column)])),
+        at_ms: aligned.at_ms,
     }
 }
 

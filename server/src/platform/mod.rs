@@ -2,9 +2,11 @@
 //! one over the WebSocket, or the simulator's virtual one — its signals on the event stream and to the
 //! running program, the obstacle stop, and the routes `/api/platform/...`.
 
+mod align;
 mod hub;
 mod incoming;
 mod reaction;
+mod recording;
 mod routes;
 mod silence;
 pub mod sim_phone;
@@ -12,6 +14,7 @@ mod ws;
 
 pub use hub::{Edge, Hub, MAX_BUMPS, MAX_PLOT_SAMPLES, SIMULATED_CLIENT};
 pub use incoming::MAX_BATCH;
+pub use recording::MAX_RECORD_S;
 pub use silence::MAX_SILENCE_S;
 
 use axum::routing::{get, post};
@@ -24,5 +27,8 @@ pub fn router(hub: Hub) -> Router {
         .route("/api/platform/ws", get(ws::connect))
         .route("/api/platform/designate", post(routes::designate))
         .route("/api/platform/obstacle", post(routes::obstacle))
+        .route("/api/platform/align", post(align::align_route))
+        .route("/api/platform/record", post(routes::record))
+        .route("/api/platform/record.csv", get(routes::record_csv))
         .with_state(hub)
 }

@@ -1,14 +1,19 @@
-//! `GET /api/platform` (the hub's state for the page), `POST /api/platform/designate` (the teacher's) and
-//! `POST /api/platform/obstacle` (for whoever may drive).
+//! `GET /api/platform` (the hub's state for the page), `POST /api/platform/designate` (the teacher's),
+//! `POST /api/platform/obstacle` and `POST /api/platform/record` (for whoever may drive), and
+//! `GET /api/platform/record.csv` (the recording, for anyone).
 
 use super::hub::Hub;
 use crate::api::body::Body;
 use crate::api::ApiError;
 use crate::session::{Sessions, SEEN_WITHIN};
 use axum::extract::{RawQuery, State};
+use axum::http::header;
 use axum::http::StatusCode;
+use axum::response::IntoResponse;
 use axum::{Extension, Json};
-use cablebot_app::wire::{PlatformDesignateRequest, PlatformObstacleRequest, PlatformState, Said};
+use cablebot_app::wire::{
+    PlatformDesignateRequest, PlatformFrame, PlatformObstacleRequest, PlatformRecordRequest, PlatformState, Said,
+};
 
 /// `GET /api/platform?since_ms=…`: the samples after `since_ms` (server clock), else those of the last 5 s.
 pub async fn state(State(hub): State<Hub>, RawQuery(query): RawQuery) -> Result<Json<PlatformState>, ApiError> {
@@ -78,6 +83,37 @@ pub async fn obstacle(
     hub.set_obstacle_stop(request.on)
         .map_err(|said| ApiError::new(StatusCode::CONFLICT, "not_ready", Some("on"), said))?;
     Ok(Json(hub.snapshot(None)))
+}
+
+/// `POST /api/platform/record {on}`: starts a new recording of the phone on the platform (the last one
+/// dropped; refused with no phone), or stops it.
+pub async fn record(
+    State(hub): State<Hub>,
+    Body(request): Body<PlatformRecordRequest>,
+) -> Result<Json<PlatformState>, ApiError> {
+    hub.set_recording(request.on)
+        .map_err(|said| ApiError::new(StatusCode::CONFLICT, "not_ready", Some("on"), said))?;
+    let mut state = hub.snapshot(None);
+    state.samples.clear();
+    Ok(Json(state))
+}
+
+/// `GET /api/platform/record.csv`: the last recording (so far, if it runs), as a file to download; its name
+/// says the axes of the measured columns.
+pub async fn record_csv(State(hub): State<Hub>) -> impl IntoResponse {
+    let (csv, frame) = hub.recording_csv();
+    let name = match frame {
+        PlatformFrame::Robot => "platform-robot-axes.csv",
+        PlatformFrame::Phone => "platform-phone-axes.csv",
+    };
+    (
+        [
+            (header::CONTENT_TYPE, "text/csv; charset=utf-8".to_string()),
+            (header::CONTENT_DISPOSITION, format!("attachment; filename=\"{name}\"")),
+            (header::CACHE_CONTROL, "no-store".to_string()),
+        ],
+        csv,
+    )
 }
 
 #[cfg(test)]

@@ -73,6 +73,8 @@ pub fn class(method: &Method, path: &str) -> Class {
         "/api/programs/button" | "/api/programs/pause" | "/api/programs/resume" | "/api/programs/abort" => Class::Drive,
         // The obstacle stop: whoever may move the robot may make it stop on a bump.
         "/api/platform/obstacle" => Class::Drive,
+        // A recording for a worksheet moves nothing, but every client shares it.
+        "/api/platform/record" => Class::Drive,
         _ => Class::Teach,
     }
 }
@@ -82,7 +84,9 @@ pub fn control(path: &str) -> Option<Control> {
     match path {
         "/api/move" | "/api/jog" | "/api/jog/hold" | "/api/jog/heartbeat" => Some(Control::Cartesian),
         "/api/coil/step" | "/api/coil/run" => Some(Control::Coils),
-        "/api/positions/go" | "/api/sequences/run" | "/api/programs/run" => Some(Control::Other),
+        "/api/positions/go" | "/api/sequences/run" | "/api/programs/run" | "/api/platform/align" => {
+            Some(Control::Other)
+        }
         _ => None,
     }
 }
