@@ -1,6 +1,7 @@
 //! The platform phone, as the class sees it (docs/PLATFORM_PHONE.md): how a phone joins (its page's link and QR
 //! code), whether one is on the platform and what it sends, the tilt, the obstacle-stop switch, the teacher's
-//! choice of the phone, and the plot of the last seconds, read from `GET /api/platform?since_ms=`.
+//! choice of the phone, the align run, the plot of the last seconds over the commanded acceleration, read from
+//! `GET /api/platform?since_ms=`, and the recording with its CSV.
 
 use super::platform_designate::DesignateList;
 use super::platform_plot::{geometry, PlatformPlot, WINDOW_MS};
@@ -9,7 +10,10 @@ use crate::components::block::Block;
 use crate::i18n::*;
 use crate::live::use_live;
 use crate::text::{text, text_with};
-use crate::wire::{Addresses, PlatformObstacleRequest, PlatformSample, PlatformState, Role, Said};
+use crate::wire::{
+    Addresses, PlatformAlignment, PlatformCommandedLine, PlatformFrame, PlatformObstacleRequest, PlatformRecordRequest,
+    PlatformSample, PlatformState, Role, Said,
+};
 use leptos::prelude::*;
 use leptos::task::spawn_local;
 use std::time::Duration;
@@ -26,7 +30,11 @@ pub fn PlatformBlock() -> impl IntoView {
     let state = RwSignal::new(None::<PlatformState>);
     // The samples of the plot's window, oldest first; each poll asks only for what came after the last one.
     let samples = RwSignal::new(Vec::<PlatformSample>::new());
+    // The commanded lines of the window, by their start: a line braked since the last poll comes again, amended.
+    let commanded = RwSignal::new(Vec::<PlatformCommandedLine>::new());
     let error = RwSignal::new(None::<Said>);
+    let align_error = RwSignal::new(None::<Said>);
+    let aligning = RwSignal::new(false);
     let page_url = RwSignal::new(None::<String>);
 
     let busy = StoredValue::new(false);
@@ -54,10 +62,18 @@ pub fn PlatformBlock() -> impl IntoView {
                 }
                 let fresh = std::mem::take(&mut answer.samples);
                 let start = answer.now_ms - WINDOW_MS;
+                // Samples of another frame (the phone was just aligned, or left) are not drawn with these.
+                let frame = answer.frame;
+                let frame_changed = state.with_untracked(|s| s.as_ref().is_some_and(|s| s.frame != frame));
                 samples.update(|list| {
+                    if frame_changed {
+                        list.clear();
+                    }
                     list.extend(fresh);
                     list.retain(|s| s.at_ms >= start);
                 });
+                let lines = std::mem::take(&mut answer.commanded);
+                commanded.update(|list| merge_lines(list, lines, start));
                 state.set(Some(answer));
             }
             busy.set_value(false);
@@ -181,13 +197,85 @@ pub fn PlatformBlock() -> impl IntoView {
         });
     };
 
+    let aligned = move || state.with(|s| s.as_ref().is_some_and(|s| s.frame == PlatformFrame::Robot));
     let plot = Memo::new(move |_| {
         let now = state.with(|s| s.as_ref().map_or(0.0, |s| s.now_ms));
         let bumps = state.with(|s| s.as_ref().map(|s| s.bumps.clone()).unwrap_or_default());
-        samples.with(|list| geometry(list, &bumps, now, threshold()))
+        let per_axis = aligned();
+        commanded.with(|lines| samples.with(|list| geometry(list, &bumps, lines, per_axis, now, threshold())))
     });
     let seconds = format!("{:.0}", WINDOW_MS / 1000.0);
-    let plot_label = text_with(move || t_string!(i18n, platform.plot_title, seconds = seconds.clone()).to_string());
+    let plot_label = text_with(move || {
+        let frame = if aligned() {
+            t_string!(i18n, platform.frame_robot).to_string()
+        } else {
+            t_string!(i18n, platform.frame_phone).to_string()
+        };
+        t_string!(i18n, platform.plot_title, seconds = seconds.clone(), frame = frame).to_string()
+    });
+    let commanded_word = text_with(move || {
+        if aligned() {
+            t_string!(i18n, platform.commanded).to_string()
+        } else {
+            t_string!(i18n, platform.commanded_size).to_string()
+        }
+    });
+    let align_note = text_with(move || t_string!(i18n, platform.align_to_compare).to_string());
+
+    let align = move |_| {
+        align_error.set(None);
+        aligning.set(true);
+        spawn_local(async move {
+            let answer = client::post::<_, PlatformAlignment>("/api/platform/align", &serde_json::json!({})).await;
+            aligning.set(false);
+            if let Err(failure) = answer {
+                align_error.set(Some(refusal_of(failure)));
+            }
+        });
+    };
+    let alignment_line = move || {
+        state.with(|s| match s.as_ref().and_then(|s| s.alignment) {
+            Some(a) => t_string!(
+                i18n,
+                platform.aligned,
+                yaw = format!("{:.1}", a.yaw_deg),
+                tilt = format!("{:.1}", a.tilt_deg),
+                residual = format!("{:.3}", a.rms_residual_m_s2),
+                pairs = a.pairs_used
+            )
+            .to_string(),
+            None => t_string!(i18n, platform.not_aligned).to_string(),
+        })
+    };
+
+    let record_error = RwSignal::new(None::<Said>);
+    let recording = move || state.with(|s| s.as_ref().map(|s| s.recording).unwrap_or_default());
+    let record = move |_| {
+        let on = !recording().on;
+        record_error.set(None);
+        spawn_local(async move {
+            match client::post::<_, PlatformState>("/api/platform/record", &PlatformRecordRequest { on }).await {
+                Ok(mut answer) => {
+                    answer.samples.clear();
+                    answer.commanded.clear();
+                    state.set(Some(answer));
+                }
+                Err(failure) => record_error.set(Some(refusal_of(failure))),
+            }
+        });
+    };
+    let record_line = move || {
+        let r = recording();
+        let seconds = format!("{:.1}", r.duration_s);
+        match (r.on, r.rows) {
+            (true, rows) => t_string!(i18n, platform.recording, seconds = seconds, rows = rows).to_string(),
+            (false, 0) => t_string!(i18n, platform.record_empty).to_string(),
+            (false, rows) if r.full => {
+                t_string!(i18n, platform.recorded_full, seconds = seconds, rows = rows).to_string()
+            }
+            (false, rows) => t_string!(i18n, platform.recorded, seconds = seconds, rows = rows).to_string(),
+        }
+    };
     let threshold_word = text_with(move || t_string!(i18n, platform.threshold).to_string());
     let bump_word = text_with(move || t_string!(i18n, platform.bump).to_string());
     let qr = move || {
@@ -230,13 +318,88 @@ pub fn PlatformBlock() -> impl IntoView {
                     }
                 })
             }}
+            <div class="platform-align">
+                <button type="button" id="platform-align" on:click=align disabled=move || aligning.get() || !connected()>
+                    {move || {
+                        if aligning.get() {
+                            t_string!(i18n, platform.aligning).to_string()
+                        } else {
+                            t_string!(i18n, platform.align).to_string()
+                        }
+                    }}
+                </button>
+                <p class="hint">{text(i18n, |l| td_string!(l, platform.align_help))}</p>
+                <p class="platform-alignment" id="platform-alignment" data-aligned=move || aligned().to_string()>
+                    {alignment_line}
+                </p>
+                {move || {
+                    align_error.get().map(|said| {
+                        view! {
+                            <p class="refused form-error" id="platform-align-error" role="alert">
+                                {move || crate::said::said(i18n.get_locale(), &said)}
+                            </p>
+                        }
+                    })
+                }}
+            </div>
             <Show when=move || live.role() == Some(Role::Teacher)>
                 <DesignateList state />
             </Show>
-            <PlatformPlot geometry=plot label=plot_label threshold_word bump_word />
+            <PlatformPlot geometry=plot label=plot_label threshold_word bump_word commanded_word align_note />
             <p class="platform-last-bump" id="platform-last-bump">{last_bump}</p>
+            <div class="platform-record">
+                <button type="button" id="platform-record" on:click=record data-on=move || recording().on.to_string()>
+                    {move || {
+                        if recording().on {
+                            t_string!(i18n, platform.stop_recording).to_string()
+                        } else {
+                            t_string!(i18n, platform.record).to_string()
+                        }
+                    }}
+                </button>
+                <Show when=move || { recording().rows > 0 }>
+                    <a href="/api/platform/record.csv" download="" class="button" id="platform-csv">
+                        {text(i18n, |l| td_string!(l, platform.download_csv))}
+                    </a>
+                </Show>
+                <p class="hint" id="platform-record-state">{record_line}</p>
+                <p class="hint">{text(i18n, |l| td_string!(l, platform.record_help))}</p>
+                {move || {
+                    record_error.get().map(|said| {
+                        view! {
+                            <p class="refused form-error" id="platform-record-error" role="alert">
+                                {move || crate::said::said(i18n.get_locale(), &said)}
+                            </p>
+                        }
+                    })
+                }}
+            </div>
         </Block>
     }
+}
+
+/// A refusal or a network failure, as the block says it.
+fn refusal_of(failure: Failure) -> Said {
+    match failure {
+        Failure::Refused(body) => body.said,
+        Failure::Network(reason) => reason.into(),
+    }
+}
+
+/// Keeps the commanded lines of the window: a line seen again (by its start) replaces the old copy, since it may
+/// have been braked meanwhile; lines that ended before `start` go.
+fn merge_lines(list: &mut Vec<PlatformCommandedLine>, fresh: Vec<PlatformCommandedLine>, start: f64) {
+    for line in fresh {
+        match list.iter_mut().find(|old| old.start_at_ms == line.start_at_ms) {
+            Some(old) => *old = line,
+            None => list.push(line),
+        }
+    }
+    list.retain(|line| {
+        let end = line.steps.last().map_or(0.0, |step| step.to_s);
+        line.start_at_ms + end * 1000.0 >= start
+    });
+    list.sort_by(|a, b| a.start_at_ms.total_cmp(&b.start_at_ms));
 }
 
 /// `text` as a query value: every byte but the unreserved ones percent-encoded.
@@ -254,7 +417,28 @@ fn query_escape(text: &str) -> String {
 
 #[cfg(test)]
 mod tests {
-    use super::query_escape;
+    use super::{merge_lines, query_escape};
+    use crate::wire::PlatformCommandedLine;
+    use cablebot_shared::sensors::AccelStep;
+    use cablebot_shared::Vec3;
+
+    fn line(start_at_ms: f64, to_s: f64) -> PlatformCommandedLine {
+        PlatformCommandedLine {
+            start_at_ms,
+            steps: vec![AccelStep {
+                from_s: 0.0,
+                to_s,
+                accel_m_s2: Vec3::new(0.2, 0.0, 0.0),
+            }],
+        }
+    }
+
+    #[test]
+    fn a_line_seen_again_replaces_its_old_copy_and_lines_before_the_window_go() {
+        let mut list = vec![line(1_000.0, 0.5), line(5_000.0, 2.0)];
+        merge_lines(&mut list, vec![line(5_000.0, 0.8), line(7_000.0, 1.0)], 2_000.0);
+        assert_eq!(list, vec![line(5_000.0, 0.8), line(7_000.0, 1.0)]);
+    }
 
     #[test]
     fn a_url_goes_into_a_query_value_unchanged_once_decoded() {
