@@ -156,7 +156,7 @@ impl Hub {
         }
     }
 
-    /// The instant of a time on the server's clock (ms; none before the hub started is told apart).
+    /// The instant of a time on the server's clock (ms); times before the hub started are its start.
     pub fn instant_of(&self, at_ms: f64) -> Instant {
         self.inner.epoch + Duration::from_secs_f64((at_ms / 1000.0).clamp(0.0, 1e9))
     }
@@ -191,8 +191,8 @@ impl Hub {
         })
     }
 
-    /// Keeps the alignment of the phone of `connection` (and tells every client), unless that phone left
-    /// meanwhile: then false.
+    /// Keeps the alignment of the phone of `connection` and tells every client; none if that phone left
+    /// meanwhile.
     pub fn set_alignment(&self, connection: Connection, alignment: Alignment) -> Option<PlatformAlignment> {
         let mut state = self.state();
         if state.phone.as_ref().map(|phone| phone.connection) != Some(connection) {
