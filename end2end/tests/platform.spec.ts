@@ -2,8 +2,10 @@
 // (synthetic DeviceMotionEvents at about 60 Hz: still, face up, a little noise); the Control page shows it
 // connected, its counters and the plot drawing; its QR code decodes to the phone page at the robot's address; a
 // second phone is refused in its language; with the obstacle stop on, a knock during a move stops the robot and
-// the notice names the bump — in French.
+// the notice names the bump — in French; the align run with a phone that does not follow the platform is refused
+// in French while the plot draws the commanded size, and the recording downloads as CSV.
 import { expect, test, type Browser, type Page, type TestInfo } from "@playwright/test";
+import * as fs from "node:fs";
 import jsQR from "jsqr";
 import { goHome, open, shot, watchErrors } from "./helpers";
 import { axeViolations, chooseLanguage, startLongMove } from "./a11y";
@@ -168,4 +170,67 @@ test("with the obstacle stop on, a knock on the platform stops a move, and the p
   // The one refusal asked for (the switch with no phone) is the browser's only complaint.
   expect(errors.filter((error) => !error.includes("409 (Conflict)"))).toEqual([]);
   expect(errors.length).toBeLessThanOrEqual(1);
+});
+
+test("the align run with a phone lying beside the motion is refused in French; the plot draws the commanded size; the recording downloads as CSV", async ({
+  page,
+  browser,
+  request,
+}, info) => {
+  const errors = watchErrors(page);
+  await goHome(request);
+  await chooseLanguage(page, "fr");
+  await open(page, "/");
+  const block = page.locator("#block-platform");
+  // No phone: nothing to align.
+  await expect(block.locator("#platform-align")).toBeDisabled();
+
+  const phone = await device(browser, info, "fr");
+  await startPhone(phone);
+  await expect(block.locator("#platform-phone")).toHaveAttribute("data-connected", "true");
+  await expect(block.locator("#platform-alignment")).toHaveAttribute("data-aligned", "false");
+  await expect(block.locator("#platform-align-note")).toContainText("alignez le téléphone");
+  await expect(block.locator("#platform-csv")).toHaveCount(0);
+
+  await block.locator("#platform-record").click();
+  await expect(block.locator("#platform-record")).toHaveAttribute("data-on", "true");
+  await expect(block.locator("#platform-record")).toHaveText("Arrêter l'enregistrement");
+
+  // The synthetic phone lies still whatever the robot does: the run moves, then finds that it does not follow.
+  await block.locator("#platform-align").click();
+  await expect(block.locator("#platform-align")).toHaveText("Alignement…");
+  // While the run moves, the commanded size rises from zero on the plot.
+  const commandedRises = async () => {
+    const points = (await block.locator('polyline[data-commanded="size"]').getAttribute("points")) ?? "";
+    const heights = points.split(" ").map((point) => Number(point.split(",")[1]));
+    return Math.min(...heights) < Math.max(...heights);
+  };
+  await expect.poll(commandedRises, { timeout: 10_000 }).toBe(true);
+  await expect(block.locator("#platform-align-error")).toContainText("le téléphone ne suit pas la plateforme", {
+    timeout: 20_000,
+  });
+  await expect(block.locator("#platform-align")).toHaveText("Aligner le téléphone sur le robot");
+  await expect(block.locator("#platform-alignment")).toHaveAttribute("data-aligned", "false");
+  await block.locator("#platform-plot").scrollIntoViewIfNeeded();
+  await page.screenshot({ path: shot(info.project.name, "platform-align-refused-fr") });
+
+  await block.locator("#platform-record").click();
+  await expect(block.locator("#platform-record")).toHaveText("Enregistrer");
+  await expect(block.locator("#platform-record-state")).toContainText("Enregistré :");
+  const downloading = page.waitForEvent("download");
+  await block.locator("#platform-csv").click();
+  const download = await downloading;
+  // Not aligned when it started: the measured columns are the phone's axes, and the name says so.
+  expect(download.suggestedFilename()).toBe("platform-phone-axes.csv");
+  const lines = fs.readFileSync(await download.path(), "utf8").trim().split("\n");
+  expect(lines[0]).toBe(
+    "t_s,measured_x_m_s2,measured_y_m_s2,measured_z_m_s2,commanded_x_m_s2,commanded_y_m_s2,commanded_z_m_s2",
+  );
+  // About 6 s at 60 Hz, and the run's steps in the commanded columns.
+  expect(lines.length).toBeGreaterThan(150);
+  expect(lines.slice(1).some((line) => Math.abs(Number(line.split(",")[4])) > 0.05)).toBe(true);
+  expect(lines.slice(1).some((line) => Math.abs(Number(line.split(",")[5])) > 0.05)).toBe(true);
+  await phone.context().close();
+  // The refusal asked for (422) is the browser's only complaint.
+  expect(errors.filter((error) => !error.includes("422"))).toEqual([]);
 });
