@@ -4,6 +4,7 @@
 use cablebot_app::i18n::Locale;
 use cablebot_app::said::{fault, geometry, motion, said, step};
 use cablebot_app::wire::{DriveFault, MotionName, Said, SequenceStep, StepLabel};
+use cablebot_shared::sensors::AlignRefusal;
 use cablebot_shared::{vec3, GeometryError, Refusal, TetraDistances, TrilaterationOptions, WinchModel};
 use serde_json::Value;
 use std::collections::BTreeMap;
@@ -200,9 +201,11 @@ fn kind(said: &Said) -> usize {
         Said::NoAnswer => 84,
         Said::AnswerNotUnderstood => 85,
         Said::HttpStatus { .. } => 86,
+        Said::AlignRefused { .. } => 87,
+        Said::AlignPhoneChanged => 88,
     }
 }
-const KINDS: usize = 87;
+const KINDS: usize = 89;
 
 fn below_floor() -> Refusal {
     Refusal::BelowFloor {
@@ -360,6 +363,34 @@ fn examples() -> Vec<Said> {
         Said::PlatformReplaced,
         Said::PlatformUndesignated,
         Said::NoPlatformPhone,
+        Said::AlignPhoneChanged,
+        Said::AlignRefused {
+            refusal: AlignRefusal::NonFinite { index: 12 },
+        },
+        Said::AlignRefused {
+            refusal: AlignRefusal::TooSmall {
+                largest_m_s2: 0.01,
+                min_m_s2: 0.05,
+            },
+        },
+        Said::AlignRefused {
+            refusal: AlignRefusal::TooFewPairs { got: 3, min: 20 },
+        },
+        Said::AlignRefused {
+            refusal: AlignRefusal::BadVertical { magnitude_m_s2: 4.0 },
+        },
+        Said::AlignRefused {
+            refusal: AlignRefusal::Collinear {
+                spread: 0.01,
+                min_spread: 0.2,
+            },
+        },
+        Said::AlignRefused {
+            refusal: AlignRefusal::NotFollowing {
+                relative_residual: 0.9,
+                max: 0.5,
+            },
+        },
         Said::CoilsTooClose {
             coil: "D".into(),
             other: "C".into(),
@@ -508,6 +539,7 @@ fn motions() -> Vec<MotionName> {
         MotionName::TakeUpSlack,
         MotionName::BackToStart,
         MotionName::Program,
+        MotionName::AlignPlatform,
     ]
 }
 

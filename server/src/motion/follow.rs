@@ -4,7 +4,7 @@
 
 use super::brakes::Brakes;
 use super::service::{Inner, Running};
-use super::stream::{self, Halt, LineEnd};
+use super::stream::{self, Halt, LineEnd, Supervisor};
 use cablebot_app::wire::{Said, SequenceCause};
 use cablebot_shared::{LinePlan, Refusal, RobotDesign, Vec3};
 use std::time::Instant;
@@ -73,8 +73,11 @@ pub(super) async fn follow_line(
             }),
         );
         moving = true;
-        let woken = Some(brakes.changes());
-        let outcome = stream::stream_line(inner, from, to, stops, &|| brakes.verdict(), woken).await;
+        let supervisor = Supervisor {
+            verdict: &|| brakes.verdict(),
+            woken: Some(brakes.changes()),
+        };
+        let outcome = stream::stream_line(inner, from, to, stops, supervisor).await;
         set_running(inner, None);
         match outcome {
             Ok(LineEnd::Arrived) => return Followed::Arrived,

@@ -5,7 +5,7 @@
 
 use super::lock::MotionGuard;
 use super::service::{invalid, Inner, MotionService};
-use super::stream::{self, Halt, LineEnd, Verdict};
+use super::stream::{self, Halt, LineEnd, Supervisor, Verdict};
 use super::{MotionError, Started};
 use cablebot_app::wire::{MotionName, Said};
 use cablebot_shared::{LinePlan, RobotDesign, Vec3};
@@ -143,7 +143,7 @@ impl MotionService {
 
 async fn run(inner: Arc<Inner>, guard: MotionGuard, hold: Arc<Hold>, from: Vec3, to: Vec3, what: String, reason: Said) {
     let mut stops = inner.stops.subscribe();
-    let outcome = stream::stream_line(&inner, from, to, &mut stops, &|| hold.verdict(), None).await;
+    let outcome = stream::stream_line(&inner, from, to, &mut stops, Supervisor::at_ticks(&|| hold.verdict())).await;
     *inner.hold.lock().unwrap_or_else(|poisoned| poisoned.into_inner()) = None;
     let outcome = match outcome {
         Ok(LineEnd::Braked) => Ok(()),

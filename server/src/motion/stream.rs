@@ -103,26 +103,38 @@ pub(super) enum LineEnd {
 /// platform stays on the line.
 pub(super) async fn run_line(inner: Arc<Inner>, guard: MotionGuard, from: Vec3, to: Vec3, what: String) {
     let mut stops = inner.stops.subscribe();
-    let outcome = stream_line(&inner, from, to, &mut stops, &|| Verdict::Go, None)
+    let outcome = stream_line(&inner, from, to, &mut stops, Supervisor::at_ticks(&|| Verdict::Go))
         .await
         .map(|_| ());
     finish(&inner, guard, what, outcome);
 }
 
+/// Whether a streaming line goes on: asked at every tick, and at once whenever `woken` is told.
+pub(super) struct Supervisor<'a> {
+    pub verdict: &'a (dyn Fn() -> Verdict + Sync),
+    pub woken: Option<tokio::sync::watch::Receiver<()>>,
+}
+
+impl<'a> Supervisor<'a> {
+    /// Asked at every tick only.
+    pub fn at_ticks(verdict: &'a (dyn Fn() -> Verdict + Sync)) -> Self {
+        Self { verdict, woken: None }
+    }
+}
+
 /// Plans and streams one line with the current geometry (the caller holds the motion lock, so the geometry
-/// cannot change meanwhile), asking `supervise` at every tick, and at once whenever `woken` is told.
+/// cannot change meanwhile), under `supervisor`.
 pub(super) async fn stream_line(
     inner: &Inner,
     from: Vec3,
     to: Vec3,
     stops: &mut tokio::sync::watch::Receiver<u64>,
-    supervise: &(dyn Fn() -> Verdict + Sync),
-    woken: Option<tokio::sync::watch::Receiver<()>>,
+    supervisor: Supervisor<'_>,
 ) -> Result<LineEnd, Halt> {
     let design = inner.design();
     let plan =
         LinePlan::new(&*design, &from, &to, &inner.limits).map_err(|error| Halt::Planner(Said::Geometry { error }))?;
-    let outcome = stream_plan(inner, plan, stops, supervise, woken).await;
+    let outcome = stream_plan(inner, plan, stops, supervisor).await;
     if outcome.is_err() {
         // However the line ended early (a fault, a refused setpoint, the emergency stop, a lost heartbeat), no
         // drive may go on to the setpoint it was last sent. After an emergency stop this tells them again: a
@@ -157,8 +169,7 @@ async fn stream_plan(
     inner: &Inner,
     mut plan: LinePlan<'_>,
     stops: &mut tokio::sync::watch::Receiver<u64>,
-    supervise: &(dyn Fn() -> Verdict + Sync),
-    mut woken: Option<tokio::sync::watch::Receiver<()>>,
+    supervisor: Supervisor<'_>,
 ) -> Result<LineEnd, Halt> {
     let dt = 1.0 / inner.limits.rate_hz;
     for coil in &inner.coils {
@@ -173,8 +184,36 @@ async fn stream_plan(
     let mut previous: Vec<f64> = inner.coils.iter().map(|coil| coil.drive.status().position).collect();
     let mut ticks = interval(Duration::from_secs_f64(dt));
     ticks.set_missed_tick_behavior(MissedTickBehavior::Delay);
+    // What the platform phone's plot and the align run compare with: amended where this line brakes or ends.
+    let line = commanded(inner).begin(plan.summary(), dt);
+    let outcome = stream_setpoints(inner, &mut plan, &mut previous, &mut ticks, stops, supervisor, line).await;
+    if outcome.is_err() {
+        commanded(inner).cut(line);
+    }
+    outcome
+}
+
+fn commanded(inner: &Inner) -> std::sync::MutexGuard<'_, super::commanded_log::CommandedLog> {
+    inner.commanded.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
+}
+
+async fn stream_setpoints(
+    inner: &Inner,
+    plan: &mut LinePlan<'_>,
+    previous: &mut [f64],
+    ticks: &mut tokio::time::Interval,
+    stops: &mut tokio::sync::watch::Receiver<u64>,
+    supervisor: Supervisor<'_>,
+    line: u64,
+) -> Result<LineEnd, Halt> {
+    let Supervisor {
+        verdict: supervise,
+        mut woken,
+    } = supervisor;
+    let dt = 1.0 / inner.limits.rate_hz;
     // The first setpoint is where the platform already is; each tick sends the next one.
     plan.next();
+    let mut taken: u64 = 1;
     let mut end = LineEnd::Arrived;
     loop {
         tokio::select! {
@@ -189,6 +228,7 @@ async fn stream_plan(
                 Verdict::Go => {}
                 Verdict::Brake => {
                     plan.stop();
+                    commanded(inner).brake(line, taken.saturating_sub(1) as f64 * dt);
                     end = LineEnd::Braked;
                 }
                 Verdict::Halt(halt) => {
@@ -200,6 +240,8 @@ async fn stream_plan(
             }
         }
         let Some(setpoint) = plan.next() else { break };
+        taken += 1;
+        commanded(inner).sent(line);
         let setpoint = setpoint.map_err(|error| Halt::Planner(Said::Geometry { error }))?;
         for ((coil, target), last) in inner
             .coils
