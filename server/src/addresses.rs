@@ -9,26 +9,48 @@ use std::net::{IpAddr, SocketAddr};
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Listening(pub SocketAddr);
 
+/// Where HTTPS listens when TLS is on (crate::tls): an extension the server adds to both ports' router, so
+/// `/api/addresses` gives the same answer on either.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct TlsListening(pub SocketAddr);
+
+/// `http` or `https`, the scheme of the URLs made.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Scheme {
+    Http,
+    Https,
+}
+
+impl Scheme {
+    fn as_str(self) -> &'static str {
+        match self {
+            Scheme::Http => "http",
+            Scheme::Https => "https",
+        }
+    }
+}
+
 /// The addresses now. The interfaces are read at every call: a board that starts before the Wi-Fi gave it an
 /// address shows the address on the Control page once it has one.
-pub fn current(listening: SocketAddr) -> Vec<String> {
+pub fn current(listening: SocketAddr, scheme: Scheme) -> Vec<String> {
     let interfaces = if_addrs::get_if_addrs()
         .map(|interfaces| interfaces.iter().map(if_addrs::Interface::ip).collect())
         .unwrap_or_else(|error| {
             tracing::warn!("cannot list the network interfaces: {error}");
             Vec::new()
         });
-    urls(&interfaces, crate::guard::host_name().as_deref(), listening)
+    urls(&interfaces, crate::guard::host_name().as_deref(), listening, scheme)
 }
 
-/// The URLs a browser may open for a server listening on `listening`, given this machine's interface addresses
+/// The URLs (`scheme://`) a browser may open for a server listening on `listening`, given this machine's interface addresses
 /// and host name. A server bound to one address is reached there only. One bound to every address
 /// (`0.0.0.0`, or `[::]`, which on Linux takes IPv4 too) is reached at each interface's address, IPv4 first,
 /// and at the host name; loopback (only this machine) and link-local addresses (only on a cable without a
 /// DHCP server, and IPv6's need an interface name no phone takes) are left out.
-pub fn urls(interfaces: &[IpAddr], host_name: Option<&str>, listening: SocketAddr) -> Vec<String> {
+pub fn urls(interfaces: &[IpAddr], host_name: Option<&str>, listening: SocketAddr, scheme: Scheme) -> Vec<String> {
     let port = listening.port();
-    let url = |ip: IpAddr| format!("http://{}", SocketAddr::new(ip, port));
+    let scheme = scheme.as_str();
+    let url = |ip: IpAddr| format!("{scheme}://{}", SocketAddr::new(ip, port));
     if !listening.ip().is_unspecified() {
         return vec![url(listening.ip())];
     }
@@ -48,14 +70,14 @@ pub fn urls(interfaces: &[IpAddr], host_name: Option<&str>, listening: SocketAdd
     found.extend(
         host_name
             .filter(|name| !name.is_empty())
-            .map(|name| format!("http://{name}:{port}")),
+            .map(|name| format!("{scheme}://{name}:{port}")),
     );
     found
 }
 
 #[cfg(test)]
 mod tests {
-    use super::urls;
+    use super::{urls, Scheme};
     use std::net::{IpAddr, SocketAddr};
 
     fn ips(list: &[&str]) -> Vec<IpAddr> {
@@ -79,7 +101,7 @@ mod tests {
     #[test]
     fn every_address_bound_gives_each_lan_address_then_the_host_name() {
         assert_eq!(
-            urls(&ips(CLASSROOM), Some("robot"), at("0.0.0.0:8080")),
+            urls(&ips(CLASSROOM), Some("robot"), at("0.0.0.0:8080"), Scheme::Http),
             ["http://192.168.1.23:8080", "http://10.0.0.5:8080", "http://robot:8080"]
         );
     }
@@ -87,7 +109,7 @@ mod tests {
     #[test]
     fn ipv6_addresses_come_in_brackets_after_the_ipv4_ones_when_bound_to_ipv6() {
         assert_eq!(
-            urls(&ips(CLASSROOM), Some("robot"), at("[::]:8080")),
+            urls(&ips(CLASSROOM), Some("robot"), at("[::]:8080"), Scheme::Http),
             [
                 "http://192.168.1.23:8080",
                 "http://10.0.0.5:8080",
@@ -100,30 +122,55 @@ mod tests {
     #[test]
     fn a_server_bound_to_one_address_is_reached_there_only() {
         assert_eq!(
-            urls(&ips(CLASSROOM), Some("robot"), at("127.0.0.1:18080")),
+            urls(&ips(CLASSROOM), Some("robot"), at("127.0.0.1:18080"), Scheme::Http),
             ["http://127.0.0.1:18080"]
         );
         assert_eq!(
-            urls(&ips(CLASSROOM), Some("robot"), at("[::1]:8080")),
+            urls(&ips(CLASSROOM), Some("robot"), at("[::1]:8080"), Scheme::Http),
             ["http://[::1]:8080"]
         );
-        assert_eq!(urls(&[], None, at("192.168.1.23:80")), ["http://192.168.1.23:80"]);
+        assert_eq!(
+            urls(&[], None, at("192.168.1.23:80"), Scheme::Http),
+            ["http://192.168.1.23:80"]
+        );
     }
 
     #[test]
     fn without_a_network_only_the_host_name_is_left() {
         assert_eq!(
-            urls(&ips(&["127.0.0.1", "::1"]), Some("robot"), at("0.0.0.0:8080")),
+            urls(
+                &ips(&["127.0.0.1", "::1"]),
+                Some("robot"),
+                at("0.0.0.0:8080"),
+                Scheme::Http
+            ),
             ["http://robot:8080"]
         );
-        assert!(urls(&ips(&["127.0.0.1"]), None, at("0.0.0.0:8080")).is_empty());
-        assert!(urls(&[], Some(""), at("0.0.0.0:8080")).is_empty());
+        assert!(urls(&ips(&["127.0.0.1"]), None, at("0.0.0.0:8080"), Scheme::Http).is_empty());
+        assert!(urls(&[], Some(""), at("0.0.0.0:8080"), Scheme::Http).is_empty());
+    }
+
+    #[test]
+    fn the_tls_port_gives_the_same_addresses_over_https() {
+        assert_eq!(
+            urls(&ips(CLASSROOM), Some("robot"), at("0.0.0.0:8443"), Scheme::Https),
+            [
+                "https://192.168.1.23:8443",
+                "https://10.0.0.5:8443",
+                "https://robot:8443"
+            ]
+        );
     }
 
     #[test]
     fn an_address_on_two_interfaces_is_listed_once() {
         assert_eq!(
-            urls(&ips(&["192.168.1.23", "192.168.1.23"]), None, at("0.0.0.0:8080")),
+            urls(
+                &ips(&["192.168.1.23", "192.168.1.23"]),
+                None,
+                at("0.0.0.0:8080"),
+                Scheme::Http
+            ),
             ["http://192.168.1.23:8080"]
         );
     }

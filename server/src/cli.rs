@@ -15,6 +15,16 @@ pub struct Args {
     #[arg(long, env = "CABLEBOT_ADDR", default_value = "0.0.0.0:8080")]
     pub addr: SocketAddr,
 
+    /// Serve HTTPS too, on --tls-addr, with a certificate the server makes for its addresses and keeps beside
+    /// the configuration file (in `tls/`): phones give their motion sensors only to secure pages. `--tls` alone
+    /// means true; without the flag the configuration's `tls` key decides (off by default).
+    #[arg(long, env = "CABLEBOT_TLS", num_args = 0..=1, default_missing_value = "true", action = clap::ArgAction::Set)]
+    pub tls: Option<bool>,
+
+    /// Address and port of HTTPS when TLS is on. Port 0 picks a free port (printed on stdout).
+    #[arg(long, env = "CABLEBOT_TLS_ADDR", default_value = "0.0.0.0:8443")]
+    pub tls_addr: SocketAddr,
+
     /// The robot's configuration file (TOML): coils, winches, limits, saved positions. Created with the
     /// documented defaults when it does not exist; every change is written to it atomically.
     #[arg(long, env = "CABLEBOT_CONFIG", default_value = "cablebot.toml")]

@@ -11,3 +11,4 @@ pub mod motion;
 pub mod platform;
 pub mod session;
 pub mod site;
+pub mod tls;

@@ -1,9 +1,11 @@
 //! `cablebot`: serves the web app and drives the robot (simulated unless told otherwise).
 
+use cablebot::addresses::{self, Scheme};
 use cablebot::config::ConfigStore;
 use cablebot::motion::MotionService;
-use cablebot::{addresses, backend, cli, site};
+use cablebot::{backend, cli, site, tls};
 use clap::Parser;
+use std::net::SocketAddr;
 use std::process::ExitCode;
 use tracing_subscriber::EnvFilter;
 
@@ -57,30 +59,99 @@ async fn run(args: cli::Args) -> Result<(), Box<dyn std::error::Error>> {
         .await
         .map_err(|error| format!("cannot listen on {}: {error}", args.addr))?;
     let addr = listener.local_addr()?;
+    let https = if tls::wanted(args.tls, config.tls) {
+        https_listener(&args).await
+    } else {
+        Err(None)
+    };
     let mut options = args.leptos_options();
     options.site_addr = addr;
-    let router = site::router(options, service, simulation, platform);
-    say_where(addr);
-    tracing::info!(%addr, site_root = %args.site_root, "serving");
+    let mut router = site::router(options, service, simulation, platform);
+    if let Ok(tls_listener) = &https {
+        router = router.layer(axum::Extension(addresses::TlsListening(tls_listener.local)));
+    }
+    say_where(addr, &https);
+    match &https {
+        Ok(tls_listener) => {
+            tracing::info!(%addr, https = %tls_listener.local, site_root = %args.site_root, "serving")
+        }
+        Err(_) => tracing::info!(%addr, site_root = %args.site_root, "serving"),
+    }
+    // Both ports stop together, once open requests finish.
+    let (stop, stopped) = tokio::sync::watch::channel(false);
+    tokio::spawn(async move {
+        shutdown_signal().await;
+        let _ = stop.send(true);
+    });
+    let until_stopped = |mut stopped: tokio::sync::watch::Receiver<bool>| async move {
+        let _ = stopped.wait_for(|stop| *stop).await;
+    };
     // The client's address is known to every request (the PIN attempts are limited per address).
-    axum::serve(
+    let http = axum::serve(
         listener,
-        router.into_make_service_with_connect_info::<std::net::SocketAddr>(),
+        router.clone().into_make_service_with_connect_info::<SocketAddr>(),
     )
-    .with_graceful_shutdown(shutdown_signal())
-    .await?;
+    .with_graceful_shutdown(until_stopped(stopped.clone()));
+    match https {
+        Ok(tls_listener) => {
+            use axum::serve::ListenerExt;
+            // The same router; its requests say they came over TLS (the guard's own origin is https://…).
+            let secure = router.layer(axum::Extension(tls::ReachedOverTls));
+            let https = axum::serve(
+                tls_listener.listener.tap_io(tls::listener::no_delay),
+                secure.into_make_service_with_connect_info::<SocketAddr>(),
+            )
+            .with_graceful_shutdown(until_stopped(stopped));
+            tokio::try_join!(async { http.await }, async { https.await })?;
+        }
+        Err(_) => http.await?,
+    }
     tracing::info!("stopped");
     Ok(())
 }
 
+/// HTTPS as bound, with its address.
+struct Https {
+    listener: tls::TlsListener,
+    local: SocketAddr,
+}
+
+/// The HTTPS port, or why there is none. A certificate that cannot be read or written, or a port already
+/// taken, leaves HTTPS off and HTTP serving: the class still drives the robot, only the platform phone's page
+/// needs HTTPS, and that page says there is none (docs/CONFIG.md, "HTTPS").
+async fn https_listener(args: &cli::Args) -> Result<Https, Option<String>> {
+    let files = tls::CertificateFiles::beside(&args.config);
+    let off = |reason: String| {
+        tracing::error!("HTTPS is off: {reason}");
+        Some(reason)
+    };
+    let config = tls::server_config(&files).map_err(|error| off(error.to_string()))?;
+    let listener = tls::TlsListener::bind(args.tls_addr, config)
+        .await
+        .map_err(|error| off(format!("cannot listen on {}: {error}", args.tls_addr)))?;
+    let local = axum::serve::Listener::local_addr(&listener).map_err(|error| off(error.to_string()))?;
+    Ok(Https { listener, local })
+}
+
 /// The address on stdout, first as one plain line (scripts and tests that ask for port 0 learn the real one),
-/// then every address a phone may open. One write: a reader that stops after the first line cannot make a
-/// later line fail, and a closed stdout is no reason to stop serving.
-fn say_where(addr: std::net::SocketAddr) {
+/// then HTTPS's (or why it is off) when TLS is wanted, then every address a phone may open. One write: a
+/// reader that stops after the first line cannot make a later line fail, and a closed stdout is no reason to
+/// stop serving.
+fn say_where(addr: SocketAddr, https: &Result<Https, Option<String>>) {
     use std::io::Write;
     let mut text = format!("cablebot listening on http://{addr}\n");
-    for url in addresses::current(addr) {
+    match https {
+        Ok(https) => text.push_str(&format!("cablebot listening on https://{}\n", https.local)),
+        Err(Some(reason)) => text.push_str(&format!("cablebot: HTTPS is off: {reason}\n")),
+        Err(None) => {}
+    }
+    for url in addresses::current(addr, Scheme::Http) {
         text.push_str(&format!("open in a browser: {url}\n"));
+    }
+    if let Ok(https) = https {
+        for url in addresses::current(https.local, Scheme::Https) {
+            text.push_str(&format!("open on the platform phone: {url}/platform\n"));
+        }
     }
     let mut stdout = std::io::stdout().lock();
     let _ = stdout.write_all(text.as_bytes()).and_then(|()| stdout.flush());

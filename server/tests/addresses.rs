@@ -31,7 +31,11 @@ fn a_server_on_loopback_says_that_one_address_on_stdout_and_over_the_api() {
     let server = Server::adopt(child, addr.clone());
     let answer = server.get("/api/addresses");
     assert_eq!(answer.status, 200, "{}", answer.text());
-    assert_eq!(answer.json(), serde_json::json!({ "urls": [format!("http://{addr}")] }));
+    // Without --tls there is no HTTPS address (tests/tls.rs has them).
+    assert_eq!(
+        answer.json(),
+        serde_json::json!({ "urls": [format!("http://{addr}")], "https_urls": [] })
+    );
 }
 
 #[test]

@@ -7,4 +7,9 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Addresses {
     pub urls: Vec<String>,
+    /// The same addresses over HTTPS when the server serves TLS (`--tls`), e.g.
+    /// `["https://192.168.1.23:8443"]`; empty when it does not. The platform phone's page needs one of them:
+    /// phones give motion sensors only to secure pages.
+    #[serde(default)]
+    pub https_urls: Vec<String>,
 }

@@ -1,7 +1,8 @@
-//! `GET /api/addresses`: the addresses a phone may open to reach the robot (crate::addresses); and
+//! `GET /api/addresses`: the addresses a phone may open to reach the robot (crate::addresses), over HTTP and,
+//! when TLS is on, over HTTPS; and
 //! `GET /api/addresses/qr.svg?url=…`: one of them as a QR code, for a phone's camera.
 
-use crate::addresses::{self, Listening};
+use crate::addresses::{self, Listening, Scheme, TlsListening};
 use crate::api::ApiError;
 use axum::extract::Query;
 use axum::http::header::{CACHE_CONTROL, CONTENT_TYPE};
@@ -12,18 +13,35 @@ use cablebot_app::page::Page;
 use cablebot_app::wire::Addresses;
 
 /// `GET /api/addresses`.
-pub async fn list(Extension(Listening(addr)): Extension<Listening>) -> Json<Addresses> {
+pub async fn list(
+    Extension(Listening(addr)): Extension<Listening>,
+    tls: Option<Extension<TlsListening>>,
+) -> Json<Addresses> {
     Json(Addresses {
-        urls: addresses::current(addr),
+        urls: addresses::current(addr, Scheme::Http),
+        https_urls: https_urls(tls),
     })
 }
 
+/// The HTTPS addresses, none when TLS is off.
+fn https_urls(tls: Option<Extension<TlsListening>>) -> Vec<String> {
+    tls.map(|Extension(TlsListening(addr))| addresses::current(addr, Scheme::Https))
+        .unwrap_or_default()
+}
+
 /// `GET /api/addresses/qr.svg?url=…`: the QR code of `url`, drawn here as SVG so that it costs the browser's
-/// bundle nothing. Only a page of this robot at one of its own addresses (`http://192.168.1.23:8080/platform`):
+/// bundle nothing. Only a page of this robot at one of its own addresses, HTTP or HTTPS
+/// (`http://192.168.1.23:8080/platform`, `https://192.168.1.23:8443/platform`):
 /// the robot is not a QR code maker for any link someone types.
-pub async fn qr(Extension(Listening(addr)): Extension<Listening>, uri: Uri) -> Result<impl IntoResponse, ApiError> {
+pub async fn qr(
+    Extension(Listening(addr)): Extension<Listening>,
+    tls: Option<Extension<TlsListening>>,
+    uri: Uri,
+) -> Result<impl IntoResponse, ApiError> {
     let url = url_parameter(&uri).map_err(|(field, reason)| ApiError::bad_request(&field, reason))?;
-    allowed(&url, &addresses::current(addr)).map_err(|reason| ApiError::bad_request("url", reason))?;
+    let mut own = addresses::current(addr, Scheme::Http);
+    own.extend(https_urls(tls));
+    allowed(&url, &own).map_err(|reason| ApiError::bad_request("url", reason))?;
     let code = qrcode::QrCode::new(url.as_bytes())
         .map_err(|error| ApiError::bad_request("url", format!("cannot be a QR code: {error}")))?;
     let svg = code

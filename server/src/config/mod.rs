@@ -49,6 +49,10 @@ pub struct Config {
     /// Other names the robot answers to (`Host`), beside its addresses, `localhost` and its host name.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub allowed_hosts: Vec<String>,
+    /// Serve HTTPS too (with a certificate the server makes itself), for the platform phone's motion sensors;
+    /// `--tls true|false` overrides it (crate::tls).
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub tls: bool,
 }
 
 /// Most earlier calibrations the file keeps; older ones are dropped.

@@ -3,7 +3,8 @@
 //!
 //! - a `Host` that is not an address, `localhost`, this machine's name or a configured name is refused
 //!   (`421`), so a DNS rebinding page cannot reach the robot under a name of its own;
-//! - a state-changing request sent by a page of another origin is refused (`403 cross_site`);
+//! - a state-changing request sent by a page of another origin is refused (`403 cross_site`); the robot's own
+//!   origin is `http://` + `Host` on the HTTP port and `https://` + `Host` on the TLS one (crate::tls);
 //! - a body that does not say it is JSON is refused (`415`), so a cross-origin attempt needs a preflight,
 //!   which the server never grants;
 //!
@@ -19,7 +20,7 @@ mod refusal;
 
 pub use headers::{provide_nonce, CspNonce};
 pub use host::HostNames;
-pub use machine_name::host_name;
+pub use machine_name::{host_name, names as machine_names};
 pub use origin::Origin;
 
 use crate::config::Config;
@@ -65,7 +66,8 @@ impl Guard {
             return Some(refusal::unknown_host(request.uri().path(), host));
         }
         if changes_state(request) {
-            if let Some(reason) = origin::cross_site(request.headers(), host, &self.origins) {
+            let secure = request.extensions().get::<crate::tls::ReachedOverTls>().is_some();
+            if let Some(reason) = origin::cross_site(request.headers(), host, secure, &self.origins) {
                 return Some(refusal::cross_site(reason));
             }
         }

@@ -38,9 +38,11 @@ impl Origin {
         })
     }
 
-    /// The origin of this server's own pages when a browser reached it at `host` (a `Host` header).
-    pub fn own(host: &str) -> Option<Origin> {
-        Origin::parse(&format!("http://{host}")).ok()
+    /// The origin of this server's own pages when a browser reached it at `host` (a `Host` header), over
+    /// HTTPS (the TLS port) when `secure`.
+    pub fn own(host: &str, secure: bool) -> Option<Origin> {
+        let scheme = if secure { "https" } else { "http" };
+        Origin::parse(&format!("{scheme}://{host}")).ok()
     }
 
     pub fn host(&self) -> &str {
@@ -54,8 +56,9 @@ impl std::fmt::Display for Origin {
     }
 }
 
-/// Why a state-changing request with these headers, sent to `host`, is refused as cross-site, if it is.
-pub fn cross_site(headers: &HeaderMap, host: Option<&str>, allowed: &[Origin]) -> Option<String> {
+/// Why a state-changing request with these headers, sent to `host` (over TLS when `secure`), is refused as
+/// cross-site, if it is.
+pub fn cross_site(headers: &HeaderMap, host: Option<&str>, secure: bool, allowed: &[Origin]) -> Option<String> {
     let fetch_site = headers.get("sec-fetch-site").and_then(|value| value.to_str().ok());
     if fetch_site.is_some_and(|site| site.eq_ignore_ascii_case("cross-site")) {
         return Some(
@@ -66,7 +69,7 @@ pub fn cross_site(headers: &HeaderMap, host: Option<&str>, allowed: &[Origin]) -
     }
     let sent = headers.get("origin")?;
     let sent = String::from_utf8_lossy(sent.as_bytes()).into_owned();
-    let own = host.and_then(Origin::own);
+    let own = host.and_then(|host| Origin::own(host, secure));
     let parsed = Origin::parse(&sent).ok();
     if parsed.is_some() && (parsed == own || allowed.contains(parsed.as_ref()?)) {
         return None;
@@ -101,7 +104,14 @@ mod tests {
             Origin::parse("https://robot.local"),
             Origin::parse("http://robot.local")
         );
-        assert_eq!(Origin::own("[::1]:8080"), Origin::parse("http://[::1]:8080").ok());
+        assert_eq!(
+            Origin::own("[::1]:8080", false),
+            Origin::parse("http://[::1]:8080").ok()
+        );
+        assert_eq!(
+            Origin::own("[::1]:8443", true),
+            Origin::parse("https://[::1]:8443").ok()
+        );
         for bad in [
             "robot.local",
             "ftp://robot",
@@ -117,9 +127,9 @@ mod tests {
     #[test]
     fn only_the_own_origin_or_an_allowed_one_may_change_state() {
         let host = Some("127.0.0.1:8080");
-        assert_eq!(cross_site(&headers(&[]), host, &[]), None);
+        assert_eq!(cross_site(&headers(&[]), host, false, &[]), None);
         assert_eq!(
-            cross_site(&headers(&[("origin", "http://127.0.0.1:8080")]), host, &[]),
+            cross_site(&headers(&[("origin", "http://127.0.0.1:8080")]), host, false, &[]),
             None
         );
         for origin in [
@@ -129,15 +139,36 @@ mod tests {
             "null",
         ] {
             assert!(
-                cross_site(&headers(&[("origin", origin)]), host, &[]).is_some(),
+                cross_site(&headers(&[("origin", origin)]), host, false, &[]).is_some(),
                 "{origin}"
             );
         }
         let proxy = Origin::parse("https://robot.school.example").unwrap_or_else(|e| panic!("{e}"));
         let sent = headers(&[("origin", "https://robot.school.example")]);
-        assert_eq!(cross_site(&sent, host, &[proxy]), None);
+        assert_eq!(cross_site(&sent, host, false, &[proxy]), None);
         let own_but_cross = headers(&[("origin", "http://127.0.0.1:8080"), ("sec-fetch-site", "cross-site")]);
-        assert!(cross_site(&own_but_cross, host, &[]).is_some());
-        assert!(cross_site(&headers(&[("origin", "http://127.0.0.1:8080")]), None, &[]).is_some());
+        assert!(cross_site(&own_but_cross, host, false, &[]).is_some());
+        assert!(cross_site(&headers(&[("origin", "http://127.0.0.1:8080")]), None, false, &[]).is_some());
+        // Over TLS the own origin is the https one, and only that one.
+        let tls_host = Some("192.168.1.23:8443");
+        assert_eq!(
+            cross_site(
+                &headers(&[("origin", "https://192.168.1.23:8443")]),
+                tls_host,
+                true,
+                &[]
+            ),
+            None
+        );
+        for origin in [
+            "http://192.168.1.23:8443",
+            "https://192.168.1.23:8080",
+            "https://evil.example",
+        ] {
+            assert!(
+                cross_site(&headers(&[("origin", origin)]), tls_host, true, &[]).is_some(),
+                "{origin}"
+            );
+        }
     }
 }
