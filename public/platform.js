@@ -295,11 +295,33 @@
     render();
   }, 1000);
 
+  // Not a secure context (http:// from another device): no motion sensors here. Point at this page on the
+  // robot's HTTPS address (the one with this page's host if there is one) and unfold the certificate's warning.
+  function showSecureAddress() {
+    $("platform-insecure").hidden = false;
+    $("platform-certificate").open = true;
+    fetch("/api/addresses", { headers: { Accept: "application/json" } })
+      .then((answer) => (answer.ok ? answer.json() : Promise.reject(answer.status)))
+      .then((addresses) => {
+        const secure = addresses.https_urls || [];
+        const here = secure.find((url) => new URL(url).hostname === location.hostname) || secure[0];
+        if (!here) {
+          $("platform-no-secure").hidden = false;
+          return;
+        }
+        const link = $("platform-secure-link");
+        link.href = `${here}/platform`;
+        link.textContent = `${here}/platform`;
+        $("platform-secure").hidden = false;
+      })
+      .catch(() => {});
+  }
+
   document.addEventListener("visibilitychange", () => {
     if (wanted && document.visibilityState === "visible" && !wakeLock) keepAwake();
   });
   $("platform-start").addEventListener("click", () => start());
   $("platform-stop").addEventListener("click", () => stop());
-  if (!window.isSecureContext) $("platform-insecure").hidden = false;
+  if (!window.isSecureContext) showSecureAddress();
   render();
 })();

@@ -110,9 +110,18 @@ pub fn PlatformPage() -> impl IntoView {
         <h1>{text(i18n, |l| td_string!(l, platform.title))}</h1>
         <section class="platform-page" id="platform" data-state="idle">
             <p class="help">{text(i18n, |l| td_string!(l, platform.help))}</p>
-            <p class="refused platform-insecure" id="platform-insecure" hidden=true>
-                {text(i18n, |l| td_string!(l, platform.insecure))}
-            </p>
+            // Shown by the script when the page is not a secure context, with the robot's HTTPS address for
+            // this page when it has one (`GET /api/addresses`), or the sentence that it has none.
+            <div class="refused platform-insecure" id="platform-insecure" hidden=true>
+                <p>{text(i18n, |l| td_string!(l, platform.insecure))}</p>
+                <p id="platform-secure" hidden=true>
+                    {text(i18n, |l| td_string!(l, platform.secure_address))} " "
+                    <a id="platform-secure-link" href="/platform"></a>
+                </p>
+                <p id="platform-no-secure" hidden=true>
+                    {text(i18n, |l| td_string!(l, platform.no_secure_address))}
+                </p>
+            </div>
             <button type="button" class="primary platform-start" id="platform-start">
                 {text(i18n, |l| td_string!(l, platform.start))}
             </button>
@@ -134,7 +143,7 @@ pub fn PlatformPage() -> impl IntoView {
                 <dt>{text(i18n, |l| td_string!(l, platform.screen_label))}</dt>
                 <dd><span id="platform-screen"></span></dd>
             </dl>
-            <details class="platform-certificate">
+            <details class="platform-certificate" id="platform-certificate">
                 <summary>{text(i18n, |l| td_string!(l, platform.certificate_title))}</summary>
                 <p>{text(i18n, |l| td_string!(l, platform.certificate))}</p>
             </details>

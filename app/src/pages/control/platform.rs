@@ -68,10 +68,12 @@ pub fn PlatformBlock() -> impl IntoView {
         if let Ok(handle) = set_interval_with_handle(poll, Duration::from_millis(POLL_MS)) {
             on_cleanup(move || handle.clear());
         }
-        // The phone's page at this robot's first address, for the QR code.
+        // The phone's page at this robot's first address, for the QR code: the HTTPS one when TLS is on
+        // (phones give motion sensors only to secure pages).
         spawn_local(async move {
             if let Ok(addresses) = client::get::<Addresses>("/api/addresses").await {
-                page_url.set(addresses.urls.first().map(|url| format!("{url}/platform")));
+                let first = addresses.https_urls.first().or(addresses.urls.first());
+                page_url.set(first.map(|url| format!("{url}/platform")));
             }
         });
     });
