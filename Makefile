@@ -144,11 +144,11 @@ install-test: $(TOOLS)/.cargo-deb-$(CARGO_DEB_VERSION)
 	test -x $(SERVER) || { echo "no release server at $(SERVER): run make build first" >&2; exit 1; }
 	packaging/test-install.sh
 
-# Playwright starts the release servers on free ports (the demo one and, on the next two, two with a teacher PIN)
-# and stops them afterwards, also when a test fails.
+# Playwright starts the release servers on free ports (the demo one; on the next two, two with a teacher PIN; on
+# the next two, one with HTTPS on) and stops them afterwards, also when a test fails.
 e2e: end2end/node_modules/.installed $(CHROMIUM)
 	cd end2end && CABLEBOT_SERVER=$(SERVER) CABLEBOT_SITE_ROOT=$(SITE_ROOT) CHROMIUM=$(CHROMIUM) \
-	  CABLEBOT_PORT=$$(python3 $(CURDIR)/end2end/free_ports.py 3) \
+	  CABLEBOT_PORT=$$(python3 $(CURDIR)/end2end/free_ports.py 5) \
 	  npx playwright test
 
 bench: bench-geometry bench-fk bench-load bench-programs bench-platform bench-web

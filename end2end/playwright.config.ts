@@ -4,7 +4,7 @@ import { defineConfig } from "@playwright/test";
 import * as fs from "node:fs";
 import * as os from "node:os";
 import * as path from "node:path";
-import { LIMIT_PORT, PIN_PORT, PORT, TEACHER_PIN } from "./tests/helpers";
+import { LIMIT_PORT, PIN_PORT, PORT, TEACHER_PIN, TLS_HTTP_PORT, TLS_PORT } from "./tests/helpers";
 
 const port = PORT;
 const server = process.env.CABLEBOT_SERVER ?? "../target/release/cablebot";
@@ -14,8 +14,9 @@ const configDir = fs.mkdtempSync(path.join(os.tmpdir(), "cablebot-e2e-"));
 for (const name of ["pin", "limit"]) {
   fs.writeFileSync(path.join(configDir, `${name}.toml`), `teacher_pin = "${TEACHER_PIN}"\n`);
 }
-const serve = (at: number, config: string) => ({
-  command: `${server} --addr 127.0.0.1:${at} --site-root ${siteRoot} --config ${configDir}/${config}`,
+fs.writeFileSync(path.join(configDir, "tls.toml"), `tls = true\nallowed_hosts = ["cablebot.test"]\n`);
+const serve = (at: number, config: string, more = "") => ({
+  command: `${server} --addr 127.0.0.1:${at} --site-root ${siteRoot} --config ${configDir}/${config}${more}`,
   url: `http://127.0.0.1:${at}/`,
   reuseExistingServer: false,
   timeout: 60_000,
@@ -51,5 +52,10 @@ export default defineConfig({
     { name: "phone", use: { viewport: { width: 360, height: 740 }, hasTouch: true, isMobile: true } },
     { name: "tablet", use: { viewport: { width: 1024, height: 768 }, hasTouch: true } },
   ],
-  webServer: [serve(port, "cablebot.toml"), serve(PIN_PORT, "pin.toml"), serve(LIMIT_PORT, "limit.toml")],
+  webServer: [
+    serve(port, "cablebot.toml"),
+    serve(PIN_PORT, "pin.toml"),
+    serve(LIMIT_PORT, "limit.toml"),
+    serve(TLS_HTTP_PORT, "tls.toml", ` --tls-addr 127.0.0.1:${TLS_PORT}`),
+  ],
 });

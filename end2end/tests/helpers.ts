@@ -10,6 +10,13 @@ export const LIMIT_PORT = PORT + 2;
 export const TEACHER_PIN = "2468";
 export const PIN_URL = `http://127.0.0.1:${PIN_PORT}`;
 export const LIMIT_URL = `http://127.0.0.1:${LIMIT_PORT}`;
+/** A server with HTTPS on (https.spec.ts): HTTP on one port, TLS on the next, its certificate made at start.
+ * It also answers to the name `cablebot.test`, which that spec maps to 127.0.0.1, so a page can be opened there
+ * over plain HTTP as from another device (not a secure context). */
+export const TLS_HTTP_PORT = PORT + 3;
+export const TLS_PORT = PORT + 4;
+export const TLS_HTTP_URL = `http://127.0.0.1:${TLS_HTTP_PORT}`;
+export const TLS_URL = `https://127.0.0.1:${TLS_PORT}`;
 
 /** Collects console errors and uncaught exceptions, which must stay empty. */
 export function watchErrors(page: Page): string[] {

@@ -122,6 +122,18 @@ test("a phone on /platform streams its sensors; Control shows it, plots it, and 
   await block.scrollIntoViewIfNeeded();
   await block.locator("#platform-plot").scrollIntoViewIfNeeded();
   await page.screenshot({ path: shot(info.project.name, "platform-block") });
+
+  // Folded, the block asks the robot nothing while the phone streams on; unfolded, it asks again.
+  const asked: string[] = [];
+  page.on("request", (r) => r.url().includes("/api/platform") && asked.push(r.url()));
+  await block.locator("h2 button").click();
+  await expect(block).toHaveClass(/folded/);
+  await page.waitForTimeout(300);
+  asked.length = 0;
+  await page.waitForTimeout(1500);
+  expect(asked).toEqual([]);
+  await block.locator("h2 button").click();
+  await expect.poll(() => asked.length).toBeGreaterThan(0);
   await phone.context().close();
   await expect(block.locator("#platform-phone")).toHaveAttribute("data-connected", "false", { timeout: 10_000 });
   expect(errors).toEqual([]);

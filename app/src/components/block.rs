@@ -9,6 +9,9 @@ pub fn Block<T, V, C>(
     id: &'static str,
     /// The heading, in the current language.
     title: T,
+    /// Whether it is unfolded, for a block whose work can wait while nobody looks (e.g. a poll).
+    #[prop(optional)]
+    open: Option<RwSignal<bool>>,
     // Typed, not `Children`: in the browser an erased view would compile the whole body once more.
     children: TypedChildren<C>,
 ) -> impl IntoView
@@ -19,7 +22,7 @@ where
 {
     // The server erases every view type anyway (`--cfg erase_components` in .cargo/config.toml).
     let children = children.into_inner();
-    let open = RwSignal::new(true);
+    let open = open.unwrap_or_else(|| RwSignal::new(true));
     let body_id = format!("block-{id}-body");
     // The server renders every block open; the browser then folds those the person folded last time.
     Effect::new(move |_| {

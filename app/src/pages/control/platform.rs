@@ -41,7 +41,12 @@ pub fn PlatformBlock() -> impl IntoView {
     // The obstacle switch's value while its POST is on its way.
     let switching = StoredValue::new(None::<bool>);
     let ticks = StoredValue::new(0u32);
+    // Folded, the block asks nothing: thirty phones in a class need not all fetch a plot nobody looks at.
+    let open = RwSignal::new(true);
     let poll = move || {
+        if !open.get_untracked() {
+            return;
+        }
         let connected = state.with_untracked(|s| s.as_ref().is_some_and(|s| s.phone.is_some()));
         let tick = ticks.get_value().wrapping_add(1);
         ticks.set_value(tick);
@@ -289,7 +294,7 @@ pub fn PlatformBlock() -> impl IntoView {
     };
 
     view! {
-        <Block id="platform" title=move || text(i18n, |l| td_string!(l, platform.block_title))>
+        <Block id="platform" title=move || text(i18n, |l| td_string!(l, platform.block_title)) open>
             <p class="help">{text(i18n, |l| td_string!(l, platform.block_help))}</p>
             <div class="platform-join">
                 {qr}
