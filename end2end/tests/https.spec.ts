@@ -56,11 +56,11 @@ test("the phone page over HTTPS is a secure context and streams to the robot ove
 });
 
 test("the phone page over plain HTTP from another device says where the HTTPS page is, in French", async ({
-  browserType,
+  playwright,
 }, info) => {
   // "Another device": a name that is not localhost, so the page is not a secure context.
   const launch = info.project.use.launchOptions ?? {};
-  const other = await browserType.launch({
+  const other = await playwright.chromium.launch({
     ...launch,
     args: [...(launch.args ?? []), "--host-resolver-rules=MAP cablebot.test 127.0.0.1"],
   });

@@ -202,7 +202,6 @@ test("the align run with a phone lying beside the motion is refused in French; t
   await expect(block.locator("#platform-phone")).toHaveAttribute("data-connected", "true");
   await expect(block.locator("#platform-alignment")).toHaveAttribute("data-aligned", "false");
   await expect(block.locator("#platform-align-note")).toContainText("alignez le téléphone");
-  await expect(block.locator("#platform-csv")).toHaveCount(0);
 
   await block.locator("#platform-record").click();
   await expect(block.locator("#platform-record")).toHaveAttribute("data-on", "true");

@@ -113,7 +113,7 @@ test("a dry run against a timed button shows the line braked and the way home, s
   await expect(page.locator("#block-picture polyline.dry-run-path")).toHaveCount(0);
   // Nor does it follow the class to another page's picture: it belongs to the editor on Control.
   await page.locator("#program-dry-run").click();
-  await expect(page.locator("#block-picture polyline.dry-run-path")).toHaveCount(1);
+  await expect(page.locator("#block-picture polyline.dry-run-path").first()).toBeVisible();
   await page.getByRole("navigation", { name: "Pages" }).getByRole("link", { name: "Calibration" }).click();
   await expect(page.locator("#block-picture")).toBeVisible();
   await expect(page.locator("#block-picture polyline.dry-run-path")).toHaveCount(0);

@@ -365,7 +365,7 @@ pub fn PlatformBlock() -> impl IntoView {
                     }}
                 </button>
                 <Show when=move || { recording().rows > 0 }>
-                    <a href="/api/platform/record.csv" download="" class="button" id="platform-csv">
+                    <a href="/api/platform/record.csv" download="" class="button-link" id="platform-csv">
                         {text(i18n, |l| td_string!(l, platform.download_csv))}
                     </a>
                 </Show>
