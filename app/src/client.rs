@@ -33,6 +33,16 @@ impl From<NetworkFailure> for Said {
     }
 }
 
+/// What a failure says to the person: the server's refusal, or why no answer came.
+impl From<Failure> for Said {
+    fn from(failure: Failure) -> Self {
+        match failure {
+            Failure::Refused(body) => body.said,
+            Failure::Network(failure) => failure.into(),
+        }
+    }
+}
+
 /// The failure, and the browser's words for it in the console (for whoever debugs, in English).
 #[cfg(feature = "hydrate")]
 fn failed(failure: NetworkFailure, path: &str, detail: impl std::fmt::Display) -> Failure {

@@ -234,8 +234,7 @@ fn PinForm() -> impl IntoView {
                     };
                     message.set(Some(PinMessage::Wrong { left, said: body.said }));
                 }
-                Err(Failure::Refused(body)) => message.set(Some(PinMessage::Other(body.said))),
-                Err(Failure::Network(reason)) => message.set(Some(PinMessage::Other(reason.into()))),
+                Err(failure) => message.set(Some(PinMessage::Other(failure.into()))),
             }
         });
     };

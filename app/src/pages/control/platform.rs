@@ -5,7 +5,7 @@
 
 use super::platform_designate::DesignateList;
 use super::platform_plot::{geometry, PlatformPlot, WINDOW_MS};
-use crate::client::{self, Failure};
+use crate::client;
 use crate::components::block::Block;
 use crate::i18n::*;
 use crate::live::use_live;
@@ -193,10 +193,7 @@ pub fn PlatformBlock() -> impl IntoView {
                     state.set(Some(answer));
                 }
                 Err(failure) => {
-                    error.set(Some(match failure {
-                        Failure::Refused(body) => body.said,
-                        Failure::Network(reason) => reason.into(),
-                    }));
+                    error.set(Some(failure.into()));
                     // The box shows the switch as the server has it again.
                     state.update(|_| {});
                 }
@@ -236,7 +233,7 @@ pub fn PlatformBlock() -> impl IntoView {
             let answer = client::post::<_, PlatformAlignment>("/api/platform/align", &serde_json::json!({})).await;
             aligning.set(false);
             if let Err(failure) = answer {
-                align_error.set(Some(refusal_of(failure)));
+                align_error.set(Some(failure.into()));
             }
         });
     };
@@ -267,7 +264,7 @@ pub fn PlatformBlock() -> impl IntoView {
                     answer.commanded.clear();
                     state.set(Some(answer));
                 }
-                Err(failure) => record_error.set(Some(refusal_of(failure))),
+                Err(failure) => record_error.set(Some(failure.into())),
             }
         });
     };
@@ -382,14 +379,6 @@ pub fn PlatformBlock() -> impl IntoView {
                 }}
             </div>
         </Block>
-    }
-}
-
-/// A refusal or a network failure, as the block says it.
-fn refusal_of(failure: Failure) -> Said {
-    match failure {
-        Failure::Refused(body) => body.said,
-        Failure::Network(reason) => reason.into(),
     }
 }
 

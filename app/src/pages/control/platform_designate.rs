@@ -1,7 +1,7 @@
 //! With a teacher PIN, the teacher chooses which device may be the platform phone (its signals can stop the
 //! robot and drive programs): the connected devices, each with "make it the platform phone", and "none".
 
-use crate::client::{self, Failure};
+use crate::client;
 use crate::components::session::polled_devices;
 use crate::i18n::*;
 use crate::text::text;
@@ -23,8 +23,7 @@ pub fn DesignateList(state: RwSignal<Option<PlatformState>>) -> impl IntoView {
                     answer.samples.clear();
                     state.set(Some(answer));
                 }
-                Err(Failure::Refused(body)) => error.set(Some(body.said)),
-                Err(Failure::Network(reason)) => error.set(Some(reason.into())),
+                Err(failure) => error.set(Some(failure.into())),
             }
         })
     };
