@@ -145,10 +145,11 @@ install-test: $(TOOLS)/.cargo-deb-$(CARGO_DEB_VERSION)
 	packaging/test-install.sh
 
 # Playwright starts the release servers on free ports (the demo one; on the next two, two with a teacher PIN; on
-# the next two, one with HTTPS on) and stops them afterwards, also when a test fails.
+# the next two, one with HTTPS on; on the sixth, one with the simulator's phone, as `make run` serves) and stops
+# them afterwards, also when a test fails.
 e2e: end2end/node_modules/.installed $(CHROMIUM)
 	cd end2end && CABLEBOT_SERVER=$(SERVER) CABLEBOT_SITE_ROOT=$(SITE_ROOT) CHROMIUM=$(CHROMIUM) \
-	  CABLEBOT_PORT=$$(python3 $(CURDIR)/end2end/free_ports.py 5) \
+	  CABLEBOT_PORT=$$(python3 $(CURDIR)/end2end/free_ports.py 6) \
 	  npx playwright test
 
 bench: bench-geometry bench-fk bench-load bench-programs bench-platform bench-web

@@ -1,10 +1,10 @@
-// Playwright drives Debian's Chromium (never a downloaded browser) against the release server, which it starts
-// on the port `make e2e` picked (and the two next ones, with a teacher PIN) and stops when the run ends.
+// Playwright drives Debian's Chromium (never a downloaded browser) against the release servers, which it starts
+// on the ports `make e2e` picked (helpers.ts names each) and stops when the run ends.
 import { defineConfig } from "@playwright/test";
 import * as fs from "node:fs";
 import * as os from "node:os";
 import * as path from "node:path";
-import { LIMIT_PORT, PIN_PORT, PORT, TEACHER_PIN, TLS_HTTP_PORT, TLS_PORT } from "./tests/helpers";
+import { LIMIT_PORT, PIN_PORT, PORT, SIM_PHONE_PORT, TEACHER_PIN, TLS_HTTP_PORT, TLS_PORT } from "./tests/helpers";
 
 const port = PORT;
 const server = process.env.CABLEBOT_SERVER ?? "../target/release/cablebot";
@@ -52,10 +52,13 @@ export default defineConfig({
     { name: "phone", use: { viewport: { width: 360, height: 740 }, hasTouch: true, isMobile: true } },
     { name: "tablet", use: { viewport: { width: 1024, height: 768 }, hasTouch: true } },
   ],
+  // All but the last start without the simulator's virtual phone, so that a test's phone page can take the
+  // platform; the last is as `make run` serves it.
   webServer: [
-    serve(port, "cablebot.toml"),
-    serve(PIN_PORT, "pin.toml"),
-    serve(LIMIT_PORT, "limit.toml"),
-    serve(TLS_HTTP_PORT, "tls.toml", ` --tls-addr 127.0.0.1:${TLS_PORT}`),
+    serve(port, "cablebot.toml", " --sim-phone false"),
+    serve(PIN_PORT, "pin.toml", " --sim-phone false"),
+    serve(LIMIT_PORT, "limit.toml", " --sim-phone false"),
+    serve(TLS_HTTP_PORT, "tls.toml", ` --sim-phone false --tls-addr 127.0.0.1:${TLS_PORT}`),
+    serve(SIM_PHONE_PORT, "sim-phone.toml", " --sim-phone true"),
   ],
 });

@@ -17,6 +17,10 @@ export const TLS_HTTP_PORT = PORT + 3;
 export const TLS_PORT = PORT + 4;
 export const TLS_HTTP_URL = `http://127.0.0.1:${TLS_HTTP_PORT}`;
 export const TLS_URL = `https://127.0.0.1:${TLS_PORT}`;
+/** A server as `make run` starts it, with the simulator's virtual phone on the platform (align.spec.ts); the
+ * others start without it, so that a test's own phone page can take the platform. */
+export const SIM_PHONE_PORT = PORT + 5;
+export const SIM_PHONE_URL = `http://127.0.0.1:${SIM_PHONE_PORT}`;
 
 /** Collects console errors and uncaught exceptions, which must stay empty. */
 export function watchErrors(page: Page): string[] {

@@ -1,6 +1,10 @@
 // Hold-to-jog: the platform moves while a jog button is held, with heartbeats, and stops when it is let go.
 import { expect, test, type Page } from "@playwright/test";
-import { goHome, open, shot, shownPosition, waitUntilIdle, watchErrors } from "./helpers";
+import { goHome, open, shot, shownPosition, SIM_PHONE_URL, waitUntilIdle, watchErrors } from "./helpers";
+
+// On the server as `make run` serves it, with the simulator's phone on the platform: its hub and the Control
+// page's plot of it run while the button is held.
+test.use({ baseURL: SIM_PHONE_URL });
 
 test.beforeEach(async ({ request }) => {
   await goHome(request);

@@ -50,9 +50,9 @@ pub struct Args {
     pub sim_coil_error_m: f64,
 
     /// With the simulator, a virtual phone lies on the simulated platform and feeds the platform phone's
-    /// hub (bump, tilt, the obstacle stop work with no phone). Off by default for now: while it runs, a
-    /// hold-to-jog sometimes loses its heartbeat (seen in the browser tests; cause not found yet).
-    #[arg(long, env = "CABLEBOT_SIM_PHONE", default_value_t = false, action = clap::ArgAction::Set)]
+    /// hub (bump, tilt, the align run and the obstacle stop work with no phone). `--sim-phone false` leaves
+    /// the platform free for a real phone's page.
+    #[arg(long, env = "CABLEBOT_SIM_PHONE", default_value_t = true, action = clap::ArgAction::Set)]
     pub sim_phone: bool,
 
     /// Folder with the built site (the WASM bundle, CSS and assets) made by `cargo leptos build`.

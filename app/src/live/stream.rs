@@ -19,6 +19,11 @@ mod browser {
     use leptos::prelude::*;
     use leptos::task::spawn_local;
 
+    /// States are drawn at most this often (ms). Drawing one costs a phone tens of milliseconds; at the
+    /// server's fifty a second its main thread would be busy all the time, and a hold-to-jog's heartbeat, STOP
+    /// and the user's fingers would wait behind the drawing. Ten a second still moves the picture smoothly.
+    const DRAW_PERIOD_MS: f64 = 100.0;
+
     pub fn follow(live: Live) {
         let Ok(mut source) = EventSource::new("/api/events") else {
             live.connected.set(false);
@@ -28,10 +33,12 @@ mod browser {
             return;
         };
         spawn_local(async move {
+            let mut drawn_at = f64::NEG_INFINITY;
             while let Some(first) = states.next().await {
                 // Let the states that came meanwhile arrive, then show only the newest: a phone that cannot
                 // draw fifty states a second skips to the present instead of falling further behind it.
-                next_task().await;
+                sleep_ms(drawn_at + DRAW_PERIOD_MS - js_sys::Date::now()).await;
+                drawn_at = js_sys::Date::now();
                 let mut message = first;
                 while let Some(Some(newer)) = states.next().now_or_never() {
                     message = newer;
@@ -72,14 +79,15 @@ mod browser {
         });
     }
 
-    /// Resolves after the browser's next task: every event already queued has been delivered by then.
-    async fn next_task() {
+    /// Resolves after `ms` (at once if it is not positive), and after the browser's next task in any case:
+    /// every event already queued has been delivered by then.
+    async fn sleep_ms(ms: f64) {
         let (done, wait) = futures::channel::oneshot::channel::<()>();
         set_timeout(
             move || {
                 let _ = done.send(());
             },
-            std::time::Duration::ZERO,
+            std::time::Duration::from_millis(ms.max(0.0) as u64),
         );
         let _ = wait.await;
     }

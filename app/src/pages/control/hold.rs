@@ -88,6 +88,9 @@ impl Hold {
                 }
             })
         };
+        // The first one at once: the motion's start is when the page has most to draw, and a timer's first
+        // tick would wait behind that drawing, on a phone for longer than the server's 500 ms.
+        beat();
         let every = std::time::Duration::from_millis(HEARTBEAT_MS);
         self.heartbeat.set_value(set_interval_with_handle(beat, every).ok());
     }
