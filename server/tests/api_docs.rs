@@ -138,10 +138,12 @@ fn may_leave_it_moving(command: &str) -> bool {
 /// Runs `example` against `server` from `folder` (its cookie jar lives there); returns the HTTP status and body.
 fn run(example: &Example, server: &Server, folder: &Path) -> (u16, String) {
     let command = example.command.replace("localhost:8080", &server.addr);
-    // The event stream never ends: two seconds of it show that it streams.
+    // The event stream never ends: two seconds of it show that it streams. The align run answers when its
+    // moves are done.
+    let limit_s = if path_of(&example.command) == "/api/platform/align" { 30 } else { 2 };
     let output = Command::new("sh")
         .arg("-c")
-        .arg(format!("{command} -s -m 2 -o body.out -w '%{{http_code}}'"))
+        .arg(format!("{command} -s -m {limit_s} -o body.out -w '%{{http_code}}'"))
         .current_dir(folder)
         .output()
         .expect("sh and curl run");
