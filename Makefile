@@ -19,11 +19,15 @@ CHROMIUM ?= /usr/bin/chromium
 # cargo-leptos always writes the site under the workspace, whatever CARGO_TARGET_DIR says.
 SITE_ROOT := $(ROOT)/target/site
 SERVER := $(CARGO_TARGET_DIR)/release/cablebot
+# The Debian package's server (the Phidget backend built in) and the libphidget22 it ships: `make packaged-server`.
+PACKAGED := $(CARGO_TARGET_DIR)/release/packaged
+# Phidgets' own libphidget22 (from their PyPI wheel; Debian has none), for the tests and the package.
+LIBPHIDGET22 := $(TOOLS)/libphidget22
 # The Raspberry Pi's (64-bit Raspberry Pi OS) target, for `make dist-arm64`.
 ARM64 := aarch64-unknown-linux-gnu
 
-.PHONY: help tools run build dist dist-arm64 test fmt-check clippy unit wasm-test api-release install-test e2e bench \
-        bench-geometry bench-fk bench-load bench-programs bench-platform bench-web clean
+.PHONY: help tools libphidget22 run build packaged-server dist dist-arm64 test fmt-check clippy unit wasm-test \
+        api-release install-test e2e bench bench-geometry bench-fk bench-load bench-programs bench-platform bench-web clean
 
 help:
 	@echo "make run    install what is missing, build, serve the simulated robot on http://localhost:8080"
@@ -62,6 +66,10 @@ $(TOOLS)/node_modules/.bin/wasm-opt:
 	npm install --prefix $(TOOLS) --no-save --no-audit --no-fund binaryen@$(BINARYEN_VERSION)
 	@test -x $@
 
+# Always run: the script does nothing when the pinned version is there.
+libphidget22:
+	phidget-double/install-real-libphidget22.sh $(LIBPHIDGET22)
+
 $(TOOLS)/.cargo-deb-$(CARGO_DEB_VERSION):
 	@mkdir -p $(TOOLS)
 	cargo deb --version 2>/dev/null | grep -qw $(CARGO_DEB_VERSION) \
@@ -93,9 +101,26 @@ build: tools
 run: build
 	$(SERVER) --addr 0.0.0.0:8080 --site-root $(SITE_ROOT)
 
-# The Debian package of the release build (packaging/, server/Cargo.toml's [package.metadata.deb]):
-# target/debian/cablebot_<version>_amd64.deb. Install it with `sudo apt install ./target/debian/cablebot_*.deb`.
-dist: build $(TOOLS)/.cargo-deb-$(CARGO_DEB_VERSION)
+# The package's server: the release build with the Phidget backend (`--features phidget`), linked against
+# libphidget22, copied with it to $(PACKAGED)/ (server/Cargo.toml's [package.metadata.deb] takes both from there;
+# the binary's RUNPATH, server/build.rs, finds the library where the package puts it, /usr/lib/cablebot).
+# $(SERVER) stays the simulated build that run, api-release and e2e start with no library path: cargo replaces
+# it, so it is put back afterwards (cargo keeps both builds; removed if there was none, so a later `test -x
+# $(SERVER)` does not take the Phidget one). cargo-leptos rather than cargo: the same environment as `build`,
+# so not one dependency is built again; it also writes the site and hash.txt again, the same files.
+packaged-server: tools libphidget22
+	@mkdir -p $(PACKAGED)
+	rm -f $(SERVER).simulated; if [ -e $(SERVER) ]; then cp -p $(SERVER) $(SERVER).simulated; fi
+	LIBRARY_PATH=$(LIBPHIDGET22) cargo leptos build --release --precompress --bin-features phidget \
+	  && cp $(SERVER) $(PACKAGED)/cablebot; status=$$?; \
+	  if [ -e $(SERVER).simulated ]; then mv -f $(SERVER).simulated $(SERVER); else rm -f $(SERVER); fi; \
+	  exit $$status
+	cp -L $(LIBPHIDGET22)/libphidget22.so.0 $(PACKAGED)/libphidget22.so.0
+
+# The Debian package: target/debian/cablebot_<version>_amd64.deb, the packaged server, the site and the
+# configuration (packaging/, server/Cargo.toml's [package.metadata.deb]). Install it with
+# `sudo apt install ./target/debian/cablebot_*.deb`.
+dist: packaged-server $(TOOLS)/.cargo-deb-$(CARGO_DEB_VERSION)
 	cargo deb -p cablebot --no-build
 
 # The same for a Raspberry Pi (arm64): the server cross-compiled, the site as `build` made it (the browser's
@@ -123,11 +148,11 @@ clippy:
 unit:
 	cargo test --workspace
 	cargo test -p cablebot --features phidget-double --test phidget_double
-	phidget-double/install-real-libphidget22.sh $(TOOLS)/libphidget22
+	$(MAKE) libphidget22
 # The real library is found through the linker's own search path (LIBRARY_PATH), not phidget-sys's PHIDGET_ROOT:
 # cargo does not run that build script again when PHIDGET_ROOT changes, so PHIDGET_ROOT would need a target
 # directory of its own, a second debug build of every dependency.
-	LIBRARY_PATH=$(TOOLS)/libphidget22 LD_LIBRARY_PATH=$(TOOLS)/libphidget22 cargo test -p cablebot --features phidget --test phidget_real
+	LIBRARY_PATH=$(LIBPHIDGET22) LD_LIBRARY_PATH=$(LIBPHIDGET22) cargo test -p cablebot --features phidget --test phidget_real
 
 wasm-test:
 	cargo build -p cablebot-shared --target wasm32-unknown-unknown
@@ -138,10 +163,10 @@ api-release:
 	test -x $(SERVER) || { echo "no release server at $(SERVER): run make build first" >&2; exit 1; }
 	CABLEBOT_SERVER=$(SERVER) cargo test -p cablebot --test api
 
-# The Debian package of that release build installed on this machine (as root; skipped otherwise), served,
-# upgraded, downgraded and purged (packaging/test-install.sh).
-install-test: $(TOOLS)/.cargo-deb-$(CARGO_DEB_VERSION)
-	test -x $(SERVER) || { echo "no release server at $(SERVER): run make build first" >&2; exit 1; }
+# The Debian package (the packaged server, the site `build` made) installed on this machine (as root; skipped
+# otherwise), served, with the Phidget backend started too, upgraded, downgraded and purged
+# (packaging/test-install.sh).
+install-test: packaged-server $(TOOLS)/.cargo-deb-$(CARGO_DEB_VERSION)
 	packaging/test-install.sh
 
 # Playwright starts the release servers on free ports (the demo one; on the next two, two with a teacher PIN; on

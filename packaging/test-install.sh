@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
 # The Debian package on this machine, as a teacher gets it: install it, run the installed binary with the
 # installed configuration exactly as the systemd unit does (its user, its environment, its first-start copy of
-# the configuration; no systemd needed), serve a page and a move, save a position and a sequence, upgrade and
-# downgrade (they and an edited /etc file survive both), remove (data kept), purge (nothing left but the
-# system user, which Debian keeps). Loopback only. Needs root, the release build (`make build`) and cargo-deb.
+# the configuration; no systemd needed), serve a page and a move, save a position and a sequence, start it with
+# the Phidget backend (built in, its libphidget22 from /usr/lib/cablebot; no board here, so every coil says
+# "motor not detected"), upgrade and downgrade (the data and an edited /etc file survive both), remove (data
+# kept), purge (nothing left but the system user, which Debian keeps). Loopback only. Needs root, the site
+# (`make build`), the packaged server (`make packaged-server`) and cargo-deb.
 # Use: packaging/test-install.sh   (`make install-test`, part of `make test`)
 set -euo pipefail
 
@@ -62,7 +64,7 @@ trap cleanup EXIT
 PORT=$(python3 end2end/free_ports.py 1)
 BASE="http://127.0.0.1:$PORT"
 
-# ---- two builds of the same release binary: the "old" one and the "next" one ----
+# ---- two builds of the same packaged binary: the "old" one and the "next" one ----
 step "building the packages (cargo deb --no-build)"
 cargo deb -p cablebot --no-build --fast --deb-revision 1 -o "$WORK/old.deb" >/dev/null 2>"$WORK/deb.log" \
     || { cat "$WORK/deb.log" >&2; fail "cargo deb"; }
@@ -77,9 +79,11 @@ install_deb() {
 
 # ---- the installed service, started as its unit says ----
 UNIT=""
+# Arguments: more VAR=value settings, as `systemctl edit cablebot` would add (e.g. CABLEBOT_BACKEND=phidget).
 start_server() {
     local environment pre exec
     mapfile -t environment < <(sed -n 's/^Environment=//p' "$UNIT")
+    environment+=("$@")
     pre=$(sed -n 's/^ExecStartPre=//p' "$UNIT")
     exec=$(sed -n 's/^ExecStart=//p' "$UNIT")
     # The unit's user, umask and no-new-privileges, its environment alone, from /; only the address differs.
@@ -124,7 +128,10 @@ robot_data_kept() {
 step "installing 0.1.0-1"
 install_deb "$WORK/old.deb" 0.1.0-1
 UNIT=$(dpkg -L cablebot | grep '/systemd/system/cablebot.service$') || fail "the package has no systemd unit"
-for path in /usr/bin/cablebot /usr/share/cablebot/hash.txt /usr/share/cablebot/site/pkg /etc/cablebot/cablebot.toml; do
+LIBRARY=/usr/lib/cablebot/libphidget22.so.0
+RULE=/usr/lib/udev/rules.d/60-cablebot-phidgets.rules
+for path in /usr/bin/cablebot /usr/share/cablebot/hash.txt /usr/share/cablebot/site/pkg /etc/cablebot/cablebot.toml \
+    "$LIBRARY" "$RULE"; do
     [ -e "$path" ] || fail "$path is not installed"
 done
 dpkg-query -W -f='${Conffiles}' cablebot | grep -q '^ /etc/cablebot/cablebot.toml ' \
@@ -138,6 +145,25 @@ if command -v systemd-analyze >/dev/null; then
     step "systemd-analyze verify: the unit is valid"
 else
     step "systemd-analyze not available: the unit is not verified"
+fi
+
+
+# ---- the Phidget backend is in the package: the binary takes libphidget22 from the package's own folder ----
+step "the installed server links the packaged libphidget22"
+ldd /usr/bin/cablebot >"$WORK/ldd.log" 2>&1 || fail "ldd /usr/bin/cablebot: $(cat "$WORK/ldd.log")"
+grep -q "^[[:space:]]*libphidget22\.so\.0 => $LIBRARY " "$WORK/ldd.log" \
+    || fail "/usr/bin/cablebot does not load $LIBRARY: $(cat "$WORK/ldd.log")"
+ldd "$LIBRARY" >>"$WORK/ldd.log" 2>&1 || fail "ldd $LIBRARY: $(cat "$WORK/ldd.log")"
+! grep -q 'not found' "$WORK/ldd.log" || fail "a library is missing (libusb-1.0-0?): $(grep 'not found' "$WORK/ldd.log")"
+grep -q '^Files: usr/lib/cablebot/libphidget22.so.0$' /usr/share/doc/cablebot/copyright \
+    && grep -q '^License: BSD-3-Clause$' /usr/share/doc/cablebot/copyright \
+    || fail "/usr/share/doc/cablebot/copyright does not give libphidget22's licence"
+grep -q 'ATTR{idVendor}=="06c2", GROUP="cablebot", MODE="0660"' "$RULE" || fail "$RULE does not give Phidgets to cablebot"
+if command -v udevadm >/dev/null && udevadm verify --help >/dev/null 2>&1; then
+    udevadm verify --resolve-names=never "$RULE" >"$WORK/udev.log" 2>&1 || fail "udevadm verify $RULE: $(cat "$WORK/udev.log")"
+    step "udevadm verify: the udev rule is valid"
+else
+    step "udevadm verify not available: the udev rule is not verified"
 fi
 
 step "serving a page and a move on $BASE"
@@ -168,6 +194,27 @@ at_rest_at_target || fail "the platform did not come to rest at the target withi
 robot_data_kept || fail "the saved position and sequence are not listed"
 stop_server
 [ "$(stat -c '%U %a' /var/lib/cablebot/cablebot.toml)" = "cablebot 600" ] || fail "the live configuration is readable by others"
+
+# No board on this machine: the server still starts, waits for each board (phidget.open_timeout_ms), says which
+# coil's motor it did not find and refuses to move it. A build without the backend would exit instead, saying
+# so; a library that does not load would not start at all.
+step "the Phidget backend, without boards"
+start_server CABLEBOT_BACKEND=phidget
+# The log's colours out, for grep.
+sed 's/\x1b\[[0-9;]*m//g' "$WORK/server.log" >"$WORK/server.txt"
+for coil in A B C D; do
+    grep -q "WARN cablebot::backend: motor not detected coil=$coil address=any serial, hub port" "$WORK/server.txt" \
+        || fail "the Phidget start did not say that coil $coil's motor is not detected"
+done
+! grep -qi 'panick' "$WORK/server.txt" || fail "the Phidget backend panicked"
+[ "$(get /api/state)" = 200 ] || fail "GET /api/state with the Phidget backend"
+[ "$(json "[(c['name'], c['status'], c['message']) for c in j['coils']] == \
+[(name, 'error', 'motor not detected') for name in 'ABCD']")" = True ] \
+    || fail "the Phidget backend's coils are not all 'motor not detected': $(cat "$WORK/body")"
+[ "$(post /api/move "{\"target\": $TARGET}")" = 409 ] && [ "$(json "(j['error'], j['field'])")" = "('not_ready', 'A')" ] \
+    || fail "a move without boards was not refused as coil A not ready: $(cat "$WORK/body")"
+[ "$(get /)" = 200 ] || fail "GET / with the Phidget backend"
+stop_server
 echo "# kept by the install test" >>/etc/cablebot/cablebot.toml
 
 # ---- upgrade, then downgrade: the robot's data and the edited conffile stay ----
@@ -184,14 +231,16 @@ done
 # ---- remove keeps the data, purge takes everything but the system user ----
 step "remove, then purge"
 dpkg --remove cablebot >"$WORK/dpkg.log" 2>&1 || { cat "$WORK/dpkg.log" >&2; fail "dpkg --remove"; }
-[ ! -e /usr/bin/cablebot ] || fail "remove left /usr/bin/cablebot"
+for path in /usr/bin/cablebot /usr/lib/cablebot "$RULE"; do
+    [ ! -e "$path" ] || fail "remove left $path"
+done
 [ -e /etc/cablebot/cablebot.toml ] && [ -e /var/lib/cablebot/cablebot.toml ] || fail "remove deleted the configuration"
 dpkg --purge cablebot >"$WORK/dpkg.log" 2>&1 || { cat "$WORK/dpkg.log" >&2; fail "dpkg --purge"; }
 [ "$(dpkg-query -W -f='${db:Status-Status}' cablebot 2>/dev/null || echo not-installed)" = not-installed ] \
     || fail "dpkg still knows cablebot after the purge"
-for path in /usr/bin/cablebot /usr/share/cablebot /usr/share/doc/cablebot /etc/cablebot /var/lib/cablebot "$UNIT" \
-    /etc/systemd/system/multi-user.target.wants/cablebot.service; do
+for path in /usr/bin/cablebot /usr/lib/cablebot "$RULE" /usr/share/cablebot /usr/share/doc/cablebot /etc/cablebot \
+    /var/lib/cablebot "$UNIT" /etc/systemd/system/multi-user.target.wants/cablebot.service; do
     [ ! -e "$path" ] || fail "the purge left $path"
 done
 id cablebot >/dev/null 2>&1 || fail "the purge deleted the system user (Debian keeps it)"
-step "install, serve, upgrade, downgrade, remove and purge all behaved"
+step "install, serve, the Phidget backend, upgrade, downgrade, remove and purge all behaved"

@@ -2,7 +2,8 @@
 # Install the real libphidget22 (from the PyPI wheel `phidget22`, manylinux x86_64) into DEST:
 #   DEST/libphidget22.so.<ver>, DEST/libphidget22.so.0 -> it, DEST/libphidget22.so -> it.
 # Also makes sure Debian's libusb-1.0-0, which it needs, is installed.
-# Idempotent: does nothing when DEST already has the library and libusb is there.
+# The wheel's version is pinned: the Debian package ships this library (packaging/copyright names the version).
+# Idempotent: does nothing when DEST already has the library of that version and libusb is there.
 # Use: PHIDGET_ROOT=DEST cargo build ...; LD_LIBRARY_PATH=DEST ./the-binary
 set -euo pipefail
 
@@ -11,6 +12,7 @@ if [ $# -ne 1 ]; then
     exit 2
 fi
 DEST=$1
+VERSION=1.26.20260821
 
 have_libusb() {
     dpkg-query -W -f='${Status}' libusb-1.0-0 2>/dev/null | grep -q 'install ok installed'
@@ -24,7 +26,8 @@ if ! have_libusb; then
     $SUDO env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq libusb-1.0-0
 fi
 
-if [ -e "$DEST/libphidget22.so.0" ] && [ -e "$DEST/libphidget22.so" ]; then
+if [ -e "$DEST/libphidget22.so.0" ] && [ -e "$DEST/libphidget22.so" ] \
+    && [ "$(cat "$DEST/VERSION" 2>/dev/null)" = "$VERSION" ]; then
     exit 0
 fi
 
@@ -36,7 +39,7 @@ fi
 
 TMP=$(mktemp -d)
 trap 'rm -rf "$TMP"' EXIT
-"$PY" -m pip download --quiet --no-deps --only-binary=:all: --dest "$TMP" phidget22
+"$PY" -m pip download --quiet --no-deps --only-binary=:all: --dest "$TMP" "phidget22==$VERSION"
 WHEEL=$(ls "$TMP"/phidget22-*.whl | head -n1)
 "$PY" - "$WHEEL" "$TMP/x" <<'PY'
 import sys, zipfile
@@ -52,4 +55,5 @@ NAME=$(basename "$REAL")
 cp "$REAL" "$DEST/$NAME"
 [ "$NAME" = libphidget22.so.0 ] || ln -sfn "$NAME" "$DEST/libphidget22.so.0"
 [ "$NAME" = libphidget22.so ] || ln -sfn "$NAME" "$DEST/libphidget22.so"
-echo "libphidget22 installed in $DEST ($NAME)"
+echo "$VERSION" >"$DEST/VERSION"
+echo "libphidget22 $VERSION installed in $DEST ($NAME)"
