@@ -123,13 +123,14 @@ packaged-server: tools libphidget22
 dist: packaged-server $(TOOLS)/.cargo-deb-$(CARGO_DEB_VERSION)
 	cargo deb -p cablebot --no-build
 
-# The same for a Raspberry Pi (arm64): the server cross-compiled, the site as `build` made it (the browser's
-# WASM is the same on every machine), and the bundle's hash list beside the arm64 binary.
+# The same for a Raspberry Pi (arm64), without the Phidget backend for now (the variant `simulated` of
+# [package.metadata.deb]): the server cross-compiled, the site as `build` made it (the browser's WASM is the same
+# on every machine), and the bundle's hash list beside the arm64 binary.
 dist-arm64: build $(TOOLS)/.cargo-deb-$(CARGO_DEB_VERSION) $(TOOLS)/.$(ARM64)
 	CARGO_TARGET_AARCH64_UNKNOWN_LINUX_GNU_LINKER=aarch64-linux-gnu-gcc CC_aarch64_unknown_linux_gnu=aarch64-linux-gnu-gcc \
 	  cargo build --release -p cablebot --target $(ARM64)
 	cp $(CARGO_TARGET_DIR)/release/hash.txt $(CARGO_TARGET_DIR)/$(ARM64)/release/hash.txt
-	cargo deb -p cablebot --no-build --target $(ARM64)
+	cargo deb -p cablebot --no-build --target $(ARM64) --variant simulated
 
 # ---- tests ----
 
