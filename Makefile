@@ -102,19 +102,20 @@ run: build
 	$(SERVER) --addr 0.0.0.0:8080 --site-root $(SITE_ROOT)
 
 # The package's server: the release build with the Phidget backend (`--features phidget`), linked against
-# libphidget22, copied with it to $(PACKAGED)/ (server/Cargo.toml's [package.metadata.deb] takes both from there;
-# the binary's RUNPATH, server/build.rs, finds the library where the package puts it, /usr/lib/cablebot).
-# $(SERVER) stays the simulated build that run, api-release and e2e start with no library path: cargo replaces
-# it, so it is put back afterwards (cargo keeps both builds; removed if there was none, so a later `test -x
-# $(SERVER)` does not take the Phidget one). cargo-leptos rather than cargo: the same environment as `build`,
-# so not one dependency is built again; it also writes the site and hash.txt again, the same files.
-packaged-server: tools libphidget22
+# libphidget22, copied with it to $(PACKAGED)/ (server/Cargo.toml's [package.metadata.deb] takes both from there,
+# and the site and hash.txt from `build`; the binary's RUNPATH, server/build.rs, finds the library where the
+# package puts it, /usr/lib/cablebot). cargo-leptos, not cargo: the same environment as `build`'s server, so not
+# one dependency is built again; `--server-only` spares the minute and a half of the browser bundle, but first
+# empties the site folder, which is kept aside meanwhile. Cargo then replaces $(SERVER), the simulated build that
+# run, api-release and e2e start with no library path: it is put back (cargo keeps both builds, so neither is
+# compiled again when nothing changed).
+packaged-server: build libphidget22
 	@mkdir -p $(PACKAGED)
-	rm -f $(SERVER).simulated; if [ -e $(SERVER) ]; then cp -p $(SERVER) $(SERVER).simulated; fi
-	LIBRARY_PATH=$(LIBPHIDGET22) cargo leptos build --release --precompress --bin-features phidget \
+	rm -rf $(SITE_ROOT).kept $(SERVER).simulated
+	mv $(SITE_ROOT) $(SITE_ROOT).kept && cp -p $(SERVER) $(SERVER).simulated
+	LIBRARY_PATH=$(LIBPHIDGET22) cargo leptos build --release --server-only --bin-features phidget \
 	  && cp $(SERVER) $(PACKAGED)/cablebot; status=$$?; \
-	  if [ -e $(SERVER).simulated ]; then mv -f $(SERVER).simulated $(SERVER); else rm -f $(SERVER); fi; \
-	  exit $$status
+	  rm -rf $(SITE_ROOT) && mv $(SITE_ROOT).kept $(SITE_ROOT) && mv -f $(SERVER).simulated $(SERVER) && exit $$status
 	cp -L $(LIBPHIDGET22)/libphidget22.so.0 $(PACKAGED)/libphidget22.so.0
 
 # The Debian package: target/debian/cablebot_<version>_amd64.deb, the packaged server, the site and the
