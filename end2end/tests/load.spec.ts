@@ -170,6 +170,8 @@ test("the next visit downloads no bundle file, and a page is always asked for ag
     expect(cache, url).toBe(file.startsWith("/pkg/__wasm_split.") ? "no-cache" : "public, max-age=31536000, immutable");
   }
 
+  const firstFiles = new Set([...first.keys()].map((url) => new URL(url).pathname));
+
   // The next visit (a link, the address typed again): every bundle file the first one fetched comes from the
   // browser's cache, which the page's own resource timing tells (a transfer size of 0: nothing crossed the
   // network, not even a 304), but the chunks' loader, which is asked again and answered "not modified".
@@ -182,7 +184,8 @@ test("the next visit downloads no bundle file, and a page is always asked for ag
       .filter((entry) => new URL(entry.name).pathname.startsWith("/pkg/"))
       .map((entry) => ({ file: new URL(entry.name).pathname, bytes: entry.transferSize })),
   );
-  const again = transfers.filter((t) => [...first.keys()].some((url) => new URL(url).pathname === t.file));
+  // Setup's own code (its page's chunks) is new to this visit.
+  const again = transfers.filter((t) => firstFiles.has(t.file));
   expect(again.map((t) => t.file.split(".").pop()).sort()).toEqual(["css", "js", "js", "wasm"]);
   const loader = again.filter((t) => t.file.startsWith("/pkg/__wasm_split."));
   expect(loader.length, "the chunks' loader").toBe(1);
