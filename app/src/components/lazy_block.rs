@@ -64,17 +64,19 @@ where
     let body_id = format!("block-{id}-body");
     // The server renders the block folded and without its body; the browser unfolds what the person left open.
     Effect::new(move |_| {
-        if remembered(id) == Some(false) {
+        if remembered(id) == Some(false) && !open.get_untracked() {
+            open.set(true);
+        }
+    });
+    // Each set only when it changes something: a signal set notifies even to the same value, and a new
+    // `built` would build the body anew (its state lost, its elements replaced under the person's thumb).
+    Effect::new(move |_| {
+        if open_when.is_some_and(|running| running.get()) && !open.get_untracked() {
             open.set(true);
         }
     });
     Effect::new(move |_| {
-        if open_when.is_some_and(|running| running.get()) {
-            open.set(true);
-        }
-    });
-    Effect::new(move |_| {
-        if open.get() {
+        if open.get() && !built.get_untracked() {
             built.set(true);
         }
     });

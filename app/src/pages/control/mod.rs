@@ -42,7 +42,9 @@ pub fn ControlPage() -> impl IntoView {
     let programs_open = RwSignal::new(false);
     let reveal_editor = RwSignal::new(false);
     let show_program = Callback::new(move |()| {
-        programs_open.set(true);
+        if !programs_open.get_untracked() {
+            programs_open.set(true);
+        }
         reveal_editor.set(true);
     });
     view! {
