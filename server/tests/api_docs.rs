@@ -140,7 +140,11 @@ fn run(example: &Example, server: &Server, folder: &Path) -> (u16, String) {
     let command = example.command.replace("localhost:8080", &server.addr);
     // The event stream never ends: two seconds of it show that it streams. The align run answers when its
     // moves are done.
-    let limit_s = if path_of(&example.command) == "/api/platform/align" { 30 } else { 2 };
+    let limit_s = if path_of(&example.command) == "/api/platform/align" {
+        30
+    } else {
+        2
+    };
     let output = Command::new("sh")
         .arg("-c")
         .arg(format!("{command} -s -m {limit_s} -o body.out -w '%{{http_code}}'"))
