@@ -13,7 +13,9 @@ test("the picture's views are named and described by the words, which say where 
   await open(page, "/");
   const words = page.locator("#picture-words");
   await expect(words).toHaveAttribute("aria-live", "polite");
-  await expect(words).toHaveText(
+  // Go to's fields start at the platform's position, so once the page has settled the words add that target
+  // too ("0.00 m from the platform"); the platform's sentence comes first either way.
+  await expect(words).toContainText(
     "The platform is at x 1.50, y 1.50, z 1.00 m, in the middle, 2.35 m from every coil. Every cable is taut and none is heavily loaded.",
   );
   const top = page.locator("#block-picture svg.top");
