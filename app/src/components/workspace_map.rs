@@ -2,6 +2,7 @@
 //! each cell coloured by the least cable tension or by the conditioning there. Computed in the browser with
 //! the same workspace check and statics as the server.
 
+use super::block::Block;
 use crate::format::fixed;
 use crate::i18n::*;
 use crate::live::use_live;
@@ -83,7 +84,7 @@ pub fn colour(t: f64) -> String {
 }
 
 #[component]
-pub fn WorkspaceMap() -> impl IntoView {
+pub fn WorkspaceMapBlock() -> impl IntoView {
     let i18n = use_i18n();
     let live = use_live();
     // Heights the slider offers: the floor to just under the lowest coil.
@@ -131,7 +132,7 @@ pub fn WorkspaceMap() -> impl IntoView {
         }
     };
     view! {
-        <>
+        <Block id="workspace" title=move || text(i18n, |l| td_string!(l, workspace.title))>
             <p class="help">{text(i18n, |l| td_string!(l, workspace.help))}</p>
             <div class="workspace-height">
                 <label for="workspace-z">{text(i18n, |l| td_string!(l, workspace.height))}</label>
@@ -180,7 +181,7 @@ pub fn WorkspaceMap() -> impl IntoView {
                         }
                     })
             }}
-        </>
+        </Block>
     }
 }
 

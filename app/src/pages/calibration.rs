@@ -4,7 +4,6 @@
 
 mod apply;
 mod fit;
-mod lazy_bodies;
 mod poses;
 mod priors;
 mod runner;
@@ -19,7 +18,6 @@ use crate::i18n::*;
 use crate::live::{use_live, ControlKind};
 use crate::text::text;
 use crate::wire::{CoilRequest, CoilRunRequest, RestoreRequest, RunDirection};
-use lazy_bodies::{ApplyBlock, FitBlock, PosesBlock, PriorsBlock};
 use leptos::prelude::*;
 use leptos_meta::Title;
 
@@ -36,12 +34,11 @@ pub fn CalibrationPage() -> impl IntoView {
         <div class="blocks">
             <StatusBlock />
             <ZeroBlock />
-            // The four self-calibration steps: folded at first, their code fetched when first unfolded.
-            <PosesBlock />
-            <PriorsBlock />
-            <FitBlock />
+            <poses::PosesBlock />
+            <priors::PriorsBlock />
+            <fit::FitBlock />
             <PictureBlock />
-            <ApplyBlock />
+            <apply::ApplyBlock />
         </div>
     }
 }

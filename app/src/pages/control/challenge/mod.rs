@@ -7,6 +7,7 @@ mod results;
 mod setup;
 
 use crate::client;
+use crate::components::block::Block;
 use crate::format::{fixed, point};
 use crate::i18n::*;
 use crate::live::use_live;
@@ -18,7 +19,7 @@ use results::Results;
 use setup::SetupForm;
 
 #[component]
-pub fn Challenge(
+pub fn ChallengeBlock(
     /// A point tapped on the picture's top view (x, y in metres), for the target.
     picked: RwSignal<Option<[f64; 2]>>,
 ) -> impl IntoView {
@@ -50,7 +51,7 @@ pub fn Challenge(
     });
     let last = move || ended_here.get().then(|| results.with(|r| r.last().cloned())).flatten();
     view! {
-        <>
+        <Block id="challenge" title=move || text(i18n, |l| td_string!(l, challenge.title))>
             <p class="help">{text(i18n, |l| td_string!(l, challenge.help))}</p>
             <Show
                 when=move || running.get()
@@ -72,7 +73,7 @@ pub fn Challenge(
                 <BackToStart />
             </Show>
             <Results results />
-        </>
+        </Block>
     }
 }
 

@@ -6,6 +6,7 @@ mod draft;
 mod editor;
 
 use crate::client;
+use crate::components::block::Block;
 use crate::components::session::LockNote;
 use crate::i18n::*;
 use crate::live::{use_live, ControlKind, Live};
@@ -16,11 +17,9 @@ use leptos::prelude::*;
 use leptos::task::spawn_local;
 
 #[component]
-pub fn Sequences(
-    /// The Programs editor's text: "As a program" writes a sequence there …
+pub fn SequencesBlock(
+    /// The Programs editor's text: "As a program" writes a sequence there.
     program: RwSignal<String>,
-    /// … and then shows the editor (unfolding its block, whose code may not be here yet).
-    show_program: Callback<()>,
 ) -> impl IntoView {
     let i18n = use_i18n();
     let live = use_live();
@@ -77,7 +76,7 @@ pub fn Sequences(
                                     on:click=move |_| {
                                         let lang = crate::program_said::lang(i18n.get_locale());
                                         program.set(crate::sequence_program::program_source(&as_program, lang));
-                                        show_program.run(());
+                                        crate::pages::control::programs::show_editor();
                                     }
                                 >
                                     {text(i18n, |l| td_string!(l, sequence.as_program))}
@@ -98,7 +97,7 @@ pub fn Sequences(
         })
     };
     view! {
-        <>
+        <Block id="sequences" title=move || text(i18n, |l| td_string!(l, sequence.title))>
             <RunProgress />
             <LockNote kind=ControlKind::Other />
             <Show
@@ -108,7 +107,7 @@ pub fn Sequences(
                 <ul class="sequence-list" id="sequence-list">{rows}</ul>
             </Show>
             <SequenceEditor editor on_saved />
-        </>
+        </Block>
     }
 }
 
