@@ -96,7 +96,7 @@ $(CHROMIUM):
 # ---- build and run ----
 
 build: tools
-	cargo leptos build --release --precompress
+	cargo leptos build --release --precompress --split
 
 run: build
 	$(SERVER) --addr 0.0.0.0:8080 --site-root $(SITE_ROOT)

@@ -4,7 +4,7 @@ use crate::components::{estop::EmergencyStop, nav::Nav, notices::MotionBar};
 use crate::i18n::*;
 use crate::live::{initial_snapshot, Live};
 use crate::page::Page;
-use crate::pages::{calibration::CalibrationPage, control::ControlPage, platform::PlatformPage, setup::SetupPage};
+use crate::pages::{control::ControlPage, lazy_pages, platform::PlatformPage};
 use crate::text::text;
 use leptos::either::EitherOf5;
 use leptos::prelude::*;
@@ -28,8 +28,9 @@ pub fn App() -> impl IntoView {
             <main data-hydrated=move || hydrated.get().to_string()>
                 {match page {
                     Page::Control => EitherOf5::A(view! { <ControlPage /> }),
-                    Page::Setup => EitherOf5::B(view! { <SetupPage /> }),
-                    Page::Calibration => EitherOf5::C(view! { <CalibrationPage /> }),
+                    // Chunks of their own, fetched before hydration (lazy_pages.rs).
+                    Page::Setup => EitherOf5::B(lazy_pages::setup()),
+                    Page::Calibration => EitherOf5::C(lazy_pages::calibration()),
                     Page::Platform => EitherOf5::D(view! { <PlatformPage /> }),
                     Page::NotFound => EitherOf5::E(view! { <NotFound /> }),
                 }}

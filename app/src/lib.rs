@@ -23,10 +23,16 @@ include!(concat!(env!("OUT_DIR"), "/i18n/mod.rs"));
 pub use app::App;
 pub use shell::shell;
 
-/// The WASM entry: takes over the server-rendered page in the browser.
+/// The WASM entry: takes over the server-rendered page in the browser. Setup's and Calibration's code is a chunk
+/// of its own (`pages::lazy_pages`), fetched first; if it cannot be, the promise fails and the page says that
+/// its program did not load (`bundle/load.js`), its STOP form still working.
 #[cfg(feature = "hydrate")]
 #[wasm_bindgen::prelude::wasm_bindgen]
-pub fn hydrate() {
+pub async fn hydrate() -> Result<(), wasm_bindgen::JsValue> {
     console_error_panic_hook::set_once();
+    pages::lazy_pages::preload(page::Page::current())
+        .await
+        .map_err(|error| wasm_bindgen::JsValue::from_str(&error.to_string()))?;
     leptos::mount::hydrate_body(App);
+    Ok(())
 }

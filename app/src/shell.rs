@@ -25,6 +25,8 @@ pub fn shell(options: LeptosOptions) -> impl IntoView {
                 <link rel="stylesheet" href=files.css.clone() />
                 // Both files start downloading with the HTML, before the loader runs.
                 <link rel="modulepreload" href=files.js.clone() />
+                // The chunks' loader, which the main script imports: asked for at once, not after the script.
+                {files.split.clone().map(|split| view! { <link rel="modulepreload" href=split /> })}
                 <link rel="preload" href=files.wasm.clone() r#as="fetch" r#type="application/wasm" crossorigin="" />
                 <AutoReload options=options.clone() />
                 <script type="module" nonce=nonce>

@@ -8,7 +8,7 @@ import * as fs from "node:fs";
 import * as os from "node:os";
 import * as path from "node:path";
 import * as readline from "node:readline";
-import { shot, watchErrors } from "./helpers";
+import { shot, watchErrors, unfoldLazyBlocks } from "./helpers";
 
 // This spec needs its own server: the shared one's coils agree with its simulated robot.
 const serverBinary = process.env.CABLEBOT_SERVER ?? "../target/release/cablebot";
@@ -83,6 +83,8 @@ async function openCalibration(page: import("@playwright/test").Page) {
   await page.goto(`${base}/calibration`);
   await expect(page.locator("main")).toHaveAttribute("data-hydrated", "true");
   await expect(page.locator(".notice.offline")).toHaveCount(0);
+  // The four self-calibration steps are folded at first, their code fetched when unfolded.
+  await unfoldLazyBlocks(page);
 }
 
 test("too few poses: the fit is refused with what to add", async ({ page }) => {

@@ -135,8 +135,9 @@ test("a second order while moving is answered busy, with what is moving", async 
 test("a move started on one phone is seen live on another", async ({ browser, request }) => {
   const teacher = await (await browser.newContext()).newPage();
   const student = await (await browser.newContext()).newPage();
-  await open(teacher, "/");
-  await open(student, "/");
+  // Neither needs the classroom's blocks (each page fetching their chunks would only slow the test down).
+  await open(teacher, "/", { folded: true });
+  await open(student, "/", { folded: true });
   const start = await shownPosition(student);
   await teacher.locator("#goto-z").fill("0.7");
   await teacher.locator("#goto-go").click();

@@ -32,11 +32,21 @@ export function watchErrors(page: Page): string[] {
   return errors;
 }
 
-/** Opens `path` and waits until the page is hydrated and the live stream has delivered the state. */
-export async function open(page: Page, path: string) {
+/** Opens `path` and waits until the page is hydrated and the live stream has delivered the state. The blocks
+ * whose code is fetched when first unfolded (the classroom's) are unfolded too, as a person who uses them
+ * would, unless `folded` says to leave them. */
+export async function open(page: Page, path: string, { folded = false } = {}) {
   await page.goto(path);
   await expect(page.locator("main")).toHaveAttribute("data-hydrated", "true");
   await expect(page.locator(".notice.offline")).toHaveCount(0);
+  if (!folded) await unfoldLazyBlocks(page);
+}
+
+/** Unfolds every lazily fetched block still folded, and waits until each shows its body. */
+export async function unfoldLazyBlocks(page: Page) {
+  const titles = page.locator('section.block.lazy > h2 > button.block-title[aria-expanded="false"]');
+  for (let left = await titles.count(); left > 0; left--) await titles.first().click();
+  await expect(page.locator("section.block.lazy .block-body .loading")).toHaveCount(0, { timeout: 30_000 });
 }
 
 /** The platform position shown in the status block, metres. */

@@ -4,11 +4,13 @@ use crate::backend::SimRobot;
 use crate::motion::MotionService;
 use crate::session::access::{self, Access};
 use crate::session::Sessions;
+use axum::extract::Request;
 use axum::http::header::CACHE_CONTROL;
-use axum::http::{HeaderValue, Response};
+use axum::http::HeaderValue;
+use axum::middleware::Next;
 use axum::routing::get;
 use axum::Router;
-use cablebot_app::bundle::BundleFiles;
+use cablebot_app::bundle::{BundleFiles, SPLIT_LOADER_PREFIX};
 use cablebot_app::shell;
 use cablebot_app::wire::Snapshot;
 use leptos::prelude::LeptosOptions;
@@ -60,17 +62,22 @@ pub fn router(
         ));
     // The bundle: compressed once by the build (`.br`, `.gz` beside each file), served as is; files named after
     // their content are kept by the browser for a year, so a second visit downloads none of them.
-    let bundle_cache = HeaderValue::from_static(if BundleFiles::get(&options).hashed {
-        "public, max-age=31536000, immutable"
-    } else {
-        "no-cache"
-    });
-    let bundle = tower::ServiceBuilder::new()
-        .layer(SetResponseHeaderLayer::overriding(
-            CACHE_CONTROL,
-            move |response: &Response<_>| response.status().is_success().then(|| bundle_cache.clone()),
-        ))
-        .service(ServeDir::new(pkg).precompressed_br().precompressed_gzip());
+    // The WASM chunks' loader is the exception: its name does not change with the chunks it names.
+    let hashed = BundleFiles::get(&options).hashed;
+    let bundle = Router::new()
+        .fallback_service(ServeDir::new(pkg).precompressed_br().precompressed_gzip())
+        .layer(axum::middleware::from_fn(
+            move |request: Request, next: Next| async move {
+                let cache = bundle_cache(hashed, request.uri().path());
+                let mut response = next.run(request).await;
+                if response.status().is_success() {
+                    response
+                        .headers_mut()
+                        .insert(CACHE_CONTROL, HeaderValue::from_static(cache));
+                }
+                response
+            },
+        ));
     // The platform phone's script (public/platform.js) has no content name: checked again at every load, so
     // that after an upgrade a phone never streams with yesterday's script against today's page.
     let platform_script = tower::ServiceBuilder::new()
@@ -109,6 +116,18 @@ pub fn router(
         // HTML and JSON are compressed as they are sent; the bundle's files come compressed already.
         .layer(CompressionLayer::new())
         .layer(TraceLayer::new_for_http())
+}
+
+/// How long the browser may keep a bundle file: forever when it is named after its content, but the chunks'
+/// loader (`__wasm_split.<hash>.js`, whose hash cargo-leptos takes before it writes the chunks' names in) is
+/// checked again at every visit, so that after an upgrade it never names yesterday's chunks.
+fn bundle_cache(hashed: bool, path: &str) -> &'static str {
+    let file = path.rsplit('/').next().unwrap_or_default();
+    if hashed && !file.starts_with(SPLIT_LOADER_PREFIX) {
+        "public, max-age=31536000, immutable"
+    } else {
+        "no-cache"
+    }
 }
 
 fn snapshot(service: &MotionService) -> Snapshot {

@@ -8,7 +8,8 @@ use std::path::{Path, PathBuf};
 use std::time::Duration;
 
 /// A built site as `cargo leptos build --release --precompress` with `hash-files` leaves it, in a temporary
-/// folder: the three files under content names, `.br` and `.gz` beside them, and the hash list.
+/// folder: the three files under content names, `.br` and `.gz` beside them, the WASM chunks and their loader
+/// (`--split`), and the hash list.
 fn built_site(name: &str) -> (PathBuf, PathBuf) {
     let root = temp_config(name).with_file_name("site");
     let pkg = root.join("pkg");
@@ -17,6 +18,11 @@ fn built_site(name: &str) -> (PathBuf, PathBuf) {
         ("cablebot.h1js.js", "export default async function init() {}"),
         ("cablebot.h2wasm.wasm", "\0asm not really"),
         ("cablebot.h3css.css", "body { color: black }"),
+        (
+            "__wasm_split.h4split.js",
+            "export const load = 'split_control_maths.h5chunk.wasm';",
+        ),
+        ("split_control_maths.h5chunk.wasm", "\0asm a chunk"),
     ] {
         std::fs::write(pkg.join(file), body).expect("bundle file");
         // Stand-ins for the build's compressed copies: the server must send these bytes as they are.
@@ -24,7 +30,7 @@ fn built_site(name: &str) -> (PathBuf, PathBuf) {
         std::fs::write(pkg.join(format!("{file}.gz")), format!("gzip of {file}")).expect("gz file");
     }
     let hashes = root.join("hash.txt");
-    std::fs::write(&hashes, "js: h1js\nwasm: h2wasm\ncss: h3css\n").expect("hash file");
+    std::fs::write(&hashes, "js: h1js\nwasm: h2wasm\ncss: h3css\nsplit: h4split\n").expect("hash file");
     (root, hashes)
 }
 
@@ -104,6 +110,27 @@ fn bundle_files_are_cached_for_a_year_and_sent_as_the_build_compressed_them() {
     assert_eq!(gone.status, 404);
     assert_ne!(
         header(&gone, "cache-control"),
+        Some("public, max-age=31536000, immutable")
+    );
+}
+
+#[test]
+fn the_chunks_loader_is_checked_at_every_visit_and_the_chunks_are_kept() {
+    let (site, hashes) = built_site("split-files");
+    let server = start("split-files", &site, &hashes);
+    // Asked for with the page's other files, not once the main script has arrived.
+    assert!(server
+        .get("/")
+        .text()
+        .contains(r#"<link rel="modulepreload" href="/pkg/__wasm_split.h4split.js""#));
+    // Its name does not change when the chunks it names do: a cached one could name yesterday's chunks.
+    let loader = server.get("/pkg/__wasm_split.h4split.js");
+    assert_eq!(loader.status, 200, "{}", loader.head);
+    assert_eq!(header(&loader, "cache-control"), Some("no-cache"));
+    let chunk = server.get("/pkg/split_control_maths.h5chunk.wasm");
+    assert_eq!(chunk.status, 200, "{}", chunk.head);
+    assert_eq!(
+        header(&chunk, "cache-control"),
         Some("public, max-age=31536000, immutable")
     );
 }

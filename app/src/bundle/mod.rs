@@ -13,9 +13,16 @@ pub struct BundleFiles {
     pub js: String,
     pub wasm: String,
     pub css: String,
+    /// The loader of the WASM chunks (`/pkg/__wasm_split.<hash>.js`, `cargo leptos build --split`), which the
+    /// main script imports. Its name does not follow the chunks' names it holds (cargo-leptos hashes it before
+    /// writing them in), so it is asked for again at every visit (`SPLIT_LOADER_PREFIX`).
+    pub split: Option<String>,
     /// Whether the names carry a content hash (then they may be cached forever).
     pub hashed: bool,
 }
+
+/// How the chunks' loader's name starts, in the bundle's folder.
+pub const SPLIT_LOADER_PREFIX: &str = "__wasm_split.";
 
 impl BundleFiles {
     /// The names for these options, read once: `hash.txt` beside the running binary when the build hashed the
@@ -51,6 +58,7 @@ impl BundleFiles {
             }
         };
         BundleFiles {
+            split: lookup("split").map(|hash| format!("/{}/{SPLIT_LOADER_PREFIX}{hash}.js", options.site_pkg_dir)),
             hashed: ["js", "wasm", "css"].iter().all(|kind| lookup(kind).is_some()),
             js: name("js"),
             wasm: name("wasm"),
@@ -85,6 +93,9 @@ mod tests {
         assert_eq!(files.wasm, "/pkg/cablebot.def.wasm");
         assert_eq!(files.css, "/pkg/cablebot.123.css");
         assert!(files.hashed);
+        assert_eq!(files.split, None, "a build without chunks has no chunk loader");
+        let split = BundleFiles::from_hashes(&options(), Some("js: abc\nwasm: def\ncss: 123\nsplit: 456\n"));
+        assert_eq!(split.split.as_deref(), Some("/pkg/__wasm_split.456.js"));
     }
 
     #[test]

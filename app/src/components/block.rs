@@ -59,29 +59,42 @@ fn storage_key(id: &str) -> String {
 }
 
 fn remembered_folded(id: &str) -> bool {
+    remembered(id) == Some(true)
+}
+
+fn remember_folded(id: &str, folded: bool) {
+    remember(id, folded.then_some(true));
+}
+
+/// What the browser remembers of a block: folded (`Some(true)`), unfolded (`Some(false)`), or nothing.
+pub(crate) fn remembered(id: &str) -> Option<bool> {
     #[cfg(feature = "hydrate")]
     {
         let storage = web_sys::window().and_then(|window| window.local_storage().ok().flatten());
-        storage
+        match storage
             .and_then(|s| s.get_item(&storage_key(id)).ok().flatten())
             .as_deref()
-            == Some("1")
+        {
+            Some("1") => Some(true),
+            Some("0") => Some(false),
+            _ => None,
+        }
     }
     #[cfg(not(feature = "hydrate"))]
     {
         let _ = storage_key(id);
-        false
+        None
     }
 }
 
-fn remember_folded(id: &str, folded: bool) {
+/// Remembers a block's fold (`None` forgets it: the block's default again).
+pub(crate) fn remember(id: &str, folded: Option<bool>) {
     #[cfg(feature = "hydrate")]
     if let Some(storage) = web_sys::window().and_then(|window| window.local_storage().ok().flatten()) {
         // Private browsing may refuse to store; folding still works, it is just not remembered.
-        let _ = if folded {
-            storage.set_item(&storage_key(id), "1")
-        } else {
-            storage.remove_item(&storage_key(id))
+        let _ = match folded {
+            Some(folded) => storage.set_item(&storage_key(id), if folded { "1" } else { "0" }),
+            None => storage.remove_item(&storage_key(id)),
         };
     }
     #[cfg(not(feature = "hydrate"))]

@@ -4,6 +4,7 @@ pub mod block;
 pub mod decimal_input;
 pub mod ellipse;
 pub mod estop;
+pub mod lazy_block;
 pub mod nav;
 pub mod notices;
 pub mod picture;

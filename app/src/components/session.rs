@@ -1,7 +1,6 @@
 //! Who drives: demo mode, or this device's role (teacher, driver, viewer); the teacher's PIN, the device's
 //! name, and for the teacher the connected devices to hand control to and take it back from.
 
-use super::block::Block;
 use crate::client::{self, Failure};
 use crate::i18n::*;
 use crate::live::{use_live, ControlKind, Live, Lock, Notice};
@@ -15,12 +14,12 @@ use leptos::task::spawn_local;
 const DEVICES_POLL_MS: u64 = 2000;
 
 #[component]
-pub fn SessionBlock() -> impl IntoView {
+pub fn Session() -> impl IntoView {
     let i18n = use_i18n();
     let live = use_live();
     let role = move || live.role();
     view! {
-        <Block id="session" title=move || text(i18n, |l| td_string!(l, session.title))>
+        <>
             <p class="session-role" id="session-role" data-role=move || role_name(role())>
                 {move || role_sentence(i18n, role())}
             </p>
@@ -56,7 +55,7 @@ pub fn SessionBlock() -> impl IntoView {
                 <Devices />
             </Show>
             <NameForm />
-        </Block>
+        </>
     }
 }
 

@@ -2,7 +2,6 @@
 //! each cell coloured by the least cable tension or by the conditioning there. Computed in the browser with
 //! the same workspace check and statics as the server.
 
-use super::block::Block;
 use crate::format::fixed;
 use crate::i18n::*;
 use crate::live::use_live;
@@ -84,7 +83,7 @@ pub fn colour(t: f64) -> String {
 }
 
 #[component]
-pub fn WorkspaceMapBlock() -> impl IntoView {
+pub fn WorkspaceMap() -> impl IntoView {
     let i18n = use_i18n();
     let live = use_live();
     // Heights the slider offers: the floor to just under the lowest coil.
@@ -132,7 +131,7 @@ pub fn WorkspaceMapBlock() -> impl IntoView {
         }
     };
     view! {
-        <Block id="workspace" title=move || text(i18n, |l| td_string!(l, workspace.title))>
+        <>
             <p class="help">{text(i18n, |l| td_string!(l, workspace.help))}</p>
             <div class="workspace-height">
                 <label for="workspace-z">{text(i18n, |l| td_string!(l, workspace.height))}</label>
@@ -181,7 +180,7 @@ pub fn WorkspaceMapBlock() -> impl IntoView {
                         }
                     })
             }}
-        </Block>
+        </>
     }
 }
 

@@ -4,6 +4,7 @@
 
 mod apply;
 mod fit;
+mod lazy_bodies;
 mod poses;
 mod priors;
 mod runner;
@@ -18,6 +19,7 @@ use crate::i18n::*;
 use crate::live::{use_live, ControlKind};
 use crate::text::text;
 use crate::wire::{CoilRequest, CoilRunRequest, RestoreRequest, RunDirection};
+use lazy_bodies::{ApplyBlock, FitBlock, PosesBlock, PriorsBlock};
 use leptos::prelude::*;
 use leptos_meta::Title;
 
@@ -34,11 +36,12 @@ pub fn CalibrationPage() -> impl IntoView {
         <div class="blocks">
             <StatusBlock />
             <ZeroBlock />
-            <poses::PosesBlock />
-            <priors::PriorsBlock />
-            <fit::FitBlock />
+            // The four self-calibration steps: folded at first, their code fetched when first unfolded.
+            <PosesBlock />
+            <PriorsBlock />
+            <FitBlock />
             <PictureBlock />
-            <apply::ApplyBlock />
+            <ApplyBlock />
         </div>
     }
 }

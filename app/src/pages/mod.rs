@@ -2,6 +2,7 @@
 
 pub mod calibration;
 pub mod control;
+pub mod lazy_pages;
 pub mod platform;
 pub mod setup;
 pub mod tape;

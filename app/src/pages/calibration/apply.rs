@@ -2,7 +2,6 @@
 //! calibration), or undo the last one; then the saved positions the robot no longer reaches are flagged.
 
 use super::state::{use_selfcal, Run};
-use crate::components::block::Block;
 use crate::components::refusal::refusal_text;
 use crate::format::point;
 use crate::i18n::*;
@@ -13,7 +12,7 @@ use leptos::either::Either;
 use leptos::prelude::*;
 
 #[component]
-pub fn ApplyBlock() -> impl IntoView {
+pub fn Apply() -> impl IntoView {
     let i18n = use_i18n();
     let live = use_live();
     let selfcal = use_selfcal();
@@ -44,7 +43,7 @@ pub fn ApplyBlock() -> impl IntoView {
     let can_apply = move || selfcal.session.with(|s| s.report.is_some()) && !selfcal.run.with(Run::busy);
     let history = move || selfcal.session.with(|s| s.history);
     view! {
-        <Block id="selfcal-apply" title=move || text(i18n, |l| td_string!(l, selfcal.apply_title))>
+        <>
             // Every order here is the teacher's: the server refuses the others, the page says so and greys it.
             <fieldset class="teacher-only" disabled=move || !live.may_set_up()>
             <p class="help">{text(i18n, |l| td_string!(l, selfcal.apply_help))}</p>
@@ -66,7 +65,7 @@ pub fn ApplyBlock() -> impl IntoView {
             <p class="hint" id="selfcal-history">{text_with(move || t_string!(i18n, selfcal.history, count = history()).to_string())}</p>
             {move || selfcal.applied.get().map(|applied| view! { <Unreachable applied /> })}
             </fieldset>
-        </Block>
+        </>
     }
 }
 

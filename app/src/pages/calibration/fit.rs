@@ -5,7 +5,6 @@
 use super::priors::post_priors;
 use super::state::{refusal_body, use_selfcal, Run};
 use crate::client;
-use crate::components::block::Block;
 use crate::format::{fixed, fixed3};
 use crate::i18n::*;
 use crate::live::{use_live, Notice};
@@ -18,7 +17,7 @@ use leptos::prelude::*;
 const RADIUS_FITS: [DrumRadiusFit; 3] = [DrumRadiusFit::Fixed, DrumRadiusFit::Shared, DrumRadiusFit::PerWinch];
 
 #[component]
-pub fn FitBlock() -> impl IntoView {
+pub fn Fit() -> impl IntoView {
     let i18n = use_i18n();
     let live = use_live();
     let selfcal = use_selfcal();
@@ -68,7 +67,7 @@ pub fn FitBlock() -> impl IntoView {
     };
 
     view! {
-        <Block id="selfcal-fit" title=move || text(i18n, |l| td_string!(l, selfcal.fit_title))>
+        <>
             // Every order here is the teacher's: the server refuses the others, the page says so and greys it.
             <fieldset class="teacher-only" disabled=move || !live.may_set_up()>
             <p class="help">{text(i18n, |l| td_string!(l, selfcal.fit_help))}</p>
@@ -120,7 +119,7 @@ pub fn FitBlock() -> impl IntoView {
                     })
             }}
             </fieldset>
-        </Block>
+        </>
     }
 }
 

@@ -3,7 +3,6 @@
 
 use super::runner::{go_and_record, record_here, run_all};
 use super::state::{use_selfcal, Run};
-use crate::components::block::Block;
 use crate::components::decimal_input::DecimalInput;
 use crate::format::{fixed, fixed3, parse_number, point};
 use crate::i18n::*;
@@ -22,7 +21,7 @@ const DEFAULT_COUNT: usize = 12;
 const HOME_SIGMA_MM: f64 = 1.0;
 
 #[component]
-pub fn PosesBlock() -> impl IntoView {
+pub fn Poses() -> impl IntoView {
     let i18n = use_i18n();
     let live = use_live();
     let selfcal = use_selfcal();
@@ -80,7 +79,7 @@ pub fn PosesBlock() -> impl IntoView {
     let recorded = move || selfcal.session.with(|s| s.poses.len());
 
     view! {
-        <Block id="selfcal-poses" title=move || text(i18n, |l| td_string!(l, selfcal.poses_title))>
+        <>
             // Every order here is the teacher's: the server refuses the others, the page says so and greys it.
             <fieldset class="teacher-only" disabled=move || !live.may_set_up()>
             <p class="help">{text(i18n, |l| td_string!(l, selfcal.intro))}</p>
@@ -136,7 +135,7 @@ pub fn PosesBlock() -> impl IntoView {
                 {text(i18n, |l| td_string!(l, selfcal.clear))}
             </button>
             </fieldset>
-        </Block>
+        </>
     }
 }
 

@@ -5,7 +5,6 @@
 use super::super::tape::{TapeMeasurements, PAIRS};
 use super::state::{use_selfcal, PriorsForm, SelfCal};
 use crate::client::{self, Failure};
-use crate::components::block::Block;
 use crate::components::decimal_input::DecimalInput;
 use crate::format::{fixed, parse_number};
 use crate::i18n::*;
@@ -18,7 +17,7 @@ use leptos::prelude::*;
 type I18n = leptos_i18n::I18nContext<Locale>;
 
 #[component]
-pub fn PriorsBlock() -> impl IntoView {
+pub fn Priors() -> impl IntoView {
     let i18n = use_i18n();
     let live = use_live();
     let selfcal = use_selfcal();
@@ -68,7 +67,7 @@ pub fn PriorsBlock() -> impl IntoView {
         }
     };
     view! {
-        <Block id="selfcal-priors" title=move || text(i18n, |l| td_string!(l, selfcal.priors_title))>
+        <>
             // Every order here is the teacher's: the server refuses the others, the page says so and greys it.
             <fieldset class="teacher-only" disabled=move || !live.may_set_up()>
             <p class="help">{text(i18n, |l| td_string!(l, selfcal.priors_help))}</p>
@@ -108,7 +107,7 @@ pub fn PriorsBlock() -> impl IntoView {
                 </button>
             </form>
             </fieldset>
-        </Block>
+        </>
     }
 }
 

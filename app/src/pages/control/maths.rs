@@ -1,7 +1,6 @@
 //! The maths view: for the pose the robot is in now, each cable's Pythagoras with the numbers plugged in, the
 //! motor order, how well the lengths agree, and the tensions that hold the weight. Rendered as MathML.
 
-use crate::components::block::Block;
 use crate::format::fixed;
 use crate::i18n::*;
 use crate::live::use_live;
@@ -23,7 +22,7 @@ struct CableMaths {
 }
 
 #[component]
-pub fn MathsBlock() -> impl IntoView {
+pub fn Maths() -> impl IntoView {
     let i18n = use_i18n();
     let live = use_live();
     let maths = Memo::new(move |_| {
@@ -107,7 +106,7 @@ pub fn MathsBlock() -> impl IntoView {
     };
 
     view! {
-        <Block id="maths" title=move || text(i18n, |l| td_string!(l, maths.title))>
+        <>
             <p class="empty" hidden=known>{text(i18n, |l| td_string!(l, maths.unknown))}</p>
             <div class="maths-known" hidden=move || !known()>
                 // The formulas may scroll sideways on a phone: focusable, so a keyboard can scroll them.
@@ -157,7 +156,7 @@ pub fn MathsBlock() -> impl IntoView {
                 </math>
                 <p class="hint">{tensions}</p>
             </div>
-        </Block>
+        </>
     }
 }
 

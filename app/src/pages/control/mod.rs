@@ -8,6 +8,7 @@ mod go_to;
 mod hold;
 mod jog;
 mod join;
+mod lazy_bodies;
 mod maths;
 mod platform;
 mod platform_designate;
@@ -18,11 +19,10 @@ pub(crate) mod programs;
 mod saved;
 mod sequences;
 
-use crate::components::{
-    picture::PictureBlock, session::SessionBlock, status::StatusBlock, workspace_map::WorkspaceMapBlock,
-};
+use crate::components::{picture::PictureBlock, status::StatusBlock};
 use crate::i18n::*;
 use crate::text::text;
+use lazy_bodies::{ChallengeBlock, MathsBlock, ProgramsBlock, SequencesBlock, SessionBlock, WorkspaceMapBlock};
 use leptos::prelude::*;
 use leptos_meta::Title;
 
@@ -38,6 +38,15 @@ pub fn ControlPage() -> impl IntoView {
             .source(crate::program_said::lang(i18n.get_locale_untracked()))
             .to_string(),
     );
+    // "As a program" in Sequences unfolds the Programs block and brings its editor into view.
+    let programs_open = RwSignal::new(false);
+    let reveal_editor = RwSignal::new(false);
+    let show_program = Callback::new(move |()| {
+        if !programs_open.get_untracked() {
+            programs_open.set(true);
+        }
+        reveal_editor.set(true);
+    });
     view! {
         <Title text=move || t_string!(i18n, nav.control) />
         <h1>{text(i18n, |l| td_string!(l, nav.control))}</h1>
@@ -52,11 +61,12 @@ pub fn ControlPage() -> impl IntoView {
             <SessionBlock />
             <join::JoinBlock />
             <platform::PlatformBlock />
-            <challenge::ChallengeBlock picked />
-            <sequences::SequencesBlock program />
-            <programs::ProgramsBlock source=program />
+            // Folded at first, their code fetched when first unfolded (lazy_bodies.rs).
+            <ChallengeBlock picked />
+            <SequencesBlock program show_program />
+            <ProgramsBlock source=program open=programs_open reveal=reveal_editor />
             <WorkspaceMapBlock />
-            <maths::MathsBlock />
+            <MathsBlock />
         </div>
     }
 }

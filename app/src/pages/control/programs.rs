@@ -3,7 +3,6 @@
 //! live chronogram — one row per signal, a mark in every instant it was present — with the lines the program
 //! waits in highlighted in the listing.
 
-use crate::components::block::Block;
 use crate::components::session::LockNote;
 use crate::i18n::*;
 use crate::live::{use_live, ControlKind};
@@ -25,12 +24,21 @@ pub fn show_editor() {
 }
 
 #[component]
-pub fn ProgramsBlock(
-    /// The editor's text; the Sequences block may write a sequence into it.
+pub fn Programs(
+    /// The editor's text; the Sequences block may write a sequence into it …
     source: RwSignal<String>,
+    /// … and then asks for the editor to be brought into view (once this body is built, if it was not).
+    reveal: RwSignal<bool>,
 ) -> impl IntoView {
     let i18n = use_i18n();
     let live = use_live();
+    Effect::new(move |_| {
+        if reveal.get() {
+            reveal.set(false);
+            // After the frame that unfolds the block: a hidden editor cannot be scrolled to.
+            request_animation_frame(show_editor);
+        }
+    });
     let diagnostics = Memo::new(move |_| {
         source.with(|text| match compile(text) {
             Ok(program) => program.warnings().to_vec(),
@@ -80,7 +88,7 @@ pub fn ProgramsBlock(
         (1..=lines).map(|n| n.to_string()).collect::<Vec<_>>().join("\n")
     };
     view! {
-        <Block id="programs" title=move || text(i18n, |l| td_string!(l, program.title))>
+        <>
             <p class="help">{text(i18n, |l| td_string!(l, program.help))}</p>
             <LockNote kind=ControlKind::Other />
             <div class="program-examples" role="group" aria-label=move || t_string!(i18n, program.examples)>
@@ -159,7 +167,7 @@ pub fn ProgramsBlock(
             <Listing source />
             <Chronogram />
             <super::program_dry_run::DryRun source />
-        </Block>
+        </>
     }
 }
 

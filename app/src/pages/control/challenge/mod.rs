@@ -7,7 +7,6 @@ mod results;
 mod setup;
 
 use crate::client;
-use crate::components::block::Block;
 use crate::format::{fixed, point};
 use crate::i18n::*;
 use crate::live::use_live;
@@ -19,7 +18,7 @@ use results::Results;
 use setup::SetupForm;
 
 #[component]
-pub fn ChallengeBlock(
+pub fn Challenge(
     /// A point tapped on the picture's top view (x, y in metres), for the target.
     picked: RwSignal<Option<[f64; 2]>>,
 ) -> impl IntoView {
@@ -51,7 +50,7 @@ pub fn ChallengeBlock(
     });
     let last = move || ended_here.get().then(|| results.with(|r| r.last().cloned())).flatten();
     view! {
-        <Block id="challenge" title=move || text(i18n, |l| td_string!(l, challenge.title))>
+        <>
             <p class="help">{text(i18n, |l| td_string!(l, challenge.help))}</p>
             <Show
                 when=move || running.get()
@@ -73,7 +72,7 @@ pub fn ChallengeBlock(
                 <BackToStart />
             </Show>
             <Results results />
-        </Block>
+        </>
     }
 }
 

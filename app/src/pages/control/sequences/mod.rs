@@ -6,7 +6,6 @@ mod draft;
 mod editor;
 
 use crate::client;
-use crate::components::block::Block;
 use crate::components::session::LockNote;
 use crate::i18n::*;
 use crate::live::{use_live, ControlKind, Live};
@@ -17,9 +16,11 @@ use leptos::prelude::*;
 use leptos::task::spawn_local;
 
 #[component]
-pub fn SequencesBlock(
-    /// The Programs editor's text: "As a program" writes a sequence there.
+pub fn Sequences(
+    /// The Programs editor's text: "As a program" writes a sequence there …
     program: RwSignal<String>,
+    /// … and then shows the editor (unfolding its block, whose code may not be here yet).
+    show_program: Callback<()>,
 ) -> impl IntoView {
     let i18n = use_i18n();
     let live = use_live();
@@ -76,7 +77,7 @@ pub fn SequencesBlock(
                                     on:click=move |_| {
                                         let lang = crate::program_said::lang(i18n.get_locale());
                                         program.set(crate::sequence_program::program_source(&as_program, lang));
-                                        crate::pages::control::programs::show_editor();
+                                        show_program.run(());
                                     }
                                 >
                                     {text(i18n, |l| td_string!(l, sequence.as_program))}
@@ -97,7 +98,7 @@ pub fn SequencesBlock(
         })
     };
     view! {
-        <Block id="sequences" title=move || text(i18n, |l| td_string!(l, sequence.title))>
+        <>
             <RunProgress />
             <LockNote kind=ControlKind::Other />
             <Show
@@ -107,7 +108,7 @@ pub fn SequencesBlock(
                 <ul class="sequence-list" id="sequence-list">{rows}</ul>
             </Show>
             <SequenceEditor editor on_saved />
-        </Block>
+        </>
     }
 }
 

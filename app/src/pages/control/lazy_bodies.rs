@@ -1,0 +1,139 @@
+//! The Control page's classroom blocks — who drives, the challenge, sequences, the programs editor, the
+//! workspace map and the maths view — each folded at first and fetched as a WASM chunk of its own when first
+//! unfolded (docs/PERFORMANCE.md, "The page a phone gets"). A block whose activity runs (a challenge, a
+//! sequence, a program) unfolds itself.
+// The `wasm_split` attribute declares each chunk's import and export (`unsafe extern "C"`, generated; sound by
+// its contract: one crate, one ABI).
+#![allow(unsafe_code)]
+// The chunks' entry points pass Rust values (signals, callbacks) between the main module and a chunk of the
+// same build, never to foreign code.
+#![allow(improper_ctypes_definitions, improper_ctypes)]
+
+use super::challenge::Challenge;
+use super::maths::Maths;
+use super::programs::Programs;
+use super::sequences::Sequences;
+use crate::components::lazy_block::{LazyBlock, LazyBody};
+use crate::components::session::Session;
+use crate::components::workspace_map::WorkspaceMap;
+use crate::i18n::*;
+use crate::live::use_live;
+use crate::text::text;
+use leptos::prelude::*;
+use leptos::wasm_split::wasm_split;
+
+#[component]
+pub fn SessionBlock() -> impl IntoView {
+    let i18n = use_i18n();
+    view! { <LazyBlock id="session" title=move || text(i18n, |l| td_string!(l, session.title)) load=session /> }
+}
+
+#[component]
+pub fn ChallengeBlock(
+    /// A point tapped on the picture's top view (x, y in metres), for the target.
+    picked: RwSignal<Option<[f64; 2]>>,
+) -> impl IntoView {
+    let i18n = use_i18n();
+    let live = use_live();
+    let running = Signal::derive(move || live.state.with(|state| state.challenge.is_some()));
+    view! {
+        <LazyBlock
+            id="challenge"
+            title=move || text(i18n, |l| td_string!(l, challenge.title))
+            load=move || challenge(picked)
+            open_when=running
+        />
+    }
+}
+
+#[component]
+pub fn SequencesBlock(
+    /// The Programs editor's text: "As a program" writes a sequence there.
+    program: RwSignal<String>,
+    /// Unfolds the Programs block and brings its editor into view.
+    show_program: Callback<()>,
+) -> impl IntoView {
+    let i18n = use_i18n();
+    let live = use_live();
+    // The last run stays in the state once it has ended (its cause is shown): only a running one unfolds.
+    let running = Signal::derive(move || {
+        live.state
+            .with(|state| state.sequence_run.as_ref().is_some_and(|run| run.running))
+    });
+    view! {
+        <LazyBlock
+            id="sequences"
+            title=move || text(i18n, |l| td_string!(l, sequence.title))
+            load=move || sequences(program, show_program)
+            open_when=running
+        />
+    }
+}
+
+#[component]
+pub fn ProgramsBlock(
+    /// The editor's text, which the Sequences block may write.
+    source: RwSignal<String>,
+    /// Whether the block is unfolded (the Sequences block unfolds it).
+    open: RwSignal<bool>,
+    /// Set when the editor must be brought into view.
+    reveal: RwSignal<bool>,
+) -> impl IntoView {
+    let i18n = use_i18n();
+    let live = use_live();
+    let running = Signal::derive(move || {
+        live.state
+            .with(|state| state.program.as_ref().is_some_and(|p| p.running))
+    });
+    view! {
+        <LazyBlock
+            id="programs"
+            title=move || text(i18n, |l| td_string!(l, program.title))
+            load=move || programs(source, reveal)
+            open_when=running
+            open
+        />
+    }
+}
+
+#[component]
+pub fn WorkspaceMapBlock() -> impl IntoView {
+    let i18n = use_i18n();
+    view! { <LazyBlock id="workspace" title=move || text(i18n, |l| td_string!(l, workspace.title)) load=workspace_map /> }
+}
+
+#[component]
+pub fn MathsBlock() -> impl IntoView {
+    let i18n = use_i18n();
+    view! { <LazyBlock id="maths" title=move || text(i18n, |l| td_string!(l, maths.title)) load=maths /> }
+}
+
+#[wasm_split(control_session, fallible, wasm_split_path = ::leptos::wasm_split)]
+fn session() -> LazyBody {
+    Ok(view! { <Session /> }.into_any())
+}
+
+#[wasm_split(control_challenge, fallible, wasm_split_path = ::leptos::wasm_split)]
+fn challenge(picked: RwSignal<Option<[f64; 2]>>) -> LazyBody {
+    Ok(view! { <Challenge picked /> }.into_any())
+}
+
+#[wasm_split(control_sequences, fallible, wasm_split_path = ::leptos::wasm_split)]
+fn sequences(program: RwSignal<String>, show_program: Callback<()>) -> LazyBody {
+    Ok(view! { <Sequences program show_program /> }.into_any())
+}
+
+#[wasm_split(control_programs, fallible, wasm_split_path = ::leptos::wasm_split)]
+fn programs(source: RwSignal<String>, reveal: RwSignal<bool>) -> LazyBody {
+    Ok(view! { <Programs source reveal /> }.into_any())
+}
+
+#[wasm_split(control_workspace_map, fallible, wasm_split_path = ::leptos::wasm_split)]
+fn workspace_map() -> LazyBody {
+    Ok(view! { <WorkspaceMap /> }.into_any())
+}
+
+#[wasm_split(control_maths, fallible, wasm_split_path = ::leptos::wasm_split)]
+fn maths() -> LazyBody {
+    Ok(view! { <Maths /> }.into_any())
+}

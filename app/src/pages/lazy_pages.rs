@@ -1,0 +1,56 @@
+//! Setup's and Calibration's page code, each a WASM chunk of its own (`cargo leptos build --split`), so that the
+//! Control page a phone opens carries neither. The browser fetches the chunk of the page it shows before it
+//! hydrates (`preload`), so the page is built synchronously, as every other page, and hydration finds it whole.
+// The `wasm_split` attribute declares each chunk's import and export (`unsafe extern "C"`, generated; sound by
+// its contract: one crate, one ABI).
+#![allow(unsafe_code)]
+
+use super::calibration::CalibrationPage;
+use super::setup::SetupPage;
+use crate::components::lazy_block::LazyBody;
+use crate::page::Page;
+use leptos::prelude::*;
+use leptos::wasm_split::{wasm_split, SplitLoaderError};
+
+#[wasm_split(page_setup, fallible, preload(preload_setup), wasm_split_path = ::leptos::wasm_split)]
+fn setup_page() -> LazyBody {
+    Ok(view! { <SetupPage /> }.into_any())
+}
+
+#[wasm_split(page_calibration, fallible, preload(preload_calibration), wasm_split_path = ::leptos::wasm_split)]
+fn calibration_page() -> LazyBody {
+    Ok(view! { <CalibrationPage /> }.into_any())
+}
+
+/// Fetches the chunk of `page` when it has one (the browser, before hydrating).
+pub async fn preload(page: Page) -> Result<(), SplitLoaderError> {
+    match page {
+        Page::Setup => preload_setup().await,
+        Page::Calibration => preload_calibration().await,
+        Page::Control | Page::Platform | Page::NotFound => Ok(()),
+    }
+}
+
+/// The Setup page, its chunk fetched already (on the server there is no chunk).
+pub fn setup() -> AnyView {
+    ready(setup_page())
+}
+
+/// The Calibration page, its chunk fetched already.
+pub fn calibration() -> AnyView {
+    ready(calibration_page())
+}
+
+/// The view of a page whose chunk is loaded: its future is ready at the first poll. Should it not be (a bug),
+/// the page stays as the server rendered it, its STOP form working.
+fn ready(page: impl std::future::Future<Output = LazyBody>) -> AnyView {
+    use std::task::{Context, Poll, Waker};
+    let mut page = std::pin::pin!(page);
+    match page.as_mut().poll(&mut Context::from_waker(Waker::noop())) {
+        Poll::Ready(Ok(view)) => view,
+        _ => {
+            leptos::logging::error!("a page's chunk was not loaded before hydration");
+            ().into_any()
+        }
+    }
+}
