@@ -67,9 +67,18 @@ async function tabThrough(page: Page, most: number) {
 }
 
 test("Tab reaches every control in the page's order, each with a visible ring, none hidden", async ({ page }) => {
+  // Three pages, each opened twice and tabbed through to the end: a tablet's pages have a hundred stops and more.
+  test.setTimeout(120_000);
   for (const { path } of PAGES) {
     await open(page, path);
     await unfoldEverything(page);
+    // Again, as a keyboard user arrives: every block unfolded (remembered), and Tab starting from the top, not
+    // from the last block title clicked above.
+    await page.reload();
+    await expect(page.locator("main")).toHaveAttribute("data-hydrated", "true");
+    await expect(page.locator('.block-title[aria-expanded="false"]')).toHaveCount(0);
+    await expect(page.locator("section.block.lazy .block-body .loading")).toHaveCount(0, { timeout: 30_000 });
+    await page.evaluate(() => document.querySelectorAll("details").forEach((d) => (d.open = true)));
     expect(await page.locator("[tabindex]:not([tabindex='0']):not([tabindex='-1'])").count(), "no positive tabindex").toBe(0);
     // Every enabled control of the page (radio groups are one stop each): the Tab stops there must be.
     const reachable = await page.evaluate((selector) => {
