@@ -13,11 +13,10 @@ test("the picture's views are named and described by the words, which say where 
   await open(page, "/");
   const words = page.locator("#picture-words");
   await expect(words).toHaveAttribute("aria-live", "polite");
-  // Go to's fields start at the platform's position, so once the page has settled the words add that target
-  // too ("0.00 m from the platform"); the platform's sentence comes first either way.
-  await expect(words).toContainText(
-    "The platform is at x 1.50, y 1.50, z 1.00 m, in the middle, 2.35 m from every coil. Every cable is taut and none is heavily loaded.",
-  );
+  // Go to's fields start at the platform's position: a target there is not told ("0.00 m from the platform").
+  const atRest =
+    "The platform is at x 1.50, y 1.50, z 1.00 m, in the middle, 2.35 m from every coil. Every cable is taut and none is heavily loaded.";
+  await expect(words).toHaveText(atRest);
   const top = page.locator("#block-picture svg.top");
   await expect(top).toHaveAccessibleName("Seen from above (x → right, y ↑)");
   await expect(top).toHaveAccessibleDescription(/The platform is at x 1.50, y 1.50, z 1.00 m/);
@@ -28,6 +27,10 @@ test("the picture's views are named and described by the words, which say where 
   await page.locator("#goto-y").fill("1.8");
   await page.locator("#goto-z").fill("0.6");
   await expect(words).toContainText("The typed target is at x 1.50, y 1.80, z 0.60 m, 0.50 m from the platform.");
+  // Typed back to where the platform is, the target leaves the words again.
+  await page.locator("#goto-y").fill("1.5");
+  await page.locator("#goto-z").fill("1");
+  await expect(words).toHaveText(atRest);
 });
 
 test("during a move the words change once or twice, not with every state; at rest they tell the new place", async ({ page, request }) => {

@@ -14,6 +14,10 @@ pub const HEAVY_LOAD: f64 = 0.75;
 /// Coils all within this distance (m) of the nearest one: the platform is in the middle, near none of them.
 const CENTRED_M: f64 = 0.01;
 
+/// A typed target this close to the platform (m) is where the platform is: Go to's fields start there, and
+/// "the target is 0.00 m from the platform" would be noise for a screen reader.
+const AT_PLATFORM_M: f64 = 0.005;
+
 /// How long the words must stay the same before the live region takes them (a move's start and end, typing).
 const SETTLE_MS: u64 = 1000;
 
@@ -50,7 +54,7 @@ pub struct Facts {
     /// Heavily loaded cables with their tension (N).
     pub heavy: Vec<(char, f64)>,
     pub max_tension_n: f64,
-    /// The target typed in "Go to", and its distance from the platform (m).
+    /// The target typed in "Go to", and its distance from the platform (m); none while it is where the platform is.
     pub ghost: Option<(Vec3, Option<f64>)>,
     /// The challenge's target, its success radius and the platform's distance from it (m).
     pub goal: Option<(Vec3, f64, Option<f64>)>,
@@ -101,7 +105,9 @@ pub fn facts(
             .map(|(name, t, _)| (*name, *t))
             .collect(),
         max_tension_n: max_n,
-        ghost: ghost.map(|g| (g, distance(g))),
+        ghost: ghost
+            .map(|g| (g, distance(g)))
+            .filter(|(_, away)| away.is_none_or(|d| d >= AT_PLATFORM_M)),
         goal: goal.map(|(target, radius)| (target, radius, distance(target))),
     }
 }
@@ -324,6 +330,16 @@ mod tests {
         let f = facts(&corners(), None, None, (0.2, 10.0), Some(target), None);
         assert_eq!(f.ghost, Some((target, None)));
         assert_eq!(f.nearest_coil, None);
+    }
+
+    #[test]
+    fn a_target_where_the_platform_is_is_not_told() {
+        let platform = Vec3::new(1.0, 1.0, 1.0);
+        let here = facts(&corners(), Some(platform), None, (0.2, 10.0), Some(platform), None);
+        assert_eq!(here.ghost, None);
+        let near = Vec3::new(1.0, 1.0, 1.0 + 2.0 * AT_PLATFORM_M);
+        let f = facts(&corners(), Some(platform), None, (0.2, 10.0), Some(near), None);
+        assert!(f.ghost.is_some());
     }
 
     #[test]
