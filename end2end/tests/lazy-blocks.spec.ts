@@ -20,7 +20,7 @@ function watchChunks(page: Page): string[] {
 test("the classroom's blocks start folded and fetch their code when first unfolded", async ({ page }, info) => {
   const chunks = watchChunks(page);
   await open(page, "/", { folded: true });
-  for (const id of ["session", "challenge", "sequences", "programs", "workspace", "maths"]) {
+  for (const id of ["session", "platform", "challenge", "sequences", "programs", "workspace", "maths"]) {
     await expect(page.locator(`#block-${id} .block-title`)).toHaveAttribute("aria-expanded", "false");
     await expect(page.locator(`#block-${id}-body`)).toBeHidden();
   }

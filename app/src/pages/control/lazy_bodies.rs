@@ -1,5 +1,5 @@
-//! The Control page's classroom blocks — who drives, the challenge, sequences, the programs editor, the
-//! workspace map and the maths view — each folded at first and fetched as a WASM chunk of its own when first
+//! The Control page's classroom blocks — who drives, the phone on the platform, the challenge, sequences, the
+//! programs editor, the workspace map and the maths view — each folded at first and fetched as a WASM chunk of its own when first
 //! unfolded (docs/PERFORMANCE.md, "The page a phone gets"). A block whose activity runs (a challenge, a
 //! sequence, a program) unfolds itself.
 // The `wasm_split` attribute declares each chunk's import and export (`unsafe extern "C"`, generated; sound by
@@ -11,6 +11,7 @@
 
 use super::challenge::Challenge;
 use super::maths::Maths;
+use super::platform::Platform;
 use super::programs::Programs;
 use super::sequences::Sequences;
 use crate::components::lazy_block::{LazyBlock, LazyBody};
@@ -26,6 +27,21 @@ use leptos::wasm_split::wasm_split;
 pub fn SessionBlock() -> impl IntoView {
     let i18n = use_i18n();
     view! { <LazyBlock id="session" title=move || text(i18n, |l| td_string!(l, session.title)) load=session /> }
+}
+
+#[component]
+pub fn PlatformBlock() -> impl IntoView {
+    let i18n = use_i18n();
+    // The body polls the platform's state only while the block is unfolded.
+    let open = RwSignal::new(false);
+    view! {
+        <LazyBlock
+            id="platform"
+            title=move || text(i18n, |l| td_string!(l, platform.block_title))
+            load=move || platform(open)
+            open
+        />
+    }
 }
 
 #[component]
@@ -111,6 +127,11 @@ pub fn MathsBlock() -> impl IntoView {
 #[wasm_split(control_session, fallible, wasm_split_path = ::leptos::wasm_split)]
 fn session() -> LazyBody {
     Ok(view! { <Session /> }.into_any())
+}
+
+#[wasm_split(control_platform, fallible, wasm_split_path = ::leptos::wasm_split)]
+fn platform(open: RwSignal<bool>) -> LazyBody {
+    Ok(view! { <Platform open /> }.into_any())
 }
 
 #[wasm_split(control_challenge, fallible, wasm_split_path = ::leptos::wasm_split)]

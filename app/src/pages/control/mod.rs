@@ -22,7 +22,9 @@ mod sequences;
 use crate::components::{picture::PictureBlock, status::StatusBlock};
 use crate::i18n::*;
 use crate::text::text;
-use lazy_bodies::{ChallengeBlock, MathsBlock, ProgramsBlock, SequencesBlock, SessionBlock, WorkspaceMapBlock};
+use lazy_bodies::{
+    ChallengeBlock, MathsBlock, PlatformBlock, ProgramsBlock, SequencesBlock, SessionBlock, WorkspaceMapBlock,
+};
 use leptos::prelude::*;
 use leptos_meta::Title;
 
@@ -58,10 +60,10 @@ pub fn ControlPage() -> impl IntoView {
             <coil_steps::CoilStepsBlock />
             <saved::SavedBlock />
             <PictureBlock on_top_click />
+            // Folded at first, their code fetched when first unfolded (lazy_bodies.rs); but who may join.
             <SessionBlock />
             <join::JoinBlock />
-            <platform::PlatformBlock />
-            // Folded at first, their code fetched when first unfolded (lazy_bodies.rs).
+            <PlatformBlock />
             <ChallengeBlock picked />
             <SequencesBlock program show_program />
             <ProgramsBlock source=program open=programs_open reveal=reveal_editor />

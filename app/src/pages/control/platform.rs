@@ -6,7 +6,6 @@
 use super::platform_designate::DesignateList;
 use super::platform_plot::{geometry, PlatformPlot, WINDOW_MS};
 use crate::client;
-use crate::components::block::Block;
 use crate::i18n::*;
 use crate::live::use_live;
 use crate::text::{text, text_with};
@@ -23,8 +22,12 @@ const POLL_MS: u64 = 250;
 /// … and, in ticks of `POLL_MS`, while none is (a phone joining shows within a second).
 const IDLE_TICKS: u32 = 4;
 
+/// The block's body (its block, folded at first and fetched when first unfolded, is in `lazy_bodies.rs`).
 #[component]
-pub fn PlatformBlock() -> impl IntoView {
+pub fn Platform(
+    /// Whether the block is unfolded: folded, the body asks nothing.
+    open: RwSignal<bool>,
+) -> impl IntoView {
     let i18n = use_i18n();
     let live = use_live();
     let state = RwSignal::new(None::<PlatformState>);
@@ -42,7 +45,6 @@ pub fn PlatformBlock() -> impl IntoView {
     let switching = StoredValue::new(None::<bool>);
     let ticks = StoredValue::new(0u32);
     // Folded, the block asks nothing: thirty phones in a class need not all fetch a plot nobody looks at.
-    let open = RwSignal::new(true);
     let poll = move || {
         if !open.get_untracked() {
             return;
@@ -291,94 +293,92 @@ pub fn PlatformBlock() -> impl IntoView {
     };
 
     view! {
-        <Block id="platform" title=move || text(i18n, |l| td_string!(l, platform.block_title)) open>
-            <p class="help">{text(i18n, |l| td_string!(l, platform.block_help))}</p>
-            <div class="platform-join">
-                {qr}
-                <a href="/platform" class="platform-link" id="platform-link">
-                    {text(i18n, |l| td_string!(l, platform.open_page))}
-                </a>
-            </div>
-            <p class="platform-phone" id="platform-phone" data-connected=move || connected().to_string()>
-                {phone_line}
-                " "
-                {silent}
-            </p>
-            <p class="platform-tilt" id="platform-tilt">{tilt}</p>
-            <p class="hint platform-counts" id="platform-counts">{counts}</p>
-            <label class="platform-switch">
-                <input type="checkbox" id="platform-obstacle" prop:checked=obstacle_on on:change=switch />
-                {text(i18n, |l| td_string!(l, platform.obstacle))}
-            </label>
-            <p class="hint">
-                {move || t_string!(i18n, platform.obstacle_help, threshold = format!("{:.1}", threshold())).to_string()}
+        <p class="help">{text(i18n, |l| td_string!(l, platform.block_help))}</p>
+        <div class="platform-join">
+            {qr}
+            <a href="/platform" class="platform-link" id="platform-link">
+                {text(i18n, |l| td_string!(l, platform.open_page))}
+            </a>
+        </div>
+        <p class="platform-phone" id="platform-phone" data-connected=move || connected().to_string()>
+            {phone_line}
+            " "
+            {silent}
+        </p>
+        <p class="platform-tilt" id="platform-tilt">{tilt}</p>
+        <p class="hint platform-counts" id="platform-counts">{counts}</p>
+        <label class="platform-switch">
+            <input type="checkbox" id="platform-obstacle" prop:checked=obstacle_on on:change=switch />
+            {text(i18n, |l| td_string!(l, platform.obstacle))}
+        </label>
+        <p class="hint">
+            {move || t_string!(i18n, platform.obstacle_help, threshold = format!("{:.1}", threshold())).to_string()}
+        </p>
+        {move || {
+            error.get().map(|said| {
+                view! {
+                    <p class="refused form-error" id="platform-obstacle-error" role="alert">
+                        {move || crate::said::said(i18n.get_locale(), &said)}
+                    </p>
+                }
+            })
+        }}
+        <div class="platform-align">
+            <button type="button" id="platform-align" on:click=align disabled=move || aligning.get() || !connected()>
+                {move || {
+                    if aligning.get() {
+                        t_string!(i18n, platform.aligning).to_string()
+                    } else {
+                        t_string!(i18n, platform.align).to_string()
+                    }
+                }}
+            </button>
+            <p class="hint">{text(i18n, |l| td_string!(l, platform.align_help))}</p>
+            <p class="platform-alignment" id="platform-alignment" data-aligned=move || aligned().to_string()>
+                {alignment_line}
             </p>
             {move || {
-                error.get().map(|said| {
+                align_error.get().map(|said| {
                     view! {
-                        <p class="refused form-error" id="platform-obstacle-error" role="alert">
+                        <p class="refused form-error" id="platform-align-error" role="alert">
                             {move || crate::said::said(i18n.get_locale(), &said)}
                         </p>
                     }
                 })
             }}
-            <div class="platform-align">
-                <button type="button" id="platform-align" on:click=align disabled=move || aligning.get() || !connected()>
-                    {move || {
-                        if aligning.get() {
-                            t_string!(i18n, platform.aligning).to_string()
-                        } else {
-                            t_string!(i18n, platform.align).to_string()
-                        }
-                    }}
-                </button>
-                <p class="hint">{text(i18n, |l| td_string!(l, platform.align_help))}</p>
-                <p class="platform-alignment" id="platform-alignment" data-aligned=move || aligned().to_string()>
-                    {alignment_line}
-                </p>
+        </div>
+        <Show when=move || live.role() == Some(Role::Teacher)>
+            <DesignateList state />
+        </Show>
+        <PlatformPlot geometry=plot label=plot_label threshold_word bump_word commanded_word align_note />
+        <p class="platform-last-bump" id="platform-last-bump">{last_bump}</p>
+        <div class="platform-record">
+            <button type="button" id="platform-record" on:click=record data-on=move || recording().on.to_string()>
                 {move || {
-                    align_error.get().map(|said| {
-                        view! {
-                            <p class="refused form-error" id="platform-align-error" role="alert">
-                                {move || crate::said::said(i18n.get_locale(), &said)}
-                            </p>
-                        }
-                    })
+                    if recording().on {
+                        t_string!(i18n, platform.stop_recording).to_string()
+                    } else {
+                        t_string!(i18n, platform.record).to_string()
+                    }
                 }}
-            </div>
-            <Show when=move || live.role() == Some(Role::Teacher)>
-                <DesignateList state />
+            </button>
+            <Show when=move || { recording().rows > 0 }>
+                <a href="/api/platform/record.csv" download="" class="button-link" id="platform-csv">
+                    {text(i18n, |l| td_string!(l, platform.download_csv))}
+                </a>
             </Show>
-            <PlatformPlot geometry=plot label=plot_label threshold_word bump_word commanded_word align_note />
-            <p class="platform-last-bump" id="platform-last-bump">{last_bump}</p>
-            <div class="platform-record">
-                <button type="button" id="platform-record" on:click=record data-on=move || recording().on.to_string()>
-                    {move || {
-                        if recording().on {
-                            t_string!(i18n, platform.stop_recording).to_string()
-                        } else {
-                            t_string!(i18n, platform.record).to_string()
-                        }
-                    }}
-                </button>
-                <Show when=move || { recording().rows > 0 }>
-                    <a href="/api/platform/record.csv" download="" class="button-link" id="platform-csv">
-                        {text(i18n, |l| td_string!(l, platform.download_csv))}
-                    </a>
-                </Show>
-                <p class="hint" id="platform-record-state">{record_line}</p>
-                <p class="hint">{text(i18n, |l| td_string!(l, platform.record_help))}</p>
-                {move || {
-                    record_error.get().map(|said| {
-                        view! {
-                            <p class="refused form-error" id="platform-record-error" role="alert">
-                                {move || crate::said::said(i18n.get_locale(), &said)}
-                            </p>
-                        }
-                    })
-                }}
-            </div>
-        </Block>
+            <p class="hint" id="platform-record-state">{record_line}</p>
+            <p class="hint">{text(i18n, |l| td_string!(l, platform.record_help))}</p>
+            {move || {
+                record_error.get().map(|said| {
+                    view! {
+                        <p class="refused form-error" id="platform-record-error" role="alert">
+                            {move || crate::said::said(i18n.get_locale(), &said)}
+                        </p>
+                    }
+                })
+            }}
+        </div>
     }
 }
 
