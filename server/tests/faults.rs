@@ -188,6 +188,12 @@ fn a_drive_that_answers_slowly_mid_move_ends_it_and_cannot_hold_up_the_emergency
         "communication failed: the drive did not take the stop within 250 ms; the order is still on its way",
         "{failures}"
     );
+    // … and said as a code, which the page shows in its language.
+    assert_eq!(
+        failures[0]["said"],
+        serde_json::json!({"code": "fault", "fault": {"kind": "stop_not_taken", "ms": 250}}),
+        "{failures}"
+    );
     // The link is fast again: the robot moves again, once the stop still on its way to D has landed (nothing
     // shows it but the time it was given).
     let fast = r#"{"coil":"D","fault":"slow","delay_ms":0}"#;

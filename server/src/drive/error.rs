@@ -31,13 +31,16 @@ pub enum DriveError {
     },
     #[error("the motor's failsafe expired: {0}")]
     Failsafe(String),
+    /// The emergency stop's order was not taken within `ms`; it is still on its way.
+    #[error("communication failed: the drive did not take the stop within {ms} ms; the order is still on its way")]
+    StopNotTaken { ms: u64 },
 }
 
 impl DriveError {
     pub fn kind(&self) -> DriveErrorKind {
         match self {
             DriveError::NotDetected(_) => DriveErrorKind::NotDetected,
-            DriveError::Communication(_) => DriveErrorKind::Communication,
+            DriveError::Communication(_) | DriveError::StopNotTaken { .. } => DriveErrorKind::Communication,
             DriveError::Limit { .. } => DriveErrorKind::Limit,
             DriveError::Failsafe(_) => DriveErrorKind::Failsafe,
         }
@@ -56,6 +59,7 @@ pub fn fault_of(error: &DriveError) -> DriveFault {
             limit: *limit,
         },
         DriveError::Communication(detail) => DriveFault::Communication { detail: detail.clone() },
+        DriveError::StopNotTaken { ms } => DriveFault::StopNotTaken { ms: *ms },
     }
 }
 

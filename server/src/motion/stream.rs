@@ -296,10 +296,9 @@ pub(super) async fn stop_drives(inner: &Inner) -> Vec<(String, DriveError)> {
             Ok(Ok(Ok(()))) => continue,
             Ok(Ok(Err(error))) => error,
             Ok(Err(join)) => DriveError::Communication(format!("the stop order failed: {join}")),
-            Err(_) => DriveError::Communication(format!(
-                "the drive did not take the stop within {} ms; the order is still on its way",
-                STOP_WAIT.as_millis()
-            )),
+            Err(_) => DriveError::StopNotTaken {
+                ms: STOP_WAIT.as_millis() as u64,
+            },
         };
         tracing::warn!(coil = %name, "cannot stop: {failure}");
         failures.push((name, failure));
