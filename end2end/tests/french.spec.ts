@@ -76,6 +76,25 @@ test.describe("on the demo server", () => {
     await expectFrench(page.locator(".notice.stopped"), "Arrêté : bobine C : moteur non détecté");
   });
 
+  test("a STOP that a coil's drive does not take names that coil and says to cut the power", async ({ page, baseURL }, info) => {
+    await openFrench(page, "/", baseURL!);
+    // D's link answers 3 s late: the server waits 250 ms for every drive to take the stop, then answers.
+    const slowFor = 3000;
+    await post(page, "/api/sim/fault", { coil: "D", fault: "slow", delay_ms: slowFor });
+    const pressed = Date.now();
+    await page.locator("#estop").click();
+    await expectFrench(
+      page.locator(".notice.failed"),
+      "L'arrêt n'a pas atteint toutes les bobines (bobine D : la communication a échoué : le variateur n'a pas pris " +
+        "l'arrêt en 250 ms ; l'ordre est encore en route). Si le robot bouge encore, coupez son alimentation.",
+    );
+    await page.screenshot({ path: shot(info.project.name, "french-stop-failed"), fullPage: false });
+    // The stop still on its way to D lands once its 3 s have passed; nothing shows it, so wait them out before
+    // the next test moves the robot.
+    await post(page, "/api/sim/fault", { coil: "D", fault: "slow", delay_ms: 0 });
+    await page.waitForTimeout(Math.max(0, pressed + slowFor + 200 - Date.now()));
+  });
+
   test("a target out of reach, coils that cannot hold a platform, a fit without data", async ({ page, baseURL }) => {
     await openFrench(page, "/", baseURL!);
     // 422 unreachable: a sequence step below the floor, refused by the server when saved.

@@ -66,7 +66,7 @@ fn NoticeLine(notice: Notice) -> impl IntoView {
     let class = match &notice {
         Notice::Busy { .. } => "busy",
         Notice::Unreachable { .. } | Notice::Refused { .. } => "refused",
-        Notice::Failed { .. } => "failed",
+        Notice::Failed { .. } | Notice::StopFailed { .. } => "failed",
         Notice::Stopped { .. } => "stopped",
         Notice::Done { .. } => "done",
     };
@@ -108,6 +108,10 @@ fn describe(i18n: leptos_i18n::I18nContext<Locale>, notice: &Notice) -> String {
         }
         Notice::Failed { said } => t_string!(i18n, notice.failed, reason = said::said(locale, said)).to_string(),
         Notice::Stopped { said } => t_string!(i18n, notice.stopped, reason = said::said(locale, said)).to_string(),
+        Notice::StopFailed { coils } => {
+            let coils: Vec<String> = coils.iter().map(|coil| said::said(locale, coil)).collect();
+            t_string!(i18n, notice.stop_failed, coils = coils.join("; ")).to_string()
+        }
         Notice::Done { what } => what.clone(),
     }
 }

@@ -2,7 +2,7 @@
 
 use super::{Live, Notice};
 use crate::client;
-use crate::wire::SavedPosition;
+use crate::wire::{DriveFault, Said, SavedPosition, Stopped};
 use leptos::prelude::*;
 use leptos::task::spawn_local;
 use serde::de::DeserializeOwned;
@@ -38,9 +38,26 @@ impl Live {
         self.send_then::<B, serde::de::IgnoredAny>(path, body, |_, _| {});
     }
 
-    /// The emergency stop: sent at once, never waits for anything else.
+    /// The emergency stop: sent at once, never waits for anything else. A coil whose drive did not take it
+    /// (a hung link, a board gone) is named: that motor may still turn.
     pub fn stop(self) {
-        self.send("/api/stop", serde_json::json!({}));
+        self.send_then("/api/stop", serde_json::json!({}), |live, answer: Stopped| {
+            if answer.failures.is_empty() {
+                return;
+            }
+            let coils = answer
+                .failures
+                .into_iter()
+                .map(|failure| Said::CoilFault {
+                    coil: failure.coil,
+                    fault: match failure.said {
+                        Said::Fault { fault } => fault,
+                        _ => DriveFault::Communication { detail: failure.reason },
+                    },
+                })
+                .collect();
+            live.notice.set(Some(Notice::StopFailed { coils }));
+        });
     }
 
     /// The name typed in `field`, trimmed; when it is empty, a refusal naming the `name` field with `missing`

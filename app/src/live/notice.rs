@@ -16,6 +16,8 @@ pub enum Notice {
     Failed { said: Said },
     /// The running motion ended early.
     Stopped { said: Said },
+    /// The emergency stop did not reach every coil: each one's fault (`Said::CoilFault`), which may still turn.
+    StopFailed { coils: Vec<Said> },
     /// Something worked and is worth a word (saved, zeroed).
     Done { what: String },
 }
