@@ -156,9 +156,13 @@ unit:
 # directory of its own, a second debug build of every dependency.
 	LIBRARY_PATH=$(LIBPHIDGET22) LD_LIBRARY_PATH=$(LIBPHIDGET22) cargo test -p cablebot --features phidget --test phidget_real
 
+# The browser's build leaves WASM reference types out (.cargo/config.toml, for the split bundle). Built that way,
+# a test module makes the test runner's wasm-bindgen fail ("failed to find `__wbindgen_externref_table_alloc`":
+# it still runs its externref pass, on a runtime built without it), so the geometry's tests keep the compiler's
+# default; the geometry passes no JavaScript values, so the code under test is the same.
 wasm-test:
 	cargo build -p cablebot-shared --target wasm32-unknown-unknown
-	cargo test -p cablebot-shared --target wasm32-unknown-unknown
+	RUSTFLAGS="--cfg erase_components" cargo test -p cablebot-shared --target wasm32-unknown-unknown
 
 # The JSON API's tests again, over HTTP against the release server that `build` made (the one e2e uses).
 api-release:
