@@ -75,8 +75,10 @@ fn NoticeLine(notice: Notice) -> impl IntoView {
     view! {
         <p class=format!("notice {class}") role="alert">
             <span>{text}</span>
+            // Only the page's program can dismiss: hidden until it runs (frame.css).
             <button
                 class="dismiss"
+                data-hydrated-only=""
                 aria-label=move || t_string!(i18n, notice.dismiss)
                 on:click=move |_| live.notice.set(None)
             >
