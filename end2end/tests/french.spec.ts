@@ -78,6 +78,9 @@ test.describe("on the demo server", () => {
 
   test("a STOP that a coil's drive does not take names that coil and says to cut the power", async ({ page, baseURL }, info) => {
     await openFrench(page, "/", baseURL!);
+    // During a move: the motion's own end (motion_stopped) must not cover the words about D.
+    await post(page, "/api/move", { target: [1.2, 1.3, 0.8] });
+    await expect(page.locator(".motion-bar .moving")).toBeVisible();
     // D's link answers 3 s late: the server waits 250 ms for every drive to take the stop, then answers.
     const slowFor = 3000;
     await post(page, "/api/sim/fault", { coil: "D", fault: "slow", delay_ms: slowFor });
@@ -89,6 +92,9 @@ test.describe("on the demo server", () => {
         "l'arrêt en 250 ms ; l'ordre est encore en route). Si le robot bouge encore, coupez son alimentation.",
     );
     await page.screenshot({ path: shot(info.project.name, "french-stop-failed"), fullPage: false });
+    // The move has ended (its motion_stopped came before or after the stop's answer) and did not cover them.
+    await expect(page.locator(".motion-bar .moving")).toHaveCount(0, { timeout: 10_000 });
+    await expect(page.locator(".notice.failed")).toContainText("L'arrêt n'a pas atteint toutes les bobines");
     // The stop still on its way to D lands once its 3 s have passed; nothing shows it, so wait them out before
     // the next test moves the robot.
     await post(page, "/api/sim/fault", { coil: "D", fault: "slow", delay_ms: 0 });

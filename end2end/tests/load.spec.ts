@@ -76,6 +76,8 @@ async function stopWithoutBundle(page: Page, request: APIRequestContext, path: s
 }
 
 test.afterEach(async ({ request }) => {
+  // A test that made D's link slow and failed midway must not leave it so for the next.
+  await request.post("/api/sim/fault", { data: { coil: "D", fault: "slow", delay_ms: 0 } });
   await request.post("/api/stop");
   await waitUntilIdle(request);
 });
@@ -120,6 +122,52 @@ test("a truncated bundle is a failed bundle, not a dead page", async ({ page, re
   await page.goto("/");
   await expect(page.locator("#bundle-failed")).toBeVisible();
   await stopWithoutBundle(page, request, "/");
+});
+
+test("a STOP without the bundle that a coil's drive does not take is named on the page that comes back, once", async ({ page, request }, info) => {
+  const said =
+    "STOP did not reach every coil (coil D: communication failed: the drive did not take the stop within 250 ms; " +
+    "the order is still on its way). If the robot still moves, switch its power off.";
+  await page.route(/\/pkg\/.*\.(js|wasm)$/, (route) => route.abort());
+  await page.goto("/setup");
+  await expect(page.locator("#bundle-failed")).toBeVisible();
+  // Without its program the page does not claim the link to the robot is down (it never opened one).
+  await expect(page.locator(".notice.offline")).toBeHidden();
+  // D's link answers 3 s late: the server waits 250 ms for every drive to take the stop, then answers.
+  const slowFor = 3000;
+  expect((await request.post("/api/sim/fault", { data: { coil: "D", fault: "slow", delay_ms: slowFor } })).ok()).toBe(true);
+  const pressed = Date.now();
+  const back = page.waitForResponse((r) => r.request().isNavigationRequest() && new URL(r.url()).pathname === "/setup");
+  await page.locator("#estop").click();
+  expect((await back).status()).toBe(200);
+  // Rendered by the server: no script runs on this page.
+  await expect(page.locator(".notice.failed span")).toHaveText(said);
+  await expect(page.locator(".notice.failed .dismiss")).toBeHidden();
+  await page.screenshot({ path: shot(info.project.name, "no-bundle-stop-failed"), fullPage: false });
+  expect(new URL(page.url()).searchParams.get("stop_failed"), "the faults travel in the address").not.toBeNull();
+
+  // The same address with the page's program: the same words, which it then takes out of the address, so a
+  // reload does not say them again.
+  await page.unrouteAll();
+  await page.reload();
+  await expect(page.locator("main")).toHaveAttribute("data-hydrated", "true");
+  await expect(page.locator(".notice.failed span")).toHaveText(said);
+  await expect.poll(() => new URL(page.url()).search).toBe("");
+  await page.locator(".notice.failed .dismiss").click();
+  await expect(page.locator(".notice.failed")).toHaveCount(0);
+  await page.reload();
+  await expect(page.locator("main")).toHaveAttribute("data-hydrated", "true");
+  await expect(page.locator(".notice.failed")).toHaveCount(0);
+
+  // A link from elsewhere cannot make the page name a coil the robot does not have.
+  const made = [{ code: "coil_fault", coil: "Z", fault: { kind: "not_detected" } }];
+  await page.goto(`/?stop_failed=${encodeURIComponent(JSON.stringify(made))}`);
+  await expect(page.locator("main")).toHaveAttribute("data-hydrated", "true");
+  await expect(page.locator(".notice.failed")).toHaveCount(0);
+
+  // The stop still on its way to D lands once its 3 s have passed; wait them out before the next test moves.
+  expect((await request.post("/api/sim/fault", { data: { coil: "D", fault: "slow", delay_ms: 0 } })).ok()).toBe(true);
+  await page.waitForTimeout(Math.max(0, pressed + slowFor + 200 - Date.now()));
 });
 
 test("while the bundle is on its way, a line says STOP already works, and goes once the page is live", async ({ page }) => {

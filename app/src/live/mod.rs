@@ -2,6 +2,7 @@
 //! stream, shared by every block of every page.
 
 mod commands;
+pub mod form_stop;
 mod notice;
 mod session;
 pub mod snapshot;
@@ -41,18 +42,21 @@ pub struct Live {
 impl Live {
     /// Makes the context for this page from the first snapshot and, in the browser, opens the event stream.
     pub fn provide(snapshot: Snapshot) -> Self {
+        // A form's STOP that did not reach every coil comes back saying so in the address.
+        let stop_failed = form_stop::notice_from_address(snapshot.robot.robot.coils.len());
         let live = Self {
             state: RwSignal::new(snapshot.state),
             robot: RwSignal::new(snapshot.robot),
             positions: RwSignal::new(snapshot.positions),
             connected: RwSignal::new(false),
-            notice: RwSignal::new(None),
+            notice: RwSignal::new(stop_failed),
             ghost: RwSignal::new(None),
             session: RwSignal::new(None),
             program_trace: RwSignal::new(Vec::new()),
             dry_run_path: RwSignal::new(Vec::new()),
         };
         provide_context(live);
+        Effect::new(|_| form_stop::forget_in_address());
         stream::follow(live);
         session::follow(live);
         live

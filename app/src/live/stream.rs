@@ -59,7 +59,13 @@ mod browser {
             while let Some(Ok((_, event))) = motions.next().await {
                 let text = event.data().as_string().unwrap_or_default();
                 match crate::json::parse::<MotionEvent>(&text) {
-                    Ok(MotionEvent::MotionStopped { said, .. }) => live.notice.set(Some(Notice::Stopped { said })),
+                    Ok(MotionEvent::MotionStopped { said, .. }) => live.notice.update(|notice| {
+                        // A STOP that did not reach every coil stays said over the motion it ended: that motor
+                        // may still turn.
+                        if !matches!(notice, Some(Notice::StopFailed { .. })) {
+                            *notice = Some(Notice::Stopped { said });
+                        }
+                    }),
                     Ok(MotionEvent::MotionStarted { .. }) => live.notice.set(None),
                     Ok(MotionEvent::ProgramInstant { instant }) => live.program_trace.update(|trace| {
                         // A new run starts counting from 0 again: its marks replace the last run's.

@@ -4,7 +4,9 @@
 use axum::http::header::{CONTENT_TYPE, REFERER};
 use axum::http::HeaderMap;
 use axum::response::Redirect;
+use cablebot_app::live::form_stop;
 use cablebot_app::page::Page;
+use cablebot_app::wire::Said;
 
 /// Whether a request was posted by an HTML form (scripts send JSON or nothing).
 pub fn is_form(headers: &HeaderMap) -> bool {
@@ -21,12 +23,20 @@ pub fn is_form(headers: &HeaderMap) -> bool {
 /// `303 See Other` to the page the form was on, if it is one of the app's pages; to Control otherwise (never
 /// to another site).
 pub fn back_to_page(headers: &HeaderMap) -> Redirect {
-    let page = headers
+    Redirect::to(page_of(headers))
+}
+
+/// The same, with the coils a STOP did not reach (each a `Said::CoilFault`) in the address, for the page to say.
+pub fn back_to_page_saying(headers: &HeaderMap, coils: &[Said]) -> Redirect {
+    Redirect::to(&form_stop::address_saying(page_of(headers), coils))
+}
+
+fn page_of(headers: &HeaderMap) -> &'static str {
+    headers
         .get(REFERER)
         .and_then(|value| value.to_str().ok())
         .and_then(page_path)
-        .unwrap_or("/");
-    Redirect::to(page)
+        .unwrap_or("/")
 }
 
 /// The longest a form's answer waits for the brakes: a drive that does not report rest must not hold the page.

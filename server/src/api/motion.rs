@@ -10,7 +10,7 @@ use axum::response::{IntoResponse, Response};
 use axum::Json;
 use cablebot_app::wire::{
     CoilRequest, CoilRunRequest, CoilStepRequest, Heartbeat, JogHoldRequest, JogRequest, MoveRequest, Released,
-    RestoreRequest, Restored, RunDirection, StopFailure, Stopped, Zeroed,
+    RestoreRequest, Restored, RunDirection, Said, StopFailure, Stopped, Zeroed,
 };
 
 pub async fn state(State(service): State<MotionService>) -> Json<RobotState> {
@@ -94,13 +94,23 @@ pub async fn restore(
 
 /// Always accepted, whatever the body says: stopping must never fail on a detail.
 /// Stops at once. A script gets what was stopped; the STOP button's plain form (before the bundle runs) is sent
-/// back to its page, which then shows the stopped robot.
+/// back to its page, which then shows the stopped robot (and, in its address, the coils it did not reach).
 pub async fn stop(State(service): State<MotionService>, headers: HeaderMap) -> Response {
     let failures = service.stop().await;
     if form::is_form(&headers) {
         // The page the browser goes back to shows the robot at rest, not the braking still under way.
         form::until_at_rest(service.watch_state()).await;
-        return form::back_to_page(&headers).into_response();
+        if failures.is_empty() {
+            return form::back_to_page(&headers).into_response();
+        }
+        let coils: Vec<Said> = failures
+            .iter()
+            .map(|(coil, error)| Said::CoilFault {
+                coil: coil.clone(),
+                fault: crate::drive::fault_of(error),
+            })
+            .collect();
+        return form::back_to_page_saying(&headers, &coils).into_response();
     }
     Json(Stopped {
         stopped: true,
@@ -109,7 +119,7 @@ pub async fn stop(State(service): State<MotionService>, headers: HeaderMap) -> R
             .map(|(coil, error)| StopFailure {
                 coil,
                 reason: error.to_string(),
-                said: cablebot_app::wire::Said::Fault {
+                said: Said::Fault {
                     fault: crate::drive::fault_of(&error),
                 },
             })
