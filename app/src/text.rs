@@ -23,3 +23,22 @@ pub fn text_with(make: impl Fn() -> String + Send + Sync + 'static) -> Signal<St
 pub fn ErrorLine(error: RwSignal<Option<String>>) -> impl IntoView {
     move || error.get().map(|e| view! { <p class="refused form-error">{e}</p> })
 }
+
+/// What the server refused or what failed, said in the page's language under what caused it, as an alert
+/// (nothing while `error` is `None`).
+#[component]
+pub fn SaidErrorLine(
+    error: RwSignal<Option<crate::wire::Said>>,
+    #[prop(optional)] id: Option<&'static str>,
+) -> impl IntoView {
+    let i18n = use_i18n();
+    move || {
+        error.get().map(|said| {
+            view! {
+                <p class="refused form-error" id=id role="alert">
+                    {move || crate::said::said(i18n.get_locale(), &said)}
+                </p>
+            }
+        })
+    }
+}

@@ -8,7 +8,7 @@ use super::platform_plot::{geometry, PlatformPlot, WINDOW_MS};
 use crate::client;
 use crate::i18n::*;
 use crate::live::use_live;
-use crate::text::{text, text_with};
+use crate::text::{text, text_with, SaidErrorLine};
 use crate::wire::{
     Addresses, PlatformAlignment, PlatformCommandedLine, PlatformFrame, PlatformObstacleRequest, PlatformRecordRequest,
     PlatformSample, PlatformState, Role, Said,
@@ -314,15 +314,7 @@ pub fn Platform(
         <p class="hint">
             {move || t_string!(i18n, platform.obstacle_help, threshold = format!("{:.1}", threshold())).to_string()}
         </p>
-        {move || {
-            error.get().map(|said| {
-                view! {
-                    <p class="refused form-error" id="platform-obstacle-error" role="alert">
-                        {move || crate::said::said(i18n.get_locale(), &said)}
-                    </p>
-                }
-            })
-        }}
+        <SaidErrorLine error id="platform-obstacle-error" />
         <div class="platform-align">
             <button type="button" id="platform-align" on:click=align disabled=move || aligning.get() || !connected()>
                 {move || {
@@ -337,15 +329,7 @@ pub fn Platform(
             <p class="platform-alignment" id="platform-alignment" data-aligned=move || aligned().to_string()>
                 {alignment_line}
             </p>
-            {move || {
-                align_error.get().map(|said| {
-                    view! {
-                        <p class="refused form-error" id="platform-align-error" role="alert">
-                            {move || crate::said::said(i18n.get_locale(), &said)}
-                        </p>
-                    }
-                })
-            }}
+            <SaidErrorLine error=align_error id="platform-align-error" />
         </div>
         <Show when=move || live.role() == Some(Role::Teacher)>
             <DesignateList state />
@@ -369,15 +353,7 @@ pub fn Platform(
             </Show>
             <p class="hint" id="platform-record-state">{record_line}</p>
             <p class="hint">{text(i18n, |l| td_string!(l, platform.record_help))}</p>
-            {move || {
-                record_error.get().map(|said| {
-                    view! {
-                        <p class="refused form-error" id="platform-record-error" role="alert">
-                            {move || crate::said::said(i18n.get_locale(), &said)}
-                        </p>
-                    }
-                })
-            }}
+            <SaidErrorLine error=record_error id="platform-record-error" />
         </div>
     }
 }

@@ -4,7 +4,7 @@
 use crate::client;
 use crate::components::session::polled_devices;
 use crate::i18n::*;
-use crate::text::text;
+use crate::text::{text, SaidErrorLine};
 use crate::wire::{PlatformDesignateRequest, PlatformState, Said};
 use leptos::prelude::*;
 use leptos::task::spawn_local;
@@ -66,15 +66,7 @@ pub fn DesignateList(state: RwSignal<Option<PlatformState>>) -> impl IntoView {
             <button type="button" id="platform-designate-none" on:click=move |_| designate(None)>
                 {text(i18n, |l| td_string!(l, platform.designate_nobody))}
             </button>
-            {move || {
-                error.get().map(|said| {
-                    view! {
-                        <p class="refused form-error" role="alert">
-                            {move || crate::said::said(i18n.get_locale(), &said)}
-                        </p>
-                    }
-                })
-            }}
+            <SaidErrorLine error />
         </div>
     }
 }
