@@ -18,15 +18,16 @@ WASM_BINDGEN_VERSION := $(shell awk '/^name = "wasm-bindgen"$$/ { getline; gsub(
 CHROMIUM ?= /usr/bin/chromium
 # cargo-leptos always writes the site under the workspace, whatever CARGO_TARGET_DIR says.
 SITE_ROOT := $(ROOT)/target/site
+# The one release build of the server: the Phidget backend built in (`--backend sim`, the default, for `make run`
+# and the tests), the binary the Debian package ships; libphidget22 beside it, where its RUNPATH looks
+# (server/build.rs).
 SERVER := $(CARGO_TARGET_DIR)/release/cablebot
-# The Debian package's server (the Phidget backend built in) and the libphidget22 it ships: `make packaged-server`.
-PACKAGED := $(CARGO_TARGET_DIR)/release/packaged
 # Phidgets' own libphidget22 (from their PyPI wheel; Debian has none), for the tests and the package.
 LIBPHIDGET22 := $(TOOLS)/libphidget22
 # The Raspberry Pi's (64-bit Raspberry Pi OS) target, for `make dist-arm64`.
 ARM64 := aarch64-unknown-linux-gnu
 
-.PHONY: help tools libphidget22 run build packaged-server dist dist-arm64 test fmt-check clippy unit wasm-test \
+.PHONY: help tools test-tools libphidget22 run build dist dist-arm64 test fmt-check clippy unit wasm-test \
         api-release install-test e2e bench bench-geometry bench-fk bench-load bench-programs bench-platform bench-web clean
 
 help:
@@ -38,8 +39,12 @@ help:
 # ---- tools: each step checks first and does nothing when the right version is there ----
 
 # The tools are built without their own release profiles' fat LTO and single codegen unit (cargo-leptos's): on a
-# 2-core machine that last step ran alone on one core for minutes, and the tools' speed hardly matters.
-TOOL_BUILD := CARGO_PROFILE_RELEASE_LTO=false CARGO_PROFILE_RELEASE_CODEGEN_UNITS=16 CARGO_PROFILE_RELEASE_OPT_LEVEL=2
+# 2-core machine that last step ran alone on one core for minutes. They are built at opt-level 1, which compiles
+# far faster than 2 or 3, and what they do per build takes seconds; brotli (cargo-leptos's --precompress at
+# quality 11) stays fully optimised, being the one piece whose speed shows (docs/PERFORMANCE.md, "make test").
+TOOL_BUILD := CARGO_PROFILE_RELEASE_LTO=false CARGO_PROFILE_RELEASE_CODEGEN_UNITS=16 CARGO_PROFILE_RELEASE_OPT_LEVEL=1 \
+              CARGO_PROFILE_RELEASE_DEBUG=false
+TOOL_CONFIG := --config 'profile.release.package.brotli.opt-level=3'
 
 tools: $(TOOLS)/.wasm32 $(TOOLS)/.cargo-leptos-$(CARGO_LEPTOS_VERSION) \
        $(TOOLS)/.wasm-bindgen-$(WASM_BINDGEN_VERSION) $(TOOLS)/node_modules/.bin/wasm-opt
@@ -52,7 +57,7 @@ $(TOOLS)/.wasm32:
 $(TOOLS)/.cargo-leptos-$(CARGO_LEPTOS_VERSION):
 	@mkdir -p $(TOOLS)
 	cargo leptos --version 2>/dev/null | grep -qw $(CARGO_LEPTOS_VERSION) \
-	  || $(TOOL_BUILD) cargo install --locked cargo-leptos@$(CARGO_LEPTOS_VERSION) --features no_downloads
+	  || $(TOOL_BUILD) cargo install $(TOOL_CONFIG) --locked cargo-leptos@$(CARGO_LEPTOS_VERSION) --features no_downloads
 	@touch $@
 
 $(TOOLS)/.wasm-bindgen-$(WASM_BINDGEN_VERSION):
@@ -95,33 +100,19 @@ $(CHROMIUM):
 
 # ---- build and run ----
 
-build: tools
-	cargo leptos build --release --precompress --split
+# The release site and server. The server links Phidgets' libphidget22 (found by the linker's LIBRARY_PATH),
+# copied beside the binary, where the binary's RUNPATH finds it after /usr/lib/cablebot (server/build.rs).
+build: tools libphidget22
+	LIBRARY_PATH=$(LIBPHIDGET22) cargo leptos build --release --precompress --split --bin-features phidget
+	cp -L $(LIBPHIDGET22)/libphidget22.so.0 $(CARGO_TARGET_DIR)/release/libphidget22.so.0
 
 run: build
 	$(SERVER) --addr 0.0.0.0:8080 --site-root $(SITE_ROOT)
 
-# The package's server: the release build with the Phidget backend (`--features phidget`), linked against
-# libphidget22, copied with it to $(PACKAGED)/ (server/Cargo.toml's [package.metadata.deb] takes both from there,
-# and the site and hash.txt from `build`; the binary's RUNPATH, server/build.rs, finds the library where the
-# package puts it, /usr/lib/cablebot). cargo-leptos, not cargo: the same environment as `build`'s server, so not
-# one dependency is built again; `--server-only` spares the minute and a half of the browser bundle, but first
-# empties the site folder, which is kept aside meanwhile. Cargo then replaces $(SERVER), the simulated build that
-# run, api-release and e2e start with no library path: it is put back (cargo keeps both builds, so neither is
-# compiled again when nothing changed).
-packaged-server: build libphidget22
-	@mkdir -p $(PACKAGED)
-	rm -rf $(SITE_ROOT).kept $(SERVER).simulated
-	mv $(SITE_ROOT) $(SITE_ROOT).kept && cp -p $(SERVER) $(SERVER).simulated
-	LIBRARY_PATH=$(LIBPHIDGET22) cargo leptos build --release --server-only --bin-features phidget \
-	  && cp $(SERVER) $(PACKAGED)/cablebot; status=$$?; \
-	  rm -rf $(SITE_ROOT) && mv $(SITE_ROOT).kept $(SITE_ROOT) && mv -f $(SERVER).simulated $(SERVER) && exit $$status
-	cp -L $(LIBPHIDGET22)/libphidget22.so.0 $(PACKAGED)/libphidget22.so.0
-
 # The Debian package: target/debian/cablebot_<version>_amd64.deb, the packaged server, the site and the
 # configuration (packaging/, server/Cargo.toml's [package.metadata.deb]). Install it with
 # `sudo apt install ./target/debian/cablebot_*.deb`.
-dist: packaged-server $(TOOLS)/.cargo-deb-$(CARGO_DEB_VERSION)
+dist: build $(TOOLS)/.cargo-deb-$(CARGO_DEB_VERSION)
 	cargo deb -p cablebot --no-build
 
 # The same for a Raspberry Pi (arm64), without the Phidget backend for now (the variant `simulated` of
@@ -135,9 +126,13 @@ dist-arm64: build $(TOOLS)/.cargo-deb-$(CARGO_DEB_VERSION) $(TOOLS)/.$(ARM64)
 
 # ---- tests ----
 
-test: tools end2end/node_modules/.installed $(CHROMIUM) $(TOOLS)/.cargo-deb-$(CARGO_DEB_VERSION)
-	$(MAKE) fmt-check clippy unit wasm-test build api-release install-test e2e
+# Each phase timed, a table at the end (scripts/timed-phases.sh; docs/PERFORMANCE.md keeps the figures).
+test:
+	@scripts/timed-phases.sh tools=test-tools fmt=fmt-check clippy=clippy unit=unit wasm=wasm-test build=build \
+	  install=install-test "e2e=api-release e2e"
 	@echo "make test: all checks passed"
+
+test-tools: tools libphidget22 end2end/node_modules/.installed $(CHROMIUM) $(TOOLS)/.cargo-deb-$(CARGO_DEB_VERSION)
 
 fmt-check:
 	cargo fmt --all --check
@@ -150,7 +145,6 @@ clippy:
 unit:
 	cargo test --workspace
 	cargo test -p cablebot --features phidget-double --test phidget_double
-	$(MAKE) libphidget22
 # The real library is found through the linker's own search path (LIBRARY_PATH), not phidget-sys's PHIDGET_ROOT:
 # cargo does not run that build script again when PHIDGET_ROOT changes, so PHIDGET_ROOT would need a target
 # directory of its own, a second debug build of every dependency.
@@ -159,20 +153,21 @@ unit:
 # The browser's build leaves WASM reference types out (.cargo/config.toml, for the split bundle). Built that way,
 # a test module makes the test runner's wasm-bindgen fail ("failed to find `__wbindgen_externref_table_alloc`":
 # it still runs its externref pass, on a runtime built without it), so the geometry's tests keep the compiler's
-# default; the geometry passes no JavaScript values, so the code under test is the same.
+# default; the geometry passes no JavaScript values, so the code under test is the same. (That the geometry
+# builds with the browser's flags, clippy's WASM pass and the release site show.)
 wasm-test:
-	cargo build -p cablebot-shared --target wasm32-unknown-unknown
 	RUSTFLAGS="--cfg erase_components" cargo test -p cablebot-shared --target wasm32-unknown-unknown
 
-# The JSON API's tests again, over HTTP against the release server that `build` made (the one e2e uses).
+# The JSON API's tests again, over HTTP against the release server that `build` made (the one e2e uses). That
+# server has the Phidget backend: the test of a build without it ran in `unit`, against the debug build.
 api-release:
 	test -x $(SERVER) || { echo "no release server at $(SERVER): run make build first" >&2; exit 1; }
-	CABLEBOT_SERVER=$(SERVER) cargo test -p cablebot --test api
+	CABLEBOT_SERVER=$(SERVER) cargo test -p cablebot --test api -- --skip the_phidget_backend_of_a_build_without_it
 
 # The Debian package (the packaged server, the site `build` made) installed on this machine (as root; skipped
 # otherwise), served, with the Phidget backend started too, upgraded, downgraded and purged
-# (packaging/test-install.sh).
-install-test: packaged-server $(TOOLS)/.cargo-deb-$(CARGO_DEB_VERSION)
+# (packaging/test-install.sh). The package's server is the release build that e2e drives.
+install-test: build $(TOOLS)/.cargo-deb-$(CARGO_DEB_VERSION)
 	packaging/test-install.sh
 
 # Playwright starts the release servers on free ports (the demo one; on the next two, two with a teacher PIN; on

@@ -24,6 +24,47 @@ const serve = (at: number, config: string, more = "") => ({
   stderr: "pipe" as const,
 });
 
+// Each spec runs where it means something. One about what the screen's size changes (layout, touch targets, what
+// STOP covers, what axe sees, Tab stops in sight) runs at phone and at tablet size; one about behaviour
+// (the API behind a button, the words in French, the program editor, the security checks) runs once, at phone size,
+// the harder of the two. Every spec must say which, and why: a new one that does not stops the run.
+const BOTH_SIZES = "phone and tablet";
+const PHONE_ONLY = "phone only";
+const SIZES: Record<string, [typeof BOTH_SIZES | typeof PHONE_ONLY, string]> = {
+  "accessibility": [BOTH_SIZES, "axe judges contrast and what is hidden as each viewport lays the blocks out"],
+  "align": [PHONE_ONLY, "the align run and the obstacle stop: the server's behaviour behind two buttons"],
+  "calibration-procedure": [PHONE_ONLY, "the self-calibration's steps and numbers, the same at any width"],
+  "calibration": [PHONE_ONLY, "run, stop and zero a coil: what the buttons do and the colours say"],
+  "challenge": [PHONE_ONLY, "the challenge's rounds, table, chart and CSV: behaviour and data"],
+  "control": [PHONE_ONLY, "jog, go to, preview, saved positions, STOP, busy: what each control does"],
+  "cross-site": [PHONE_ONLY, "a security check on the server's answers and the page's policy"],
+  "estop-room": [BOTH_SIZES, "nothing under STOP is a question of layout, at 320 and 360 px and at 1024 px"],
+  "french": [PHONE_ONLY, "the server's codes worded in French: words, not layout"],
+  "hold": [PHONE_ONLY, "hold-to-jog's heartbeats and release: behaviour of a pressed button"],
+  "https": [PHONE_ONLY, "the secure context and its words for a phone: a protocol check"],
+  "join": [PHONE_ONLY, "the addresses listed, as the server printed them"],
+  "language": [PHONE_ONLY, "the language switch and its memory: words, not layout"],
+  "lazy-blocks": [PHONE_ONLY, "which chunk is fetched when, and the retry: the bundle's behaviour"],
+  "load": [PHONE_ONLY, "STOP without the bundle and the cache: a phone's network, not its width"],
+  "pages": [BOTH_SIZES, "the shell as each size shows it: no sideways scroll, the folded blocks, screenshots"],
+  "picture-words": [PHONE_ONLY, "the picture's sentences and when they change: words, the same at any width"],
+  "platform": [PHONE_ONLY, "the platform phone's stream, refusals and obstacle stop: behaviour"],
+  "programs": [PHONE_ONLY, "the program editor's semantics and runs"],
+  "sequences": [PHONE_ONLY, "the sequence editor and runner: behaviour"],
+  "session": [PHONE_ONLY, "who may move the robot: the PIN, viewers, handing over"],
+  "setup": [PHONE_ONLY, "trilateration and its named refusals: numbers"],
+  "touch-keyboard": [BOTH_SIZES, "touch targets on a phone; Tab stops visible on screen at each size"],
+  "trilateration-one-height": [PHONE_ONLY, "a solve under one typed height: numbers"],
+  "trilateration-report": [PHONE_ONLY, "residuals, sensitivities and warnings: numbers"],
+  "workspace": [PHONE_ONLY, "the map's cells, by index, against the statics: numbers (accessibility's screens show it at each size)"],
+};
+const specs = fs.readdirSync(path.join(__dirname, "tests")).filter((name) => name.endsWith(".spec.ts"));
+const unsorted = specs.map((name) => name.replace(/\.spec\.ts$/, "")).filter((name) => !(name in SIZES));
+if (unsorted.length > 0) {
+  throw new Error(`say in playwright.config.ts's SIZES at which sizes these specs run, and why: ${unsorted.join(", ")}`);
+}
+const atBothSizes = Object.keys(SIZES).filter((name) => SIZES[name][0] === BOTH_SIZES).map((name) => `${name}.spec.ts`);
+
 export default defineConfig({
   testDir: "./tests",
   outputDir: "./test-results",
@@ -50,7 +91,7 @@ export default defineConfig({
   },
   projects: [
     { name: "phone", use: { viewport: { width: 360, height: 740 }, hasTouch: true, isMobile: true } },
-    { name: "tablet", use: { viewport: { width: 1024, height: 768 }, hasTouch: true } },
+    { name: "tablet", testMatch: atBothSizes, use: { viewport: { width: 1024, height: 768 }, hasTouch: true } },
   ],
   // All but the last start without the simulator's virtual phone, so that a test's phone page can take the
   // platform; the last is as `make run` serves it.

@@ -5,7 +5,7 @@
 # the Phidget backend (built in, its libphidget22 from /usr/lib/cablebot; no board here, so every coil says
 # "motor not detected"), upgrade and downgrade (the data and an edited /etc file survive both), remove (data
 # kept), purge (nothing left but the system user, which Debian keeps). Loopback only. Needs root, the site
-# (`make build`), the packaged server (`make packaged-server`) and cargo-deb.
+# (`make build`: the release site and server, the Phidget backend built in, libphidget22 beside it) and cargo-deb.
 # Use: packaging/test-install.sh   (`make install-test`, part of `make test`)
 set -euo pipefail
 
