@@ -145,10 +145,8 @@ clippy:
 unit:
 	cargo test --workspace
 	cargo test -p cablebot --features phidget-double --test phidget_double
-# The real library is found through the linker's own search path (LIBRARY_PATH), not phidget-sys's PHIDGET_ROOT:
-# cargo does not run that build script again when PHIDGET_ROOT changes, so PHIDGET_ROOT would need a target
-# directory of its own, a second debug build of every dependency.
-	LIBRARY_PATH=$(LIBPHIDGET22) LD_LIBRARY_PATH=$(LIBPHIDGET22) cargo test -p cablebot --features phidget --test phidget_real
+# The real libphidget22 is tested through the release build that links it (api-release, tests/phidget_real.rs):
+# no debug build of the server with `--features phidget`.
 
 # The browser's build leaves WASM reference types out (.cargo/config.toml, for the split bundle). Built that way,
 # a test module makes the test runner's wasm-bindgen fail ("failed to find `__wbindgen_externref_table_alloc`":
@@ -159,10 +157,12 @@ wasm-test:
 	RUSTFLAGS="--cfg erase_components" cargo test -p cablebot-shared --target wasm32-unknown-unknown
 
 # The JSON API's tests again, over HTTP against the release server that `build` made (the one e2e uses). That
-# server has the Phidget backend: the test of a build without it ran in `unit`, against the debug build.
+# server has the Phidget backend: the test of a build without it ran in `unit`, against the debug build; and its
+# start with the real libphidget22 and no boards is tested here (tests/phidget_real.rs).
 api-release:
 	test -x $(SERVER) || { echo "no release server at $(SERVER): run make build first" >&2; exit 1; }
 	CABLEBOT_SERVER=$(SERVER) cargo test -p cablebot --test api -- --skip the_phidget_backend_of_a_build_without_it
+	CABLEBOT_SERVER=$(SERVER) cargo test -p cablebot --test phidget_real -- --ignored
 
 # The Debian package (the packaged server, the site `build` made) installed on this machine (as root; skipped
 # otherwise), served, with the Phidget backend started too, upgraded, downgraded and purged
