@@ -39,7 +39,12 @@ pub fn current(listening: SocketAddr, scheme: Scheme) -> Vec<String> {
             tracing::warn!("cannot list the network interfaces: {error}");
             Vec::new()
         });
-    urls(&interfaces, crate::guard::host_name().as_deref(), listening, scheme)
+    urls(
+        &interfaces,
+        crate::machine_name::host_name().as_deref(),
+        listening,
+        scheme,
+    )
 }
 
 /// The URLs (`scheme://`) a browser may open for a server listening on `listening`, given this machine's interface addresses

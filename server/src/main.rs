@@ -50,7 +50,7 @@ async fn run(args: cli::Args) -> Result<(), Box<dyn std::error::Error>> {
     if let Some(simulation) = simulation.as_ref().filter(|s| s.keeps_taut) {
         backend::SimRobot::spawn_slack_keeper(simulation.clone(), service.clone());
     }
-    let platform = cablebot::platform::Hub::start(service.clone())
+    let platform = cablebot::platform::start(service.clone())
         .map_err(|error| format!("the configuration is not valid: platform: {error}"))?;
     if let Some(simulation) = simulation.as_ref().filter(|_| args.sim_phone) {
         cablebot::platform::sim_phone::spawn(platform.clone(), simulation.clone())?;

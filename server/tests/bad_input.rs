@@ -58,7 +58,7 @@ impl App {
                 .output_name("cablebot")
                 .site_root(config.parent().unwrap().join("no-site").display().to_string())
                 .build();
-            let platform = cablebot::platform::Hub::start(service.clone()).unwrap();
+            let platform = cablebot::platform::start(service.clone()).unwrap();
             (
                 site::router(options, service.clone(), Some(Arc::new(simulation)), platform),
                 service,

@@ -11,10 +11,11 @@ use crate::fk::ForwardSolution;
 use crate::ik;
 use crate::per_cable::PerCable;
 use crate::point::Vec3;
+use crate::refusal::Refusal;
 use crate::slack::SlackAwareSolution;
 use crate::statics::StaticsReport;
 use crate::winch::WinchModel;
-use crate::workspace::{Accepted, Refusal};
+use crate::workspace::Accepted;
 
 /// The geometry of one cable robot.
 pub trait RobotDesign: Debug + Send + Sync {

@@ -5,7 +5,7 @@ use std::borrow::Cow;
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
-use crate::workspace::Refusal;
+use crate::refusal::Refusal;
 
 /// Why a geometry function refused its input or could not produce an answer.
 ///

@@ -13,11 +13,13 @@ pub mod ik;
 pub mod layouts;
 pub mod linalg;
 pub mod mds;
+pub mod pairs;
 pub mod per_cable;
 pub mod planner;
 pub mod point;
 pub mod profile;
 pub mod reactive;
+pub mod refusal;
 pub mod sensors;
 pub mod slack;
 pub mod small_lp;
@@ -41,6 +43,7 @@ pub use ik::{cable_length, cable_lengths, motor_orders, motor_steps};
 pub use per_cable::PerCable;
 pub use planner::{continuous_run, LinePlan, LinePlanSummary, MotionLimits, Setpoint, SingleCableMove};
 pub use point::{coil_name, vec3, Vec3, MAX_COILS, MIN_COILS};
+pub use refusal::Refusal;
 pub use slack::{lowest_point_in_balls, SlackAwareSolution};
 pub use statics::{statics, StaticsConfig, StaticsReport, TensionInterval};
 pub use suspended::{SuspendedConfig, SuspendedDesign};
@@ -53,4 +56,4 @@ pub use trilateration_report::{
     MIRROR_CONVENTION,
 };
 pub use winch::{Direction, WinchModel, PHIDGET_COUNTS_PER_TURN, SEED_DRUM_RADIUS_M, SEED_HOME_LENGTH_M};
-pub use workspace::{check_target, Accepted, Refusal, WorkspaceLimits};
+pub use workspace::{check_target, Accepted, WorkspaceLimits};

@@ -4,8 +4,8 @@
 use nalgebra::{DMatrix, DVector, SymmetricEigen};
 
 use crate::error::GeometryError;
+use crate::pairs::pair_index;
 use crate::point::Vec3;
-use crate::trilateration::pair_index;
 
 /// Most refinement iterations.
 const MAX_ITERATIONS: u32 = 200;

@@ -351,7 +351,7 @@ impl<'a> SingleCableMove<'a> {
             return Err(GeometryError::non_finite(format!("target length {}", coil_name(cable))));
         }
         if target_m > w.max_length_m {
-            return Err(crate::workspace::Refusal::CableTooLong {
+            return Err(crate::refusal::Refusal::CableTooLong {
                 cable: coil_name(cable),
                 needed_m: target_m,
                 max_m: w.max_length_m,
@@ -359,7 +359,7 @@ impl<'a> SingleCableMove<'a> {
             .into());
         }
         if target_m < w.min_length_m {
-            return Err(crate::workspace::Refusal::CableTooShort {
+            return Err(crate::refusal::Refusal::CableTooShort {
                 cable: coil_name(cable),
                 needed_m: target_m,
                 min_m: w.min_length_m,
@@ -465,7 +465,7 @@ mod tests {
         .unwrap_err();
         assert!(matches!(
             e,
-            GeometryError::Refused(crate::workspace::Refusal::TooCloseToCoils { .. })
+            GeometryError::Refused(crate::refusal::Refusal::TooCloseToCoils { .. })
         ));
         assert!(e.to_string().contains("below coil A"), "{e}");
     }

@@ -8,10 +8,11 @@ use crate::error::GeometryError;
 use crate::fk::{sigma_min_at, ForwardSolution, ForwardSolver};
 use crate::layouts;
 use crate::point::{finite_point, Vec3};
+use crate::refusal::Refusal;
 use crate::slack::{lowest_point_in_balls, SlackAwareSolution};
 use crate::statics::{statics, StaticsConfig, StaticsReport};
 use crate::winch::WinchModel;
-use crate::workspace::{check_target, Accepted, Refusal, WorkspaceLimits};
+use crate::workspace::{check_target, Accepted, WorkspaceLimits};
 
 /// Everything that describes one suspended robot; the server stores it and the UI edits it.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

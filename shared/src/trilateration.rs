@@ -13,7 +13,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::GeometryError;
 use crate::mds;
-use crate::point::{coil_name, vec3, Vec3, COORD_LIMIT_M, MAX_COILS};
+use crate::pairs::{coils_for_pairs, pair_index, pair_name};
+use crate::point::{coil_name, vec3, Vec3, COORD_LIMIT_M};
 
 /// The six distances between four coils, in metres. Unknown keys are refused (a typo is reported, not
 /// ignored).
@@ -96,28 +97,6 @@ pub struct Trilateration {
     pub rms_residual_m: f64,
     /// For the plain 4-coil solution: the Cayley–Menger determinant 288·V² = 8·d_AB²·y_C²·z_D² (m⁶).
     pub cayley_menger_m6: Option<f64>,
-}
-
-/// Index of pair (i, j), i < j, among N coils in the order AB, AC, …, BC, …:
-/// k = i·N − i(i+1)/2 + (j − i − 1).
-pub fn pair_index(i: usize, j: usize, n: usize) -> usize {
-    i * n - i * (i + 1) / 2 + (j - i - 1)
-}
-
-/// Name of pair (i, j), e.g. `"AC"`.
-pub fn pair_name(i: usize, j: usize) -> String {
-    [coil_name(i), coil_name(j)].iter().collect()
-}
-
-/// Number of coils N whose pair count N(N − 1)/2 is `pairs`.
-pub fn coils_for_pairs(pairs: usize) -> Result<usize, GeometryError> {
-    (3..=MAX_COILS)
-        .find(|n| n * (n - 1) / 2 == pairs)
-        .ok_or(GeometryError::WrongCount {
-            what: "distances (N(N-1)/2 for N coils, 3 <= N <= 8)".into(),
-            expected: 6,
-            got: pairs,
-        })
 }
 
 /// Checks every distance (finite, positive, not absurd) and the triangle inequality on every face:

@@ -17,8 +17,9 @@ use nalgebra::{DMatrix, Matrix5};
 use serde::{Deserialize, Serialize};
 
 use crate::error::GeometryError;
+use crate::pairs::{coils_for_pairs, pair_index, pair_name};
 use crate::point::coil_name;
-use crate::trilateration::{coils_for_pairs, pair_index, pair_name, trilaterate_with_heights, Trilateration};
+use crate::trilateration::{trilaterate_with_heights, Trilateration};
 
 /// The tape error the Setup page reports against (±5 mm on a measured distance).
 pub const DEFAULT_TAPE_ERROR_M: f64 = 0.005;

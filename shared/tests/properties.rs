@@ -6,8 +6,8 @@
 
 use cablebot_shared::fk::sigma_min_at;
 use cablebot_shared::layouts::{square, tilted};
+use cablebot_shared::pairs::pair_index;
 use cablebot_shared::planner::{LinePlan, MotionLimits};
-use cablebot_shared::trilateration::pair_index;
 use cablebot_shared::*;
 use proptest::prelude::*;
 

@@ -1,10 +1,8 @@
 //! The JSON API (`/api/...`): what the UI and student scripts call. Documented in docs/API.md.
 
 mod addresses;
-pub(crate) mod body;
 mod calibration;
 mod challenge;
-mod error;
 mod events;
 mod form;
 mod kinematics;
@@ -16,7 +14,9 @@ mod sequences;
 mod session;
 pub mod sim;
 
-pub use error::ApiError;
+pub use crate::json::ApiError;
+// The API's handlers take their bodies as `super::body::Body`.
+pub(crate) use crate::json::body;
 pub use robot::robot_info;
 
 use crate::motion::MotionService;

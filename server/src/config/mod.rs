@@ -2,7 +2,6 @@
 
 mod file;
 mod phidget;
-mod web_names;
 
 pub use cablebot_app::wire::{SavedPosition, SavedProgram, Sequence};
 pub use file::{ConfigError, ConfigStore};
@@ -143,7 +142,7 @@ impl Config {
                 ));
             }
         }
-        web_names::validate(&self.allowed_origins, &self.allowed_hosts)?;
+        crate::web_names::validate(&self.allowed_origins, &self.allowed_hosts)?;
         for entry in &self.calibration_history {
             let mut robot = self.robot.clone();
             robot.coils = entry.coils.clone();

@@ -12,18 +12,14 @@
 //! framing). Scripts (curl, Python) send no `Origin` and keep working.
 
 mod headers;
-mod host;
-mod machine_name;
 mod media_type;
-mod origin;
 mod refusal;
 
+pub use crate::web_names::HostNames;
 pub use headers::{provide_nonce, CspNonce};
-pub use host::HostNames;
-pub use machine_name::{host_name, names as machine_names};
-pub use origin::Origin;
 
 use crate::config::Config;
+use crate::web_names::origin::{self, Origin};
 use axum::extract::{Request, State};
 use axum::http::header::{HOST, UPGRADE};
 use axum::http::Method;

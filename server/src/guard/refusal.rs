@@ -1,7 +1,7 @@
 //! The guard's answers: the API's `{error, field, reason}` for commands, and for a page asked under a name the
 //! robot does not answer to, a short page in English and French that says why and what to do.
 
-use crate::api::ApiError;
+use crate::json::ApiError;
 use axum::http::header::CONTENT_TYPE;
 use axum::http::{HeaderValue, StatusCode};
 use axum::response::{IntoResponse, Response};

@@ -9,7 +9,7 @@
 //! it found, or why not as a code with its numbers.
 
 use super::hub::{Hub, RunSamples};
-use crate::api::ApiError;
+use crate::json::ApiError;
 use crate::motion::MotionError;
 use axum::extract::State;
 use axum::http::StatusCode;

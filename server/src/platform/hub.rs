@@ -113,8 +113,9 @@ pub struct Received {
 pub struct NotThePhone;
 
 impl Hub {
-    /// The hub, with the silence watch running; refuses a configuration that does not validate.
-    pub fn start(service: MotionService) -> Result<Self, GeometryError> {
+    /// The hub, its silence watch not yet running ([`crate::platform::start`] starts both); refuses a
+    /// configuration that does not validate.
+    pub(super) fn new(service: MotionService) -> Result<Self, GeometryError> {
         let config = service.config().get().platform;
         config.validate()?;
         let hub = Self {
@@ -127,7 +128,6 @@ impl Hub {
                 knocks: Mutex::new(None),
             }),
         };
-        super::silence::spawn(hub.clone());
         Ok(hub)
     }
 

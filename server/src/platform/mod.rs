@@ -17,8 +17,18 @@ pub use incoming::MAX_BATCH;
 pub use recording::MAX_RECORD_S;
 pub use silence::MAX_SILENCE_S;
 
+use crate::motion::MotionService;
 use axum::routing::{get, post};
 use axum::Router;
+use cablebot_shared::GeometryError;
+
+/// The platform phone's hub over `service`, with its silence watch running (a safety that must never be left
+/// out); refuses a configuration that does not validate.
+pub fn start(service: MotionService) -> Result<Hub, GeometryError> {
+    let hub = Hub::new(service)?;
+    silence::spawn(hub.clone());
+    Ok(hub)
+}
 
 /// The routes `/api/platform/...` over `hub`.
 pub fn router(hub: Hub) -> Router {

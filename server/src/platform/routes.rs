@@ -3,8 +3,7 @@
 //! `GET /api/platform/record.csv` (the recording, for anyone).
 
 use super::hub::Hub;
-use crate::api::body::Body;
-use crate::api::ApiError;
+use crate::json::{ApiError, Body};
 use crate::session::{Sessions, SEEN_WITHIN};
 use axum::extract::{RawQuery, State};
 use axum::http::header;

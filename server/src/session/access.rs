@@ -4,7 +4,7 @@
 
 use super::cookies::{self, CLIENT_COOKIE, TEACHER_COOKIE};
 use super::{Client, Sessions};
-use crate::api::ApiError;
+use crate::json::ApiError;
 use crate::motion::MotionService;
 use axum::extract::{ConnectInfo, Request, State};
 use axum::http::header::SET_COOKIE;

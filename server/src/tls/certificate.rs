@@ -53,7 +53,7 @@ pub fn names_of_this_machine() -> Vec<Name> {
             tracing::warn!("cannot list the network interfaces for the TLS certificate: {error}");
             Vec::new()
         });
-    names_for(&interfaces, &crate::guard::machine_names())
+    names_for(&interfaces, &crate::machine_name::names())
 }
 
 fn names_for(interfaces: &[IpAddr], host_names: &[String]) -> Vec<Name> {
@@ -240,7 +240,7 @@ fn make(names: &[Name], days: i64) -> Result<(String, String), CertificateError>
     }
     let mut subject = rcgen::DistinguishedName::new();
     subject.push(rcgen::DnType::OrganizationName, "cablebot");
-    let common = match crate::guard::host_name() {
+    let common = match crate::machine_name::host_name() {
         Some(host) => format!("cablebot on {host}"),
         None => "cablebot".to_string(),
     };

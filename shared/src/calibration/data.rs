@@ -4,8 +4,8 @@
 use serde::{Deserialize, Serialize};
 
 use crate::error::GeometryError;
+use crate::pairs::pair_name;
 use crate::point::{check_coils, coil_name, COORD_LIMIT_M};
-use crate::trilateration::pair_name;
 use crate::winch::WinchModel;
 
 /// A platform position known independently of the cables (a home mark, a point measured with a tape).

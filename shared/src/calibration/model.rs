@@ -8,8 +8,8 @@
 use nalgebra::{DMatrix, DVector};
 
 use super::data::{CalibrationData, CalibrationOptions, DrumRadiusFit};
+use crate::pairs::pair_name;
 use crate::point::{coil_field, coil_name, Vec3};
-use crate::trilateration::pair_name;
 use crate::winch::WinchModel;
 
 /// Where each unknown sits in the parameter vector.

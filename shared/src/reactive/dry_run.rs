@@ -11,7 +11,8 @@ use serde::{Deserialize, Serialize};
 
 use super::ast::{Motion, Signal, Span};
 use super::check::CheckedProgram;
-use super::machine::{Command, Inputs, Machine, MotionId, RuntimeError, DEFAULT_TICK_S};
+use super::command::{Command, MotionId};
+use super::machine::{Inputs, Machine, RuntimeError, DEFAULT_TICK_S};
 use super::step::instants;
 
 /// Longest dry run: an hour of program time.

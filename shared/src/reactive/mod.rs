@@ -18,6 +18,7 @@
 mod arbitrary;
 pub mod ast;
 pub mod check;
+pub mod command;
 pub mod diagnostic;
 pub mod dry_run;
 pub mod examples;
@@ -32,10 +33,11 @@ pub mod timed_inputs;
 
 pub use ast::{CoilTurn, Motion, Pos, Program, Signal, SignalRef, Span, Stmt, StmtKind, Within};
 pub use check::{check, compile, CheckedProgram};
+pub use command::{Command, MotionId};
 pub use diagnostic::{Code, Diagnostic, Expected, Found, LoopKind, Severity};
 pub use dry_run::{dry_run, DryRun, DryRunError, DryRunOptions, InstantTrace, MoveOutcome, PlannedMove, TimedSignal};
 pub use lang::{Builtin, Keyword, Lang};
-pub use machine::{Command, Inputs, Machine, MachineError, MotionId, Reaction, RuntimeError, DEFAULT_TICK_S};
+pub use machine::{Inputs, Machine, MachineError, Reaction, RuntimeError, DEFAULT_TICK_S};
 pub use parser::parse;
 pub use pretty::pretty;
 pub use timed_inputs::parse_timed_signals;

@@ -7,8 +7,8 @@
 use std::collections::BTreeSet;
 
 use super::ast::{Signal, SignalRef, Span, Stmt, StmtKind};
+use super::command::{Command, MotionId};
 use super::lang::Builtin;
-use super::machine::{Command, MotionId};
 
 /// Where a paused statement is.
 #[derive(Debug, Clone, PartialEq)]

@@ -6,6 +6,10 @@ use std::collections::VecDeque;
 /// Length of the window (ms).
 pub const WINDOW_MS: f64 = 1000.0;
 
+/// Most samples per second a configuration may allow: no phone sends more than a few hundred, and the
+/// rate window and the ring are sized by it.
+pub const MAX_SAMPLES_PER_S: u32 = 1000;
+
 /// At most `limit` admissions in any window of [`WINDOW_MS`]. Memory: `limit` timestamps.
 #[derive(Debug, Clone)]
 pub struct RateLimiter {
@@ -19,7 +23,7 @@ impl RateLimiter {
         Self {
             limit: limit_per_s,
             // Allocated up front for a sane limit only: an unchecked configuration must not abort the server.
-            admitted: VecDeque::with_capacity((limit_per_s as usize).min(super::validator::MAX_SAMPLES_PER_S as usize)),
+            admitted: VecDeque::with_capacity((limit_per_s as usize).min(MAX_SAMPLES_PER_S as usize)),
         }
     }
 

@@ -6,14 +6,10 @@ use std::ops::Deref;
 
 use serde::{Deserialize, Serialize};
 
-use super::rate_limit::RateLimiter;
+use super::rate_limit::{RateLimiter, MAX_SAMPLES_PER_S};
 use super::refusal::{SampleCounts, SampleField, SampleRefusal};
 use super::sample::{Axes, MotionSample};
 use crate::error::{positive, GeometryError};
-
-/// Most samples per second a configuration may allow: no phone sends more than a few hundred, and the
-/// rate window and the ring are sized by it.
-pub const MAX_SAMPLES_PER_S: u32 = 1000;
 
 /// The validation limits, part of the sensor configuration.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

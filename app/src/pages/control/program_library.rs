@@ -11,7 +11,12 @@ use leptos::prelude::*;
 use leptos::task::spawn_local;
 
 #[component]
-pub fn ProgramLibrary(source: RwSignal<String>) -> impl IntoView {
+pub fn ProgramLibrary(
+    /// The editor's text, which Load replaces …
+    source: RwSignal<String>,
+    /// … and then asks the Programs block to bring the editor into view.
+    reveal: RwSignal<bool>,
+) -> impl IntoView {
     let i18n = use_i18n();
     let live = use_live();
     let programs = RwSignal::new(Vec::<ListedProgram>::new());
@@ -60,7 +65,7 @@ pub fn ProgramLibrary(source: RwSignal<String>) -> impl IntoView {
                                     on:click=move |_| {
                                         source.set(text_of.clone());
                                         name.set(name_of.clone());
-                                        super::programs::show_editor();
+                                        reveal.set(true);
                                     }
                                 >
                                     {text(i18n, |l| td_string!(l, program.load))}

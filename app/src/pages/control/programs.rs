@@ -15,8 +15,8 @@ use leptos::prelude::*;
 /// The chronogram's width in instants (5 s at 20 ms).
 const WINDOW: u64 = 250;
 
-/// Brings the editor into view (after a sequence was written into it).
-pub fn show_editor() {
+/// Brings the editor into view (after a sequence or a saved program was written into it).
+fn show_editor() {
     #[cfg(feature = "hydrate")]
     if let Some(editor) = document().get_element_by_id("program-source") {
         editor.scroll_into_view();
@@ -163,7 +163,7 @@ pub fn Programs(
                 <ProgramButtons />
             </Show>
             {move || ended().map(|words| view! { <p class="program-ended" id="program-ended">{words}</p> })}
-            <super::program_library::ProgramLibrary source />
+            <super::program_library::ProgramLibrary source reveal />
             <Listing source />
             <Chronogram />
             <super::program_dry_run::DryRun source />

@@ -12,7 +12,7 @@ pub struct HostNames {
 impl HostNames {
     /// This machine's names and `configured` (the configuration's `allowed_hosts`, allowed origins' hosts).
     pub fn of_this_machine(configured: impl IntoIterator<Item = String>) -> HostNames {
-        Self::from_names(super::machine_name::names().into_iter().chain(configured))
+        Self::from_names(crate::machine_name::names().into_iter().chain(configured))
     }
 
     fn from_names(names: impl IntoIterator<Item = String>) -> HostNames {

@@ -1,7 +1,13 @@
-//! The configuration's `allowed_origins` and `allowed_hosts`: the other addresses a school reaches the robot
-//! by (a reverse proxy's name), which the request guard (`crate::guard`) accepts beside the robot's own.
+//! The names and origins the robot answers to, below both the configuration and the request guard: a web
+//! origin and a `Host` split into its parts ([`origin`], [`host`]), and the check of the configuration's
+//! `allowed_origins` and `allowed_hosts` — the other addresses a school reaches the robot by (a reverse proxy's
+//! name), which the guard (`crate::guard`) accepts beside the robot's own.
 
-use crate::guard::Origin;
+pub mod host;
+pub mod origin;
+
+pub use host::HostNames;
+pub use origin::Origin;
 
 /// Checks every entry; the error names the key, the entry and the reason.
 pub fn validate(allowed_origins: &[String], allowed_hosts: &[String]) -> Result<(), String> {

@@ -1,6 +1,6 @@
 //! A JSON body extractor whose errors name the field that was wrong (`target[1]: invalid type …`).
 
-use super::ApiError;
+use super::error::ApiError;
 use axum::body::Bytes;
 use axum::extract::{FromRequest, Request};
 use serde::de::DeserializeOwned;
