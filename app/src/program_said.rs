@@ -40,6 +40,7 @@ pub fn message(locale: Locale, code: &Code) -> String {
         Code::UnclosedBrace => td_string!(l, program_said.unclosed_brace).to_string(),
         Code::NumberNotFinite => td_string!(l, program_said.number_not_finite).to_string(),
         Code::NotAWholeNumber => td_string!(l, program_said.not_a_whole_number).to_string(),
+        Code::CountZero => td_string!(l, program_said.count_zero).to_string(),
         Code::NumberTooLarge { max } => td_string!(l, program_said.number_too_large, max = max.to_string()).to_string(),
         Code::Negative => td_string!(l, program_said.negative).to_string(),
         Code::UnknownCoil { name } => td_string!(l, program_said.unknown_coil, name = name.clone()).to_string(),
@@ -62,6 +63,14 @@ pub fn message(locale: Locale, code: &Code) -> String {
             };
             td_string!(l, program_said.instantaneous_loop, kind = word.word(lang(locale))).to_string()
         }
+        Code::UnknownTrap { name } => td_string!(
+            l,
+            program_said.unknown_trap,
+            name = name.clone(),
+            trap = cablebot_shared::reactive::Keyword::Trap.word(lang(locale)),
+            exit = cablebot_shared::reactive::Keyword::Exit.word(lang(locale))
+        )
+        .to_string(),
         Code::ConcurrentMotions { other } => td_string!(
             l,
             program_said.concurrent_motions,

@@ -199,8 +199,8 @@ fn syntax_errors_name_the_place_and_what_was_expected() {
     );
     // Columns count characters, not bytes: `é` is one column.
     assert_eq!(
-        error("émettre é\nattendre 1 jours"),
-        (2, 12, expected(Expected::TimeUnit, "jours"))
+        error("émettre é\nrépéter 12 jours"),
+        (2, 12, expected(Expected::OpenBrace, "jours"))
     );
 }
 

@@ -2,11 +2,13 @@
 
 use proptest::prelude::*;
 
-use super::ast::{Motion, Program, Signal, SignalRef, Span, Stmt, StmtKind, Within};
+use super::ast::{Count, Motion, Program, Signal, SignalRef, Span, Stmt, StmtKind, Within};
 use super::lang::Builtin;
 
 /// The names the generated programs emit and test.
 pub(crate) const NAMES: [&str; 5] = ["a", "b", "done", "x_1", "Zèbre"];
+/// The traps they declare and exit (an exit outside its trap is refused by the checker).
+pub(crate) const TRAPS: [&str; 2] = ["t", "u"];
 /// The buttons they test (`go` and `loop` are keywords elsewhere).
 pub(crate) const BUTTONS: [&str; 4] = ["red", "go", "rouge", "loop"];
 
@@ -17,17 +19,60 @@ fn stmt(kind: StmtKind) -> Stmt {
     }
 }
 
-fn signal() -> impl Strategy<Value = SignalRef> {
-    let signal = prop_oneof![
+fn plain() -> impl Strategy<Value = Signal> {
+    prop_oneof![
         proptest::sample::select(Builtin::ALL.to_vec()).prop_map(Signal::Builtin),
         proptest::sample::select(BUTTONS.to_vec()).prop_map(|n| Signal::Button(n.into())),
         proptest::sample::select(NAMES.to_vec()).prop_map(|n| Signal::Emitted(n.into())),
-    ];
-    (signal, any::<bool>()).prop_map(|(signal, immediate)| SignalRef {
+    ]
+}
+
+/// `[immediate] S`: what `suspend … when` takes.
+fn signal() -> impl Strategy<Value = SignalRef> {
+    (plain(), any::<bool>()).prop_map(|(signal, immediate)| SignalRef {
         signal,
         span: Span::default(),
         immediate,
+        count: None,
     })
+}
+
+/// `S`, never `immediate`: what `present` takes.
+fn present_signal() -> impl Strategy<Value = SignalRef> {
+    plain().prop_map(|signal| SignalRef {
+        signal,
+        span: Span::default(),
+        immediate: false,
+        count: None,
+    })
+}
+
+/// `[immediate] S`, `N S`, and (when `time`) `T s`: what `await`, `abort`, `every` and (without
+/// `immediate`) `loop … each` take.
+fn counted(time: bool, immediate: bool) -> impl Strategy<Value = SignalRef> {
+    let once = (plain(), any::<bool>()).prop_map(move |(signal, i)| SignalRef {
+        signal,
+        span: Span::default(),
+        immediate: i && immediate,
+        count: None,
+    });
+    let times = (plain(), 1..4u32).prop_map(|(signal, n)| SignalRef {
+        signal,
+        span: Span::default(),
+        immediate: false,
+        count: Some(Count::Times(n)),
+    });
+    let seconds = (0.0..0.2f64).prop_map(move |seconds| SignalRef {
+        signal: Signal::Builtin(Builtin::Tick),
+        span: Span::default(),
+        immediate: false,
+        count: Some(Count::Seconds(seconds)),
+    });
+    prop_oneof![
+        3 => once.boxed(),
+        1 => times.boxed(),
+        if time { 1 } else { 0 } => seconds.boxed(),
+    ]
 }
 
 fn leaf() -> impl Strategy<Value = Stmt> {
@@ -47,6 +92,10 @@ fn leaf() -> impl Strategy<Value = Stmt> {
         })),
         (0.0..100.0f64).prop_map(|seconds| stmt(StmtKind::Wait { seconds })),
         proptest::sample::select(NAMES.to_vec()).prop_map(|n| stmt(StmtKind::Emit { name: n.into() })),
+        Just(stmt(StmtKind::Pause)),
+        Just(stmt(StmtKind::Halt)),
+        proptest::sample::select(NAMES.to_vec()).prop_map(|n| stmt(StmtKind::Sustain { name: n.into() })),
+        proptest::sample::select(TRAPS.to_vec()).prop_map(|n| stmt(StmtKind::Exit { name: n.into() })),
     ]
 }
 
@@ -60,17 +109,39 @@ pub(crate) fn program() -> impl Strategy<Value = Program> {
             body.clone().prop_map(|body| stmt(StmtKind::Loop { body })),
             proptest::collection::vec(body.clone(), 2..4).prop_map(|branches| stmt(StmtKind::Par { branches })),
             (
-                signal(),
+                counted(false, true),
                 proptest::option::of((0.0..60.0f64, proptest::option::of(body.clone())))
             )
                 .prop_map(|(signal, within)| stmt(StmtKind::Await {
                     signal,
                     within: within.map(|(seconds, handler)| Within { seconds, handler })
                 })),
-            (body.clone(), signal(), proptest::option::of(body.clone()))
-                .prop_map(|(body, signal, handler)| stmt(StmtKind::Abort { body, signal, handler })),
+            (
+                body.clone(),
+                counted(true, true),
+                proptest::option::of(body.clone()),
+                any::<bool>()
+            )
+                .prop_map(|(body, signal, handler, weak)| stmt(StmtKind::Abort {
+                    body,
+                    signal,
+                    handler,
+                    weak
+                })),
             (body.clone(), signal()).prop_map(|(body, signal)| stmt(StmtKind::Suspend { body, signal })),
-            (signal(), body).prop_map(|(signal, body)| stmt(StmtKind::Every { signal, body })),
+            (counted(true, true), body.clone()).prop_map(|(signal, body)| stmt(StmtKind::Every { signal, body })),
+            (present_signal(), body.clone(), proptest::option::of(body.clone())).prop_map(
+                |(signal, then, otherwise)| stmt(StmtKind::Present {
+                    signal,
+                    then,
+                    otherwise
+                })
+            ),
+            (body.clone(), counted(true, false)).prop_map(|(body, signal)| stmt(StmtKind::LoopEach { body, signal })),
+            (proptest::sample::select(TRAPS.to_vec()), body).prop_map(|(name, body)| stmt(StmtKind::Trap {
+                name: name.into(),
+                body
+            })),
         ]
     });
     proptest::collection::vec(statement, 0..5).prop_map(|body| Program { body })

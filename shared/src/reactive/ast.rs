@@ -122,6 +122,20 @@ pub struct SignalRef {
     pub span: Span,
     /// `immediate`: also tested in the instant the statement starts.
     pub immediate: bool,
+    /// `await 3 bump`, `every 2 s`: how many occurrences (none: the first one).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub count: Option<Count>,
+}
+
+/// How many occurrences a counted test waits for (Esterel's `await 3 S`, `every 2 SECOND`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Count {
+    /// The N-th instant in which the signal is present (N ≥ 1).
+    Times(u32),
+    /// Time as an event: the signal is `tick`, counted for this many seconds (in instants of the host's tick,
+    /// rounded up, at least one).
+    Seconds(f64),
 }
 
 /// The statements of the language.
@@ -172,7 +186,8 @@ pub enum StmtKind {
         /// The optional timeout.
         within: Option<Within>,
     },
-    /// `abort { P } when S [then { Q }]`: strong preemption.
+    /// `abort { P } when S [then { Q }]`: strong preemption (`weak abort`: P reacts once more in the killing
+    /// instant).
     Abort {
         /// P.
         body: Vec<Stmt>,
@@ -180,6 +195,9 @@ pub enum StmtKind {
         signal: SignalRef,
         /// Q, run only when S preempted P.
         handler: Option<Vec<Stmt>>,
+        /// `weak abort`: in the instant S kills P, P still reacts first.
+        #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+        weak: bool,
     },
     /// `suspend { P } when S`: P frozen in every instant S is present.
     Suspend {
@@ -194,6 +212,43 @@ pub enum StmtKind {
         signal: SignalRef,
         /// P.
         body: Vec<Stmt>,
+    },
+    /// `present S { P } [else { Q }]`: P if S is present in this instant, else Q.
+    Present {
+        /// S (never `immediate` in the source: a test of this instant always is).
+        signal: SignalRef,
+        /// P.
+        then: Vec<Stmt>,
+        /// Q.
+        otherwise: Option<Vec<Stmt>>,
+    },
+    /// `pause`: ends in the next instant.
+    Pause,
+    /// `halt`: never ends (until an enclosing abort or trap exit kills it).
+    Halt,
+    /// `sustain NAME`: emits NAME in every instant, never ends.
+    Sustain {
+        /// The program's own name.
+        name: String,
+    },
+    /// `loop { P } each S`: starts P, and at each later S kills what is left of P and starts it again.
+    LoopEach {
+        /// P.
+        body: Vec<Stmt>,
+        /// S.
+        signal: SignalRef,
+    },
+    /// `trap T { P }`: P, until an `exit T` inside it; the exit ends the trap in that instant.
+    Trap {
+        /// T.
+        name: String,
+        /// P.
+        body: Vec<Stmt>,
+    },
+    /// `exit T`: leaves the enclosing `trap T` in this instant (other `par` branches react, then are killed).
+    Exit {
+        /// T.
+        name: String,
     },
 }
 
@@ -217,17 +272,36 @@ impl Stmt {
     /// The nested statement lists (bodies, branches, handlers), in source order.
     pub fn children(&self) -> Vec<&[Stmt]> {
         match &self.kind {
-            StmtKind::Motion { .. } | StmtKind::Wait { .. } | StmtKind::Emit { .. } => vec![],
+            StmtKind::Motion { .. }
+            | StmtKind::Wait { .. }
+            | StmtKind::Emit { .. }
+            | StmtKind::Pause
+            | StmtKind::Halt
+            | StmtKind::Sustain { .. }
+            | StmtKind::Exit { .. } => vec![],
             StmtKind::Block { body }
             | StmtKind::Repeat { body, .. }
             | StmtKind::Loop { body }
             | StmtKind::Suspend { body, .. }
-            | StmtKind::Every { body, .. } => vec![body],
+            | StmtKind::Every { body, .. }
+            | StmtKind::LoopEach { body, .. }
+            | StmtKind::Trap { body, .. } => vec![body],
+            StmtKind::Present { then, otherwise, .. } => {
+                std::iter::once(then.as_slice()).chain(otherwise.as_deref()).collect()
+            }
             StmtKind::Par { branches } => branches.iter().map(Vec::as_slice).collect(),
             StmtKind::Await { within, .. } => within.iter().filter_map(|w| w.handler.as_deref()).collect(),
             StmtKind::Abort { body, handler, .. } => {
                 std::iter::once(body.as_slice()).chain(handler.as_deref()).collect()
             }
+        }
+    }
+
+    /// The name this statement emits (`emit NAME`, `sustain NAME`), if any.
+    pub fn emits(&self) -> Option<&str> {
+        match &self.kind {
+            StmtKind::Emit { name } | StmtKind::Sustain { name } => Some(name),
+            _ => None,
         }
     }
 
@@ -237,7 +311,9 @@ impl Stmt {
             StmtKind::Await { signal, .. }
             | StmtKind::Abort { signal, .. }
             | StmtKind::Suspend { signal, .. }
-            | StmtKind::Every { signal, .. } => Some(signal),
+            | StmtKind::Every { signal, .. }
+            | StmtKind::Present { signal, .. }
+            | StmtKind::LoopEach { signal, .. } => Some(signal),
             _ => None,
         }
     }

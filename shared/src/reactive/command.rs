@@ -43,6 +43,13 @@ pub enum Command {
 }
 
 impl Command {
+    /// The motion the command is about.
+    pub fn motion(&self) -> MotionId {
+        match self {
+            Command::Brake { id } | Command::Pause { id } | Command::Resume { id } | Command::Start { id, .. } => *id,
+        }
+    }
+
     /// The order of commands within one reaction.
     pub(super) fn order(&self) -> (u8, MotionId) {
         match self {

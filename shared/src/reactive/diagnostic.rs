@@ -132,6 +132,8 @@ pub enum Code {
     NumberNotFinite,
     /// `repeat 2.5`: a count must be a whole number.
     NotAWholeNumber,
+    /// `await 0 bump`: a count of occurrences must be at least 1.
+    CountZero,
     /// A number above what the statement allows.
     NumberTooLarge {
         /// The largest value allowed.
@@ -176,6 +178,11 @@ pub enum Code {
     InstantaneousLoop {
         /// Which construct.
         kind: LoopKind,
+    },
+    /// `exit T` outside every `trap T { … }`.
+    UnknownTrap {
+        /// T.
+        name: String,
     },
     /// Two `par` branches can both be moving in one instant (one robot moves one way at a time).
     ConcurrentMotions {
@@ -239,6 +246,7 @@ impl fmt::Display for Code {
             Code::UnclosedBrace => f.write_str("this `{` is never closed"),
             Code::NumberNotFinite => f.write_str("this number is too large to be a number"),
             Code::NotAWholeNumber => f.write_str("a count must be a whole number"),
+            Code::CountZero => f.write_str("a count of occurrences must be at least 1"),
             Code::NumberTooLarge { max } => write!(f, "this number is above the largest allowed, {max}"),
             Code::Negative => f.write_str("this number must not be negative"),
             Code::UnknownCoil { name } => write!(f, "there is no coil `{name}`"),
@@ -265,6 +273,7 @@ impl fmt::Display for Code {
                 };
                 write!(f, "the body of this `{word}` can end in the instant it starts, so the instant would never end (add a `wait` or an `await`)")
             }
+            Code::UnknownTrap { name } => write!(f, "there is no `trap {name}` around this `exit {name}`"),
             Code::ConcurrentMotions { other } => {
                 write!(
                     f,

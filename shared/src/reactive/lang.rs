@@ -65,11 +65,28 @@ pub enum Keyword {
     Button,
     /// `await immediate S`, `abort … when immediate S`: also looks at the instant the statement starts.
     Immediate,
+    /// `present S { } else { }`: tests S in this instant.
+    Present,
+    /// `pause`: one instant.
+    Pause,
+    /// `halt`: for ever.
+    Halt,
+    /// `sustain NAME`: emits NAME in every instant.
+    Sustain,
+    /// `loop { } each S`. The French word is `chaque`, as `every`'s: after a loop's `}` on the same line it is
+    /// this one.
+    Each,
+    /// `trap T { }`.
+    Trap,
+    /// `exit T`.
+    Exit,
+    /// `weak abort { } when S`.
+    Weak,
 }
 
 impl Keyword {
     /// Every keyword, for tables and tests.
-    pub const ALL: [Keyword; 22] = [
+    pub const ALL: [Keyword; 30] = [
         Keyword::MoveTo,
         Keyword::MoveBy,
         Keyword::Go,
@@ -92,6 +109,15 @@ impl Keyword {
         Keyword::Emit,
         Keyword::Button,
         Keyword::Immediate,
+        // After `Every`: `chaque` alone is `every`'s word (see `Each`).
+        Keyword::Present,
+        Keyword::Pause,
+        Keyword::Halt,
+        Keyword::Sustain,
+        Keyword::Each,
+        Keyword::Trap,
+        Keyword::Exit,
+        Keyword::Weak,
     ];
 
     /// The keyword as written in `lang` (the form the pretty-printer and the messages use).
@@ -127,6 +153,14 @@ impl Keyword {
             Keyword::Emit => ("emit", "émettre"),
             Keyword::Button => ("button", "bouton"),
             Keyword::Immediate => ("immediate", "immédiat"),
+            Keyword::Present => ("present", "si"),
+            Keyword::Pause => ("pause", "pause"),
+            Keyword::Halt => ("halt", "arrêt"),
+            Keyword::Sustain => ("sustain", "maintenir"),
+            Keyword::Each => ("each", "chaque"),
+            Keyword::Trap => ("trap", "piège"),
+            Keyword::Exit => ("exit", "sortir"),
+            Keyword::Weak => ("weak", "faible"),
         }
     }
 }
@@ -289,5 +323,11 @@ mod tests {
         assert_eq!(classify("defi_reussi"), Word::Builtin(Builtin::ChallengeDone));
         assert_eq!(classify("red"), Word::Name);
         assert_eq!(classify("rouge"), Word::Name);
+        assert_eq!(classify("Piege"), Word::Keyword(Keyword::Trap));
+        assert_eq!(classify("arret"), Word::Keyword(Keyword::Halt));
+        assert_eq!(classify("arrete"), Word::Builtin(Builtin::Stopped));
+        assert_eq!(classify("SI"), Word::Keyword(Keyword::Present));
+        assert_eq!(classify("chaque"), Word::Keyword(Keyword::Every));
+        assert_eq!(classify("each"), Word::Keyword(Keyword::Each));
     }
 }

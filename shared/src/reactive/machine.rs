@@ -197,6 +197,7 @@ impl Machine {
                 next_id: self.next_id,
                 tick_s: self.tick_s,
                 reverse_par: self.reverse_par,
+                traps: Vec::new(),
             };
             let outcome = match state.clone() {
                 None => now.start_seq(&self.program.body, 0),
@@ -217,7 +218,8 @@ impl Machine {
             commands.sort_by_key(Command::order);
             let mut active = Vec::new();
             self.phase = match outcome {
-                Outcome::Done => Phase::Ended,
+                // An exit always has its trap (the checker refuses one without).
+                Outcome::Done | Outcome::Exit(_) => Phase::Ended,
                 Outcome::Paused(st) => {
                     active_seq(&self.program.body, &st, &mut active);
                     Phase::Running(st)

@@ -31,7 +31,7 @@ pub mod pretty;
 mod step;
 pub mod timed_inputs;
 
-pub use ast::{CoilTurn, Motion, Pos, Program, Signal, SignalRef, Span, Stmt, StmtKind, Within};
+pub use ast::{CoilTurn, Count, Motion, Pos, Program, Signal, SignalRef, Span, Stmt, StmtKind, Within};
 pub use check::{check, compile, CheckedProgram};
 pub use command::{Command, MotionId};
 pub use diagnostic::{Code, Diagnostic, Expected, Found, LoopKind, Severity};

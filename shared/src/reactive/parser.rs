@@ -4,11 +4,11 @@
 //! Inside a statement, spaces, new lines and comments may stand between any two words, so `} when S` may
 //! start a new line; between two statements there must be a new line or a `;`.
 
-use winnow::stream::Location;
+use winnow::stream::{Location, Stream};
 
-use super::ast::{CoilTurn, Motion, Program, Signal, SignalRef, Stmt, StmtKind, Within};
+use super::ast::{CoilTurn, Count, Motion, Program, Signal, SignalRef, Stmt, StmtKind, Within};
 use super::diagnostic::{Code, Diagnostic, Expected};
-use super::lang::{classify, Keyword, Word};
+use super::lang::{classify, Builtin, Keyword, Lang, Word};
 use super::lexer::{
     at_line_end, expect_punct, expect_word, fail, keyword_words, optional_word, peek, run, skip, token, In, PResult,
     Tok,
@@ -112,8 +112,9 @@ fn statement(i: &mut In<'_>, depth: usize) -> PResult<Stmt> {
             expect_word(i, &["parallèle"], Expected::Keyword(Keyword::Par))?;
             par(i, depth)?
         }
-        Word::Attendre => {
-            if matches!(peek(i)?.tok, Tok::Number(_)) {
+        // `attendre 2 s` and `await 2 s` wait; `attendre 3 choc`, `await 3 bump` count.
+        Word::Attendre | Word::Keyword(Keyword::Await) => {
+            if number_then_unit(i)? {
                 StmtKind::Wait { seconds: duration(i)? }
             } else {
                 await_rest(i, depth)?
@@ -124,7 +125,6 @@ fn statement(i: &mut In<'_>, depth: usize) -> PResult<Stmt> {
         },
         Word::Keyword(Keyword::Coil) => StmtKind::Motion { motion: coil(i)? },
         Word::Keyword(Keyword::Wait) => StmtKind::Wait { seconds: duration(i)? },
-        Word::Keyword(Keyword::Await) => await_rest(i, depth)?,
         Word::Keyword(Keyword::Repeat) => {
             let count = whole_number(i)?;
             StmtKind::Repeat {
@@ -132,19 +132,64 @@ fn statement(i: &mut In<'_>, depth: usize) -> PResult<Stmt> {
                 body: block(i, depth)?,
             }
         }
-        Word::Keyword(Keyword::Loop) => StmtKind::Loop { body: block(i, depth)? },
-        Word::Keyword(Keyword::Par) => par(i, depth)?,
-        Word::Keyword(Keyword::Abort) => {
+        Word::Keyword(Keyword::Loop) => {
             let body = block(i, depth)?;
-            expect_word(i, &keyword_words(Keyword::When), Expected::Keyword(Keyword::When))?;
-            let signal = signal_ref(i)?;
-            let handler = if optional_word(i, &keyword_words(Keyword::Then))? {
+            // `each` may start a new line; `chaque` only on the `}`'s line (on a line of its own it starts an
+            // `every`, `chaque S { … }`, as before).
+            skip(i, false)?;
+            let each = if !at_line_end(i) && peek(i)?.is_word(&keyword_words(Keyword::Each)) {
+                token(i)?;
+                true
+            } else {
+                optional_word(i, &[Keyword::Each.word(Lang::En)])?
+            };
+            if each {
+                // `loop … each immediate S` would restart at once, again and again.
+                let t = peek(i)?;
+                if t.is_word(&keyword_words(Keyword::Immediate)) {
+                    return t.unexpected(Expected::Signal);
+                }
+                StmtKind::LoopEach {
+                    body,
+                    signal: counted_ref(i, true)?,
+                }
+            } else {
+                StmtKind::Loop { body }
+            }
+        }
+        Word::Keyword(Keyword::Present) => {
+            let signal = plain_signal(i)?;
+            let then = block(i, depth)?;
+            let otherwise = if optional_word(i, &keyword_words(Keyword::Else))? {
                 Some(block(i, depth)?)
             } else {
                 None
             };
-            StmtKind::Abort { body, signal, handler }
+            StmtKind::Present {
+                signal,
+                then,
+                otherwise,
+            }
         }
+        Word::Keyword(Keyword::Pause) => StmtKind::Pause,
+        Word::Keyword(Keyword::Halt) => StmtKind::Halt,
+        Word::Keyword(Keyword::Sustain) => StmtKind::Sustain {
+            name: own_name(i, first.start)?,
+        },
+        Word::Keyword(Keyword::Trap) => {
+            let name = trap_name(i)?;
+            StmtKind::Trap {
+                name,
+                body: block(i, depth)?,
+            }
+        }
+        Word::Keyword(Keyword::Exit) => StmtKind::Exit { name: trap_name(i)? },
+        Word::Keyword(Keyword::Weak) => {
+            expect_word(i, &keyword_words(Keyword::Abort), Expected::Keyword(Keyword::Abort))?;
+            abort_rest(i, depth, true)?
+        }
+        Word::Keyword(Keyword::Par) => par(i, depth)?,
+        Word::Keyword(Keyword::Abort) => abort_rest(i, depth, false)?,
         Word::Keyword(Keyword::Suspend) => {
             let body = block(i, depth)?;
             expect_word(i, &keyword_words(Keyword::When), Expected::Keyword(Keyword::When))?;
@@ -154,37 +199,72 @@ fn statement(i: &mut In<'_>, depth: usize) -> PResult<Stmt> {
             }
         }
         Word::Keyword(Keyword::Every) => {
-            let signal = signal_ref(i)?;
+            let signal = counted_ref(i, true)?;
             StmtKind::Every {
                 signal,
                 body: block(i, depth)?,
             }
         }
-        Word::Keyword(Keyword::Emit) => {
-            let t = token(i)?;
-            let signal = match t.tok {
-                Tok::Word(w) => match classify(w) {
-                    Word::Name => {
-                        let span = i.state.span(first.start, t.end);
-                        return Ok(Stmt {
-                            kind: StmtKind::Emit { name: w.to_string() },
-                            span,
-                        });
-                    }
-                    Word::Builtin(b) => Signal::Builtin(b),
-                    Word::Keyword(Keyword::Button) => Signal::Button(button_name(i)?),
-                    _ => return t.unexpected(Expected::Name),
-                },
-                _ => return t.unexpected(Expected::Name),
-            };
-            return fail(first.start, i.current_token_start(), Code::EmitInput { signal });
-        }
+        Word::Keyword(Keyword::Emit) => StmtKind::Emit {
+            name: own_name(i, first.start)?,
+        },
         _ => return first.unexpected(Expected::Statement),
     };
     Ok(Stmt {
         kind,
         span: i.state.span(first.start, i.current_token_start()),
     })
+}
+
+/// The name after `emit` or `sustain` (at `start`): the program's own, never an input.
+fn own_name(i: &mut In<'_>, start: usize) -> PResult<String> {
+    let t = token(i)?;
+    let signal = match t.tok {
+        Tok::Word(w) => match classify(w) {
+            Word::Name => return Ok(w.to_string()),
+            Word::Builtin(b) => Signal::Builtin(b),
+            Word::Keyword(Keyword::Button) => Signal::Button(button_name(i)?),
+            _ => return t.unexpected(Expected::Name),
+        },
+        _ => return t.unexpected(Expected::Name),
+    };
+    fail(start, i.current_token_start(), Code::EmitInput { signal })
+}
+
+/// A trap's name: any word that is not reserved.
+fn trap_name(i: &mut In<'_>) -> PResult<String> {
+    let t = token(i)?;
+    match t.tok {
+        Tok::Word(w) if classify(w) == Word::Name => Ok(w.to_string()),
+        _ => t.unexpected(Expected::Name),
+    }
+}
+
+/// `abort` (or `weak abort`) has been read: `{ P } when S [then { Q }]`.
+fn abort_rest(i: &mut In<'_>, depth: usize, weak: bool) -> PResult<StmtKind> {
+    let body = block(i, depth)?;
+    expect_word(i, &keyword_words(Keyword::When), Expected::Keyword(Keyword::When))?;
+    let signal = counted_ref(i, true)?;
+    let handler = if optional_word(i, &keyword_words(Keyword::Then))? {
+        Some(block(i, depth)?)
+    } else {
+        None
+    };
+    Ok(StmtKind::Abort {
+        body,
+        signal,
+        handler,
+        weak,
+    })
+}
+
+/// True when a number and `s` or `ms` come next (consumes nothing).
+fn number_then_unit(i: &mut In<'_>) -> PResult<bool> {
+    let checkpoint = i.checkpoint();
+    let first = token(i)?;
+    let yes = matches!(first.tok, Tok::Number(_)) && token(i)?.is_word(&["s", "ms"]);
+    i.reset(&checkpoint);
+    Ok(yes)
 }
 
 fn par(i: &mut In<'_>, depth: usize) -> PResult<StmtKind> {
@@ -202,7 +282,7 @@ fn par(i: &mut In<'_>, depth: usize) -> PResult<StmtKind> {
 
 /// `await` (or `attendre`) has been read: `[immediate] S [within T [else { … }]]`.
 fn await_rest(i: &mut In<'_>, depth: usize) -> PResult<StmtKind> {
-    let signal = signal_ref(i)?;
+    let signal = counted_ref(i, false)?;
     let within = if optional_word(i, &keyword_words(Keyword::Within))? {
         let seconds = duration(i)?;
         let handler = if optional_word(i, &keyword_words(Keyword::Else))? {
@@ -219,6 +299,48 @@ fn await_rest(i: &mut In<'_>, depth: usize) -> PResult<StmtKind> {
 
 pub(crate) fn signal_ref(i: &mut In<'_>) -> PResult<SignalRef> {
     let immediate = optional_word(i, &keyword_words(Keyword::Immediate))?;
+    let mut signal = plain_signal(i)?;
+    signal.immediate = immediate;
+    Ok(signal)
+}
+
+/// `[immediate] S`, `N S` or (when `time`) `T s` / `T ms`: a test that may count. `immediate` does not go
+/// with a count (as in Esterel: `await immediate 3 S` means nothing).
+fn counted_ref(i: &mut In<'_>, time: bool) -> PResult<SignalRef> {
+    let immediate = optional_word(i, &keyword_words(Keyword::Immediate))?;
+    let t = peek(i)?;
+    if !matches!(t.tok, Tok::Number(_)) {
+        let mut signal = plain_signal(i)?;
+        signal.immediate = immediate;
+        return Ok(signal);
+    }
+    if immediate {
+        return t.unexpected(Expected::Signal);
+    }
+    if number_then_unit(i)? {
+        if !time {
+            return t.unexpected(Expected::Signal);
+        }
+        let seconds = duration(i)?;
+        return Ok(SignalRef {
+            signal: Signal::Builtin(Builtin::Tick),
+            span: i.state.span(t.start, i.current_token_start()),
+            immediate: false,
+            count: Some(Count::Seconds(seconds)),
+        });
+    }
+    let times = whole_number(i)?;
+    if times == 0 {
+        return fail(t.start, t.end, Code::CountZero);
+    }
+    let mut signal = plain_signal(i)?;
+    signal.span.start = i.state.pos(t.start);
+    signal.count = Some(Count::Times(times));
+    Ok(signal)
+}
+
+/// A signal, without `immediate` or a count.
+fn plain_signal(i: &mut In<'_>) -> PResult<SignalRef> {
     let t = token(i)?;
     let signal = match t.tok {
         Tok::Word(w) => match classify(w) {
@@ -232,7 +354,8 @@ pub(crate) fn signal_ref(i: &mut In<'_>) -> PResult<SignalRef> {
     Ok(SignalRef {
         signal,
         span: i.state.span(t.start, i.current_token_start()),
-        immediate,
+        immediate: false,
+        count: None,
     })
 }
 

@@ -3,7 +3,7 @@
 
 use std::fmt::{self, Write};
 
-use super::ast::{Motion, Program, SignalRef, Stmt, StmtKind};
+use super::ast::{Count, Motion, Program, SignalRef, Stmt, StmtKind};
 use super::lang::{Keyword, Lang};
 use crate::point::coil_name;
 
@@ -35,6 +35,11 @@ fn block(out: &mut String, body: &[Stmt], level: usize, lang: Lang) -> fmt::Resu
 
 fn signal(sig: &SignalRef, lang: Lang) -> String {
     let written = sig.signal.written(lang);
+    match sig.count {
+        Some(Count::Seconds(seconds)) => return format!("{seconds} s"),
+        Some(Count::Times(n)) => return format!("{n} {written}"),
+        None => {}
+    }
     if sig.immediate {
         format!("{} {written}", Keyword::Immediate.word(lang))
     } else {
@@ -98,7 +103,11 @@ fn statement(out: &mut String, stmt: &Stmt, level: usize, lang: Lang) -> fmt::Re
             body,
             signal: s,
             handler,
+            weak,
         } => {
+            if *weak {
+                write!(out, "{} ", w(Keyword::Weak))?;
+            }
             write!(out, "{} ", w(Keyword::Abort))?;
             block(out, body, level, lang)?;
             write!(out, " {} {}", w(Keyword::When), signal(s, lang))?;
@@ -117,6 +126,32 @@ fn statement(out: &mut String, stmt: &Stmt, level: usize, lang: Lang) -> fmt::Re
             write!(out, "{} {} ", w(Keyword::Every), signal(s, lang))?;
             block(out, body, level, lang)
         }
+        StmtKind::Present {
+            signal: s,
+            then,
+            otherwise,
+        } => {
+            write!(out, "{} {} ", w(Keyword::Present), signal(s, lang))?;
+            block(out, then, level, lang)?;
+            if let Some(otherwise) = otherwise {
+                write!(out, " {} ", w(Keyword::Else))?;
+                block(out, otherwise, level, lang)?;
+            }
+            Ok(())
+        }
+        StmtKind::Pause => out.write_str(w(Keyword::Pause)),
+        StmtKind::Halt => out.write_str(w(Keyword::Halt)),
+        StmtKind::Sustain { name } => write!(out, "{} {name}", w(Keyword::Sustain)),
+        StmtKind::LoopEach { body, signal: s } => {
+            write!(out, "{} ", w(Keyword::Loop))?;
+            block(out, body, level, lang)?;
+            write!(out, " {} {}", w(Keyword::Each), signal(s, lang))
+        }
+        StmtKind::Trap { name, body } => {
+            write!(out, "{} {name} ", w(Keyword::Trap))?;
+            block(out, body, level, lang)
+        }
+        StmtKind::Exit { name } => write!(out, "{} {name}", w(Keyword::Exit)),
     }?;
     out.push('\n');
     Ok(())

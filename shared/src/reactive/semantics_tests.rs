@@ -347,6 +347,312 @@ fn english_and_french_versions_give_the_same_trace() {
     assert!(!when(&a, "ouch").is_empty() && !when(&a, "moved").is_empty());
 }
 
+fn bump_at(instants: &'static [u64]) -> impl Fn(u64) -> Inputs {
+    at(Signal::Builtin(Builtin::Bump), instants)
+}
+
+const NEVER: [u64; 0] = [];
+
+#[test]
+fn present_tests_its_signal_in_this_instant() {
+    let source = "present button go { emit yes } else { emit no }\nemit after";
+    let with = run(source, 5, at(button("go"), &[0]));
+    assert_eq!((when(&with, "yes"), when(&with, "no")), (vec![0], NEVER.to_vec()));
+    assert_eq!(
+        (when(&with, "after"), end(&with)),
+        (vec![0], Some(0)),
+        "present takes no time"
+    );
+    let without = run(source, 5, |_| Inputs::none());
+    assert_eq!((when(&without, "yes"), when(&without, "no")), (NEVER.to_vec(), vec![0]));
+    // No `else`: nothing happens when S is absent.
+    assert_eq!(
+        end(&run("present button go { wait 1 s }", 5, |_| Inputs::none())),
+        Some(0)
+    );
+    // A signal emitted by another branch in the same instant is seen, in either order of the branches.
+    let seen = run(
+        "par { wait 40 ms; emit s } and { wait 40 ms; present s { emit seen } }",
+        5,
+        |_| Inputs::none(),
+    );
+    assert_eq!(when(&seen, "seen"), [2]);
+    // In a loop, it looks at each instant afresh; its branch may pause.
+    let looped = run(
+        "loop { present button go { emit yes; pause; emit later } else { pause } }",
+        6,
+        at(button("go"), &[2, 3]),
+    );
+    // Instant 3 ends the branch's pause (`later`), the loop restarts in it and tests go afresh.
+    assert_eq!(when(&looped, "yes"), [2, 3]);
+    assert_eq!(when(&looped, "later"), [3, 4]);
+}
+
+#[test]
+fn pause_lasts_exactly_one_instant() {
+    let trace = run("emit a\npause\nemit b\npause\npause\nemit c", 10, |_| Inputs::none());
+    assert_eq!(
+        (when(&trace, "a"), when(&trace, "b"), when(&trace, "c")),
+        (vec![0], vec![1], vec![3])
+    );
+    assert_eq!(end(&trace), Some(3));
+    assert_eq!(
+        when(&run("loop { emit t; pause }", 4, |_| Inputs::none()), "t"),
+        [0, 1, 2, 3]
+    );
+}
+
+#[test]
+fn halt_never_ends_until_an_abort_kills_it() {
+    let halted = run("par { halt } and { emit x }", 10, |_| Inputs::none());
+    assert_eq!((when(&halted, "x"), end(&halted)), (vec![0], None));
+    let source = "abort { halt } when button red\nemit after";
+    // Not in its first instant (the abort is not immediate).
+    let trace = run(source, 10, at(button("red"), &[0, 3]));
+    assert_eq!((when(&trace, "after"), end(&trace)), (vec![3], Some(3)));
+}
+
+#[test]
+fn sustain_emits_in_every_instant_until_killed_or_frozen() {
+    let trace = run("abort { sustain s } when button stop", 10, at(button("stop"), &[3]));
+    assert_eq!(when(&trace, "s"), [0, 1, 2], "strong abort: not in the killing instant");
+    assert_eq!(end(&trace), Some(3));
+    let frozen = run("suspend { sustain s } when button hold", 5, at(button("hold"), &[2]));
+    assert_eq!(when(&frozen, "s"), [0, 1, 3, 4]);
+    // Another branch sees it in the same instant.
+    let seen = run("par { sustain s } and { await s; emit seen }", 3, |_| Inputs::none());
+    assert_eq!(when(&seen, "seen"), [1]);
+}
+
+#[test]
+fn loop_each_starts_at_once_and_restarts_at_each_later_signal() {
+    let source = "loop { emit start; wait 60 ms; emit done } each bump";
+    let quiet = run(source, 10, bump_at(&[0]));
+    assert_eq!(
+        when(&quiet, "start"),
+        [0],
+        "a bump in the first instant does not restart it"
+    );
+    assert_eq!(when(&quiet, "done"), [3]);
+    assert_eq!(end(&quiet), None, "it waits for the next bump for ever");
+    let bumped = run(source, 12, bump_at(&[2, 7]));
+    assert_eq!(
+        when(&bumped, "start"),
+        [0, 2, 7],
+        "restarted in the bump's instant, also after it ended"
+    );
+    assert_eq!(when(&bumped, "done"), [5, 10]);
+    let motion = run("loop { move by (0.1, 0, 0) } each bump", 5, bump_at(&[2]));
+    assert_eq!(
+        commands(&motion),
+        [(0, "start 0".into()), (2, "brake 0".into()), (2, "start 1".into())]
+    );
+}
+
+#[test]
+fn an_exit_kills_every_par_branch_after_they_reacted_in_its_instant() {
+    let source = "trap t {\n  par { loop { emit a; pause } } and { loop { emit b; pause } } and { await button x; exit t }\n}\nemit after";
+    let trace = run(source, 10, at(button("x"), &[2]));
+    // Weak preemption: the other branches still emit in the exit's instant.
+    assert_eq!(when(&trace, "a"), [0, 1, 2]);
+    assert_eq!(when(&trace, "b"), [0, 1, 2]);
+    assert_eq!(
+        when(&trace, "after"),
+        [2],
+        "what follows the trap starts in the same instant"
+    );
+    assert_eq!(end(&trace), Some(2));
+    // An exit in the first instant: the trap ends at once.
+    let at_once = run("trap t { par { sustain a } and { exit t } }\nemit after", 5, |_| {
+        Inputs::none()
+    });
+    assert_eq!(
+        (when(&at_once, "a"), when(&at_once, "after"), end(&at_once)),
+        (vec![0], vec![0], Some(0))
+    );
+}
+
+#[test]
+fn an_exit_brakes_the_motions_of_the_killed_branches() {
+    let source = "trap t { par { move to (1, 1, 1) } and { await bump; exit t } }";
+    let trace = run(source, 5, bump_at(&[2]));
+    assert_eq!(commands(&trace), [(0, "start 0".into()), (2, "brake 0".into())]);
+    // A motion the killed branch would start in the exit's instant is never started.
+    let never = run(
+        "trap t { par { await bump; move to (1, 1, 1) } and { await bump; exit t } }\nemit after",
+        5,
+        bump_at(&[1]),
+    );
+    assert_eq!(commands(&never), Vec::<(u64, String)>::new());
+    assert_eq!(end(&never), Some(1));
+}
+
+#[test]
+fn of_two_exits_in_one_instant_the_outermost_wins() {
+    let source = "trap outer {\n  trap inner {\n    par { exit inner } and { exit outer }\n  }\n  emit inner_done\n}\nemit outer_done";
+    let trace = run(source, 3, |_| Inputs::none());
+    assert_eq!(when(&trace, "inner_done"), NEVER);
+    assert_eq!(when(&trace, "outer_done"), [0]);
+    let inner = run(
+        "trap outer { trap inner { exit inner }\nemit inner_done; pause }\nemit outer_done",
+        3,
+        |_| Inputs::none(),
+    );
+    assert_eq!(
+        (when(&inner, "inner_done"), when(&inner, "outer_done")),
+        (vec![0], vec![1])
+    );
+    // An exit leaves the loops and aborts it is in; the abort's handler does not run.
+    let out = run(
+        "trap t { loop { abort { await bump; exit t } when button red then { emit handled } } }\nemit after",
+        5,
+        bump_at(&[2]),
+    );
+    assert_eq!((when(&out, "after"), when(&out, "handled")), (vec![2], NEVER.to_vec()));
+}
+
+#[test]
+fn weak_abort_lets_its_body_react_one_last_time() {
+    let weak = "weak abort { loop { emit ping; pause } } when button red then { emit handled }";
+    let trace = run(weak, 10, at(button("red"), &[0, 3]));
+    assert_eq!(
+        when(&trace, "ping"),
+        [0, 1, 2, 3],
+        "the body reacts in the killing instant"
+    );
+    assert_eq!((when(&trace, "handled"), end(&trace)), (vec![3], Some(3)));
+    let strong = run(&weak["weak ".len()..], 10, at(button("red"), &[0, 3]));
+    assert_eq!(when(&strong, "ping"), [0, 1, 2]);
+    // `immediate`: the first instant of the body, then killed.
+    let immediate = run(
+        "weak abort { emit first; pause; emit never } when immediate button red",
+        5,
+        at(button("red"), &[0]),
+    );
+    assert_eq!(
+        (when(&immediate, "first"), when(&immediate, "never")),
+        (vec![0], NEVER.to_vec())
+    );
+    assert_eq!(end(&immediate), Some(0));
+    // If the body ends in the killing instant, its end wins: the handler does not run.
+    let ends = run(
+        "weak abort { wait 40 ms; emit done } when button red then { emit handled }",
+        5,
+        at(button("red"), &[2]),
+    );
+    assert_eq!((when(&ends, "done"), when(&ends, "handled")), (vec![2], NEVER.to_vec()));
+    // By a signal of another branch.
+    let other = run(
+        "par { weak abort { loop { emit ping; pause } } when stop } and { wait 60 ms; emit stop }",
+        10,
+        |_| Inputs::none(),
+    );
+    assert_eq!((when(&other, "ping"), end(&other)), (vec![0, 1, 2, 3], Some(3)));
+    // A motion started in the last reaction is not started; one running is braked.
+    let motion = run(
+        "weak abort { move to (1, 1, 1); move to (2, 2, 1) } when bump",
+        5,
+        move |k| match k {
+            2 => Inputs {
+                signals: vec![Signal::Builtin(Builtin::Bump)],
+                arrived: vec![MotionId(0)],
+            },
+            _ => Inputs::none(),
+        },
+    );
+    assert_eq!(commands(&motion), [(0, "start 0".to_string())]);
+    assert_eq!(end(&motion), Some(2));
+}
+
+#[test]
+fn counted_awaits_and_aborts_count_later_instants_only() {
+    let trace = run("await 3 bump\nemit got", 10, bump_at(&[0, 1, 2, 4, 5]));
+    assert_eq!(when(&trace, "got"), [4], "the first instant does not count");
+    let abort = run(
+        "abort { loop { emit ping; pause } } when 2 button red",
+        10,
+        at(button("red"), &[0, 2, 4]),
+    );
+    assert_eq!((when(&abort, "ping"), end(&abort)), (vec![0, 1, 2, 3], Some(4)));
+    let late = run("await 2 bump within 100 ms else { emit late }", 10, bump_at(&[1]));
+    assert_eq!(when(&late, "late"), [5]);
+    let tick = run("every 4 tick { emit beat }", 13, |_| Inputs::none());
+    assert_eq!(when(&tick, "beat"), [4, 8, 12]);
+    let rounds = run("every 2 bump { emit round }", 8, bump_at(&[1, 2, 3, 4, 5]));
+    assert_eq!(when(&rounds, "round"), [2, 4], "each round counts afresh");
+}
+
+#[test]
+fn counters_restart_with_the_abort_around_them() {
+    let source = "loop {\n  abort { await 3 bump; emit got } when button red\n}";
+    let script = |k| match k {
+        1 | 2 | 4 | 5 | 6 => Inputs::signals([Signal::Builtin(Builtin::Bump)]),
+        3 => Inputs::signals([button("red")]),
+        _ => Inputs::none(),
+    };
+    assert_eq!(
+        when(&run(source, 10, script), "got"),
+        [6],
+        "the bumps before the red button are forgotten"
+    );
+    // Without the red button, the third bump.
+    assert_eq!(when(&run(source, 10, bump_at(&[1, 2, 4])), "got"), [4]);
+}
+
+#[test]
+fn time_is_an_event_counted_in_instants() {
+    let program = compile("every 2 s { emit beat }").expect("valid");
+    let m = Machine::new(&program, 0.5).expect("tick");
+    let trace = run_machine(m.clone(), 10, &|_| Inputs::none());
+    assert_eq!(when(&trace, "beat"), [4, 8]);
+    let backward = run_machine(m.reversed(), 10, &|_| Inputs::none());
+    assert_eq!(trace, backward);
+    let abort = run("abort { sustain s } when 100 ms\nemit after", 10, |_| Inputs::none());
+    assert_eq!(
+        (when(&abort, "s"), when(&abort, "after")),
+        (vec![0, 1, 2, 3, 4], vec![5])
+    );
+    // `await 2 s` is `wait 2 s`.
+    let wait = run("await 60 ms\nemit after", 10, |_| Inputs::none());
+    assert_eq!(when(&wait, "after"), [3]);
+}
+
+#[test]
+fn the_new_statements_read_the_same_in_french() {
+    let en = "trap t { par { loop { present button go { emit yes } else { emit no }; pause } each bump } and { weak abort { sustain s } when 2 button red then { exit t } } and { every 3 tick { await 2 tick; emit c } } }\npause\nhalt";
+    let fr = "piège t { en parallèle { boucle { si bouton go { émettre yes } sinon { émettre no }; pause } chaque choc } et { faible interrompre { maintenir s } quand 2 bouton red puis { sortir t } } et { chaque 3 top { attendre 2 top; émettre c } } }\npause\narrêt";
+    let script = |k: u64| {
+        let mut inputs = Inputs::none();
+        if k % 3 == 1 {
+            inputs.signals.push(Signal::Builtin(Builtin::Bump));
+        }
+        if k.is_multiple_of(4) {
+            inputs.signals.push(button("go"));
+        }
+        if k == 5 || k == 9 {
+            inputs.signals.push(button("red"));
+        }
+        inputs
+    };
+    let (a, b) = (run(en, 30, script), run(fr, 30, script));
+    assert_eq!(a.len(), b.len());
+    for (x, y) in a.iter().zip(&b) {
+        assert_eq!((&x.present, x.ended), (&y.present, y.ended), "instant {}", x.instant);
+    }
+    assert_eq!(
+        when(&a, "s"),
+        (0..=9).collect::<Vec<_>>(),
+        "weak: s in the killing instant too"
+    );
+    assert_eq!(when(&a, "c"), [5, 8]);
+    assert!(!when(&a, "yes").is_empty() && !when(&a, "no").is_empty());
+    assert_eq!(end(&a), None, "halt");
+    assert!(
+        compile("Piege t { sortir t }\narret").is_ok(),
+        "without accents, in capitals"
+    );
+}
+
 #[cfg(not(target_arch = "wasm32"))]
 mod properties {
     use std::collections::BTreeSet;

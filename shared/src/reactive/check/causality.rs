@@ -1,7 +1,8 @@
 //! Constructiveness: within one instant, a signal the program emits must not have its presence depend on
 //! itself. The rule, simple and sound (it may refuse a program Esterel would accept, never the reverse):
 //!
-//! A test of an emitted signal S (`await`, `abort … when`, `suspend … when`, `every`) *controls* every `emit`
+//! A test of an emitted signal S (`await`, `abort … when`, `suspend … when`, `every`, `present`,
+//! `loop … each`) *controls* every `emit`
 //! that could run in the same instant because of the test's outcome: the emits in the statement's own bodies
 //! and handlers, and the emits in its continuation (what follows it in its block, what follows the enclosing
 //! statements, the whole body of an enclosing `loop`/`repeat` that restarts, the code after a `par`). Each
@@ -14,7 +15,7 @@
 
 use std::collections::{BTreeMap, BTreeSet, VecDeque};
 
-use crate::reactive::ast::{Signal, SignalRef, Span, Stmt, StmtKind};
+use crate::reactive::ast::{walk, Signal, SignalRef, Span, Stmt, StmtKind};
 use crate::reactive::diagnostic::{Code, Diagnostic};
 
 use super::signals::emitted;
@@ -84,7 +85,14 @@ fn visit(body: &[Stmt], after: &BTreeSet<String>, graph: &mut Graph) {
 fn visit_stmt(stmt: &Stmt, after: &BTreeSet<String>, graph: &mut Graph) {
     let none = BTreeSet::new();
     match &stmt.kind {
-        StmtKind::Motion { .. } | StmtKind::Wait { .. } | StmtKind::Emit { .. } => {}
+        StmtKind::Motion { .. }
+        | StmtKind::Wait { .. }
+        | StmtKind::Emit { .. }
+        | StmtKind::Pause
+        | StmtKind::Halt
+        | StmtKind::Sustain { .. }
+        | StmtKind::Exit { .. } => {}
+        StmtKind::Trap { body, .. } => visit(body, after, graph),
         StmtKind::Block { body } => visit(body, after, graph),
         StmtKind::Repeat { body, .. } | StmtKind::Loop { body } => {
             // The body restarts in the instant it ends.
@@ -100,7 +108,9 @@ fn visit_stmt(stmt: &Stmt, after: &BTreeSet<String>, graph: &mut Graph) {
             graph.test(signal, union(after, emitted(handler)));
             visit(handler, after, graph);
         }
-        StmtKind::Abort { body, signal, handler } => {
+        StmtKind::Abort {
+            body, signal, handler, ..
+        } => {
             let handler = handler.as_deref().unwrap_or_default();
             graph.test(signal, union(&union(after, emitted(body)), emitted(handler)));
             visit(body, after, graph);
@@ -110,12 +120,30 @@ fn visit_stmt(stmt: &Stmt, after: &BTreeSet<String>, graph: &mut Graph) {
             graph.test(signal, union(after, emitted(body)));
             visit(body, after, graph);
         }
-        StmtKind::Every { signal, body } => {
-            // `every` never ends; when its body ends, it waits for the next S.
-            graph.test(signal, emitted(body));
-            visit(body, &none, graph);
+        StmtKind::Every { signal, body } | StmtKind::LoopEach { body, signal } => {
+            // They never end by themselves: when the body ends, they wait for the next S. An `exit` in the
+            // body leaves them, on to what follows the trap (in `after`).
+            let after = if has_exit(body) { after } else { &none };
+            graph.test(signal, union(after, emitted(body)));
+            visit(body, after, graph);
+        }
+        StmtKind::Present {
+            signal,
+            then,
+            otherwise,
+        } => {
+            let otherwise = otherwise.as_deref().unwrap_or_default();
+            graph.test(signal, union(&union(after, emitted(then)), emitted(otherwise)));
+            visit(then, after, graph);
+            visit(otherwise, after, graph);
         }
     }
+}
+
+fn has_exit(body: &[Stmt]) -> bool {
+    let mut found = false;
+    walk(body, &mut |stmt| found |= matches!(stmt.kind, StmtKind::Exit { .. }));
+    found
 }
 
 /// One error per causality cycle, at the first test of the first signal on it.

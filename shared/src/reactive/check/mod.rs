@@ -4,12 +4,14 @@
 //! - instantaneous loops ([`instantaneous`]);
 //! - motions in two branches of one `par` ([`concurrent_motion`]);
 //! - causality cycles ([`causality`]);
+//! - an `exit` outside its `trap` ([`traps`]);
 //! - and, as warnings, names tested that nothing emits ([`signals`]).
 
 mod causality;
 mod concurrent_motion;
 pub(crate) mod instantaneous;
 mod signals;
+mod traps;
 
 use serde::Serialize;
 
@@ -77,6 +79,7 @@ pub fn check(program: Program) -> Result<CheckedProgram, Vec<Diagnostic>> {
         instantaneous::check(&program.body, &mut out);
         concurrent_motion::check(&program.body, &mut out);
         causality::check(&program.body, &mut out);
+        traps::check(&program.body, &mut out);
         signals::check(&program.body, &mut out);
     }
     out.sort_by_key(|d| d.span.start);

@@ -3,15 +3,15 @@
 
 use std::collections::BTreeSet;
 
-use crate::reactive::ast::{walk, Signal, Stmt, StmtKind};
+use crate::reactive::ast::{walk, Signal, Stmt};
 use crate::reactive::diagnostic::{Code, Diagnostic};
 
 /// Every name the program emits.
 pub(crate) fn emitted(body: &[Stmt]) -> BTreeSet<String> {
     let mut names = BTreeSet::new();
     walk(body, &mut |stmt| {
-        if let StmtKind::Emit { name } = &stmt.kind {
-            names.insert(name.clone());
+        if let Some(name) = stmt.emits() {
+            names.insert(name.to_string());
         }
     });
     names
