@@ -1,8 +1,8 @@
 //! What the parser and the checker refuse, each at its line:column with its code.
 
 use cablebot_shared::reactive::{
-    compile, parse, Builtin, Code, Diagnostic, Expected, Found, Keyword, LoopKind, Motion, Pos, Severity, Signal,
-    StmtKind,
+    compile, parse, Builtin, Code, Count, Diagnostic, Expected, Found, Keyword, LoopKind, Motion, Pos, Severity,
+    Signal, StmtKind,
 };
 
 /// The one error of `source`, as (line, column, code).
@@ -410,4 +410,157 @@ fn diagnostics_travel_as_json_codes_with_their_arguments() {
     );
     let back: Diagnostic = serde_json::from_value(serde_json::to_value(&d[0]).expect("json")).expect("reads back");
     assert_eq!(back, d[0]);
+}
+
+#[test]
+fn the_kernel_statements_parse_in_both_languages() {
+    let en = parse("present button go { pause } else { halt }\nsustain s\nloop { pause } each 2 bump\ntrap t { exit t }\nweak abort { pause } when 3 s then { emit x }\nevery 4 tick { pause }\nawait 3 bump within 1 s\nabort { halt } when 2 button red").expect("en");
+    let fr = parse("si bouton go { pause } sinon { arrêt }\nmaintenir s\nboucle { pause } chaque 2 choc\npiège t { sortir t }\nfaible interrompre { pause } quand 3 s puis { émettre x }\nchaque 4 top { pause }\nattendre 3 choc dans 1 s\ninterrompre { arret } quand 2 bouton red").expect("fr");
+    let plain = |p: &cablebot_shared::reactive::Program| {
+        let mut json = serde_json::to_value(p).expect("json");
+        strip_spans(&mut json);
+        json
+    };
+    assert_eq!(plain(&en), plain(&fr));
+    let StmtKind::Abort { signal, weak, .. } = &en.body[4].kind else {
+        panic!("weak abort")
+    };
+    assert!(*weak);
+    assert_eq!(signal.count, Some(Count::Seconds(3.0)));
+    assert_eq!(signal.signal, Signal::Builtin(Builtin::Tick));
+    let StmtKind::LoopEach { signal, .. } = &en.body[2].kind else {
+        panic!("loop each")
+    };
+    assert_eq!(signal.count, Some(Count::Times(2)));
+    // `await 2 s` (like `attendre 2 s`) is a wait.
+    assert_eq!(
+        parse("await 2 s").expect("wait").body[0].kind,
+        StmtKind::Wait { seconds: 2.0 }
+    );
+    // `each` may start a new line; `chaque` on a line of its own starts an `every`, as before.
+    assert_eq!(parse("loop { pause }\n  each bump").expect("each").body.len(), 1);
+    let two = parse("boucle { pause }\nchaque choc { émettre x }").expect("loop, then every");
+    assert!(matches!(two.body[0].kind, StmtKind::Loop { .. }));
+    assert!(matches!(two.body[1].kind, StmtKind::Every { .. }));
+    // A count names its first character.
+    let StmtKind::Await { signal, .. } = &parse("await 3 bump").expect("count").body[0].kind else {
+        panic!("await")
+    };
+    assert_eq!(signal.span.start.column, 7);
+}
+
+#[test]
+fn the_kernel_statements_are_refused_where_esterel_refuses_them() {
+    assert_eq!(error("exit t"), (1, 1, Code::UnknownTrap { name: "t".into() }));
+    assert_eq!(
+        error("trap t {\n  pause\n}\nexit t"),
+        (4, 1, Code::UnknownTrap { name: "t".into() })
+    );
+    assert_eq!(error("await 0 bump"), (1, 7, Code::CountZero));
+    assert_eq!(error("await 1.5 bump"), (1, 7, Code::NotAWholeNumber));
+    // No count with `immediate`, in `suspend` or in `present`; no time in `await … within`.
+    assert_eq!(
+        error("await immediate 3 bump"),
+        (1, 17, expected(Expected::Signal, "3"))
+    );
+    assert_eq!(
+        error("suspend { pause } when 2 bump"),
+        (1, 24, expected(Expected::Signal, "2"))
+    );
+    assert_eq!(
+        error("present 2 bump { pause }"),
+        (1, 9, expected(Expected::Signal, "2"))
+    );
+    assert_eq!(
+        error("present immediate bump { }"),
+        (1, 9, expected(Expected::Signal, "immediate"))
+    );
+    assert_eq!(
+        error("loop { pause } each immediate bump"),
+        (1, 21, expected(Expected::Signal, "immediate"))
+    );
+    // The new words are reserved; a sustained name is the program's own.
+    assert_eq!(error("emit pause"), (1, 6, expected(Expected::Name, "pause")));
+    assert_eq!(error("trap sortir { }"), (1, 6, expected(Expected::Name, "sortir")));
+    assert_eq!(
+        error("sustain bump"),
+        (
+            1,
+            1,
+            Code::EmitInput {
+                signal: Signal::Builtin(Builtin::Bump)
+            }
+        )
+    );
+    assert_eq!(
+        error("weak { pause } when bump"),
+        (1, 6, expected(Expected::Keyword(Keyword::Abort), "{"))
+    );
+}
+
+#[test]
+fn instantaneous_loops_through_the_kernel_statements() {
+    for refused in [
+        "loop { present bump { pause } }",
+        "loop { trap t { exit t } }",
+        "loop { trap t { par { exit t } and { pause } } }",
+        "loop { weak abort { pause } when immediate bump }",
+    ] {
+        assert_eq!(
+            error(refused),
+            (1, 1, Code::InstantaneousLoop { kind: LoopKind::Loop }),
+            "{refused}"
+        );
+    }
+    for fine in [
+        "loop { pause }",
+        "loop { present bump { pause } else { halt } }",
+        "loop { sustain s }",
+        "trap t { loop { emit a; exit t } }",
+        "loop { emit a } each bump",
+        "every 2 s { emit a }",
+        "loop { trap t { pause; exit t } }",
+    ] {
+        compile(fine).unwrap_or_else(|e| panic!("{fine}: {e:?}"));
+    }
+}
+
+#[test]
+fn causality_through_the_kernel_statements() {
+    // Esterel's classic non-constructive program: S present only if absent.
+    assert_eq!(
+        error("present s { } else { emit s }"),
+        (
+            1,
+            9,
+            Code::CausalityCycle {
+                signal: "s".into(),
+                through: vec!["s".into()]
+            }
+        )
+    );
+    assert_eq!(
+        error("present s { sustain s }").2,
+        Code::CausalityCycle {
+            signal: "s".into(),
+            through: vec!["s".into()]
+        }
+    );
+    assert_eq!(
+        error("loop { emit s; pause } each s").2,
+        Code::CausalityCycle {
+            signal: "s".into(),
+            through: vec!["s".into()]
+        }
+    );
+    // An exit from an `every` leads on to what follows the trap, in the same instant.
+    assert_eq!(
+        error("loop {\n  trap t { every s { exit t } }\n  emit s\n}").2,
+        Code::CausalityCycle {
+            signal: "s".into(),
+            through: vec!["s".into()]
+        }
+    );
+    compile("par { sustain s } and { loop { present s { emit t }; pause } }").expect("acyclic");
+    compile("trap t { every s { emit u } }\nemit s").expect("no exit: what follows the every never runs");
 }
