@@ -831,6 +831,8 @@ fn every_program_checker_message_comes_out_in_french_with_its_place() {
         "await lonely",
         "move sideways",
         "abort { wait 1 s } whne bump",
+        "await 0 bump",
+        "trap t { pause }\nexit t",
     ];
     let mut codes = std::collections::BTreeSet::new();
     for program in programs {
@@ -880,6 +882,8 @@ fn every_program_checker_message_comes_out_in_french_with_its_place() {
         "concurrent_motions",
         "causality_cycle",
         "never_emitted",
+        "count_zero",
+        "unknown_trap",
     ] {
         assert!(codes.contains(code), "no program above says {code}: {codes:?}");
     }

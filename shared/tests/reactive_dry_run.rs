@@ -199,3 +199,28 @@ fn bad_options_are_refused_naming_the_field() {
         "inputs[0].at_s must be between 0 and the horizon (got 5)"
     );
 }
+
+#[test]
+fn a_trap_brakes_the_move_of_the_branch_it_kills_and_a_weak_abort_starts_nothing_it_kills() {
+    let program =
+        compile("trap done {\n  par { move to (1, 1, 1) } and { await bump; exit done }\n}\nmove to (2, 2, 1)")
+            .expect("valid");
+    let bump = [TimedSignal {
+        at_s: 1.0,
+        signal: Signal::Builtin(Builtin::Bump),
+    }];
+    let run = dry_run(&program, &bump, &DryRunOptions::default(), |_| 3.0).expect("valid options");
+    let outcomes: Vec<MoveOutcome> = run.moves.iter().map(|m| m.outcome).collect();
+    assert_eq!(outcomes, [MoveOutcome::Braked, MoveOutcome::Arrived]);
+    assert!(close(run.moves[0].end_s.unwrap_or_default(), 1.0) && close(run.moves[1].start_s, 1.0));
+    // The body's last reaction would start the second move: it is never started, and never planned.
+    let weak = compile("weak abort { move to (1, 1, 1); move to (2, 2, 1) } when bump").expect("valid");
+    let at_arrival = [TimedSignal {
+        at_s: 2.0,
+        signal: Signal::Builtin(Builtin::Bump),
+    }];
+    let run = dry_run(&weak, &at_arrival, &DryRunOptions::default(), |_| 2.0).expect("valid options");
+    assert!(run.ended);
+    assert_eq!(run.moves.len(), 1);
+    assert_eq!(run.moves[0].outcome, MoveOutcome::Arrived);
+}

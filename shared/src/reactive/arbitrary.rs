@@ -138,10 +138,26 @@ pub(crate) fn program() -> impl Strategy<Value = Program> {
                 })
             ),
             (body.clone(), counted(true, false)).prop_map(|(body, signal)| stmt(StmtKind::LoopEach { body, signal })),
-            (proptest::sample::select(TRAPS.to_vec()), body).prop_map(|(name, body)| stmt(StmtKind::Trap {
+            (proptest::sample::select(TRAPS.to_vec()), body.clone()).prop_map(|(name, body)| stmt(StmtKind::Trap {
                 name: name.into(),
                 body
             })),
+            // Traps with an exit of their own: after a body, or ending one `par` branch of two, so that accepted
+            // programs often leave a trap (a leaf `exit` seldom falls inside a trap of its name).
+            (proptest::sample::select(TRAPS.to_vec()), body.clone()).prop_map(|(name, mut body)| {
+                body.push(stmt(StmtKind::Exit { name: name.into() }));
+                stmt(StmtKind::Trap {
+                    name: name.into(),
+                    body,
+                })
+            }),
+            (proptest::sample::select(TRAPS.to_vec()), body.clone(), body).prop_map(|(name, a, mut b)| {
+                b.push(stmt(StmtKind::Exit { name: name.into() }));
+                stmt(StmtKind::Trap {
+                    name: name.into(),
+                    body: vec![stmt(StmtKind::Par { branches: vec![a, b] })],
+                })
+            }),
         ]
     });
     proptest::collection::vec(statement, 0..5).prop_map(|body| Program { body })
