@@ -1,5 +1,6 @@
 //! Reactive robot programs: a small synchronous language in the style of Esterel and HipHop
-//! (`await`, `abort`, `suspend`, `every`, `par`), with English and French keywords.
+//! (`await`, `abort`, `weak abort`, `suspend`, `every`, `par`, `present`, `trap`/`exit`, `sustain`, `loop … each`,
+//! counted and timed tests), with English and French keywords.
 //!
 //! Pure and WASM-compatible: no I/O, no threads, no clock. The host (the server's motion service, or the
 //! browser's [`dry_run`]) calls [`Machine::react`] once per tick, gives the signals of that instant and
