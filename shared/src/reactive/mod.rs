@@ -1,5 +1,6 @@
 //! Reactive robot programs: a small synchronous language in the style of Esterel and HipHop
-//! (`await`, `abort`, `suspend`, `every`, `par`), with English and French keywords.
+//! (`await`, `abort`, `weak abort`, `suspend`, `every`, `par`, `present`, `trap`/`exit`, `sustain`, `loop … each`,
+//! counted and timed tests), with English and French keywords.
 //!
 //! Pure and WASM-compatible: no I/O, no threads, no clock. The host (the server's motion service, or the
 //! browser's [`dry_run`]) calls [`Machine::react`] once per tick, gives the signals of that instant and
@@ -31,7 +32,7 @@ pub mod pretty;
 mod step;
 pub mod timed_inputs;
 
-pub use ast::{CoilTurn, Motion, Pos, Program, Signal, SignalRef, Span, Stmt, StmtKind, Within};
+pub use ast::{CoilTurn, Count, Motion, Pos, Program, Signal, SignalRef, Span, Stmt, StmtKind, Within};
 pub use check::{check, compile, CheckedProgram};
 pub use command::{Command, MotionId};
 pub use diagnostic::{Code, Diagnostic, Expected, Found, LoopKind, Severity};
