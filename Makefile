@@ -167,7 +167,10 @@ api-release:
 # The Debian package (the packaged server, the site `build` made) installed on this machine (as root; skipped
 # otherwise), served, with the Phidget backend started too, upgraded, downgraded and purged
 # (packaging/test-install.sh). The package's server is the release build that e2e drives.
-install-test: build $(TOOLS)/.cargo-deb-$(CARGO_DEB_VERSION)
+# Like api-release and e2e it takes the build that is there (`make test` runs each phase as its own make, so a
+# dependency on the phony `build` would run the bundle steps again).
+install-test: $(TOOLS)/.cargo-deb-$(CARGO_DEB_VERSION)
+	test -x $(SERVER) || { echo "no release server at $(SERVER): run make build first" >&2; exit 1; }
 	packaging/test-install.sh
 
 # Playwright starts the release servers on free ports (the demo one; on the next two, two with a teacher PIN; on
