@@ -101,6 +101,7 @@ pub fn router(
         .merge(crate::api::sim::router(service.clone(), sim, platform.clone()))
         .merge(crate::platform::router(platform))
         .merge(crate::api::router().with_state(service.clone()))
+        .route("/api/said", axum::routing::post(crate::json::language::word))
         .layer(axum::Extension(listening))
         // Every request is tied to a client and checked against its role before any handler runs.
         .layer(axum::middleware::from_fn_with_state(
@@ -113,6 +114,8 @@ pub fn router(
         // Before anyone is identified: other sites, unknown host names and bodies that are not JSON are refused,
         // and every answer gets the security headers (docs/ARCHITECTURE.md, "who may send what, from where").
         .layer(axum::middleware::from_fn_with_state(guard, crate::guard::layer))
+        // Refusals in the language a script asks for (`Accept-Language`), the guard's and the access layer's too.
+        .layer(axum::middleware::from_fn(crate::json::language::layer))
         // HTML and JSON are compressed as they are sent; the bundle's files come compressed already.
         .layer(CompressionLayer::new())
         .layer(TraceLayer::new_for_http())

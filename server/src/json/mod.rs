@@ -4,6 +4,7 @@
 
 pub mod body;
 mod error;
+pub mod language;
 
 pub use body::Body;
 pub use error::ApiError;

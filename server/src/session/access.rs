@@ -67,7 +67,8 @@ pub fn class(method: &Method, path: &str) -> Class {
         | "/api/kinematics/ik"
         | "/api/programs/check"
         | "/api/kinematics/fk"
-        | "/api/trilaterate" => Class::Open,
+        | "/api/trilaterate"
+        | "/api/said" => Class::Open,
         _ if control(path).is_some() => Class::Drive,
         "/api/sequences/pause" | "/api/sequences/resume" | "/api/sequences/abort" => Class::Drive,
         "/api/programs/button" | "/api/programs/pause" | "/api/programs/resume" | "/api/programs/abort" => Class::Drive,
