@@ -1,0 +1,78 @@
+"""Waiting for a motion: it is sent, then followed on the event stream until it ended and the robot is free.
+
+The stream is opened before the command, so its end cannot be missed; Ctrl-C or a timeout stops the robot.
+"""
+
+import sys
+import time
+from typing import TYPE_CHECKING, Any, Dict, Iterator, Optional, Tuple
+
+from .errors import CablebotError, Stopped, Timeout
+from .events import Events
+from .words import say
+
+if TYPE_CHECKING:
+    from .robot import Robot
+
+# Beyond the planned duration, what a blocking call allows by default (the robot brakes, the lock is freed).
+MARGIN_S = 10.0
+
+
+def run(robot: "Robot", path: str, body: Dict[str, Any], timeout: Optional[float]) -> Dict[str, Any]:
+    """Sends the motion at `path`; returns the state once it ended where it was going."""
+    try:
+        with Events(robot._http) as events:
+            stream = iter(events)
+            # The first state: the stream now hears every event the command causes.
+            next(stream)
+            accepted = robot._http.call("POST", path, body)
+            limit = timeout if timeout is not None else 2 * float(accepted.get("duration_s", 0)) + MARGIN_S
+            return _until_ended(robot, stream, str(accepted.get("motion")), limit)
+    except KeyboardInterrupt:
+        raise interrupted(robot) from None
+
+
+def _until_ended(robot: "Robot", stream: Iterator[Tuple[str, Any]], motion: str, limit: float) -> Dict[str, Any]:
+    deadline = time.monotonic() + limit
+    started = False
+    ended: Optional[Dict[str, Any]] = None
+    for name, data in stream:
+        if time.monotonic() > deadline:
+            robot.stop()
+            raise Timeout(
+                say(robot.lang, "timeout", what=motion, seconds=limit),
+                code="timeout",
+                numbers={"seconds": limit, "motion": motion},
+                lang=robot.lang,
+            )
+        if name == "motion":
+            event = data.get("event")
+            # A stop's event can come twice, and an earlier motion's late: only this motion's, after its start.
+            if event == "motion_started" and data.get("motion") == motion:
+                started = True
+            elif started and event in ("motion_finished", "motion_stopped") and data.get("motion") == motion:
+                ended = data
+        elif name == "state" and ended is not None and data.get("motion") is None and not data.get("moving"):
+            if ended.get("event") == "motion_stopped":
+                raise stopped(robot, ended.get("said"), str(ended.get("reason")))
+            return dict(data)
+    raise AssertionError("the event stream does not end")
+
+
+def stopped(robot: "Robot", said: Any, reason: str) -> Stopped:
+    """The Stopped exception for a `said` the server pushed, worded in the script's language."""
+    from .errors import code_and_numbers
+
+    code, numbers = code_and_numbers(said)
+    return Stopped(robot.word(said, reason), code=code, numbers=numbers, lang=robot.lang)
+
+
+def interrupted(robot: "Robot") -> KeyboardInterrupt:
+    """Ctrl-C: the robot is stopped first, then the script ends as Ctrl-C ends it, saying so."""
+    try:
+        robot.stop()
+        message = say(robot.lang, "interrupted")
+    except CablebotError as failed:
+        message = say(robot.lang, "interrupted_stop_failed", why=failed.sentence)
+    print(message, file=sys.stderr)
+    return KeyboardInterrupt(message)
