@@ -4,7 +4,6 @@ import sys
 import threading
 from typing import Any, Callable, Dict, List
 
-from .errors import CablebotError
 from .events import Events
 from .http import Http
 
@@ -45,7 +44,7 @@ class Listener:
                         import traceback
 
                         traceback.print_exc()
-        except (CablebotError, OSError, ValueError) as failed:
+        except Exception as failed:  # noqa: BLE001 - closing the stream from `off` ends a read with any error
             if not self._closed.is_set():
                 print(f"cablebot: {failed}", file=sys.stderr)
 

@@ -1,0 +1,65 @@
+"""Fixtures: one simulated robot for the whole run (reset before each test), one with a teacher PIN."""
+
+import sys
+import time
+from pathlib import Path
+from typing import Iterator
+
+import pytest
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+import cablebot  # noqa: E402
+from server import Server  # noqa: E402
+
+PIN = "2468"
+# Simulated time runs faster, so the moves of the tests take a second or two; the moves still take long
+# enough to be stopped halfway.
+TIME_SCALE = "4"
+
+
+@pytest.fixture(scope="session")
+def sim() -> Iterator[Server]:
+    server = Server(args=["--sim-time-scale", TIME_SCALE])
+    yield server
+    server.stop()
+
+
+@pytest.fixture(scope="session")
+def pin_server() -> Iterator[Server]:
+    server = Server(config=f'teacher_pin = "{PIN}"\n', args=["--sim-time-scale", TIME_SCALE])
+    yield server
+    server.stop()
+
+
+def reset(url: str, **connect: object) -> cablebot.Robot:
+    """A robot at home, at rest, every coil zeroed, nothing running."""
+    robot = cablebot.connect(url, lang="en", **connect)  # type: ignore[arg-type]
+    robot.stop()
+    at_rest(robot)
+    robot.reset_simulator()
+    # The reset holds the motion lock a moment after it answered.
+    at_rest(robot)
+    return robot
+
+
+def at_rest(robot: cablebot.Robot) -> None:
+    deadline = time.monotonic() + 10
+    while robot.state.motion is not None:
+        assert time.monotonic() < deadline, "the robot did not come to rest"
+        time.sleep(0.02)
+
+
+@pytest.fixture
+def robot(sim: Server) -> Iterator[cablebot.Robot]:
+    robot = reset(sim.url)
+    yield robot
+    robot.close()
+
+
+@pytest.fixture
+def robot_fr(sim: Server) -> Iterator[cablebot.Robot]:
+    reset(sim.url)
+    robot = cablebot.connect(sim.url, lang="fr")
+    yield robot
+    robot.close()

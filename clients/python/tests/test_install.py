@@ -1,0 +1,43 @@
+"""The package installs into a clean virtual environment and works in a plain python with nothing else."""
+
+import math
+import shutil
+import subprocess
+import sys
+import venv
+from pathlib import Path
+
+PACKAGE = Path(__file__).resolve().parents[1]
+
+
+def test_pip_install_into_a_clean_venv_then_plain_python_drives_the_robot(tmp_path, robot, sim):
+    # A copy, so that the build's files stay out of the source folder.
+    source = tmp_path / "source"
+    shutil.copytree(PACKAGE, source, ignore=shutil.ignore_patterns("tests", "build", "*.egg-info", "__pycache__"))
+    venv.create(tmp_path / "venv", with_pip=True)
+    python = tmp_path / "venv" / "bin" / "python"
+    # pip fetches the build backend (setuptools) from PyPI into a build environment of its own, gone afterwards;
+    # the package itself needs nothing.
+    install = subprocess.run(
+        [python, "-m", "pip", "install", "--quiet", "--disable-pip-version-check", str(source)],
+        capture_output=True, text=True,
+    )
+    assert install.returncode == 0, install.stdout + install.stderr
+    installed = subprocess.run([python, "-m", "pip", "list", "--format=freeze"], capture_output=True, text=True)
+    names = {line.split("==")[0].lower() for line in installed.stdout.split()}
+    assert names - {"pip", "setuptools"} == {"cablebot"}, installed.stdout
+    # -I: nothing from the environment or the current folder, only the venv's own packages.
+    check = subprocess.run(
+        [python, "-I", "-c",
+         "import cablebot, sys; r = cablebot.connect(sys.argv[1], lang='en'); "
+         "print(cablebot.__file__); print(*r.position); print(r.move_by(0, 0, 0.05)[2])",
+         sim.url],
+        capture_output=True, text=True, cwd=tmp_path,
+    )
+    assert check.returncode == 0, check.stderr
+    where, position, z = check.stdout.splitlines()
+    assert where.startswith(str(tmp_path / "venv")), where
+    assert math.dist(map(float, position.split()), (1.5, 1.5, 1.0)) < 1e-3
+    assert abs(float(z) - 1.05) < 1e-3
+    assert (tmp_path / "venv" / "lib").glob("python3*/site-packages/cablebot/py.typed")
+    assert sys.version_info >= (3, 9)
