@@ -25,12 +25,18 @@ class Robot:
         self._http = Http(url, lang, timeout)
         # The first call checks that a robot answers there, and learns its coils' names (A, B, C, D…).
         robot = self._http.call("GET", "/api/robot")
-        count = len(robot["robot"]["coils"])
-        self.coils: Tuple[str, ...] = tuple(chr(ord("A") + i) for i in range(count))
+        anchors = robot["robot"]["coils"]
+        self.coils: Tuple[str, ...] = tuple(chr(ord("A") + i) for i in range(len(anchors)))
         self.platform = Platform(self)
         self._listener: Optional[Listener] = None
         if pin is not None:
             self.unlock(pin)
+
+    @property
+    def anchors(self) -> Dict[str, Point]:
+        """Where each coil's cable leaves it, (x, y, z) in metres, as the robot is set up now."""
+        coils = self._http.call("GET", "/api/robot")["robot"]["coils"]
+        return {name: (float(x), float(y), float(z)) for name, (x, y, z) in zip(self.coils, coils)}
 
     @property
     def url(self) -> str:

@@ -9,6 +9,10 @@ import cablebot
 COILS = {"A": (0, 0, 2), "B": (3, 0, 2), "C": (3, 3, 2), "D": (0, 3, 2)}
 
 
+def test_the_anchors_are_where_the_coils_stand(robot):
+    assert robot.anchors == COILS
+
+
 def test_ik_is_pythagoras_in_three_dimensions(robot):
     point = (1.2, 1.5, 0.8)
     answer = robot.ik(point)

@@ -14,18 +14,15 @@ def test_pip_install_into_a_clean_venv_then_plain_python_drives_the_robot(tmp_pa
     # A copy, so that the build's files stay out of the source folder.
     source = tmp_path / "source"
     shutil.copytree(PACKAGE, source, ignore=shutil.ignore_patterns("tests", "build", "*.egg-info", "__pycache__"))
-    venv.create(tmp_path / "venv", with_pip=True)
+    # Not even pip in it: the tests' pip installs into it (`--python`), fetching the build backend (setuptools)
+    # from PyPI into a build environment of its own, gone afterwards. The package itself needs nothing.
+    venv.create(tmp_path / "venv", with_pip=False)
     python = tmp_path / "venv" / "bin" / "python"
-    # pip fetches the build backend (setuptools) from PyPI into a build environment of its own, gone afterwards;
-    # the package itself needs nothing.
-    install = subprocess.run(
-        [python, "-m", "pip", "install", "--quiet", "--disable-pip-version-check", str(source)],
-        capture_output=True, text=True,
-    )
+    pip = [sys.executable, "-m", "pip", "--python", str(python), "--disable-pip-version-check"]
+    install = subprocess.run([*pip, "install", "--quiet", str(source)], capture_output=True, text=True)
     assert install.returncode == 0, install.stdout + install.stderr
-    installed = subprocess.run([python, "-m", "pip", "list", "--format=freeze"], capture_output=True, text=True)
-    names = {line.split("==")[0].lower() for line in installed.stdout.split()}
-    assert names - {"pip", "setuptools"} == {"cablebot"}, installed.stdout
+    installed = subprocess.run([*pip, "list", "--format=freeze"], capture_output=True, text=True)
+    assert installed.stdout.split() == ["cablebot==0.1.0"], installed.stdout
     # -I: nothing from the environment or the current folder, only the venv's own packages.
     check = subprocess.run(
         [python, "-I", "-c",
