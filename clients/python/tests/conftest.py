@@ -13,21 +13,28 @@ import cablebot  # noqa: E402
 from server import Server  # noqa: E402
 
 PIN = "2468"
-# Simulated time runs faster, so the moves of the tests take a second or two; the moves still take long
-# enough to be stopped halfway.
+# Simulated time runs faster (the coils' drives), and the platform moves four times as fast as the seed
+# robot's, so that a lesson's moves take seconds; a move across the room still lasts long enough to be stopped.
 TIME_SCALE = "4"
+FAST = """
+[motion]
+max_speed_m_s = 0.4
+max_accel_m_s2 = 0.8
+max_cable_speed_m_s = 0.4
+max_cable_accel_m_s2 = 1.2
+"""
 
 
 @pytest.fixture(scope="session")
 def sim() -> Iterator[Server]:
-    server = Server(args=["--sim-time-scale", TIME_SCALE])
+    server = Server(config=FAST, args=["--sim-time-scale", TIME_SCALE])
     yield server
     server.stop()
 
 
 @pytest.fixture(scope="session")
 def pin_server() -> Iterator[Server]:
-    server = Server(config=f'teacher_pin = "{PIN}"\n', args=["--sim-time-scale", TIME_SCALE])
+    server = Server(config=f'teacher_pin = "{PIN}"\n{FAST}', args=["--sim-time-scale", TIME_SCALE])
     yield server
     server.stop()
 

@@ -1,0 +1,32 @@
+"""Every lesson notebook runs top to bottom against the simulated robot; an error cell (a failed assertion of
+what the class should see) fails the test."""
+
+from pathlib import Path
+
+import nbclient
+import nbformat
+import pytest
+
+from conftest import reset
+
+LESSONS = sorted((Path(__file__).resolve().parents[3] / "lessons").glob("*/*.ipynb"))
+
+
+def test_there_are_lessons_in_both_languages():
+    languages = {path.parent.name for path in LESSONS}
+    assert languages == {"en", "fr"} and len(LESSONS) >= 4, LESSONS
+
+
+@pytest.mark.parametrize("lesson", LESSONS, ids=[f"{p.parent.name}/{p.stem}" for p in LESSONS])
+def test_the_lesson_runs_without_an_error(lesson, sim, monkeypatch, tmp_path):
+    reset(sim.url)
+    # The kernel inherits the environment: the notebook connects to this server.
+    monkeypatch.setenv("CABLEBOT_URL", sim.url)
+    notebook = nbformat.read(lesson, as_version=4)
+    client = nbclient.NotebookClient(
+        notebook, timeout=180, kernel_name="python3", resources={"metadata": {"path": str(tmp_path)}}
+    )
+    client.execute()
+    outputs = [output for cell in notebook.cells if cell.cell_type == "code" for output in cell.outputs]
+    assert not [o for o in outputs if o.output_type == "error"]
+    assert outputs, "the lesson printed nothing"
