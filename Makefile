@@ -28,7 +28,7 @@ LIBPHIDGET22 := $(TOOLS)/libphidget22
 ARM64 := aarch64-unknown-linux-gnu
 
 .PHONY: help tools test-tools libphidget22 run build dist dist-arm64 test fmt-check clippy unit wasm-test \
-        api-release install-test e2e bench bench-geometry bench-fk bench-load bench-programs bench-platform bench-web clean
+        api-release install-test e2e python-test bench bench-geometry bench-fk bench-load bench-programs bench-platform bench-web clean
 
 help:
 	@echo "make run    install what is missing, build, serve the simulated robot on http://localhost:8080"
@@ -169,6 +169,21 @@ api-release:
 # (packaging/test-install.sh). The package's server is the release build that e2e drives.
 install-test: build $(TOOLS)/.cargo-deb-$(CARGO_DEB_VERSION)
 	packaging/test-install.sh
+
+# The Python client (clients/python) against the release server that `build` made: its pytest suite and every
+# lesson notebook (lessons/), in a venv of its own with clients/python/tests/requirements.txt's pinned packages.
+# The package is tested from its folder (PYTHONPATH); one test installs it into a clean venv. pytest's exit status
+# fails the target, also "no tests collected" (5).
+PYTHON_VENV := $(TOOLS)/python-test
+$(PYTHON_VENV)/.installed: clients/python/tests/requirements.txt
+	test -x $(PYTHON_VENV)/bin/python || python3 -m venv $(PYTHON_VENV)
+	$(PYTHON_VENV)/bin/pip install --quiet --disable-pip-version-check -r clients/python/tests/requirements.txt
+	@touch $@
+
+python-test: $(PYTHON_VENV)/.installed
+	test -x $(SERVER) || { echo "no release server at $(SERVER): run make build first" >&2; exit 1; }
+	CABLEBOT_SERVER=$(SERVER) PYTHONPATH=$(ROOT)/clients/python \
+	  $(PYTHON_VENV)/bin/python -m pytest -q -p no:cacheprovider clients/python/tests
 
 # Playwright starts the release servers on free ports (the demo one; on the next two, two with a teacher PIN; on
 # the next two, one with HTTPS on; on the sixth, one with the simulator's phone, as `make run` serves) and stops
