@@ -6,6 +6,7 @@ from pathlib import Path
 import nbclient
 import nbformat
 import pytest
+from jupyter_client.manager import KernelManager
 
 from conftest import reset
 
@@ -23,8 +24,10 @@ def test_the_lesson_runs_without_an_error(lesson, sim, monkeypatch, tmp_path):
     # The kernel inherits the environment: the notebook connects to this server.
     monkeypatch.setenv("CABLEBOT_URL", sim.url)
     notebook = nbformat.read(lesson, as_version=4)
+    # The kernel talks over Unix sockets in the test's folder, not TCP ports of its own choosing.
+    kernel = KernelManager(kernel_name="python3", transport="ipc", ip=str(tmp_path / "kernel"))
     client = nbclient.NotebookClient(
-        notebook, timeout=180, kernel_name="python3", resources={"metadata": {"path": str(tmp_path)}}
+        notebook, km=kernel, timeout=180, resources={"metadata": {"path": str(tmp_path)}}
     )
     client.execute()
     outputs = [output for cell in notebook.cells if cell.cell_type == "code" for output in cell.outputs]
