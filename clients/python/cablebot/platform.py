@@ -23,6 +23,16 @@ class Platform:
         """The hub's state: the phone, its tilt, the last bumps and samples (`GET /api/platform`)."""
         return dict(self._robot._http.call("GET", "/api/platform"))
 
+    def align(self, timeout: float = 30.0) -> Dict[str, Any]:
+        """The align run (a motion of about 6 s: 5 cm along x and back, then y): finds how the phone lies on
+        the platform, so that its samples come in the robot's axes. Returns the alignment (`yaw_deg`…)."""
+        from .motion import interrupted
+
+        try:
+            return dict(self._robot._http.call("POST", "/api/platform/align", timeout=timeout))
+        except KeyboardInterrupt:
+            raise interrupted(self._robot) from None
+
     def start(self) -> None:
         """Starts a new recording (Refused with no phone on the platform)."""
         self._robot._http.call("POST", "/api/platform/record", {"on": True})

@@ -39,6 +39,22 @@ def pin_server() -> Iterator[Server]:
     server.stop()
 
 
+@pytest.fixture(scope="session")
+def phone_server() -> Iterator[Server]:
+    """The simulator at the wall clock's pace and the seed's speeds: its virtual phone follows the platform
+    only then (the align run, the phone lesson)."""
+    server = Server()
+    yield server
+    server.stop()
+
+
+@pytest.fixture
+def phone_robot(phone_server: Server) -> Iterator[cablebot.Robot]:
+    robot = reset(phone_server.url)
+    yield robot
+    robot.close()
+
+
 def reset(url: str, **connect: object) -> cablebot.Robot:
     """A robot at home, at rest, every coil zeroed, nothing running."""
     robot = cablebot.connect(url, lang="en", **connect)  # type: ignore[arg-type]
