@@ -29,8 +29,8 @@ class Coil:
 
     def length_in(self, state: Dict[str, Any]) -> Optional[float]:
         for coil in state.get("coils", []):
-            if coil.get("name") == self.name:
-                return coil.get("length")
+            if coil.get("name") == self.name and coil.get("length") is not None:
+                return float(coil["length"])
         return None
 
     @property

@@ -5,7 +5,7 @@ the server's, in the language asked for at `connect`.
 """
 
 import re
-from typing import Any, Dict, List, Optional
+from typing import Any, Dict, List, Optional, Tuple, Type
 
 from .words import PREFIX_FR, say
 
@@ -106,7 +106,7 @@ def _snake(name: str) -> str:
     return re.sub(r"(?<!^)(?=[A-Z])", "_", name).lower()
 
 
-def code_and_numbers(said: Any) -> "tuple[str, Dict[str, Any]]":
+def code_and_numbers(said: Any) -> Tuple[str, Dict[str, Any]]:
     """A `said` as its code and numbers; a workspace refusal (`{"code": "unreachable", "refusal":
     {"BelowFloor": {...}}}`) as the rule (`below_floor`) and the rule's numbers."""
     if not isinstance(said, dict):
@@ -128,7 +128,7 @@ def from_answer(status: int, answer: Dict[str, Any], lang: str) -> CablebotError
     if code == "detail" or code == "unknown":
         code = str(error or "invalid")
     sentence = answer.get("sentence") or answer.get("reason") or str(error)
-    kind: type = Refused
+    kind: Type[CablebotError] = Refused
     if error == "busy":
         kind = Busy
     elif status in (403, 429):

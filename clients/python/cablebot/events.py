@@ -2,7 +2,7 @@
 
 import http.client
 import json
-from typing import Any, Iterator, Tuple
+from typing import Any, Iterator, List, Tuple
 
 from .http import Http
 
@@ -18,7 +18,7 @@ class Events:
         self._answer = http.open("GET", "/api/events", timeout=SILENCE_S)
 
     def __iter__(self) -> Iterator[Tuple[str, Any]]:
-        name, data = "message", []
+        name, data = "message", []  # type: Tuple[str, List[str]]
         while True:
             try:
                 raw = self._answer.readline()

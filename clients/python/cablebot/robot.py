@@ -25,7 +25,9 @@ class Robot:
         self._http = Http(url, lang, timeout)
         # The first call checks that a robot answers there, and learns its coils' names (A, B, C, D…).
         robot = self._http.call("GET", "/api/robot")
-        anchors = robot["robot"]["coils"]
+        anchors = robot.get("robot", {}).get("coils") if isinstance(robot, dict) else None
+        if not isinstance(anchors, list):
+            raise self._http._not_cablebot("GET /api/robot", 200)
         self.coils: Tuple[str, ...] = tuple(chr(ord("A") + i) for i in range(len(anchors)))
         self.platform = Platform(self)
         self._listener: Optional[Listener] = None
@@ -140,7 +142,8 @@ class Robot:
 
     def positions(self) -> Dict[str, Point]:
         """The saved positions, by name."""
-        return {p["name"]: tuple(p["position"]) for p in self._http.call("GET", "/api/positions")}  # type: ignore
+        saved = self._http.call("GET", "/api/positions")
+        return {p["name"]: (p["position"][0], p["position"][1], p["position"][2]) for p in saved}
 
     def stop(self) -> List[Dict[str, Any]]:
         """The emergency stop: always accepted. Returns the drives that did not take it (an empty list)."""

@@ -1,7 +1,9 @@
 """Connecting: where the robot is, and what a script hears when there is no robot there."""
 
+import http.server
 import math
 import socket
+import threading
 
 import pytest
 
@@ -32,6 +34,23 @@ def test_no_robot_at_the_address_is_unreachable_naming_the_address_and_what_was_
     assert refused.value.numbers["url"] == f"http://127.0.0.1:{port}"
     with pytest.raises(cablebot.Unreachable, match="aucun robot ne répond"):
         cablebot.connect(f"127.0.0.1:{port}", lang="fr", timeout=2)
+
+
+def test_a_web_server_that_is_not_a_robot_is_unreachable_saying_so(tmp_path):
+    from server import _free_port
+
+    class Quiet(http.server.SimpleHTTPRequestHandler):
+        def log_message(self, *_):
+            pass
+
+    other = http.server.ThreadingHTTPServer(("127.0.0.1", _free_port()), Quiet)
+    threading.Thread(target=other.serve_forever, daemon=True).start()
+    try:
+        with pytest.raises(cablebot.Unreachable) as refused:
+            cablebot.connect(f"http://127.0.0.1:{other.server_port}", lang="en", timeout=2)
+    finally:
+        other.shutdown()
+    assert refused.value.code == "not_cablebot" and "HTTP 404" in str(refused.value), str(refused.value)
 
 
 def test_a_language_the_robot_does_not_speak_is_refused_naming_lang(sim):
