@@ -16,6 +16,8 @@ if TYPE_CHECKING:
 
 # Beyond the planned duration, what a blocking call allows by default (the robot brakes, the lock is freed).
 MARGIN_S = 10.0
+# How often the state is read while the drives brake to rest.
+POLL_S = 0.01
 
 
 def run(robot: "Robot", path: str, body: Dict[str, Any], timeout: Optional[float]) -> Dict[str, Any]:
@@ -38,13 +40,7 @@ def _until_ended(robot: "Robot", stream: Iterator[Tuple[str, Any]], motion: str,
     ended: Optional[Dict[str, Any]] = None
     for name, data in stream:
         if time.monotonic() > deadline:
-            robot.stop()
-            raise Timeout(
-                say(robot.lang, "timeout", what=motion, seconds=limit),
-                code="timeout",
-                numbers={"seconds": limit, "motion": motion},
-                lang=robot.lang,
-            )
+            raise _late(robot, motion, limit)
         if name == "motion":
             event = data.get("event")
             # A stop's event can come twice, and an earlier motion's late: only this motion's, after its start.
@@ -52,11 +48,31 @@ def _until_ended(robot: "Robot", stream: Iterator[Tuple[str, Any]], motion: str,
                 started = True
             elif started and event in ("motion_finished", "motion_stopped") and data.get("motion") == motion:
                 ended = data
-        elif name == "state" and ended is not None and data.get("motion") is None and not data.get("moving"):
-            if ended.get("event") == "motion_stopped":
-                raise stopped(robot, ended.get("said"), str(ended.get("reason")))
-            return dict(data)
-    raise AssertionError("the event stream does not end")
+                break
+    if ended is None:
+        raise AssertionError("the event stream does not end")
+    # The lock is freed once the braking drives stand still; the stream says so only at its next state (up to
+    # 0.5 s at rest), the state itself at once.
+    while True:
+        state = robot._http.call("GET", "/api/state")
+        if state.get("motion") is None and not state.get("moving"):
+            break
+        if time.monotonic() > deadline:
+            raise _late(robot, motion, limit)
+        time.sleep(POLL_S)
+    if ended.get("event") == "motion_stopped":
+        raise stopped(robot, ended.get("said"), str(ended.get("reason")))
+    return dict(state)
+
+
+def _late(robot: "Robot", motion: str, limit: float) -> Timeout:
+    robot.stop()
+    return Timeout(
+        say(robot.lang, "timeout", what=motion, seconds=limit),
+        code="timeout",
+        numbers={"seconds": limit, "motion": motion},
+        lang=robot.lang,
+    )
 
 
 def stopped(robot: "Robot", said: Any, reason: str) -> Stopped:
