@@ -28,7 +28,7 @@ LIBPHIDGET22 := $(TOOLS)/libphidget22
 ARM64 := aarch64-unknown-linux-gnu
 
 .PHONY: help tools test-tools libphidget22 run build dist dist-arm64 test fmt-check clippy unit wasm-test \
-        api-release install-test e2e python-test bench bench-geometry bench-fk bench-load bench-programs bench-platform bench-web clean
+        api-release install-test e2e python-test python-wheel bench bench-geometry bench-fk bench-load bench-programs bench-platform bench-web clean
 
 help:
 	@echo "make run    install what is missing, build, serve the simulated robot on http://localhost:8080"
@@ -111,9 +111,14 @@ run: build
 
 # The Debian package: target/debian/cablebot_<version>_amd64.deb, the packaged server, the site and the
 # configuration (packaging/, server/Cargo.toml's [package.metadata.deb]). Install it with
-# `sudo apt install ./target/debian/cablebot_*.deb`.
-dist: build $(TOOLS)/.cargo-deb-$(CARGO_DEB_VERSION)
+# `sudo apt install ./target/debian/cablebot_*.deb`. Beside it, the Python package's wheel (python-wheel).
+dist: build $(TOOLS)/.cargo-deb-$(CARGO_DEB_VERSION) python-wheel
 	cargo deb -p cablebot --no-build
+
+# The `cablebot` Python package as a wheel, for the school's machines: `pip install cablebot-*.whl`. pip fetches
+# the build backend (setuptools) from PyPI.
+python-wheel:
+	python3 -m pip wheel --quiet --disable-pip-version-check --no-deps --wheel-dir $(CARGO_TARGET_DIR)/debian clients/python
 
 # The same for a Raspberry Pi (arm64), without the Phidget backend for now (the variant `simulated` of
 # [package.metadata.deb]): the server cross-compiled, the site as `build` made it (the browser's WASM is the same
