@@ -114,3 +114,16 @@ def test_bad_arguments_are_refused_naming_the_field_before_anything_moves(robot,
         call(robot)
     assert refused.value.field == field, str(refused.value)
     assert robot.state.motion is None
+
+
+def test_a_coil_unplugged_during_a_move_stops_it_naming_the_coil(robot_fr):
+    unplug = {"coil": "A", "fault": "detach"}
+    threading.Timer(0.5, lambda: robot_fr._http.call("POST", "/api/sim/fault", unplug)).start()
+    with pytest.raises(cablebot.Stopped) as stopped:
+        robot_fr.move_to(1.9, 1.2, 0.8)
+    assert (stopped.value.code, stopped.value.numbers["coil"]) == ("coil_fault", "A")
+    assert str(stopped.value) == "Arrêté : bobine A : moteur non détecté (code : coil_fault)"
+    # Until it is plugged back and zeroed, a move is refused naming the coil.
+    with pytest.raises(cablebot.Refused) as refused:
+        robot_fr.move_to(1.5, 1.5, 1.0)
+    assert (refused.value.code, refused.value.field, refused.value.status) == ("coil_not_ready", "A", 409)
