@@ -83,7 +83,7 @@ class Robot:
 
     def on(self, what: str, handler: Callable[[Dict[str, Any]], Any]) -> None:
         """Calls `handler(event)` for each event named `what`, on a thread of its own: a platform phone's
-        signal (`bump`, `tilt_entered`, `shake_entered`…), a motion event (`motion_started`, `motion_finished`,
+        signal (`bump`, `tilt_entered`, `shake_started`…), a motion event (`motion_started`, `motion_finished`,
         `motion_stopped`, `program_instant`…) or `state`. `robot.off()` ends them all."""
         if not isinstance(what, str) or not what:
             raise BadArgument(
