@@ -118,6 +118,7 @@ dist: build $(TOOLS)/.cargo-deb-$(CARGO_DEB_VERSION) python-wheel
 # The `cablebot` Python package as a wheel, for the school's machines: `pip install cablebot-*.whl`. pip fetches
 # the build backend (setuptools) from PyPI.
 python-wheel:
+	rm -rf clients/python/build  # setuptools would put a deleted module's stale copy in the wheel
 	python3 -m pip wheel --quiet --disable-pip-version-check --no-deps --wheel-dir $(CARGO_TARGET_DIR)/debian clients/python
 
 # The same for a Raspberry Pi (arm64), without the Phidget backend for now (the variant `simulated` of
