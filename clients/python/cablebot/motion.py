@@ -55,7 +55,9 @@ def _until_ended(robot: "Robot", stream: Iterator[Tuple[str, Any]], motion: str,
     # 0.5 s at rest), the state itself at once.
     while True:
         state = robot._http.call("GET", "/api/state")
-        if state.get("motion") is None and not state.get("moving"):
+        holder = state.get("motion")
+        # Free, or already someone else's next motion: this one is over either way.
+        if (holder is None and not state.get("moving")) or holder not in (None, motion):
             break
         if time.monotonic() > deadline:
             raise _late(robot, motion, limit)
