@@ -28,7 +28,7 @@ LIBPHIDGET22 := $(TOOLS)/libphidget22
 ARM64 := aarch64-unknown-linux-gnu
 
 .PHONY: help tools test-tools libphidget22 run build dist dist-arm64 test fmt-check clippy unit wasm-test \
-        api-release install-test e2e bench bench-geometry bench-fk bench-load bench-programs bench-platform bench-web clean
+        api-release install-test e2e python-test python-wheel bench bench-geometry bench-fk bench-load bench-programs bench-platform bench-web clean
 
 help:
 	@echo "make run    install what is missing, build, serve the simulated robot on http://localhost:8080"
@@ -111,9 +111,15 @@ run: build
 
 # The Debian package: target/debian/cablebot_<version>_amd64.deb, the packaged server, the site and the
 # configuration (packaging/, server/Cargo.toml's [package.metadata.deb]). Install it with
-# `sudo apt install ./target/debian/cablebot_*.deb`.
-dist: build $(TOOLS)/.cargo-deb-$(CARGO_DEB_VERSION)
+# `sudo apt install ./target/debian/cablebot_*.deb`. Beside it, the Python package's wheel (python-wheel).
+dist: build $(TOOLS)/.cargo-deb-$(CARGO_DEB_VERSION) python-wheel
 	cargo deb -p cablebot --no-build
+
+# The `cablebot` Python package as a wheel, for the school's machines: `pip install cablebot-*.whl`. pip fetches
+# the build backend (setuptools) from PyPI.
+python-wheel:
+	rm -rf clients/python/build  # setuptools would put a deleted module's stale copy in the wheel
+	python3 -m pip wheel --quiet --disable-pip-version-check --no-deps --wheel-dir $(CARGO_TARGET_DIR)/debian clients/python
 
 # The same for a Raspberry Pi (arm64), without the Phidget backend for now (the variant `simulated` of
 # [package.metadata.deb]): the server cross-compiled, the site as `build` made it (the browser's WASM is the same
@@ -129,7 +135,7 @@ dist-arm64: build $(TOOLS)/.cargo-deb-$(CARGO_DEB_VERSION) $(TOOLS)/.$(ARM64)
 # Each phase timed, a table at the end (scripts/timed-phases.sh; docs/PERFORMANCE.md keeps the figures).
 test:
 	@scripts/timed-phases.sh tools=test-tools fmt=fmt-check clippy=clippy unit=unit wasm=wasm-test build=build \
-	  install=install-test "e2e=api-release e2e"
+	  install=install-test "e2e=api-release e2e" python=python-test
 	@echo "make test: all checks passed"
 
 test-tools: tools libphidget22 end2end/node_modules/.installed $(CHROMIUM) $(TOOLS)/.cargo-deb-$(CARGO_DEB_VERSION)
@@ -172,6 +178,21 @@ api-release:
 install-test: $(TOOLS)/.cargo-deb-$(CARGO_DEB_VERSION)
 	test -x $(SERVER) || { echo "no release server at $(SERVER): run make build first" >&2; exit 1; }
 	packaging/test-install.sh
+
+# The Python client (clients/python) against the release server that `build` made: its pytest suite and every
+# lesson notebook (lessons/), in a venv of its own with clients/python/tests/requirements.txt's pinned packages.
+# The package is tested from its folder (PYTHONPATH); one test installs it into a clean venv. pytest's exit status
+# fails the target, also "no tests collected" (5).
+PYTHON_VENV := $(TOOLS)/python-test
+$(PYTHON_VENV)/.installed: clients/python/tests/requirements.txt
+	test -x $(PYTHON_VENV)/bin/python || python3 -m venv $(PYTHON_VENV)
+	$(PYTHON_VENV)/bin/pip install --quiet --disable-pip-version-check -r clients/python/tests/requirements.txt
+	@touch $@
+
+python-test: $(PYTHON_VENV)/.installed
+	test -x $(SERVER) || { echo "no release server at $(SERVER): run make build first" >&2; exit 1; }
+	CABLEBOT_SERVER=$(SERVER) PYTHONPATH=$(ROOT)/clients/python \
+	  $(PYTHON_VENV)/bin/python -m pytest -q -p no:cacheprovider clients/python/tests
 
 # Playwright starts the release servers on free ports (the demo one; on the next two, two with a teacher PIN; on
 # the next two, one with HTTPS on; on the sixth, one with the simulator's phone, as `make run` serves) and stops
