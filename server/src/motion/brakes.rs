@@ -2,7 +2,7 @@
 //! abort: it ends). A sequence has one; each motion of a program has its own, under the program's, so that
 //! pausing the program freezes whatever it moves.
 
-use super::stream::Verdict;
+use super::supervisor::Verdict;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 use tokio::sync::watch;

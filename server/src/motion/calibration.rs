@@ -7,7 +7,8 @@
 //! the configuration's (a turn about the vertical and a horizontal shift: A's x, y and B's direction are
 //! what the configuration says, the fit cannot see them).
 
-use super::service::{invalid, not_ready, ready_status, MotionService};
+use super::error::{invalid, not_ready, ready_status, turning};
+use super::service::MotionService;
 use super::{monitor, MotionError};
 use crate::config::{CalibrationHistoryEntry, MAX_CALIBRATION_HISTORY};
 use cablebot_app::wire::{
@@ -287,7 +288,7 @@ impl MotionService {
 
     fn refuse_turning(&self) -> Result<(), MotionError> {
         match self.inner.coils.iter().find(|coil| coil.drive.status().moving) {
-            Some(coil) => Err(super::service::turning(coil)),
+            Some(coil) => Err(turning(coil)),
             None => Ok(()),
         }
     }

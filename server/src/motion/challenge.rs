@@ -4,7 +4,8 @@
 //! student. Results are kept in memory for the server's session. Which commands a student may send during a
 //! challenge is the access layer's business (`session::access`), which asks [`MotionService::challenge_mode`].
 
-use super::service::{invalid, not_ready, Inner, MotionService};
+use super::error::{invalid, not_ready};
+use super::service::{Inner, MotionService};
 use super::{MotionError, MotionEvent, RobotState, Started};
 use cablebot_app::wire::{
     ChallengeMode, ChallengeResult, ChallengeStartRequest, ChallengeState, ChallengeTarget, MotionName, Said,

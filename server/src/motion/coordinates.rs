@@ -5,7 +5,8 @@
 //! the position computed from them moves, as on a real robot whose anchors were re-measured. The simulator
 //! does the same (its cables keep their lengths; the simulated platform is where those lengths put it).
 
-use super::service::{invalid, MotionService};
+use super::error::{invalid, turning};
+use super::service::MotionService;
 use super::{monitor, MotionError};
 use cablebot_app::wire::{MotionName, Said};
 use cablebot_shared::{coil_name, GeometryError, SuspendedDesign, Vec3};
@@ -26,7 +27,7 @@ impl MotionService {
         check_above_floor(&points, robot.limits.floor_z_m)?;
         let _guard = inner.lock.try_acquire(MotionName::ChangeCoils)?;
         if let Some(coil) = inner.coils.iter().find(|coil| coil.drive.status().moving) {
-            return Err(super::service::turning(coil));
+            return Err(turning(coil));
         }
         robot.coils = points;
         let design = SuspendedDesign::new(robot.clone()).map_err(layout_error)?;

@@ -4,7 +4,8 @@
 //! As with the coil coordinates, each drive keeps its count: the same counts now mean other cable lengths, so
 //! the computed position moves, as on a real robot whose drums were measured again.
 
-use super::service::{invalid, MotionService};
+use super::error::{invalid, turning};
+use super::service::MotionService;
 use super::{monitor, MotionError};
 use cablebot_app::wire::{MotionName, Said};
 use cablebot_shared::SuspendedDesign;
@@ -30,7 +31,7 @@ impl MotionService {
         let inner = &self.inner;
         let _guard = inner.lock.try_acquire(MotionName::ChangeDrum)?;
         if let Some(coil) = inner.coils.iter().find(|coil| coil.drive.status().moving) {
-            return Err(super::service::turning(coil));
+            return Err(turning(coil));
         }
         let mut robot = inner.config.get().robot;
         for winch in &mut robot.winches {

@@ -4,7 +4,8 @@
 
 use super::brakes::Brakes;
 use super::service::{Inner, Running};
-use super::stream::{self, Halt, LineEnd, Supervisor};
+use super::stream;
+use super::supervisor::{Halt, LineEnd, Supervisor};
 use cablebot_app::wire::{Said, SequenceCause};
 use cablebot_shared::{LinePlan, Refusal, RobotDesign, Vec3};
 use std::time::Instant;

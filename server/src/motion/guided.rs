@@ -6,7 +6,8 @@
 use super::follow::{check_line, position_now};
 use super::lock::MotionGuard;
 use super::service::{Inner, Running};
-use super::stream::{self, Halt, Supervisor, Verdict};
+use super::stream;
+use super::supervisor::{Halt, Supervisor, Verdict};
 use super::{MotionError, MotionEvent, MotionService};
 use cablebot_app::wire::{MotionName, Said};
 use cablebot_shared::{LinePlan, SuspendedDesign, Vec3};

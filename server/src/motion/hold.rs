@@ -3,9 +3,11 @@
 //! lost) the drives are stopped at once. Releasing the button brakes smoothly on the line. The motion is planned
 //! to the workspace boundary along the axis, so it ends there by itself, saying so.
 
+use super::error::{geometry_error, invalid, not_ready};
 use super::lock::MotionGuard;
-use super::service::{invalid, Inner, MotionService};
-use super::stream::{self, Halt, LineEnd, Supervisor, Verdict};
+use super::service::{Inner, MotionService};
+use super::stream;
+use super::supervisor::{Halt, LineEnd, Supervisor, Verdict};
 use super::{MotionError, Started};
 use cablebot_app::wire::{MotionName, Said};
 use cablebot_shared::{LinePlan, RobotDesign, Vec3};
@@ -87,7 +89,7 @@ impl MotionService {
             match LinePlan::new(&*design, &from, &(from + unit * reach), &self.inner.limits) {
                 Ok(plan) => break plan.summary().duration_s,
                 Err(_) if reach > 2.0 * FINE_M => reach -= FINE_M,
-                Err(error) => return Err(super::service::geometry_error(error)),
+                Err(error) => return Err(geometry_error(error)),
             }
         };
         let to = from + unit * reach;
@@ -122,7 +124,7 @@ impl MotionService {
                 hold.beat();
                 Ok(motion.to_string())
             }
-            _ => Err(super::service::not_ready("hold", Said::HoldNotRunning)),
+            _ => Err(not_ready("hold", Said::HoldNotRunning)),
         }
     }
 

@@ -6,10 +6,12 @@
 //! motion ends. The emergency stop ends everything within one tick.
 
 use super::brakes::Brakes;
+use super::error::{invalid, not_ready};
 use super::follow::{follow_line, saved_point, Followed};
 use super::lock::MotionGuard;
-use super::service::{invalid, not_ready, Inner, MotionService};
-use super::stream::{self, Halt, Verdict};
+use super::service::{Inner, MotionService};
+use super::stream;
+use super::supervisor::{Halt, Verdict};
 use super::{MotionError, MotionEvent, Started};
 use cablebot_app::wire::{MotionName, ProgramCause, ProgramEnd, ProgramInstant, ProgramRun, Said};
 use cablebot_shared::reactive::{

@@ -2,7 +2,8 @@
 //! as a program too — written in the configuration's language — so a class that built sequences finds them in
 //! the Programs editor. The sequences themselves stay as they are, with their own API.
 
-use super::service::{invalid, MotionService};
+use super::error::invalid;
+use super::service::MotionService;
 use super::MotionError;
 use crate::config::{valid_program_name, Language, SavedProgram};
 use cablebot_app::sequence_program::program_source;

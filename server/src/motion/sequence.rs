@@ -4,10 +4,12 @@
 //! check refuses, by a step whose target needs more tension than the design allows, and by a coil fault.
 
 use super::brakes::Brakes;
+use super::error::{invalid, not_ready};
 use super::follow::{follow_line, saved_point, Followed};
 use super::lock::MotionGuard;
-use super::service::{invalid, not_ready, Inner, MotionService};
-use super::stream::{self, Halt};
+use super::service::{Inner, MotionService};
+use super::stream;
+use super::supervisor::Halt;
 use super::{MotionError, Started};
 use cablebot_app::wire::{
     MotionName, RepeatProgress, Said, Sequence, SequenceCause, SequenceEnd, SequenceRun, SequenceStep, StepLabel,

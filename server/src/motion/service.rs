@@ -1,37 +1,16 @@
 //! The motion service's commands. Each motion checks its input and the workspace, then takes the one
 //! motion lock without waiting, then runs in its own task; reading state and stopping never take the lock.
 
-use super::lock::{Busy, MotionGuard};
+use super::error::{drive_error, finite_point, geometry_error, invalid, not_ready, ready_status, turning, MotionError};
+use super::lock::MotionGuard;
 use super::{monitor, stream, Coil, MotionEvent, MotionLock, RobotState, Started};
 use crate::config::{ConfigError, ConfigStore, SavedPosition};
 use crate::drive::DriveError;
 use cablebot_app::wire::{MotionName, Said};
-use cablebot_shared::{coil_name, GeometryError, LinePlan, MotionLimits, Refusal, RobotDesign, SuspendedDesign, Vec3};
+use cablebot_shared::{coil_name, LinePlan, MotionLimits, RobotDesign, SuspendedDesign, Vec3};
 use std::sync::{Arc, Mutex, RwLock};
 use std::time::Instant;
 use tokio::sync::{broadcast, watch};
-
-/// Why a command was not carried out. Nothing moved and nothing changed.
-#[derive(Debug, thiserror::Error)]
-pub enum MotionError {
-    #[error(transparent)]
-    Busy(#[from] Busy),
-    #[error("{field}: {said}")]
-    Invalid { field: String, said: Said },
-    #[error("{field}: {refusal}")]
-    Unreachable { field: String, refusal: Refusal },
-    #[error("{field}: {said}")]
-    NotFound { field: String, said: Said },
-    #[error("{field}: {said}")]
-    NotReady { field: String, said: Said },
-    /// The calibration data cannot determine the robot; `said` says what to add.
-    #[error("{field}: {said}")]
-    Unfit { field: String, said: Said },
-    #[error("coil {coil}: {error}")]
-    Drive { coil: String, error: DriveError },
-    #[error(transparent)]
-    Config(#[from] ConfigError),
-}
 
 #[derive(Clone)]
 pub struct MotionService {
@@ -502,87 +481,10 @@ impl MotionService {
     }
 }
 
-pub(super) fn invalid(field: &str, said: impl Into<Said>) -> MotionError {
-    MotionError::Invalid {
-        field: field.into(),
-        said: said.into(),
-    }
-}
-
-/// The coil's drive status if it is attached, fault-free and zeroed; otherwise why not, naming the coil.
-pub(super) fn ready_status(coil: &Coil) -> Result<crate::drive::DriveStatus, MotionError> {
-    let status = coil.drive.status();
-    if !status.attached || status.error.is_some() {
-        return Err(not_ready(
-            &coil.name,
-            Said::CoilNotReady {
-                coil: coil.name.clone(),
-                fault: crate::drive::status_fault(status.error.as_deref()),
-            },
-        ));
-    }
-    if !status.zeroed {
-        return Err(not_ready(
-            &coil.name,
-            Said::CoilNotZeroed {
-                coil: coil.name.clone(),
-            },
-        ));
-    }
-    Ok(status)
-}
-
-pub(super) fn not_ready(field: &str, said: impl Into<Said>) -> MotionError {
-    MotionError::NotReady {
-        field: field.into(),
-        said: said.into(),
-    }
-}
-
-/// The coil turns: stop it before this.
-pub(super) fn turning(coil: &Coil) -> MotionError {
-    not_ready(
-        &coil.name,
-        Said::CoilTurning {
-            coil: coil.name.clone(),
-        },
-    )
-}
-
-fn drive_error(coil: &Coil, error: DriveError) -> MotionError {
-    MotionError::Drive {
-        coil: coil.name.clone(),
-        error,
-    }
-}
-
-fn finite_point(field: &str, p: [f64; 3]) -> Result<Vec3, MotionError> {
-    for (i, value) in p.iter().enumerate() {
-        if !value.is_finite() {
-            return Err(invalid(&format!("{field}[{i}]"), Said::NotFiniteMetres));
-        }
-    }
-    Ok(Vec3::new(p[0], p[1], p[2]))
-}
-
 fn valid_name(name: &str) -> Result<String, MotionError> {
     let name = name.trim();
     if name.is_empty() || name.chars().count() > 60 {
         return Err(invalid("name", Said::SavedName));
     }
     Ok(name.to_string())
-}
-
-/// A planner error as the user's fault: the target (unreachable) or an input.
-pub(super) fn geometry_error(error: GeometryError) -> MotionError {
-    match error {
-        GeometryError::Refused(refusal) => MotionError::Unreachable {
-            field: "target".into(),
-            refusal,
-        },
-        other => MotionError::Invalid {
-            field: "target".into(),
-            said: Said::Geometry { error: other },
-        },
-    }
 }
