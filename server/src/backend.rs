@@ -114,7 +114,7 @@ impl SimRobot {
             loop {
                 tick.tick().await;
                 // The monitor publishes the new counts within 20 ms; no file write under the lock.
-                if let Ok(_guard) = service.exclusive(cablebot_app::wire::MotionName::TakeUpSlack) {
+                if let Ok(_guard) = service.handle().exclusive(cablebot_app::wire::MotionName::TakeUpSlack) {
                     robot.take_up_slack();
                 }
             }

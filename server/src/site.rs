@@ -37,7 +37,7 @@ pub fn router(
     let _ = any_spawner::Executor::init_tokio();
     // Each page is rendered with the robot as it is now, so its first paint shows the status.
     let snapshot_service = service.clone();
-    let guard = crate::guard::Guard::new(&service.config().get());
+    let guard = crate::guard::Guard::new(&service.handle().config().get());
     let listening = crate::addresses::Listening(options.site_addr);
     let page = leptos_axum::render_app_to_stream_with_context(
         move || {
@@ -132,8 +132,8 @@ fn bundle_cache(hashed: bool, path: &str) -> &'static str {
 
 fn snapshot(service: &MotionService) -> Snapshot {
     Snapshot {
-        state: service.state(),
+        state: service.handle().state(),
         robot: crate::api::robot_info(service),
-        positions: service.positions(),
+        positions: service.moves().positions(),
     }
 }

@@ -110,14 +110,14 @@ impl App {
 
     /// Everything a refused request must leave as it was.
     fn snapshot(&self) -> Value {
-        let mut state = serde_json::to_value(self.service.state()).unwrap();
+        let mut state = serde_json::to_value(self.service.handle().state()).unwrap();
         state.as_object_mut().unwrap().remove("sequence");
         json!({
             "file": std::fs::read_to_string(&self.config).unwrap(),
             "state": state,
-            "positions": self.service.positions(),
-            "sequences": self.service.sequences(),
-            "calibration": self.service.calibration_session(),
+            "positions": self.service.moves().positions(),
+            "sequences": self.service.sequences().list(),
+            "calibration": self.service.calibration().summary(),
         })
     }
 

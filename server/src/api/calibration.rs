@@ -13,14 +13,14 @@ use cablebot_app::wire::{
 use cablebot_shared::CalibrationReport;
 
 pub async fn session(State(service): State<MotionService>) -> Json<CalibrationSession> {
-    Json(service.calibration_session())
+    Json(service.calibration().summary())
 }
 
 pub async fn propose(
     State(service): State<MotionService>,
     Body(request): Body<ProposeRequest>,
 ) -> Result<Json<Proposed>, ApiError> {
-    let poses = service.propose_calibration_poses(request.count, request.min_sigma)?;
+    let poses = service.calibration().propose_poses(request.count, request.min_sigma)?;
     Ok(Json(Proposed { poses }))
 }
 
@@ -28,14 +28,14 @@ pub async fn record(
     State(service): State<MotionService>,
     Body(request): Body<RecordRequest>,
 ) -> Result<Json<RecordedPose>, ApiError> {
-    Ok(Json(service.record_calibration_pose(&request)?))
+    Ok(Json(service.calibration().record_pose(&request)?))
 }
 
 pub async fn priors(
     State(service): State<MotionService>,
     Body(request): Body<PriorsRequest>,
 ) -> Result<Json<Priors>, ApiError> {
-    Ok(Json(service.set_calibration_priors(&request)?))
+    Ok(Json(service.calibration().set_priors(&request)?))
 }
 
 pub async fn fit(
@@ -44,7 +44,7 @@ pub async fn fit(
 ) -> Result<Json<CalibrationReport>, ApiError> {
     // The fit takes tens of milliseconds for many poses: off the async workers.
     let worker = service.clone();
-    let report = tokio::task::spawn_blocking(move || worker.fit_calibration(&request))
+    let report = tokio::task::spawn_blocking(move || worker.calibration().fit(&request))
         .await
         .map_err(|error| {
             ApiError::new(
@@ -58,17 +58,17 @@ pub async fn fit(
 }
 
 pub async fn apply(State(service): State<MotionService>) -> Result<Json<Applied>, ApiError> {
-    let unreachable = service.apply_calibration()?;
+    let unreachable = service.calibration().apply()?;
     Ok(Json(applied(&service, unreachable)))
 }
 
 pub async fn undo(State(service): State<MotionService>) -> Result<Json<Applied>, ApiError> {
-    let unreachable = service.undo_calibration()?;
+    let unreachable = service.calibration().undo()?;
     Ok(Json(applied(&service, unreachable)))
 }
 
 pub async fn clear(State(service): State<MotionService>) -> Json<Cleared> {
-    service.clear_calibration();
+    service.calibration().clear();
     Json(Cleared { cleared: true })
 }
 
@@ -76,6 +76,6 @@ fn applied(service: &MotionService, unreachable: Vec<cablebot_app::wire::Unreach
     Applied {
         robot: robot_info(service),
         unreachable,
-        history: service.config().get().calibration_history.len(),
+        history: service.handle().config().get().calibration_history.len(),
     }
 }

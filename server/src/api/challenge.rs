@@ -14,27 +14,27 @@ pub async fn start(
     State(service): State<MotionService>,
     Body(request): Body<ChallengeStartRequest>,
 ) -> Result<Json<ChallengeState>, ApiError> {
-    Ok(Json(service.start_challenge(request)?))
+    Ok(Json(service.challenge().start(request)?))
 }
 
 pub async fn stop(State(service): State<MotionService>) -> Result<Json<ChallengeResult>, ApiError> {
-    Ok(Json(service.stop_challenge()?))
+    Ok(Json(service.challenge().stop()?))
 }
 
 pub async fn success(State(service): State<MotionService>) -> Result<Json<ChallengeResult>, ApiError> {
-    Ok(Json(service.judge_challenge_success()?))
+    Ok(Json(service.challenge().judge_success()?))
 }
 
 pub async fn back_to_start(State(service): State<MotionService>) -> Result<Json<Started>, ApiError> {
-    Ok(Json(service.challenge_back_to_start().await?))
+    Ok(Json(service.challenge().back_to_start().await?))
 }
 
 pub async fn summary(State(service): State<MotionService>) -> Json<[ModeSummary; 2]> {
-    Json(ModeSummary::both(&service.challenge_results()))
+    Json(ModeSummary::both(&service.challenge().results()))
 }
 
 pub async fn results(State(service): State<MotionService>) -> Json<Vec<ChallengeResult>> {
-    Json(service.challenge_results())
+    Json(service.challenge().results())
 }
 
 pub async fn results_as_csv(State(service): State<MotionService>) -> impl IntoResponse {
@@ -43,6 +43,6 @@ pub async fn results_as_csv(State(service): State<MotionService>) -> impl IntoRe
             (CONTENT_TYPE, "text/csv; charset=utf-8"),
             (CONTENT_DISPOSITION, "attachment; filename=\"challenge-results.csv\""),
         ],
-        results_csv(&service.challenge_results()),
+        results_csv(&service.challenge().results()),
     )
 }

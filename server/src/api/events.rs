@@ -16,10 +16,10 @@ pub async fn stream(
     Extension(sessions): Extension<Sessions>,
     Extension(client): Extension<Client>,
 ) -> Sse<impl Stream<Item = Result<Event, Infallible>>> {
-    let mut states = service.watch_state();
+    let mut states = service.handle().watch_state();
     // While its stream is open, a device counts as connected (the teacher's list of devices).
     let mut touched = Instant::now();
-    let mut events = service.events();
+    let mut events = service.handle().events();
     let stream = async_stream::stream! {
         // The current state at once, so a new client draws the robot without waiting.
         let first = states.borrow_and_update().clone();

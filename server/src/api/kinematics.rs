@@ -28,7 +28,7 @@ pub async fn inverse(
             return Err(ApiError::bad_request(&format!("point[{i}]"), "is not a finite number"));
         }
     }
-    let design = service.design();
+    let design = service.handle().design();
     let p = Vec3::new(x, y, z);
     let lengths = design.inverse(&p)?;
     let steps = design.motor_orders(&lengths)?;
@@ -46,7 +46,7 @@ pub async fn forward(
     State(service): State<MotionService>,
     Body(request): Body<ForwardRequest>,
 ) -> Result<Json<ForwardAnswer>, ApiError> {
-    let design = service.design();
+    let design = service.handle().design();
     let solution = design.forward(&request.lengths)?;
     let slack = design
         .forward_slack_aware(&request.lengths)

@@ -14,14 +14,14 @@ use cablebot_app::wire::{
 };
 
 pub async fn state(State(service): State<MotionService>) -> Json<RobotState> {
-    Json(service.state())
+    Json(service.handle().state())
 }
 
 pub async fn move_to(
     State(service): State<MotionService>,
     Body(request): Body<MoveRequest>,
 ) -> Result<Json<Started>, ApiError> {
-    Ok(Json(service.move_to(request.target, request.relative).await?))
+    Ok(Json(service.moves().move_to(request.target, request.relative).await?))
 }
 
 pub async fn jog(
@@ -29,7 +29,10 @@ pub async fn jog(
     Body(request): Body<JogRequest>,
 ) -> Result<Json<Started>, ApiError> {
     Ok(Json(
-        service.jog(&request.axis.to_ascii_lowercase(), request.delta).await?,
+        service
+            .moves()
+            .jog(&request.axis.to_ascii_lowercase(), request.delta)
+            .await?,
     ))
 }
 
@@ -38,19 +41,19 @@ pub async fn jog_hold(
     State(service): State<MotionService>,
     Body(request): Body<JogHoldRequest>,
 ) -> Result<Json<Started>, ApiError> {
-    Ok(Json(service.jog_hold(&request.axis, request.direction).await?))
+    Ok(Json(service.hold().start(&request.axis, request.direction).await?))
 }
 
 /// `POST /api/jog/heartbeat`: the button is still held.
 pub async fn jog_heartbeat(State(service): State<MotionService>) -> Result<Json<Heartbeat>, ApiError> {
-    let motion = service.jog_heartbeat()?;
+    let motion = service.hold().heartbeat()?;
     Ok(Json(Heartbeat { holding: true, motion }))
 }
 
 /// `POST /api/jog/release`: brake smoothly; always accepted (releasing is stopping).
 pub async fn jog_release(State(service): State<MotionService>) -> Json<Released> {
     Json(Released {
-        released: service.jog_release(),
+        released: service.hold().release(),
     })
 }
 
@@ -58,7 +61,7 @@ pub async fn step_coil(
     State(service): State<MotionService>,
     Body(request): Body<CoilStepRequest>,
 ) -> Result<Json<Started>, ApiError> {
-    Ok(Json(service.step_coil(&request.coil, request.turns).await?))
+    Ok(Json(service.coil_moves().step(&request.coil, request.turns).await?))
 }
 
 pub async fn run_coil(
@@ -67,7 +70,8 @@ pub async fn run_coil(
 ) -> Result<Json<Started>, ApiError> {
     Ok(Json(
         service
-            .run_coil(&request.coil, request.direction == RunDirection::Wind)
+            .coil_moves()
+            .run(&request.coil, request.direction == RunDirection::Wind)
             .await?,
     ))
 }
@@ -76,7 +80,7 @@ pub async fn zero_coil(
     State(service): State<MotionService>,
     Body(request): Body<CoilRequest>,
 ) -> Result<Json<Zeroed>, ApiError> {
-    service.zero_coil(&request.coil).await?;
+    service.coil_moves().zero(&request.coil).await?;
     Ok(Json(Zeroed {
         coil: request.coil.to_ascii_uppercase(),
         status: "zeroed".to_string(),
@@ -88,7 +92,7 @@ pub async fn restore(
     State(service): State<MotionService>,
     Body(_request): Body<RestoreRequest>,
 ) -> Result<Json<Restored>, ApiError> {
-    let (restored, lengths) = service.restore_lengths().await?;
+    let (restored, lengths) = service.coil_moves().restore_lengths().await?;
     Ok(Json(Restored { restored, lengths }))
 }
 
@@ -96,10 +100,10 @@ pub async fn restore(
 /// Stops at once. A script gets what was stopped; the STOP button's plain form (before the bundle runs) is sent
 /// back to its page, which then shows the stopped robot (and, in its address, the coils it did not reach).
 pub async fn stop(State(service): State<MotionService>, headers: HeaderMap) -> Response {
-    let failures = service.stop().await;
+    let failures = service.handle().stop().await;
     if form::is_form(&headers) {
         // The page the browser goes back to shows the robot at rest, not the braking still under way.
-        form::until_at_rest(service.watch_state()).await;
+        form::until_at_rest(service.handle().watch_state()).await;
         if failures.is_empty() {
             return form::back_to_page(&headers).into_response();
         }

@@ -9,21 +9,21 @@ use axum::Json;
 use cablebot_app::wire::{Deleted, NameRequest};
 
 pub async fn list(State(service): State<MotionService>) -> Json<Vec<SavedPosition>> {
-    Json(service.positions())
+    Json(service.moves().positions())
 }
 
 pub async fn save(
     State(service): State<MotionService>,
     Body(request): Body<NameRequest>,
 ) -> Result<Json<SavedPosition>, ApiError> {
-    Ok(Json(service.save_position(&request.name)?))
+    Ok(Json(service.moves().save_position(&request.name)?))
 }
 
 pub async fn delete(
     State(service): State<MotionService>,
     Body(request): Body<NameRequest>,
 ) -> Result<Json<Deleted>, ApiError> {
-    service.delete_position(&request.name)?;
+    service.moves().delete_position(&request.name)?;
     Ok(Json(Deleted { deleted: request.name }))
 }
 
@@ -31,5 +31,5 @@ pub async fn go(
     State(service): State<MotionService>,
     Body(request): Body<NameRequest>,
 ) -> Result<Json<Started>, ApiError> {
-    Ok(Json(service.go_to_saved(&request.name).await?))
+    Ok(Json(service.moves().go_to_saved(&request.name).await?))
 }

@@ -12,7 +12,7 @@ use cablebot_app::wire::{
 use cablebot_shared::reactive::examples::EXAMPLES;
 
 pub async fn check(State(service): State<MotionService>, Body(request): Body<ProgramRequest>) -> Json<ProgramChecked> {
-    let diagnostics = service.check_program(&request.source);
+    let diagnostics = service.programs().check(&request.source);
     Json(ProgramChecked {
         ok: !diagnostics.iter().any(|d| d.is_error()),
         diagnostics,
@@ -23,47 +23,47 @@ pub async fn run(
     State(service): State<MotionService>,
     Body(request): Body<ProgramRequest>,
 ) -> Result<Json<Started>, ApiError> {
-    Ok(Json(service.run_program(&request.source)?))
+    Ok(Json(service.programs().run(&request.source)?))
 }
 
 pub async fn abort(State(service): State<MotionService>) -> Result<Json<serde_json::Value>, ApiError> {
-    service.abort_program()?;
+    service.programs().abort()?;
     Ok(Json(serde_json::json!({ "aborted": true })))
 }
 
 pub async fn pause(State(service): State<MotionService>) -> Result<Json<ProgramRun>, ApiError> {
-    Ok(Json(service.pause_program(true)?))
+    Ok(Json(service.programs().pause(true)?))
 }
 
 pub async fn resume(State(service): State<MotionService>) -> Result<Json<ProgramRun>, ApiError> {
-    Ok(Json(service.pause_program(false)?))
+    Ok(Json(service.programs().pause(false)?))
 }
 
 pub async fn button(
     State(service): State<MotionService>,
     Body(request): Body<ProgramButton>,
 ) -> Result<Json<serde_json::Value>, ApiError> {
-    service.press_program_button(&request.button)?;
+    service.programs().press_button(&request.button)?;
     Ok(Json(serde_json::json!({ "pressed": request.button })))
 }
 
 /// Every saved program, then every stored sequence written as a program.
 pub async fn list(State(service): State<MotionService>) -> Json<Vec<ListedProgram>> {
-    Json(service.programs())
+    Json(service.programs().list())
 }
 
 pub async fn save(
     State(service): State<MotionService>,
     Body(program): Body<SavedProgram>,
 ) -> Result<Json<SavedProgram>, ApiError> {
-    Ok(Json(service.save_program(program)?))
+    Ok(Json(service.programs().save(program)?))
 }
 
 pub async fn delete(
     State(service): State<MotionService>,
     Body(request): Body<ProgramName>,
 ) -> Result<Json<serde_json::Value>, ApiError> {
-    service.delete_program(&request.name)?;
+    service.programs().delete(&request.name)?;
     Ok(Json(serde_json::json!({ "deleted": request.name })))
 }
 

@@ -17,7 +17,7 @@ pub async fn set_coils(
     State(service): State<MotionService>,
     Body(request): Body<CoilsRequest>,
 ) -> Result<Json<RobotInfo>, ApiError> {
-    service.set_coils(&request.coils).await?;
+    service.coordinates().set(&request.coils).await?;
     Ok(Json(robot_info(&service)))
 }
 
@@ -26,12 +26,12 @@ pub async fn set_drum(
     State(service): State<MotionService>,
     Body(request): Body<DrumRequest>,
 ) -> Result<Json<RobotInfo>, ApiError> {
-    service.set_drum_radius(request.drum_radius_m).await?;
+    service.drum().set_radius(request.drum_radius_m).await?;
     Ok(Json(robot_info(&service)))
 }
 
 pub fn robot_info(service: &MotionService) -> RobotInfo {
-    let config = service.config().get();
+    let config = service.handle().config().get();
     RobotInfo {
         robot: config.robot,
         motion: config.motion,

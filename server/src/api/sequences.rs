@@ -8,7 +8,7 @@ use axum::Json;
 use cablebot_app::wire::{Deleted, Sequence, SequenceNameRequest, SequenceRun};
 
 pub async fn list(State(service): State<MotionService>) -> Json<Vec<Sequence>> {
-    Json(service.sequences())
+    Json(service.sequences().list())
 }
 
 /// Saved to the configuration before the answer (replacing one of the same name).
@@ -16,14 +16,14 @@ pub async fn save(
     State(service): State<MotionService>,
     Body(request): Body<Sequence>,
 ) -> Result<Json<Sequence>, ApiError> {
-    Ok(Json(service.save_sequence(request)?))
+    Ok(Json(service.sequences().save(request)?))
 }
 
 pub async fn delete(
     State(service): State<MotionService>,
     Body(request): Body<SequenceNameRequest>,
 ) -> Result<Json<Deleted>, ApiError> {
-    service.delete_sequence(&request.name)?;
+    service.sequences().delete(&request.name)?;
     Ok(Json(Deleted { deleted: request.name }))
 }
 
@@ -31,17 +31,17 @@ pub async fn run(
     State(service): State<MotionService>,
     Body(request): Body<SequenceNameRequest>,
 ) -> Result<Json<Started>, ApiError> {
-    Ok(Json(service.run_sequence(&request.name)?))
+    Ok(Json(service.sequences().run(&request.name)?))
 }
 
 pub async fn pause(State(service): State<MotionService>) -> Result<Json<SequenceRun>, ApiError> {
-    Ok(Json(service.pause_sequence()?))
+    Ok(Json(service.sequences().pause()?))
 }
 
 pub async fn resume(State(service): State<MotionService>) -> Result<Json<SequenceRun>, ApiError> {
-    Ok(Json(service.resume_sequence()?))
+    Ok(Json(service.sequences().resume()?))
 }
 
 pub async fn abort(State(service): State<MotionService>) -> Result<Json<SequenceRun>, ApiError> {
-    Ok(Json(service.abort_sequence()?))
+    Ok(Json(service.sequences().abort()?))
 }

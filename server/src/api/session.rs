@@ -28,7 +28,7 @@ pub async fn unlock(
     Extension(client): Extension<Client>,
     Body(request): Body<UnlockRequest>,
 ) -> Result<Response, ApiError> {
-    let Some(pin) = service.config().get().teacher_pin else {
+    let Some(pin) = service.handle().config().get().teacher_pin else {
         return Err(demo());
     };
     let ip = client.ip;
@@ -74,7 +74,7 @@ pub async fn lock(
             tracing::info!(client = %client.id, "teacher session ended");
         }
     }
-    let pin_set = service.config().get().teacher_pin.is_some();
+    let pin_set = service.handle().config().get().teacher_pin.is_some();
     let role = sessions.role(pin_set, false, &client.id);
     with_cookie(
         teacher_cookie(None),
@@ -112,7 +112,7 @@ pub async fn hand(
     Extension(client): Extension<Client>,
     Body(request): Body<HandRequest>,
 ) -> Result<Json<SessionInfo>, ApiError> {
-    if service.config().get().teacher_pin.is_none() {
+    if service.handle().config().get().teacher_pin.is_none() {
         return Err(demo());
     }
     let Some(driver) = sessions.hand(&request.client) else {
@@ -136,7 +136,7 @@ pub async fn take(
     Extension(sessions): Extension<Sessions>,
     Extension(client): Extension<Client>,
 ) -> Result<Json<SessionInfo>, ApiError> {
-    if service.config().get().teacher_pin.is_none() {
+    if service.handle().config().get().teacher_pin.is_none() {
         return Err(demo());
     }
     if let Some(driver) = sessions.take() {
@@ -146,7 +146,7 @@ pub async fn take(
 }
 
 fn describe(service: &MotionService, sessions: &Sessions, id: &str, role: Role) -> SessionInfo {
-    let demo = service.config().get().teacher_pin.is_none();
+    let demo = service.handle().config().get().teacher_pin.is_none();
     let client = sessions.client(id, Some(id));
     SessionInfo {
         demo,

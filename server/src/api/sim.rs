@@ -108,7 +108,7 @@ async fn fault(
         }
     }
     tracing::warn!(coil = %coil_name(index), fault = ?request.fault, "simulated fault injected");
-    state.service.refresh_state()?;
+    state.service.handle().refresh_state()?;
     Ok(Json(SimFaulted {
         coil: coil_name(index).to_string(),
         fault: request.fault,
@@ -120,13 +120,14 @@ async fn fault(
 async fn reset(State(state): State<SimState>) -> Result<Json<SimReset>, ApiError> {
     let _guard = state
         .service
+        .handle()
         .exclusive(cablebot_app::wire::MotionName::ResetSimulator)?;
     let shafts = SimRobot::home_shafts(&state.sim.truth);
     for (stepper, shaft) in state.sim.steppers.iter().zip(shafts) {
         stepper.reset(shaft);
     }
     tracing::info!("simulator reset");
-    state.service.refresh_state()?;
+    state.service.handle().refresh_state()?;
     Ok(Json(SimReset { reset: true }))
 }
 
@@ -167,9 +168,9 @@ async fn signal(
     };
     let delivered = match (platform, request.button) {
         (Some(Builtin::Bump), _) if state.platform.has_simulated_phone() => knock(&state.platform).await,
-        (Some(signal), _) => state.service.platform_signal(signal),
+        (Some(signal), _) => state.service.programs().platform_signal(signal),
         (None, Some(button)) => {
-            state.service.press_program_button(&button)?;
+            state.service.programs().press_button(&button)?;
             true
         }
         (None, None) => {

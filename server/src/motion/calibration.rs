@@ -7,9 +7,9 @@
 //! the configuration's (a turn about the vertical and a horizontal shift: A's x, y and B's direction are
 //! what the configuration says, the fit cannot see them).
 
-use super::error::{invalid, not_ready, ready_status, turning};
-use super::service::MotionService;
-use super::{monitor, MotionError};
+use super::error::{invalid, not_ready, ready_status, turning, MotionError};
+use super::handle::MotionHandle;
+use super::lock::MotionGuard;
 use crate::config::{CalibrationHistoryEntry, MAX_CALIBRATION_HISTORY};
 use cablebot_app::wire::{
     FitRequest, HeightPriorEntry, MotionName, Priors, PriorsRequest, RecordRequest, RecordedPose, Said, TapePrior,
@@ -23,6 +23,7 @@ use cablebot_shared::{
     WinchModel,
 };
 use nalgebra::Matrix3;
+use std::sync::{Arc, Mutex, MutexGuard};
 
 /// Default σ of a tape distance and of a coil height (m).
 pub const DEFAULT_PRIOR_SIGMA_M: f64 = 0.001;
@@ -34,38 +35,45 @@ pub const MAX_POSES: usize = 60;
 
 /// What the session holds.
 #[derive(Debug, Default)]
-pub struct Session {
+struct Session {
     pub poses: Vec<RecordedPose>,
     pub priors: Priors,
     /// The last fit and the coils and winches it started from (apply refuses a fit of another robot).
     pub fit: Option<(CalibrationReport, Vec<Vec3>, Vec<WinchModel>)>,
 }
 
-impl MotionService {
-    fn session(&self) -> std::sync::MutexGuard<'_, Session> {
-        self.inner
-            .calibration
-            .lock()
-            .unwrap_or_else(|poisoned| poisoned.into_inner())
+/// The self-calibration session of this server run.
+#[derive(Clone)]
+pub struct Calibration {
+    handle: MotionHandle,
+    session: Arc<Mutex<Session>>,
+}
+
+impl Calibration {
+    pub(super) fn new(handle: MotionHandle) -> Self {
+        Self {
+            handle,
+            session: Arc::default(),
+        }
+    }
+
+    fn session(&self) -> MutexGuard<'_, Session> {
+        self.session.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
     }
 
     /// The recorded poses, the priors, the last fit and how many calibrations the history keeps.
-    pub fn calibration_session(&self) -> cablebot_app::wire::CalibrationSession {
+    pub fn summary(&self) -> cablebot_app::wire::CalibrationSession {
         let session = self.session();
         cablebot_app::wire::CalibrationSession {
             poses: session.poses.clone(),
             priors: session.priors.clone(),
             report: session.fit.as_ref().map(|(report, _, _)| report.clone()),
-            history: self.inner.config.get().calibration_history.len(),
+            history: self.handle.config().get().calibration_history.len(),
         }
     }
 
     /// `count` poses over the reachable workspace, well conditioned, home first.
-    pub fn propose_calibration_poses(
-        &self,
-        count: usize,
-        min_sigma: Option<f64>,
-    ) -> Result<Vec<ProposedPose>, MotionError> {
+    pub fn propose_poses(&self, count: usize, min_sigma: Option<f64>) -> Result<Vec<ProposedPose>, MotionError> {
         if count == 0 || count > MAX_POSES {
             return Err(invalid("count", format!("{count} is not between 1 and {MAX_POSES}")));
         }
@@ -73,7 +81,7 @@ impl MotionService {
         if !min_sigma.is_finite() || min_sigma <= 0.0 || min_sigma > 1.0 {
             return Err(invalid("min_sigma", format!("{min_sigma} is not between 0 and 1")));
         }
-        propose_poses(&*self.design(), count, min_sigma).map_err(|error| match error {
+        propose_poses(&*self.handle.design(), count, min_sigma).map_err(|error| match error {
             GeometryError::WrongCount { got, .. } => MotionError::Invalid {
                 field: "count".into(),
                 said: Said::FewGoodPoses {
@@ -87,7 +95,7 @@ impl MotionService {
 
     /// Records the motor counts of every coil as one pose. Refused while a motion runs, or naming the coil
     /// that is turning, not detected or not zeroed.
-    pub fn record_calibration_pose(&self, request: &RecordRequest) -> Result<RecordedPose, MotionError> {
+    pub fn record_pose(&self, request: &RecordRequest) -> Result<RecordedPose, MotionError> {
         let known = match request.known_position {
             Some(p) => {
                 for (i, v) in p.iter().enumerate() {
@@ -112,9 +120,9 @@ impl MotionService {
             (Some(_), sigma) => Some(check_sigma("sigma_m", sigma.unwrap_or(DEFAULT_KNOWN_SIGMA_M))?),
             (None, None) => None,
         };
-        let _guard = self.inner.lock.try_acquire(MotionName::RecordPose)?;
-        let mut counts = Vec::with_capacity(self.inner.coils.len());
-        for coil in &self.inner.coils {
+        let _held = self.handle.exclusive(MotionName::RecordPose)?;
+        let mut counts = Vec::with_capacity(self.handle.coil_count());
+        for coil in self.handle.coils() {
             let status = ready_status(coil)?;
             if status.moving {
                 return Err(not_ready(
@@ -136,7 +144,7 @@ impl MotionService {
         let pose = RecordedPose {
             number: session.poses.len() + 1,
             counts,
-            position: self.state().position,
+            position: self.handle.state().position,
             known_position: known,
             sigma_m: sigma,
         };
@@ -146,8 +154,8 @@ impl MotionService {
     }
 
     /// Replaces the measured priors (tape distances between coils, coil heights).
-    pub fn set_calibration_priors(&self, request: &PriorsRequest) -> Result<Priors, MotionError> {
-        let n = self.inner.coils.len();
+    pub fn set_priors(&self, request: &PriorsRequest) -> Result<Priors, MotionError> {
+        let n = self.handle.coil_count();
         let mut priors = Priors::default();
         let mut seen = Vec::new();
         for (k, tape) in request.tape.iter().enumerate() {
@@ -213,14 +221,14 @@ impl MotionService {
     }
 
     /// Forgets the recorded poses, the priors and the fit.
-    pub fn clear_calibration(&self) {
+    pub fn clear(&self) {
         *self.session() = Session::default();
     }
 
     /// Fits the coils and cable zero offsets (optionally drum radii) to the session; the report is kept for
     /// apply. Data that cannot determine the robot are refused with what to add.
-    pub fn fit_calibration(&self, request: &FitRequest) -> Result<CalibrationReport, MotionError> {
-        let design = self.design();
+    pub fn fit(&self, request: &FitRequest) -> Result<CalibrationReport, MotionError> {
+        let design = self.handle.design();
         let mut options = CalibrationOptions::default();
         if let Some(fit) = request.drum_radius {
             options.drum_radius = fit;
@@ -255,10 +263,10 @@ impl MotionService {
 
     /// Writes the last fit's coils and winches to the configuration (the previous ones go to the history),
     /// swaps the geometry, and returns the saved positions the new geometry no longer reaches.
-    pub fn apply_calibration(&self) -> Result<Vec<UnreachablePosition>, MotionError> {
-        let _guard = self.inner.lock.try_acquire(MotionName::ApplyCalibration)?;
+    pub fn apply(&self) -> Result<Vec<UnreachablePosition>, MotionError> {
+        let held = self.handle.exclusive(MotionName::ApplyCalibration)?;
         self.refuse_turning()?;
-        let design = self.design();
+        let design = self.handle.design();
         let (report, coils, winches) = self
             .session()
             .fit
@@ -267,46 +275,47 @@ impl MotionService {
         if coils != design.coils() || winches != design.winches() {
             return Err(not_ready("report", Said::FitOutdated));
         }
-        let new = self.replace_calibration(report.coils.clone(), report.winches.clone(), true)?;
+        let new = self.replace_calibration(&held, report.coils.clone(), report.winches.clone(), true)?;
         self.session().fit = None;
         tracing::info!(coils = ?report.coils, "calibration applied");
-        Ok(unreachable_positions(&new, &self.positions()))
+        Ok(unreachable_positions(&new, &self.handle.positions()))
     }
 
     /// Restores the calibration the last apply replaced (and drops it from the history).
-    pub fn undo_calibration(&self) -> Result<Vec<UnreachablePosition>, MotionError> {
-        let _guard = self.inner.lock.try_acquire(MotionName::UndoCalibration)?;
+    pub fn undo(&self) -> Result<Vec<UnreachablePosition>, MotionError> {
+        let held = self.handle.exclusive(MotionName::UndoCalibration)?;
         self.refuse_turning()?;
-        let Some(previous) = self.inner.config.get().calibration_history.last().cloned() else {
+        let Some(previous) = self.handle.config().get().calibration_history.last().cloned() else {
             return Err(not_ready("calibration_history", Said::NoCalibrationHistory));
         };
-        let new = self.replace_calibration(previous.coils, previous.winches, false)?;
+        let new = self.replace_calibration(&held, previous.coils, previous.winches, false)?;
         self.session().fit = None;
         tracing::info!(sequence = previous.sequence, "calibration undone");
-        Ok(unreachable_positions(&new, &self.positions()))
+        Ok(unreachable_positions(&new, &self.handle.positions()))
     }
 
     fn refuse_turning(&self) -> Result<(), MotionError> {
-        match self.inner.coils.iter().find(|coil| coil.drive.status().moving) {
+        match self.handle.coils().iter().find(|coil| coil.drive.status().moving) {
             Some(coil) => Err(turning(coil)),
             None => Ok(()),
         }
     }
 
     /// One atomic configuration write: new coils and winches, and the history pushed (apply) or popped
-    /// (undo). Then the geometry is swapped and the state published. The caller holds the motion lock.
+    /// (undo). Then the geometry is swapped and the state published, under the motion lock.
     fn replace_calibration(
         &self,
+        held: &MotionGuard,
         coils: Vec<Vec3>,
         winches: Vec<WinchModel>,
         push: bool,
     ) -> Result<SuspendedDesign, MotionError> {
-        let mut robot = self.inner.config.get().robot;
+        let mut robot = self.handle.config().get().robot;
         let previous = (robot.coils.clone(), robot.winches.clone());
         robot.coils = coils;
         robot.winches = winches;
         let design = SuspendedDesign::new(robot.clone()).map_err(|error| invalid("report", error.to_string()))?;
-        self.inner.config.update(|config| {
+        self.handle.config().update(|config| {
             config.robot = robot;
             let history = &mut config.calibration_history;
             if push {
@@ -322,9 +331,9 @@ impl MotionService {
                 history.pop();
             }
         })?;
-        self.inner.set_design(design.clone());
-        monitor::publish_now(&self.inner);
-        super::stream::remember_lengths(&self.inner)?;
+        self.handle.replace_design(held, design.clone());
+        self.handle.publish_state();
+        self.handle.remember_lengths()?;
         Ok(design)
     }
 }

@@ -2,16 +2,17 @@
 //! state; success detected — by a watcher of the published state, one per round — when the platform stands still within the radius with no motion
 //! running, or pressed by the teacher who judged a real target by eye; back to the round's start for the next
 //! student. Results are kept in memory for the server's session. Which commands a student may send during a
-//! challenge is the access layer's business (`session::access`), which asks [`MotionService::challenge_mode`].
+//! challenge is the access layer's business (`session::access`), which asks [`Challenge::mode`].
 
-use super::error::{invalid, not_ready};
-use super::service::{Inner, MotionService};
-use super::{MotionError, MotionEvent, RobotState, Started};
+use super::error::{invalid, not_ready, MotionError};
+use super::handle::MotionHandle;
+use super::panel::{Panel, Shown};
+use super::{MotionEvent, RobotState, Started};
 use cablebot_app::wire::{
     ChallengeMode, ChallengeResult, ChallengeStartRequest, ChallengeState, ChallengeTarget, MotionName, Said,
 };
 use cablebot_shared::{RobotDesign, Vec3};
-use std::sync::Arc;
+use std::sync::{Arc, Mutex, MutexGuard};
 use std::time::Instant;
 use tokio::sync::watch;
 
@@ -21,7 +22,7 @@ const MAX_RADIUS_M: f64 = 1.0;
 
 /// The running challenge.
 #[derive(Debug, Clone)]
-pub(super) struct Active {
+struct Active {
     target: Vec3,
     target_name: Option<String>,
     radius_m: f64,
@@ -60,10 +61,68 @@ impl Active {
     }
 }
 
-impl MotionService {
+/// The challenge: the running round, if one runs, and every round of this server session.
+#[derive(Clone)]
+pub struct Challenge {
+    handle: MotionHandle,
+    rounds: Arc<Rounds>,
+}
+
+#[derive(Default)]
+struct Rounds {
+    active: Mutex<Option<Active>>,
+    results: Mutex<Vec<ChallengeResult>>,
+}
+
+impl Rounds {
+    fn active(&self) -> MutexGuard<'_, Option<Active>> {
+        self.active.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
+    }
+
+    /// Keeps the result and tells every client.
+    fn record(&self, handle: &MotionHandle, result: ChallengeResult) {
+        tracing::info!(
+            success = result.success,
+            time_s = result.time_s,
+            mode = result.mode.as_str(),
+            "challenge ended"
+        );
+        self.results
+            .lock()
+            .unwrap_or_else(|poisoned| poisoned.into_inner())
+            .push(result.clone());
+        handle.publish(MotionEvent::ChallengeEnded { result });
+    }
+}
+
+/// A running challenge's timer and distance change all the time: its clients get every state.
+impl Panel for Rounds {
+    fn show(&self, state: &mut RobotState) -> Shown {
+        state.challenge = self.active().as_ref().map(|active| active.state(state.position));
+        if state.challenge.is_some() {
+            Shown::Ticking
+        } else {
+            Shown::Steady
+        }
+    }
+}
+
+impl Challenge {
+    pub(super) fn new(handle: MotionHandle) -> Self {
+        Self {
+            handle,
+            rounds: Arc::default(),
+        }
+    }
+
+    /// What the published state shows of the running round.
+    pub(super) fn panel(&self) -> Arc<dyn Panel> {
+        self.rounds.clone()
+    }
+
     /// Starts a challenge: refused when one runs, when the target is not reachable, or when the platform is
     /// already within the radius.
-    pub fn start_challenge(&self, request: ChallengeStartRequest) -> Result<ChallengeState, MotionError> {
+    pub fn start(&self, request: ChallengeStartRequest) -> Result<ChallengeState, MotionError> {
         if !request.radius_m.is_finite() || !(MIN_RADIUS_M..=MAX_RADIUS_M).contains(&request.radius_m) {
             return Err(invalid(
                 "radius_m",
@@ -89,24 +148,25 @@ impl MotionService {
                 (Vec3::new(p[0], p[1], p[2]), None)
             }
             ChallengeTarget::Saved(name) => {
-                let saved =
-                    self.positions()
-                        .into_iter()
-                        .find(|p| p.name == name)
-                        .ok_or_else(|| MotionError::NotFound {
-                            field: "target".into(),
-                            said: Said::NoSavedPosition { name: name.clone() },
-                        })?;
+                let saved = self
+                    .handle
+                    .positions()
+                    .into_iter()
+                    .find(|p| p.name == name)
+                    .ok_or_else(|| MotionError::NotFound {
+                        field: "target".into(),
+                        said: Said::NoSavedPosition { name: name.clone() },
+                    })?;
                 (saved.point(), Some(saved.name))
             }
         };
-        if let Err(refusal) = self.design().check(&target) {
+        if let Err(refusal) = self.handle.design().check(&target) {
             return Err(MotionError::Unreachable {
                 field: "target".into(),
                 refusal,
             });
         }
-        let here = self.current_position()?;
+        let here = self.handle.position()?;
         let distance = (here - target).norm();
         if distance <= request.radius_m {
             return Err(not_ready(
@@ -117,7 +177,7 @@ impl MotionService {
                 },
             ));
         }
-        let mut active = lock(&self.inner);
+        let mut active = self.rounds.active();
         if active.is_some() {
             return Err(not_ready("challenge", Said::ChallengeRunning));
         }
@@ -134,107 +194,79 @@ impl MotionService {
         let round = challenge.started;
         *active = Some(challenge);
         drop(active);
-        tokio::spawn(watch_for_success(
-            self.inner.clone(),
-            self.inner.state.subscribe(),
-            round,
-        ));
+        tokio::spawn(watch_for_success(self.clone(), self.handle.watch_state(), round));
         tracing::info!(
             mode = request.mode.as_str(),
             ?target,
             radius = request.radius_m,
             "challenge started"
         );
-        super::monitor::publish_now(&self.inner);
+        self.handle.publish_state();
         Ok(state)
     }
 
     /// Ends the running challenge as a failure (the teacher stopped it); returns its result.
-    pub fn stop_challenge(&self) -> Result<ChallengeResult, MotionError> {
-        self.end_challenge(false)
+    pub fn stop(&self) -> Result<ChallengeResult, MotionError> {
+        self.end(false)
     }
 
     /// Ends the running challenge as a success the teacher judged by eye (a real target shown by hand, which
     /// the robot cannot see); the distance recorded is the one the cable lengths give at that moment.
-    pub fn judge_challenge_success(&self) -> Result<ChallengeResult, MotionError> {
-        self.end_challenge(true)
+    pub fn judge_success(&self) -> Result<ChallengeResult, MotionError> {
+        self.end(true)
     }
 
-    fn end_challenge(&self, judged_success: bool) -> Result<ChallengeResult, MotionError> {
-        let position = self.state().position;
-        let Some(active) = lock(&self.inner).take() else {
+    fn end(&self, judged_success: bool) -> Result<ChallengeResult, MotionError> {
+        let position = self.handle.state().position;
+        let Some(active) = self.rounds.active().take() else {
             return Err(not_ready("challenge", Said::ChallengeNotRunning));
         };
         let result = active.result(&active.state(position), judged_success, judged_success);
-        record(&self.inner, result.clone());
-        super::monitor::publish_now(&self.inner);
+        self.rounds.record(&self.handle, result.clone());
+        self.handle.publish_state();
         Ok(result)
     }
 
     /// Takes the platform back, along a straight line under the motion lock, to where the last round started,
     /// so the next student starts from the same place. Refused while a round runs (it would move the robot
     /// under the student's hands) and before any round was played.
-    pub async fn challenge_back_to_start(&self) -> Result<Started, MotionError> {
-        if lock(&self.inner).is_some() {
+    pub async fn back_to_start(&self) -> Result<Started, MotionError> {
+        if self.rounds.active().is_some() {
             return Err(not_ready("challenge", Said::ChallengeRunning));
         }
         let start = self
-            .challenge_results()
+            .results()
             .last()
             .and_then(|round| round.start)
             .ok_or_else(|| not_ready("challenge", Said::NoChallengeRound))?;
-        let from = self.current_position()?;
-        self.line(from, Vec3::new(start[0], start[1], start[2]), MotionName::BackToStart)
-            .await
+        let from = self.handle.position()?;
+        self.handle
+            .line(from, Vec3::new(start[0], start[1], start[2]), MotionName::BackToStart)
     }
 
     /// The mode of the running challenge, if one runs.
-    pub fn challenge_mode(&self) -> Option<ChallengeMode> {
-        lock(&self.inner).as_ref().map(|active| active.mode)
+    pub fn mode(&self) -> Option<ChallengeMode> {
+        self.rounds.active().as_ref().map(|active| active.mode)
     }
 
     /// Every round of this server session, oldest first.
-    pub fn challenge_results(&self) -> Vec<ChallengeResult> {
-        self.inner
-            .challenge_results
+    pub fn results(&self) -> Vec<ChallengeResult> {
+        self.rounds
+            .results
             .lock()
             .unwrap_or_else(|poisoned| poisoned.into_inner())
             .clone()
     }
 }
 
-fn lock(inner: &Inner) -> std::sync::MutexGuard<'_, Option<Active>> {
-    inner.challenge.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
-}
-
-fn record(inner: &Inner, result: ChallengeResult) {
-    tracing::info!(
-        success = result.success,
-        time_s = result.time_s,
-        mode = result.mode.as_str(),
-        "challenge ended"
-    );
-    inner
-        .challenge_results
-        .lock()
-        .unwrap_or_else(|poisoned| poisoned.into_inner())
-        .push(result.clone());
-    let _ = inner.events.send(MotionEvent::ChallengeEnded { result });
-}
-
-/// The running challenge as the state shows it, for the position of that state.
-pub(super) fn state(inner: &Inner, position: Option<[f64; 3]>) -> Option<ChallengeState> {
-    lock(inner).as_ref().map(|active| active.state(position))
-}
-
 /// Watches every published state of the round that started at `round` until it ends: success when the
 /// platform stands still within the radius and no motion runs.
-async fn watch_for_success(inner: Arc<Inner>, mut states: watch::Receiver<RobotState>, round: Instant) {
+async fn watch_for_success(challenge: Challenge, mut states: watch::Receiver<RobotState>, round: Instant) {
     while states.changed().await.is_ok() {
         let state = states.borrow_and_update().clone();
-        match detect(&inner, &state, round) {
+        match detect(&challenge, &state, round) {
             Some(true) => {
-                super::monitor::publish_now(&inner);
+                challenge.handle.publish_state();
                 return;
             }
             Some(false) => {}
@@ -245,18 +277,18 @@ async fn watch_for_success(inner: Arc<Inner>, mut states: watch::Receiver<RobotS
 }
 
 /// Whether this state wins the round that started at `round`: `None` once that round is over.
-fn detect(inner: &Inner, state: &RobotState, round: Instant) -> Option<bool> {
-    let mut active = lock(inner);
-    let challenge = active.as_ref().filter(|challenge| challenge.started == round)?;
-    let now = challenge.state(state.position);
-    let arrived = now.distance_m.is_some_and(|d| d <= challenge.radius_m);
+fn detect(challenge: &Challenge, state: &RobotState, round: Instant) -> Option<bool> {
+    let mut active = challenge.rounds.active();
+    let this = active.as_ref().filter(|this| this.started == round)?;
+    let now = this.state(state.position);
+    let arrived = now.distance_m.is_some_and(|d| d <= this.radius_m);
     if !arrived || state.moving || state.motion.is_some() {
         return Some(false);
     }
-    let result = challenge.result(&now, true, false);
+    let result = this.result(&now, true, false);
     *active = None;
     drop(active);
-    record(inner, result);
+    challenge.rounds.record(&challenge.handle, result);
     Some(true)
 }
 

@@ -6,7 +6,6 @@
 //! the platform then follows the plan late, so the plan's own time would drift from the motion by as much. Each
 //! line keeps when each setpoint went out, and maps plan time to the wall clock through them.
 
-use super::MotionService;
 use cablebot_shared::sensors::{AccelStep, CommandedAcceleration};
 use cablebot_shared::{LinePlanSummary, Vec3};
 use std::collections::VecDeque;
@@ -151,17 +150,10 @@ impl CommandedLog {
             .find(|(line_id, _)| *line_id == id)
             .map(|(_, line)| line)
     }
-}
 
-impl MotionService {
     /// The lines still moving at or after `since`, oldest first.
-    pub fn commanded_lines(&self, since: Instant) -> Vec<CommandedLine> {
-        let log = self
-            .inner
-            .commanded
-            .lock()
-            .unwrap_or_else(|poisoned| poisoned.into_inner());
-        log.lines
+    pub fn lines_since(&self, since: Instant) -> Vec<CommandedLine> {
+        self.lines
             .iter()
             .filter(|(_, line)| line.ends() >= since)
             .map(|(_, line)| line.clone())
@@ -169,13 +161,8 @@ impl MotionService {
     }
 
     /// What the planner commanded at `at` (robot frame, m/s²): zero when no line ran.
-    pub fn commanded_at(&self, at: Instant) -> Vec3 {
-        let log = self
-            .inner
-            .commanded
-            .lock()
-            .unwrap_or_else(|poisoned| poisoned.into_inner());
-        log.lines
+    pub fn at(&self, at: Instant) -> Vec3 {
+        self.lines
             .iter()
             .rev()
             .find(|(_, line)| line.started <= at)

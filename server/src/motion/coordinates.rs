@@ -5,9 +5,8 @@
 //! the position computed from them moves, as on a real robot whose anchors were re-measured. The simulator
 //! does the same (its cables keep their lengths; the simulated platform is where those lengths put it).
 
-use super::error::{invalid, turning};
-use super::service::MotionService;
-use super::{monitor, MotionError};
+use super::error::{invalid, turning, MotionError};
+use super::handle::MotionHandle;
 use cablebot_app::wire::{MotionName, Said};
 use cablebot_shared::{coil_name, GeometryError, SuspendedDesign, Vec3};
 
@@ -17,23 +16,33 @@ const MIN_COIL_DISTANCE_M: f64 = 0.01;
 /// (a line in plan) and no platform can hang between them.
 const MIN_FOOTPRINT_M2: f64 = 1e-4;
 
-impl MotionService {
+/// The coil coordinates, edited.
+#[derive(Clone)]
+pub struct Coordinates {
+    handle: MotionHandle,
+}
+
+impl Coordinates {
+    pub(super) fn new(handle: MotionHandle) -> Self {
+        Self { handle }
+    }
+
     /// Replaces the coil coordinates (metres, one `[x, y, z]` per coil, in coil order). Refused without
     /// changing anything when a value or the layout is wrong, or while a motion runs.
-    pub async fn set_coils(&self, coils: &[[f64; 3]]) -> Result<(), MotionError> {
-        let inner = &self.inner;
-        let points = check_points(coils, inner.coils.len())?;
-        let mut robot = inner.config.get().robot;
+    pub async fn set(&self, coils: &[[f64; 3]]) -> Result<(), MotionError> {
+        let handle = &self.handle;
+        let points = check_points(coils, handle.coil_count())?;
+        let mut robot = handle.config().get().robot;
         check_above_floor(&points, robot.limits.floor_z_m)?;
-        let _guard = inner.lock.try_acquire(MotionName::ChangeCoils)?;
-        if let Some(coil) = inner.coils.iter().find(|coil| coil.drive.status().moving) {
+        let held = handle.exclusive(MotionName::ChangeCoils)?;
+        if let Some(coil) = handle.coils().iter().find(|coil| coil.drive.status().moving) {
             return Err(turning(coil));
         }
         robot.coils = points;
         let design = SuspendedDesign::new(robot.clone()).map_err(layout_error)?;
-        inner.config.update(|config| config.robot = robot)?;
-        inner.set_design(design);
-        monitor::publish_now(inner);
+        handle.config().update(|config| config.robot = robot)?;
+        handle.replace_design(&held, design);
+        handle.publish_state();
         tracing::info!(coils = ?coils, "coil coordinates changed");
         Ok(())
     }

@@ -4,9 +4,8 @@
 //! As with the coil coordinates, each drive keeps its count: the same counts now mean other cable lengths, so
 //! the computed position moves, as on a real robot whose drums were measured again.
 
-use super::error::{invalid, turning};
-use super::service::MotionService;
-use super::{monitor, MotionError};
+use super::error::{invalid, turning, MotionError};
+use super::handle::MotionHandle;
 use cablebot_app::wire::{MotionName, Said};
 use cablebot_shared::SuspendedDesign;
 
@@ -14,10 +13,20 @@ use cablebot_shared::SuspendedDesign;
 pub const MIN_DRUM_RADIUS_M: f64 = 0.002;
 pub const MAX_DRUM_RADIUS_M: f64 = 0.2;
 
-impl MotionService {
+/// The drum radius, edited.
+#[derive(Clone)]
+pub struct Drum {
+    handle: MotionHandle,
+}
+
+impl Drum {
+    pub(super) fn new(handle: MotionHandle) -> Self {
+        Self { handle }
+    }
+
     /// Gives every winch the drum radius `radius_m`. Refused without changing anything when it is not a
     /// sensible radius, or while a motion runs.
-    pub async fn set_drum_radius(&self, radius_m: f64) -> Result<(), MotionError> {
+    pub async fn set_radius(&self, radius_m: f64) -> Result<(), MotionError> {
         if !radius_m.is_finite() || !(MIN_DRUM_RADIUS_M..=MAX_DRUM_RADIUS_M).contains(&radius_m) {
             return Err(invalid(
                 "drum_radius_m",
@@ -28,20 +37,20 @@ impl MotionService {
                 },
             ));
         }
-        let inner = &self.inner;
-        let _guard = inner.lock.try_acquire(MotionName::ChangeDrum)?;
-        if let Some(coil) = inner.coils.iter().find(|coil| coil.drive.status().moving) {
+        let handle = &self.handle;
+        let held = handle.exclusive(MotionName::ChangeDrum)?;
+        if let Some(coil) = handle.coils().iter().find(|coil| coil.drive.status().moving) {
             return Err(turning(coil));
         }
-        let mut robot = inner.config.get().robot;
+        let mut robot = handle.config().get().robot;
         for winch in &mut robot.winches {
             winch.drum_radius_m = radius_m;
         }
         let design =
             SuspendedDesign::new(robot.clone()).map_err(|error| invalid("drum_radius_m", Said::Geometry { error }))?;
-        inner.config.update(|config| config.robot = robot)?;
-        inner.set_design(design);
-        monitor::publish_now(inner);
+        handle.config().update(|config| config.robot = robot)?;
+        handle.replace_design(&held, design);
+        handle.publish_state();
         tracing::info!(radius_m, "drum radius changed");
         Ok(())
     }

@@ -1,4 +1,5 @@
-//! Why a command was not carried out, and the few ways of saying it that every kind of motion shares.
+//! Why a command was not carried out, the few ways of saying it that every kind of motion shares, and the
+//! checks of a request's numbers that answer with them.
 
 use super::lock::Busy;
 use super::Coil;
@@ -105,4 +106,14 @@ pub(super) fn finite_point(field: &str, p: [f64; 3]) -> Result<Vec3, MotionError
         }
     }
     Ok(Vec3::new(p[0], p[1], p[2]))
+}
+
+/// `x`, `y` or `z` as an index.
+pub(super) fn axis_index(axis: &str) -> Result<usize, MotionError> {
+    match axis.to_ascii_lowercase().as_str() {
+        "x" => Ok(0),
+        "y" => Ok(1),
+        "z" => Ok(2),
+        other => Err(invalid("axis", format!("must be \"x\", \"y\" or \"z\", not {other:?}"))),
+    }
 }

@@ -3,12 +3,11 @@
 //! lost) the drives are stopped at once. Releasing the button brakes smoothly on the line. The motion is planned
 //! to the workspace boundary along the axis, so it ends there by itself, saying so.
 
-use super::error::{geometry_error, invalid, not_ready};
-use super::lock::MotionGuard;
-use super::service::{Inner, MotionService};
-use super::stream;
+use super::error::{axis_index, geometry_error, invalid, not_ready, MotionError};
+use super::handle::MotionHandle;
+use super::lease::Lease;
 use super::supervisor::{Halt, LineEnd, Supervisor, Verdict};
-use super::{MotionError, Started};
+use super::Started;
 use cablebot_app::wire::{MotionName, Said};
 use cablebot_shared::{LinePlan, RobotDesign, Vec3};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -25,7 +24,7 @@ const MAX_REACH_M: f64 = 20.0;
 
 /// The running hold: when the last heartbeat came, and whether the button was released.
 #[derive(Debug)]
-pub(super) struct Hold {
+struct Hold {
     last_beat: Mutex<Instant>,
     released: AtomicBool,
 }
@@ -64,18 +63,32 @@ impl Hold {
     }
 }
 
-impl MotionService {
+/// Hold-to-jog, and the running hold if there is one.
+#[derive(Clone)]
+pub struct HoldJog {
+    handle: MotionHandle,
+    running: Arc<Mutex<Option<Arc<Hold>>>>,
+}
+
+impl HoldJog {
+    pub(super) fn new(handle: MotionHandle) -> Self {
+        Self {
+            handle,
+            running: Arc::default(),
+        }
+    }
+
     /// Starts moving along `axis` (`x`, `y`, `z`) in `direction` (+1 or −1) until released, until heartbeats
     /// stop, or until the workspace boundary.
-    pub async fn jog_hold(&self, axis: &str, direction: i64) -> Result<Started, MotionError> {
+    pub async fn start(&self, axis: &str, direction: i64) -> Result<Started, MotionError> {
         let index = axis_index(axis)?;
         if direction != 1 && direction != -1 {
             return Err(invalid("direction", format!("must be 1 or -1, not {direction}")));
         }
-        let from = self.current_position()?;
+        let from = self.handle.position()?;
         let mut unit = Vec3::zeros();
         unit[index] = direction as f64;
-        let design = self.design();
+        let design = self.handle.design();
         let (reach, boundary) = boundary(&*design, &from, &unit);
         if reach < FINE_M {
             return Err(MotionError::Unreachable {
@@ -86,40 +99,34 @@ impl MotionService {
         // The planner samples the line on its own grid: back off until it accepts the whole line.
         let mut reach = reach;
         let duration = loop {
-            match LinePlan::new(&*design, &from, &(from + unit * reach), &self.inner.limits) {
+            match LinePlan::new(&*design, &from, &(from + unit * reach), self.handle.limits()) {
                 Ok(plan) => break plan.summary().duration_s,
                 Err(_) if reach > 2.0 * FINE_M => reach -= FINE_M,
                 Err(error) => return Err(geometry_error(error)),
             }
         };
         let to = from + unit * reach;
-        let what = MotionName::HoldJog {
+        let lease = self.handle.begin(MotionName::HoldJog {
             axis: axis.to_ascii_lowercase(),
             forward: direction > 0,
-        };
-        let guard = self.inner.lock.try_acquire(what.clone())?;
+        })?;
         let hold = Arc::new(Hold::new());
-        *self.inner.hold.lock().unwrap_or_else(|poisoned| poisoned.into_inner()) = Some(hold.clone());
-        let started = self.started(&what, duration, Some((from, to)));
+        *self.slot() = Some(hold.clone());
+        let started = lease.started(duration, Some((from, to)));
         let reason = Said::Boundary {
             reach_m: reach,
             axis: axis.to_ascii_lowercase(),
             forward: direction > 0,
             refusal: boundary,
         };
-        tokio::spawn(run(self.inner.clone(), guard, hold, from, to, what.to_string(), reason));
+        tokio::spawn(run(lease, self.running.clone(), hold, from, to, reason));
         Ok(started)
     }
 
     /// The client still holds the button. Refused when no hold-to-jog runs (so the client stops sending).
-    pub fn jog_heartbeat(&self) -> Result<String, MotionError> {
-        let hold = self
-            .inner
-            .hold
-            .lock()
-            .unwrap_or_else(|poisoned| poisoned.into_inner())
-            .clone();
-        match (hold, self.inner.lock.current()) {
+    pub fn heartbeat(&self) -> Result<String, MotionError> {
+        let hold = self.slot().clone();
+        match (hold, self.handle.running_motion()) {
             (Some(hold), Some(motion)) if !hold.released.load(Ordering::SeqCst) => {
                 hold.beat();
                 Ok(motion.to_string())
@@ -129,39 +136,36 @@ impl MotionService {
     }
 
     /// The button was released: brake smoothly. Returns whether a hold-to-jog was running.
-    pub fn jog_release(&self) -> bool {
-        let hold = self
-            .inner
-            .hold
-            .lock()
-            .unwrap_or_else(|poisoned| poisoned.into_inner())
-            .clone();
-        match hold {
+    pub fn release(&self) -> bool {
+        match self.slot().clone() {
             Some(hold) => !hold.released.swap(true, Ordering::SeqCst),
             None => false,
         }
     }
+
+    fn slot(&self) -> std::sync::MutexGuard<'_, Option<Arc<Hold>>> {
+        self.running.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
+    }
 }
 
-async fn run(inner: Arc<Inner>, guard: MotionGuard, hold: Arc<Hold>, from: Vec3, to: Vec3, what: String, reason: Said) {
-    let mut stops = inner.stops.subscribe();
-    let outcome = stream::stream_line(&inner, from, to, &mut stops, Supervisor::at_ticks(&|| hold.verdict())).await;
-    *inner.hold.lock().unwrap_or_else(|poisoned| poisoned.into_inner()) = None;
+async fn run(
+    lease: Lease,
+    running: Arc<Mutex<Option<Arc<Hold>>>>,
+    hold: Arc<Hold>,
+    from: Vec3,
+    to: Vec3,
+    reason: Said,
+) {
+    let outcome = lease
+        .stream_line(from, to, Supervisor::at_ticks(&|| hold.verdict()))
+        .await;
+    *running.lock().unwrap_or_else(|poisoned| poisoned.into_inner()) = None;
     let outcome = match outcome {
         Ok(LineEnd::Braked) => Ok(()),
         Ok(LineEnd::Arrived) => Err(Halt::Other(reason)),
         Err(halt) => Err(halt),
     };
-    stream::finish(&inner, guard, what, outcome);
-}
-
-pub(super) fn axis_index(axis: &str) -> Result<usize, MotionError> {
-    match axis.to_ascii_lowercase().as_str() {
-        "x" => Ok(0),
-        "y" => Ok(1),
-        "z" => Ok(2),
-        other => Err(invalid("axis", format!("must be \"x\", \"y\" or \"z\", not {other:?}"))),
-    }
+    lease.finish(outcome);
 }
 
 /// How far the platform may go from `from` along `unit` with every point accepted by the workspace check

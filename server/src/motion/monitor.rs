@@ -1,7 +1,8 @@
 //! The state monitor: every tick, reads the drives (cached, never waiting), computes the position from
-//! the cable lengths and publishes it.
+//! the cable lengths, lets every kind's panel add its part, and publishes it. It knows no kind of motion.
 
-use super::service::Inner;
+use super::core::Core;
+use super::panel::Shown;
 use super::Progress;
 use super::{CoilState, CoilStatus, MotionEvent, RobotState};
 use cablebot_app::wire::{MotionName, Said};
@@ -14,13 +15,13 @@ const TICK: Duration = Duration::from_millis(20);
 /// When nothing changes, clients still get the state this often.
 const IDLE_REFRESH: Duration = Duration::from_millis(500);
 
-pub(super) fn spawn(inner: Arc<Inner>) {
+pub(super) fn spawn(core: Arc<Core>) {
     tokio::spawn(async move {
         let mut ticks = tokio::time::interval(TICK);
         let mut last_sent = Instant::now();
         loop {
             ticks.tick().await;
-            if publish(&inner, last_sent.elapsed() >= IDLE_REFRESH) {
+            if publish(&core, last_sent.elapsed() >= IDLE_REFRESH) {
                 last_sent = Instant::now();
             }
         }
@@ -29,17 +30,17 @@ pub(super) fn spawn(inner: Arc<Inner>) {
 
 /// Reads and publishes the state at once (after a command that changes it), so that the next request
 /// already sees the change.
-pub(super) fn publish_now(inner: &Inner) {
-    publish(inner, true);
+pub(super) fn publish_now(core: &Core) {
+    publish(core, true);
 }
 
 /// Reads the state and publishes it if it changed, if a coil moves, or if `force`; tells clients of every
 /// coil whose status changed. Reading and publishing happen under the state's lock, so a state read before
 /// a change (the monitor's) can never replace one read after it (a command's). Returns whether it published.
-fn publish(inner: &Inner, force: bool) -> bool {
+fn publish(core: &Core, force: bool) -> bool {
     let mut changes = Vec::new();
-    let sent = inner.state.send_if_modified(|state| {
-        let mut next = read(inner);
+    let sent = core.state.send_if_modified(|state| {
+        let mut next = read(core);
         for (before, after) in state.coils.iter().zip(&next.coils) {
             if before.status != after.status || before.message != after.message {
                 changes.push(MotionEvent::CoilStatusChanged {
@@ -50,8 +51,13 @@ fn publish(inner: &Inner, force: bool) -> bool {
             }
         }
         next.sequence = state.sequence;
-        // A running challenge's timer and distance change all the time: its clients get every state.
-        if force || next.moving || next.challenge.is_some() || next != *state {
+        // A panel that ticks (a running challenge's timer and distance) changes all the time: its clients get
+        // every state.
+        let mut ticking = false;
+        for panel in core.panels() {
+            ticking |= panel.show(&mut next) == Shown::Ticking;
+        }
+        if force || next.moving || ticking || next != *state {
             next.sequence = state.sequence + 1;
             *state = next;
             true
@@ -60,14 +66,14 @@ fn publish(inner: &Inner, force: bool) -> bool {
         }
     });
     for change in changes {
-        let _ = inner.events.send(change);
+        let _ = core.events.send(change);
     }
     sent
 }
 
-pub(super) fn read(inner: &Inner) -> RobotState {
-    let design = inner.design();
-    let coils: Vec<CoilState> = inner
+pub(super) fn read(core: &Core) -> RobotState {
+    let design = core.design();
+    let coils: Vec<CoilState> = core
         .coils
         .iter()
         .zip(design.coils())
@@ -104,7 +110,7 @@ pub(super) fn read(inner: &Inner) -> RobotState {
         .copied()
         .collect::<Option<Vec<f64>>>()
         .and_then(|l| design.forward(&l).ok());
-    let running = inner.running.lock().ok().and_then(|running| *running);
+    let running = core.running.lock().ok().and_then(|running| *running);
     let progress = running.map(|running| {
         let elapsed = running.started.elapsed().as_secs_f64();
         let duration = running.duration_s;
@@ -122,12 +128,12 @@ pub(super) fn read(inner: &Inner) -> RobotState {
     });
     let line = running.and_then(|running| running.line);
     let restorable = if coils.iter().any(|coil| coil.status == CoilStatus::NotZeroed) {
-        inner.last_lengths.lock().ok().and_then(|lengths| lengths.clone())
+        core.last_lengths.lock().ok().and_then(|lengths| lengths.clone())
     } else {
         None
     };
     let position = solution.as_ref().map(|s| [s.position.x, s.position.y, s.position.z]);
-    let motion_name = inner.lock.current();
+    let motion_name = core.lock.current();
     RobotState {
         position,
         residual_mm: solution.as_ref().map(|s| s.residual_mm),
@@ -142,9 +148,8 @@ pub(super) fn read(inner: &Inner) -> RobotState {
         lengths,
         coils,
         restorable,
-        sequence_run: inner.sequence_run.lock().ok().and_then(|run| run.clone()),
-        challenge: super::challenge::state(inner, position),
-        program: inner.program_run.lock().ok().and_then(|run| run.clone()),
         sequence: 0,
+        // The kinds' parts: their panels fill them in.
+        ..RobotState::default()
     }
 }

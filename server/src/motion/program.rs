@@ -6,13 +6,13 @@
 //! motion ends. The emergency stop ends everything within one tick.
 
 use super::brakes::Brakes;
-use super::error::{invalid, not_ready};
-use super::follow::{follow_line, saved_point, Followed};
-use super::lock::MotionGuard;
-use super::service::{Inner, MotionService};
-use super::stream;
+use super::error::{invalid, not_ready, MotionError};
+use super::follow::Followed;
+use super::handle::MotionHandle;
+use super::lease::Lease;
+use super::panel::{Panel, Shown};
 use super::supervisor::{Halt, Verdict};
-use super::{MotionError, MotionEvent, Started};
+use super::{MotionEvent, RobotState, Started};
 use cablebot_app::wire::{MotionName, ProgramCause, ProgramEnd, ProgramInstant, ProgramRun, Said};
 use cablebot_shared::reactive::{
     compile, Builtin, CheckedProgram, Command, Diagnostic, Inputs, Machine, Motion, MotionId, Signal, DEFAULT_TICK_S,
@@ -31,7 +31,7 @@ const POLL: Duration = Duration::from_millis(10);
 
 /// What the API hands the running program: signals for its next instant, the pause and the abort.
 #[derive(Debug, Default)]
-pub(super) struct ProgramControl {
+struct ProgramControl {
     inputs: Mutex<Vec<Signal>>,
     /// Frozen: paused (no instant passes, its motion brakes); killed: aborted.
     brakes: Arc<Brakes>,
@@ -47,9 +47,44 @@ enum Outcome {
     Halted(ProgramCause, Said),
 }
 
-impl MotionService {
+/// Running reactive programs (the stored ones: `program_store.rs`).
+#[derive(Clone)]
+pub struct Programs {
+    pub(super) handle: MotionHandle,
+    shown: Arc<Shared>,
+}
+
+/// What the API and the running program share.
+#[derive(Default)]
+struct Shared {
+    /// The running program's inputs and abort.
+    control: Mutex<Option<Arc<ProgramControl>>>,
+    /// The running program's instant, or how the last one ended (the state shows it).
+    run: Mutex<Option<ProgramRun>>,
+}
+
+impl Panel for Shared {
+    fn show(&self, state: &mut RobotState) -> Shown {
+        state.program = lock(&self.run).clone();
+        Shown::Steady
+    }
+}
+
+impl Programs {
+    pub(super) fn new(handle: MotionHandle) -> Self {
+        Self {
+            handle,
+            shown: Arc::default(),
+        }
+    }
+
+    /// What the published state shows of the running program.
+    pub(super) fn panel(&self) -> Arc<dyn Panel> {
+        self.shown.clone()
+    }
+
     /// What the checker says about a program (errors and warnings, each at its line:column), running nothing.
-    pub fn check_program(&self, source: &str) -> Vec<Diagnostic> {
+    pub fn check(&self, source: &str) -> Vec<Diagnostic> {
         match compile(source) {
             Ok(program) => program.warnings().to_vec(),
             Err(diagnostics) => diagnostics,
@@ -59,17 +94,17 @@ impl MotionService {
     /// Compiles and starts a program: refused with its diagnostics if it does not compile, naming the line
     /// of a motion that cannot be carried out (a target outside the workspace, a saved position or a coil
     /// that does not exist), and `busy` while anything else moves.
-    pub fn run_program(&self, source: &str) -> Result<Started, MotionError> {
+    pub fn run(&self, source: &str) -> Result<Started, MotionError> {
         let program = compile(source).map_err(|diagnostics| invalid("source", Said::ProgramInvalid { diagnostics }))?;
         self.check_motions(&program)?;
-        self.current_position()?;
-        let guard = self.inner.lock.try_acquire(MotionName::Program)?;
+        self.handle.position()?;
+        let lease = self.handle.begin(MotionName::Program)?;
         let control = Arc::new(ProgramControl {
             buttons: program.buttons().to_vec(),
             ..ProgramControl::default()
         });
-        *lock(&self.inner.program) = Some(control.clone());
-        *lock(&self.inner.program_run) = Some(ProgramRun {
+        *lock(&self.shown.control) = Some(control.clone());
+        *lock(&self.shown.run) = Some(ProgramRun {
             running: true,
             paused: false,
             instant: 0,
@@ -78,21 +113,14 @@ impl MotionService {
             active: Vec::new(),
             ended: None,
         });
-        let what = MotionName::Program.to_string();
-        let _ = self.inner.events.send(MotionEvent::MotionStarted {
-            motion: what.clone(),
-            duration_s: 0.0,
-        });
-        super::monitor::publish_now(&self.inner);
-        tokio::spawn(run(self.inner.clone(), guard, control, program, what.clone()));
-        Ok(Started {
-            motion: what,
-            duration_s: 0.0,
-        })
+        let started = lease.started_untimed();
+        self.handle.publish_state();
+        tokio::spawn(run(self.clone(), Arc::new(lease), control, program));
+        Ok(started)
     }
 
     /// Aborts the running program: its line brakes, then it ends.
-    pub fn abort_program(&self) -> Result<(), MotionError> {
+    pub fn abort(&self) -> Result<(), MotionError> {
         self.running_program()?.brakes.kill();
         Ok(())
     }
@@ -100,19 +128,19 @@ impl MotionService {
     /// Pauses the running program (`true`) or resumes it: while paused no instant passes — a `wait` stops
     /// counting, signals are not heard, as in a `suspend` — and its motion brakes on itself, to be taken up
     /// again along the same line.
-    pub fn pause_program(&self, paused: bool) -> Result<ProgramRun, MotionError> {
+    pub fn pause(&self, paused: bool) -> Result<ProgramRun, MotionError> {
         let control = self.running_program()?;
         control.brakes.freeze(paused);
-        let run = lock(&self.inner.program_run).as_mut().map(|run| {
+        let run = lock(&self.shown.run).as_mut().map(|run| {
             run.paused = paused;
             run.clone()
         });
-        super::monitor::publish_now(&self.inner);
+        self.handle.publish_state();
         run.ok_or_else(|| not_ready("program", Said::ProgramNotRunning))
     }
 
     /// A button of the running program, pressed: present in its next instant.
-    pub fn press_program_button(&self, name: &str) -> Result<(), MotionError> {
+    pub fn press_button(&self, name: &str) -> Result<(), MotionError> {
         let control = self.running_program()?;
         if !control.buttons.iter().any(|b| b == name) {
             return Err(invalid("button", Said::NoSuchButton { name: name.into() }));
@@ -124,7 +152,7 @@ impl MotionService {
     /// A signal from the platform (the phone on it, or the simulator standing in for it), for the running
     /// program's next instant. Returns whether a program was there to get it.
     pub fn platform_signal(&self, signal: Builtin) -> bool {
-        match lock(&self.inner.program).as_ref() {
+        match lock(&self.shown.control).as_ref() {
             Some(control) => {
                 lock(&control.inputs).push(Signal::Builtin(signal));
                 true
@@ -134,15 +162,15 @@ impl MotionService {
     }
 
     fn running_program(&self) -> Result<Arc<ProgramControl>, MotionError> {
-        lock(&self.inner.program)
+        lock(&self.shown.control)
             .clone()
             .ok_or_else(|| not_ready("program", Said::ProgramNotRunning))
     }
 
     /// Every motion statement that can be checked before the program runs.
     pub(super) fn check_motions(&self, program: &CheckedProgram) -> Result<(), MotionError> {
-        let design = self.design();
-        let positions = self.positions();
+        let design = self.handle.design();
+        let positions = self.handle.positions();
         for (span, motion) in program.motions() {
             let in_line = |said: Said| {
                 invalid(
@@ -162,8 +190,8 @@ impl MotionService {
                 Motion::Go { name } if !positions.iter().any(|p| &p.name == name) => {
                     return Err(in_line(Said::NoSavedPosition { name: name.clone() }));
                 }
-                Motion::Coil { coil, .. } if *coil >= self.inner.coils.len() => {
-                    let names: Vec<_> = self.inner.coils.iter().map(|c| c.name.clone()).collect();
+                Motion::Coil { coil, .. } if *coil >= self.handle.coil_count() => {
+                    let names: Vec<_> = self.handle.coils().iter().map(|c| c.name.clone()).collect();
                     return Err(in_line(Said::NoCoil {
                         coil: cablebot_shared::coil_name(*coil).to_string(),
                         coils: names.join(", "),
@@ -186,16 +214,10 @@ struct Current {
     brakes: Arc<Brakes>,
 }
 
-async fn run(
-    inner: Arc<Inner>,
-    guard: MotionGuard,
-    control: Arc<ProgramControl>,
-    program: CheckedProgram,
-    what: String,
-) {
-    let mut stops = inner.stops.subscribe();
+async fn run(programs: Programs, lease: Arc<Lease>, control: Arc<ProgramControl>, program: CheckedProgram) {
+    let handle = &programs.handle;
     // What other motions tell everyone: a won challenge round is the program's `challenge_done`.
-    let mut events = inner.events.subscribe();
+    let mut events = handle.events();
     let (done, mut finished) = mpsc::unbounded_channel::<(MotionId, Outcome)>();
     let mut motions: HashMap<MotionId, Current> = HashMap::new();
     // Motions are carried out one after the other: a new one waits for the last to have braked.
@@ -213,7 +235,7 @@ async fn run(
         Ok(mut machine) => loop {
             tokio::select! {
                 biased;
-                _ = stops.changed() => break ProgramEnd::new(ProgramCause::EmergencyStop, inner.stop_said()),
+                () = lease.stopped() => break ProgramEnd::new(ProgramCause::EmergencyStop, lease.stop_said()),
                 _ = ticks.tick() => {}
             }
             if control.brakes.killed() {
@@ -276,7 +298,8 @@ async fn run(
                     Command::Start { id, motion, line, .. } => {
                         let brakes = Arc::new(Brakes::under(control.brakes.clone()));
                         let task = tokio::spawn(carry_out(
-                            inner.clone(),
+                            handle.clone(),
+                            lease.clone(),
                             motion,
                             brakes.clone(),
                             last_task.take(),
@@ -295,7 +318,7 @@ async fn run(
                 .collect();
             if !present.is_empty() || reaction.active != shown_active {
                 shown_active = reaction.active.clone();
-                let _ = inner.events.send(MotionEvent::ProgramInstant {
+                handle.publish(MotionEvent::ProgramInstant {
                     instant: ProgramInstant {
                         instant: reaction.instant,
                         present,
@@ -303,7 +326,7 @@ async fn run(
                     },
                 });
             }
-            if let Some(run) = lock(&inner.program_run).as_mut() {
+            if let Some(run) = lock(&programs.shown.run).as_mut() {
                 run.instant = reaction.instant;
                 run.active = reaction.active;
             }
@@ -327,27 +350,27 @@ async fn run(
     if let Some(task) = last_task {
         let _ = task.await;
     }
-    *lock(&inner.program) = None;
-    *lock(&inner.running) = None;
+    *lock(&programs.shown.control) = None;
     let outcome = match end.cause {
         ProgramCause::Finished => Ok(()),
         ProgramCause::EmergencyStop => Err(Halt::Emergency),
         _ => Err(Halt::Other(end.said.clone())),
     };
     // The lock first: a client that reads "not running" may move at once.
-    stream::finish(&inner, guard, what, outcome);
-    if let Some(run) = lock(&inner.program_run).as_mut() {
+    lease.finish(outcome);
+    if let Some(run) = lock(&programs.shown.run).as_mut() {
         run.running = false;
         run.paused = false;
         run.active.clear();
         run.ended = Some(end);
     }
-    super::monitor::publish_now(&inner);
+    handle.publish_state();
 }
 
 /// Carries out one motion after the previous one has come to rest, and reports how it ended.
 async fn carry_out(
-    inner: Arc<Inner>,
+    handle: MotionHandle,
+    lease: Arc<Lease>,
     motion: Motion,
     brakes: Arc<Brakes>,
     previous: Option<JoinHandle<()>>,
@@ -358,11 +381,10 @@ async fn carry_out(
         let _ = previous.await;
     }
     let outcome = match &motion {
-        Motion::Coil { coil, turns } => turn_coil(&inner, *coil, *turns, &brakes).await,
+        Motion::Coil { coil, turns } => turn_coil(&lease, *coil, *turns, &brakes).await,
         line => {
-            let mut stops = inner.stops.subscribe();
-            let target = |from| line_target(&inner, line, from);
-            match follow_line(&inner, &brakes, &mut stops, target).await {
+            let target = |from| line_target(&handle, line, from);
+            match lease.follow_line(&brakes, target).await {
                 Followed::Arrived => Outcome::Arrived,
                 Followed::Killed { .. } | Followed::Emergency => Outcome::Killed,
                 Followed::NoPosition(said) | Followed::Fault(said) => Outcome::Halted(ProgramCause::Fault, said),
@@ -373,19 +395,19 @@ async fn carry_out(
     let _ = done.send((id, outcome));
 }
 
-fn line_target(inner: &Inner, motion: &Motion, from: Vec3) -> Result<Vec3, Said> {
+fn line_target(handle: &MotionHandle, motion: &Motion, from: Vec3) -> Result<Vec3, Said> {
     match motion {
         Motion::MoveTo { target: [x, y, z] } => Ok(Vec3::new(*x, *y, *z)),
         Motion::MoveBy { delta: [x, y, z] } => Ok(from + Vec3::new(*x, *y, *z)),
-        Motion::Go { name } => saved_point(inner, name),
+        Motion::Go { name } => handle.saved_point(name),
         Motion::Coil { .. } => Ok(from),
     }
 }
 
 /// One coil turned by itself to a fixed count; stopped while frozen and sent on again to the same count.
-async fn turn_coil(inner: &Inner, index: usize, turns: f64, brakes: &Brakes) -> Outcome {
-    let mut stops = inner.stops.subscribe();
-    let coil = &inner.coils[index];
+async fn turn_coil(lease: &Lease, index: usize, turns: f64, brakes: &Brakes) -> Outcome {
+    let mut stops = lease.stops();
+    let coil = lease.coil(index);
     let status = coil.drive.status();
     if !status.attached || status.error.is_some() {
         return Outcome::Halted(
@@ -397,7 +419,6 @@ async fn turn_coil(inner: &Inner, index: usize, turns: f64, brakes: &Brakes) -> 
         );
     }
     let target = status.position + coil.counts_for_turns(turns);
-    let speed = coil.single_speed(&inner.limits);
     let fault = |error| {
         Outcome::Halted(
             ProgramCause::Fault,
@@ -411,10 +432,7 @@ async fn turn_coil(inner: &Inner, index: usize, turns: f64, brakes: &Brakes) -> 
         if !brakes.until_free(&mut stops).await {
             return Outcome::Killed;
         }
-        if let Err(error) = stream::prepare(coil, speed, &inner.limits).await {
-            return fault(error);
-        }
-        if let Err(error) = coil.drive.move_to(target).await {
+        if let Err(error) = lease.turn_coil_to(index, target).await {
             return fault(error);
         }
         loop {
@@ -440,7 +458,7 @@ async fn turn_coil(inner: &Inner, index: usize, turns: f64, brakes: &Brakes) -> 
                 if let Err(error) = coil.drive.stop().await {
                     return fault(error);
                 }
-                stream::settle(inner).await;
+                lease.settle().await;
                 break;
             }
         }

@@ -4,18 +4,18 @@
 //! check refuses, by a step whose target needs more tension than the design allows, and by a coil fault.
 
 use super::brakes::Brakes;
-use super::error::{invalid, not_ready};
-use super::follow::{follow_line, saved_point, Followed};
-use super::lock::MotionGuard;
-use super::service::{Inner, MotionService};
-use super::stream;
+use super::error::{invalid, not_ready, MotionError};
+use super::follow::Followed;
+use super::handle::MotionHandle;
+use super::lease::Lease;
+use super::panel::{Panel, Shown};
 use super::supervisor::Halt;
-use super::{MotionError, Started};
+use super::{RobotState, Started};
 use cablebot_app::wire::{
     MotionName, RepeatProgress, Said, Sequence, SequenceCause, SequenceEnd, SequenceRun, SequenceStep, StepLabel,
 };
 use cablebot_shared::{RobotDesign, Vec3};
-use std::sync::Arc;
+use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
 /// How often a paused or waiting sequence looks at its controls.
@@ -51,19 +51,54 @@ impl Ended {
     }
 }
 
-impl MotionService {
-    pub fn sequences(&self) -> Vec<Sequence> {
-        self.inner.config.get().sequences
+/// The stored sequences, and the running one if there is one.
+#[derive(Clone)]
+pub struct Sequences {
+    handle: MotionHandle,
+    shown: Arc<Shared>,
+}
+
+/// What the API and the running sequence share.
+#[derive(Default)]
+struct Shared {
+    /// The running sequence's pause and abort.
+    brakes: Mutex<Option<Arc<Brakes>>>,
+    /// The running sequence's progress, or how the last one ended (the state shows it).
+    run: Mutex<Option<SequenceRun>>,
+}
+
+impl Panel for Shared {
+    fn show(&self, state: &mut RobotState) -> Shown {
+        state.sequence_run = lock(&self.run).clone();
+        Shown::Steady
+    }
+}
+
+impl Sequences {
+    pub(super) fn new(handle: MotionHandle) -> Self {
+        Self {
+            handle,
+            shown: Arc::default(),
+        }
+    }
+
+    /// What the published state shows of the running sequence.
+    pub(super) fn panel(&self) -> Arc<dyn Panel> {
+        self.shown.clone()
+    }
+
+    pub fn list(&self) -> Vec<Sequence> {
+        self.handle.config().get().sequences
     }
 
     /// Saves a sequence (replacing one of the same name) after checking it: structure and numbers, that the
     /// saved positions it names exist, and that its absolute targets pass the workspace check.
-    pub fn save_sequence(&self, sequence: Sequence) -> Result<Sequence, MotionError> {
+    pub fn save(&self, sequence: Sequence) -> Result<Sequence, MotionError> {
         sequence
             .validate()
             .map_err(|error| invalid(&error.field, error.reason))?;
-        let positions = self.positions();
-        let design = self.design();
+        let positions = self.handle.positions();
+        let design = self.handle.design();
         for (field, step) in plain_steps(&sequence.steps, "steps") {
             match step {
                 SequenceStep::GoToPosition { name } if !positions.iter().any(|p| &p.name == name) => {
@@ -83,7 +118,7 @@ impl MotionService {
                 _ => {}
             }
         }
-        self.inner.config.update(
+        self.handle.config().update(
             |config| match config.sequences.iter_mut().find(|s| s.name == sequence.name) {
                 Some(old) => *old = sequence.clone(),
                 None => config.sequences.push(sequence.clone()),
@@ -92,27 +127,25 @@ impl MotionService {
         Ok(sequence)
     }
 
-    pub fn delete_sequence(&self, name: &str) -> Result<(), MotionError> {
-        self.find_sequence(name)?;
-        self.inner
-            .config
+    pub fn delete(&self, name: &str) -> Result<(), MotionError> {
+        self.find(name)?;
+        self.handle
+            .config()
             .update(|config| config.sequences.retain(|s| s.name != name))?;
         Ok(())
     }
 
     /// Starts the sequence `name`; it holds the motion lock until it ends.
-    pub fn run_sequence(&self, name: &str) -> Result<Started, MotionError> {
-        let sequence = self.find_sequence(name)?;
-        self.current_position()?;
-        let what = MotionName::Sequence {
+    pub fn run(&self, name: &str) -> Result<Started, MotionError> {
+        let sequence = self.find(name)?;
+        self.handle.position()?;
+        let lease = self.handle.begin(MotionName::Sequence {
             name: sequence.name.clone(),
-        };
-        let guard = self.inner.lock.try_acquire(what.clone())?;
-        let what = what.to_string();
+        })?;
         let control = Arc::new(Brakes::default());
-        *lock(&self.inner.sequence) = Some(control.clone());
+        *lock(&self.shown.brakes) = Some(control.clone());
         let planned = plan(&sequence);
-        *lock(&self.inner.sequence_run) = Some(SequenceRun {
+        *lock(&self.shown.run) = Some(SequenceRun {
             name: sequence.name.clone(),
             step: 0,
             steps: sequence.steps.len(),
@@ -123,40 +156,34 @@ impl MotionService {
             running: true,
             ended: None,
         });
-        let _ = self.inner.events.send(super::MotionEvent::MotionStarted {
-            motion: what.clone(),
-            duration_s: 0.0,
-        });
-        super::monitor::publish_now(&self.inner);
-        tokio::spawn(run(self.inner.clone(), guard, control, planned, what.clone()));
-        Ok(Started {
-            motion: what,
-            duration_s: 0.0,
-        })
+        let started = lease.started_untimed();
+        self.handle.publish_state();
+        tokio::spawn(run(self.clone(), lease, control, planned));
+        Ok(started)
     }
 
     /// Pauses the running sequence: a line brakes smoothly on itself, a wait stops counting.
-    pub fn pause_sequence(&self) -> Result<SequenceRun, MotionError> {
-        self.control_sequence(|control| control.freeze(true))
+    pub fn pause(&self) -> Result<SequenceRun, MotionError> {
+        self.control(|control| control.freeze(true))
     }
 
     /// Resumes a paused sequence: the interrupted step is taken up again (a line to the same target).
-    pub fn resume_sequence(&self) -> Result<SequenceRun, MotionError> {
-        self.control_sequence(|control| control.freeze(false))
+    pub fn resume(&self) -> Result<SequenceRun, MotionError> {
+        self.control(|control| control.freeze(false))
     }
 
     /// Aborts the running sequence: a line brakes smoothly, then the sequence ends.
-    pub fn abort_sequence(&self) -> Result<SequenceRun, MotionError> {
-        self.control_sequence(Brakes::kill)
+    pub fn abort(&self) -> Result<SequenceRun, MotionError> {
+        self.control(Brakes::kill)
     }
 
-    fn control_sequence(&self, change: impl Fn(&Brakes)) -> Result<SequenceRun, MotionError> {
-        let Some(control) = lock(&self.inner.sequence).clone() else {
+    fn control(&self, change: impl Fn(&Brakes)) -> Result<SequenceRun, MotionError> {
+        let Some(control) = lock(&self.shown.brakes).clone() else {
             return Err(not_ready("sequence", Said::SequenceNotRunning));
         };
         change(&control);
         let paused = control.frozen();
-        let mut run = lock(&self.inner.sequence_run);
+        let mut run = lock(&self.shown.run);
         let Some(run) = run.as_mut() else {
             return Err(not_ready("sequence", Said::SequenceNotRunning));
         };
@@ -164,8 +191,8 @@ impl MotionService {
         Ok(run.clone())
     }
 
-    fn find_sequence(&self, name: &str) -> Result<Sequence, MotionError> {
-        self.sequences()
+    fn find(&self, name: &str) -> Result<Sequence, MotionError> {
+        self.list()
             .into_iter()
             .find(|s| s.name == name)
             .ok_or_else(|| MotionError::NotFound {
@@ -175,7 +202,7 @@ impl MotionService {
     }
 }
 
-fn lock<T>(mutex: &std::sync::Mutex<T>) -> std::sync::MutexGuard<'_, T> {
+fn lock<T>(mutex: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
     mutex.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
 }
 
@@ -223,31 +250,30 @@ fn plan(sequence: &Sequence) -> Vec<Planned> {
     planned
 }
 
-async fn run(inner: Arc<Inner>, guard: MotionGuard, control: Arc<Brakes>, planned: Vec<Planned>, what: String) {
-    let mut stops = inner.stops.subscribe();
+async fn run(sequences: Sequences, lease: Lease, control: Arc<Brakes>, planned: Vec<Planned>) {
+    let shown = &sequences.shown;
     let mut ended = Ended::new(SequenceCause::Finished, Said::SequenceFinished);
     for planned in &planned {
-        if let Some(run) = lock(&inner.sequence_run).as_mut() {
+        if let Some(run) = lock(&shown.run).as_mut() {
             run.step = planned.top;
             run.repeat = planned.repeat.clone();
             run.doing = planned.step.describe();
             run.doing_step = Some(planned.step.clone());
         }
-        if let Err(end) = run_step(&inner, &control, planned, &mut stops).await {
+        if let Err(end) = run_step(&sequences.handle, &lease, &control, planned).await {
             ended = end;
             break;
         }
     }
-    *lock(&inner.sequence) = None;
-    *lock(&inner.running) = None;
+    *lock(&shown.brakes) = None;
     let outcome = match ended.cause {
         SequenceCause::Finished => Ok(()),
         SequenceCause::EmergencyStop => Err(Halt::Emergency),
         _ => Err(Halt::Other(ended.said.clone())),
     };
     // The lock first: a client that reads "not running" may move at once.
-    stream::finish(&inner, guard, what, outcome);
-    if let Some(run) = lock(&inner.sequence_run).as_mut() {
+    lease.finish(outcome);
+    if let Some(run) = lock(&shown.run).as_mut() {
         run.running = false;
         run.paused = false;
         run.ended = Some(SequenceEnd {
@@ -256,32 +282,27 @@ async fn run(inner: Arc<Inner>, guard: MotionGuard, control: Arc<Brakes>, planne
             said: ended.said,
         });
     }
-    super::monitor::publish_now(&inner);
+    sequences.handle.publish_state();
 }
 
 /// Runs one plain step to its end, through pauses; `Err` ends the sequence.
-async fn run_step(
-    inner: &Inner,
-    control: &Brakes,
-    planned: &Planned,
-    stops: &mut tokio::sync::watch::Receiver<u64>,
-) -> Result<(), Ended> {
+async fn run_step(handle: &MotionHandle, lease: &Lease, control: &Brakes, planned: &Planned) -> Result<(), Ended> {
     let label = StepLabel {
         number: planned.top + 1,
         repeat: planned.repeat.as_ref().map(|r| (r.iteration, r.times, r.step + 1)),
         step: planned.step.clone(),
     };
     if let SequenceStep::Wait { seconds } = planned.step {
-        return wait(inner, control, seconds, stops).await;
+        return wait(lease, control, seconds).await;
     }
-    let target = |from| step_target(inner, &planned.step, from);
-    match follow_line(inner, control, stops, target).await {
+    let target = |from| step_target(handle, &planned.step, from);
+    match lease.follow_line(control, target).await {
         Followed::Arrived => Ok(()),
         Followed::Killed { moving: true } => {
             Err(Ended::new(SequenceCause::Aborted, Said::AbortedDuring { step: label }))
         }
         Followed::Killed { moving: false } => Err(Ended::new(SequenceCause::Aborted, Said::Aborted)),
-        Followed::Emergency => Err(Ended::new(SequenceCause::EmergencyStop, inner.stop_said())),
+        Followed::Emergency => Err(Ended::new(SequenceCause::EmergencyStop, lease.stop_said())),
         Followed::NoPosition(said) => Err(Ended::in_step(SequenceCause::CoilFault, &label, said)),
         Followed::NoTarget(said) => Err(Ended::in_step(SequenceCause::Invalid, &label, said)),
         Followed::Refused(cause, said) => Err(Ended::in_step(cause, &label, said)),
@@ -296,46 +317,37 @@ async fn run_step(
 }
 
 /// Where a line step goes, from `from`.
-fn step_target(inner: &Inner, step: &SequenceStep, from: Vec3) -> Result<Vec3, Said> {
+fn step_target(handle: &MotionHandle, step: &SequenceStep, from: Vec3) -> Result<Vec3, Said> {
     match step {
         SequenceStep::GoTo { target: [x, y, z] } => Ok(Vec3::new(*x, *y, *z)),
         SequenceStep::MoveBy { delta: [x, y, z] } => Ok(from + Vec3::new(*x, *y, *z)),
-        SequenceStep::GoToPosition { name } => saved_point(inner, name),
+        SequenceStep::GoToPosition { name } => handle.saved_point(name),
         SequenceStep::Wait { .. } | SequenceStep::Repeat { .. } => Ok(from),
     }
 }
 
 /// Waits while paused; `Err` on abort or the emergency stop.
-async fn wait_while_paused(
-    inner: &Inner,
-    control: &Brakes,
-    stops: &mut tokio::sync::watch::Receiver<u64>,
-) -> Result<(), Ended> {
-    if control.until_free(stops).await {
+async fn wait_while_paused(lease: &Lease, control: &Brakes) -> Result<(), Ended> {
+    if control.until_free(&mut lease.stops()).await {
         Ok(())
     } else if control.killed() {
         Err(Ended::new(SequenceCause::Aborted, Said::Aborted))
     } else {
-        Err(Ended::new(SequenceCause::EmergencyStop, inner.stop_said()))
+        Err(Ended::new(SequenceCause::EmergencyStop, lease.stop_said()))
     }
 }
 
 /// A wait step: counts only while not paused.
-async fn wait(
-    inner: &Inner,
-    control: &Brakes,
-    seconds: f64,
-    stops: &mut tokio::sync::watch::Receiver<u64>,
-) -> Result<(), Ended> {
+async fn wait(lease: &Lease, control: &Brakes, seconds: f64) -> Result<(), Ended> {
     let mut left = Duration::from_secs_f64(seconds);
     while !left.is_zero() {
         // Time spent paused does not count.
-        wait_while_paused(inner, control, stops).await?;
+        wait_while_paused(lease, control).await?;
         let slice = left.min(POLL);
         let started = Instant::now();
         tokio::select! {
             biased;
-            _ = stops.changed() => return Err(Ended::new(SequenceCause::EmergencyStop, inner.stop_said())),
+            () = lease.stopped() => return Err(Ended::new(SequenceCause::EmergencyStop, lease.stop_said())),
             () = tokio::time::sleep(slice) => {}
         }
         left = left.saturating_sub(started.elapsed());

@@ -1,8 +1,9 @@
-//! Running motions: setpoints streamed to every drive, and the end of a motion (lock released, lengths
-//! remembered, clients told).
+//! The engine's hands on the drives: setpoints streamed to every drive along a line, the emergency stop told
+//! to every drive at once, waiting for the coils to come to rest, and the end of a motion (lock released,
+//! lengths remembered, clients told).
 
+use super::core::Core;
 use super::lock::MotionGuard;
-use super::service::Inner;
 use super::supervisor::{Halt, LineEnd, Supervisor, Verdict};
 use super::{Coil, MotionEvent};
 use crate::config::ConfigError;
@@ -10,7 +11,6 @@ use crate::drive::DriveError;
 use cablebot_app::wire::{DriveFault, Said};
 use cablebot_shared::{LinePlan, MotionLimits, RobotDesign, Vec3};
 use std::future::Future;
-use std::sync::Arc;
 use std::time::Duration;
 use tokio::time::{interval, MissedTickBehavior};
 
@@ -51,36 +51,25 @@ pub(super) async fn prepare(coil: &Coil, speed: f64, limits: &MotionLimits) -> R
         .await
 }
 
-/// Streams the straight line from `from` to `to`: at every tick each drive gets the next setpoint's
-/// count as target, with a speed that reaches it in one tick, so all cables move in step and the
-/// platform stays on the line.
-pub(super) async fn run_line(inner: Arc<Inner>, guard: MotionGuard, from: Vec3, to: Vec3, what: String) {
-    let mut stops = inner.stops.subscribe();
-    let outcome = stream_line(&inner, from, to, &mut stops, Supervisor::at_ticks(&|| Verdict::Go))
-        .await
-        .map(|_| ());
-    finish(&inner, guard, what, outcome);
-}
-
 /// Plans and streams one line with the current geometry (the caller holds the motion lock, so the geometry
 /// cannot change meanwhile), under `supervisor`.
 pub(super) async fn stream_line(
-    inner: &Inner,
+    core: &Core,
     from: Vec3,
     to: Vec3,
     stops: &mut tokio::sync::watch::Receiver<u64>,
     supervisor: Supervisor<'_>,
 ) -> Result<LineEnd, Halt> {
-    let design = inner.design();
+    let design = core.design();
     let plan =
-        LinePlan::new(&*design, &from, &to, &inner.limits).map_err(|error| Halt::Planner(Said::Geometry { error }))?;
-    let outcome = stream_plan(inner, plan, stops, supervisor).await;
+        LinePlan::new(&*design, &from, &to, &core.limits).map_err(|error| Halt::Planner(Said::Geometry { error }))?;
+    let outcome = stream_plan(core, plan, stops, supervisor).await;
     if outcome.is_err() {
         // However the line ended early (a fault, a refused setpoint, the emergency stop, a lost heartbeat), no
         // drive may go on to the setpoint it was last sent. After an emergency stop this tells them again: a
         // setpoint sent at the very moment of the stop may have crossed it.
-        stop_drives(inner).await;
-        settle(inner).await;
+        stop_drives(core).await;
+        settle(core).await;
     }
     outcome
 }
@@ -90,12 +79,12 @@ const SETTLE_LIMIT: Duration = Duration::from_secs(2);
 
 /// Waits (holding the lock) until no drive turns any more, or [`SETTLE_LIMIT`]: the lengths a motion
 /// remembers at its end must be where the cables came to rest, not where they were while braking.
-pub(super) async fn settle(inner: &Inner) {
+pub(super) async fn settle(core: &Core) {
     let deadline = tokio::time::Instant::now() + SETTLE_LIMIT;
     let mut ticks = interval(Duration::from_millis(5));
     while tokio::time::Instant::now() < deadline {
         ticks.tick().await;
-        if inner.coils.iter().all(|coil| !coil.drive.status().moving) {
+        if core.coils.iter().all(|coil| !coil.drive.status().moving) {
             return;
         }
     }
@@ -106,14 +95,14 @@ pub(super) async fn settle(inner: &Inner) {
 }
 
 async fn stream_plan(
-    inner: &Inner,
+    core: &Core,
     mut plan: LinePlan<'_>,
     stops: &mut tokio::sync::watch::Receiver<u64>,
     supervisor: Supervisor<'_>,
 ) -> Result<LineEnd, Halt> {
-    let dt = 1.0 / inner.limits.rate_hz;
-    for coil in &inner.coils {
-        let caps = Coil::drive_limits(&coil.winch, &inner.limits);
+    let dt = 1.0 / core.limits.rate_hz;
+    for coil in &core.coils {
+        let caps = Coil::drive_limits(&coil.winch, &core.limits);
         order(coil, coil.drive.engage(true)).await?;
         order(
             coil,
@@ -121,24 +110,20 @@ async fn stream_plan(
         )
         .await?;
     }
-    let mut previous: Vec<f64> = inner.coils.iter().map(|coil| coil.drive.status().position).collect();
+    let mut previous: Vec<f64> = core.coils.iter().map(|coil| coil.drive.status().position).collect();
     let mut ticks = interval(Duration::from_secs_f64(dt));
     ticks.set_missed_tick_behavior(MissedTickBehavior::Delay);
     // What the platform phone's plot and the align run compare with: amended where this line brakes or ends.
-    let line = commanded(inner).begin(plan.summary(), dt);
-    let outcome = stream_setpoints(inner, &mut plan, &mut previous, &mut ticks, stops, supervisor, line).await;
+    let line = core.commanded().begin(plan.summary(), dt);
+    let outcome = stream_setpoints(core, &mut plan, &mut previous, &mut ticks, stops, supervisor, line).await;
     if outcome.is_err() {
-        commanded(inner).cut(line);
+        core.commanded().cut(line);
     }
     outcome
 }
 
-fn commanded(inner: &Inner) -> std::sync::MutexGuard<'_, super::commanded_log::CommandedLog> {
-    inner.commanded.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
-}
-
 async fn stream_setpoints(
-    inner: &Inner,
+    core: &Core,
     plan: &mut LinePlan<'_>,
     previous: &mut [f64],
     ticks: &mut tokio::time::Interval,
@@ -150,7 +135,7 @@ async fn stream_setpoints(
         verdict: supervise,
         mut woken,
     } = supervisor;
-    let dt = 1.0 / inner.limits.rate_hz;
+    let dt = 1.0 / core.limits.rate_hz;
     // The first setpoint is where the platform already is; each tick sends the next one.
     plan.next();
     let mut taken: u64 = 1;
@@ -168,29 +153,29 @@ async fn stream_setpoints(
                 Verdict::Go => {}
                 Verdict::Brake => {
                     plan.stop();
-                    commanded(inner).brake(line, taken.saturating_sub(1) as f64 * dt);
+                    core.commanded().brake(line, taken.saturating_sub(1) as f64 * dt);
                     end = LineEnd::Braked;
                 }
                 Verdict::Halt(halt) => {
-                    stop_drives(inner).await;
-                    let all: Vec<usize> = (0..inner.coils.len()).collect();
-                    wait_until_still(inner, &all, stops).await?;
+                    stop_drives(core).await;
+                    let all: Vec<usize> = (0..core.coils.len()).collect();
+                    wait_until_still(core, &all, stops).await?;
                     return Err(halt);
                 }
             }
         }
         let Some(setpoint) = plan.next() else { break };
         taken += 1;
-        commanded(inner).sent(line);
+        core.commanded().sent(line);
         let setpoint = setpoint.map_err(|error| Halt::Planner(Said::Geometry { error }))?;
-        for ((coil, target), last) in inner
+        for ((coil, target), last) in core
             .coils
             .iter()
             .zip(setpoint.motor_steps.iter())
             .zip(previous.iter_mut())
         {
             let target = *target as f64;
-            let caps = Coil::drive_limits(&coil.winch, &inner.limits);
+            let caps = Coil::drive_limits(&coil.winch, &core.limits);
             // 10 % above the speed that covers this tick's step, so the drive never falls behind; or, for a
             // drive far from the line (a coil wound alone before), the speed that closes that gap over
             // CATCH_UP_TICKS, so it catches up during the line instead of crawling after its end. The gap is
@@ -202,8 +187,8 @@ async fn stream_setpoints(
             *last = target;
         }
     }
-    let all: Vec<usize> = (0..inner.coils.len()).collect();
-    wait_until_still(inner, &all, stops).await?;
+    let all: Vec<usize> = (0..core.coils.len()).collect();
+    wait_until_still(core, &all, stops).await?;
     Ok(end)
 }
 
@@ -220,8 +205,8 @@ async fn told(woken: &mut Option<tokio::sync::watch::Receiver<()>>) {
 /// Tells every drive to stop at once (their own deceleration), without waiting for the lock: all orders go
 /// out together, so a slow drive delays no other. Waits at most [`STOP_WAIT`] in all; an order not taken by
 /// then stays on its way. Returns the coils whose drive refused the stop or did not take it in time.
-pub(super) async fn stop_drives(inner: &Inner) -> Vec<(String, DriveError)> {
-    let orders: Vec<_> = inner
+pub(super) async fn stop_drives(core: &Core) -> Vec<(String, DriveError)> {
+    let orders: Vec<_> = core
         .coils
         .iter()
         .map(|coil| {
@@ -246,18 +231,8 @@ pub(super) async fn stop_drives(inner: &Inner) -> Vec<(String, DriveError)> {
     failures
 }
 
-/// Holds the lock while the given coils turn, until they stop by themselves or the emergency stop.
-pub(super) async fn wait_for_coils(inner: Arc<Inner>, guard: MotionGuard, what: String, coils: Vec<usize>) {
-    let mut stops = inner.stops.subscribe();
-    let outcome = wait_until_still(&inner, &coils, &mut stops).await;
-    if outcome.is_err() {
-        settle(&inner).await;
-    }
-    finish(&inner, guard, what, outcome);
-}
-
 pub(super) async fn wait_until_still(
-    inner: &Inner,
+    core: &Core,
     coils: &[usize],
     stops: &mut tokio::sync::watch::Receiver<u64>,
 ) -> Result<(), Halt> {
@@ -268,13 +243,13 @@ pub(super) async fn wait_until_still(
             _ = stops.changed() => return Err(Halt::Emergency),
             _ = ticks.tick() => {}
         }
-        let statuses: Vec<_> = coils.iter().map(|&i| (i, inner.coils[i].drive.status())).collect();
+        let statuses: Vec<_> = coils.iter().map(|&i| (i, core.coils[i].drive.status())).collect();
         if let Some((i, status)) = statuses
             .iter()
             .find(|(_, status)| !status.attached || status.error.is_some())
         {
             return Err(Halt::Fault(Said::CoilFault {
-                coil: inner.coils[*i].name.clone(),
+                coil: core.coils[*i].name.clone(),
                 fault: crate::drive::status_fault(status.error.as_deref()),
             }));
         }
@@ -285,19 +260,17 @@ pub(super) async fn wait_until_still(
 }
 
 /// The end of every motion: lengths remembered, progress cleared, clients told, lock released (by drop).
-pub(super) fn finish(inner: &Inner, guard: MotionGuard, what: String, outcome: Result<(), Halt>) {
-    if let Err(error) = remember_lengths(inner) {
+pub(super) fn finish(core: &Core, guard: MotionGuard, what: String, outcome: Result<(), Halt>) {
+    if let Err(error) = remember_lengths(core) {
         tracing::error!("cannot remember the cable lengths: {error}");
     }
-    if let Ok(mut running) = inner.running.lock() {
-        *running = None;
-    }
+    core.set_running(None);
     let event = match outcome {
         Ok(()) => MotionEvent::MotionFinished { motion: what },
         Err(halt) => {
             // Stopped: why the stop came (the STOP button, a bump…), not only that it came.
             let said = match halt {
-                Halt::Emergency => inner.stop_said(),
+                Halt::Emergency => core.stop_said(),
                 halt => halt.said(),
             };
             let reason = said.to_string();
@@ -310,23 +283,22 @@ pub(super) fn finish(inner: &Inner, guard: MotionGuard, what: String, outcome: R
         }
     };
     drop(guard);
-    let _ = inner.events.send(event);
+    let _ = core.events.send(event);
 }
 
 /// Stores the current cable lengths, so a restart can offer to restore them.
-pub(super) fn remember_lengths(inner: &Inner) -> Result<(), ConfigError> {
-    let design = inner.design();
-    let lengths: Option<Vec<f64>> = inner
+pub(super) fn remember_lengths(core: &Core) -> Result<(), ConfigError> {
+    let design = core.design();
+    let lengths: Option<Vec<f64>> = core
         .coils
         .iter()
         .zip(design.winches())
         .map(|(coil, winch)| coil.length(winch))
         .collect();
     if let Some(lengths) = lengths {
-        inner
-            .config
+        core.config
             .update(|config| config.last_lengths = Some(lengths.clone()))?;
-        if let Ok(mut known) = inner.last_lengths.lock() {
+        if let Ok(mut known) = core.last_lengths.lock() {
             *known = Some(lengths);
         }
     }

@@ -63,3 +63,8 @@ impl<'a> Supervisor<'a> {
         Self { verdict, woken: None }
     }
 }
+
+/// A supervisor that never interrupts: the line runs to its end unless the emergency stop or a fault ends it.
+pub(super) fn never() -> Verdict {
+    Verdict::Go
+}

@@ -49,7 +49,7 @@ pub async fn align_route(State(hub): State<Hub>) -> Result<Json<PlatformAlignmen
     if let Err(error) = &outcome {
         // Refused before it moved (busy, no phone…) is said by the answer alone; after, every client hears it.
         if error.error == "align_refused" || error.error == "stopped" || error.error == "phone_changed" {
-            hub.service().publish(MotionEvent::PlatformAlignRefused {
+            hub.service().handle().publish(MotionEvent::PlatformAlignRefused {
                 said: error.said.clone(),
             });
         }
@@ -70,26 +70,32 @@ async fn run(hub: Hub) -> Result<PlatformAlignment, Box<ApiError>> {
     let service = hub.service().clone();
     // Planned before the lock is taken, so a refused run moves nothing and announces nothing; every line is
     // checked again as it starts.
-    let moves = match service.state().position {
+    let moves = match service.handle().state().position {
         Some([x, y, z]) => Some(
-            align_moves(&*service.design(), &Vec3::new(x, y, z), DEFAULT_ALIGN_DISTANCE_M).map_err(
-                |error| match error {
-                    GeometryError::Refused(refusal) => Box::new(ApiError::from(MotionError::Unreachable {
-                        field: "position".into(),
-                        refusal,
-                    })),
-                    other => Box::new(ApiError::from(other)),
-                },
-            )?,
+            align_moves(
+                &*service.handle().design(),
+                &Vec3::new(x, y, z),
+                DEFAULT_ALIGN_DISTANCE_M,
+            )
+            .map_err(|error| match error {
+                GeometryError::Refused(refusal) => Box::new(ApiError::from(MotionError::Unreachable {
+                    field: "position".into(),
+                    refusal,
+                })),
+                other => Box::new(ApiError::from(other)),
+            })?,
         ),
         None => None,
     };
-    // Refused when anything moves, or when the position is unknown.
-    let mut motion = service
-        .begin_guided(MotionName::AlignPlatform)
+    // Refused when anything moves, or when the position is unknown; STOP (or a bump) ends it from then on.
+    let motion = service
+        .handle()
+        .position()
+        .and_then(|_| service.handle().begin(MotionName::AlignPlatform))
         .map_err(|error| Box::new(ApiError::from(error)))?;
+    motion.started_untimed();
     let Some(moves) = moves else {
-        motion.finish();
+        motion.end();
         return Err(Box::new(ApiError::new(
             StatusCode::CONFLICT,
             "not_ready",
@@ -108,7 +114,7 @@ async fn run(hub: Hub) -> Result<PlatformAlignment, Box<ApiError>> {
             moved = motion.pause(REST_AFTER).await;
         }
     }
-    motion.finish();
+    motion.end();
     if let Err(said) = moved {
         return Err(Box::new(ApiError::new(StatusCode::CONFLICT, "stopped", None, said)));
     }
@@ -123,7 +129,7 @@ async fn run(hub: Hub) -> Result<PlatformAlignment, Box<ApiError>> {
     let RunSamples { samples, gravity } = hub
         .samples_between(connection, hub.ms_of(started), hub.now_ms())
         .ok_or_else(phone_changed)?;
-    let lines = service.commanded_lines(started);
+    let lines = service.handle().commanded_lines(started);
     let timed: Vec<(f64, AlignmentPair)> = samples
         .iter()
         .map(|&(at_ms, measured)| {

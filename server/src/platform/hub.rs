@@ -115,7 +115,7 @@ pub struct NotThePhone;
 impl Hub {
     /// The hub, with the silence watch running; refuses a configuration that does not validate.
     pub fn start(service: MotionService) -> Result<Self, GeometryError> {
-        let config = service.config().get().platform;
+        let config = service.handle().config().get().platform;
         config.validate()?;
         let hub = Self {
             inner: Arc::new(Inner {
@@ -214,6 +214,7 @@ impl Hub {
         );
         self.inner
             .service
+            .handle()
             .publish(MotionEvent::PlatformAligned { alignment: summary });
         Some(summary)
     }
@@ -285,7 +286,7 @@ impl Hub {
         state.last_heard = Some(Instant::now());
         drop(state);
         tracing::info!(client, simulated, "platform phone connected");
-        self.inner.service.publish(MotionEvent::PlatformPhone {
+        self.inner.service.handle().publish(MotionEvent::PlatformPhone {
             connected: true,
             client: client.to_string(),
             simulated,
@@ -303,7 +304,7 @@ impl Hub {
         state.recording.stop();
         drop(state);
         tracing::info!(client = %phone.client, "platform phone left");
-        self.inner.service.publish(MotionEvent::PlatformPhone {
+        self.inner.service.handle().publish(MotionEvent::PlatformPhone {
             connected: false,
             client: phone.client,
             simulated: phone.simulated,
@@ -334,7 +335,7 @@ impl Hub {
                             let at_ms = phone.stream.clock().to_server_ms(sample.t_ms).unwrap_or(now_ms);
                             let reference = phone.stream.detector().reference();
                             if let Some(measured) = sample.dynamic_acceleration(reference.as_ref()) {
-                                let commanded = self.inner.service.commanded_at(self.instant_of(at_ms));
+                                let commanded = self.inner.service.handle().commanded_at(self.instant_of(at_ms));
                                 state.recording.push(at_ms, measured, commanded);
                             }
                         }
@@ -401,7 +402,7 @@ impl Hub {
                 if let Some(kick) = phone.kick.take() {
                     let _ = kick.send(Said::PlatformUndesignated);
                 }
-                self.inner.service.publish(MotionEvent::PlatformPhone {
+                self.inner.service.handle().publish(MotionEvent::PlatformPhone {
                     connected: false,
                     client: phone.client,
                     simulated: false,
@@ -422,7 +423,7 @@ impl Hub {
         drop(state);
         if changed {
             tracing::info!(on, "obstacle stop switched");
-            self.inner.service.publish(MotionEvent::ObstacleStop { on });
+            self.inner.service.handle().publish(MotionEvent::ObstacleStop { on });
         }
         Ok(())
     }
@@ -505,6 +506,7 @@ impl Hub {
         snapshot.commanded = self
             .inner
             .service
+            .handle()
             .commanded_lines(self.instant_of(since_ms))
             .into_iter()
             .map(|line| PlatformCommandedLine {

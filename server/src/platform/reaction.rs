@@ -24,6 +24,7 @@ pub struct Decided {
 /// simulator's momentary housekeeping.
 pub fn motion_runs(service: &MotionService) -> bool {
     service
+        .handle()
         .running_motion()
         .is_some_and(|motion| motion != MotionName::TakeUpSlack)
 }
@@ -59,15 +60,15 @@ pub async fn carry_out(service: &MotionService, decided: &Decided) -> Done {
     let mut stop_ms = None;
     if let Some(said) = &decided.stop {
         tracing::warn!(reason = %said, "obstacle stop");
-        service.stop_because(said.clone()).await;
+        service.handle().stop_because(said.clone()).await;
         stop_ms = Some(decided.arrived.elapsed().as_secs_f64() * 1000.0);
     }
-    service.publish(MotionEvent::PlatformSignal {
+    service.handle().publish(MotionEvent::PlatformSignal {
         signal: decided.signal,
         at_ms: decided.at_ms,
     });
     let delivered = match program_signal(&decided.signal) {
-        Some(builtin) => service.platform_signal(builtin),
+        Some(builtin) => service.programs().platform_signal(builtin),
         None => false,
     };
     Done { delivered, stop_ms }

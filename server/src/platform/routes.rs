@@ -51,7 +51,7 @@ pub async fn designate(
     Extension(sessions): Extension<Sessions>,
     Body(request): Body<PlatformDesignateRequest>,
 ) -> Result<Json<PlatformState>, ApiError> {
-    if hub.service().config().get().teacher_pin.is_none() {
+    if hub.service().handle().config().get().teacher_pin.is_none() {
         return Err(ApiError::new(StatusCode::CONFLICT, "demo", None, Said::Demo));
     }
     if let Some(id) = &request.client {

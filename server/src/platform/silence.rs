@@ -33,7 +33,7 @@ pub fn spawn(hub: Hub) {
                     max_s: MAX_SILENCE_S,
                 };
                 tracing::warn!(reason = %said, "obstacle stop");
-                hub.service().stop_because(said).await;
+                hub.service().handle().stop_because(said).await;
             }
         }
     });

@@ -111,7 +111,7 @@ pub fn refusal(method: &Method, path: &str, role: Role, service: &MotionService)
     }
     // During a challenge the student's controls are the challenge's mode; the teacher is not bound by it.
     if *method == Method::POST && role != Role::Teacher {
-        if let (Some(kind), Some(mode)) = (control(path), service.challenge_mode()) {
+        if let (Some(kind), Some(mode)) = (control(path), service.challenge().mode()) {
             return challenge_refusal(mode, kind)
                 .map(|reason| ApiError::new(StatusCode::CONFLICT, "challenge", None, reason));
         }
@@ -139,7 +139,7 @@ pub async fn layer(State(access): State<Access>, mut request: Request, next: Nex
     let headers = request.headers();
     let (id, new_token) = access.sessions.identify(cookies::get(headers, CLIENT_COOKIE), ip);
     let teacher = access.sessions.is_teacher(cookies::get(headers, TEACHER_COOKIE));
-    let pin_set = access.service.config().get().teacher_pin.is_some();
+    let pin_set = access.service.handle().config().get().teacher_pin.is_some();
     let role = access.sessions.role(pin_set, teacher, &id);
     let refused = refusal(request.method(), request.uri().path(), role, &access.service);
     request.extensions_mut().insert(Client { id, role, ip });
