@@ -7,9 +7,9 @@
 use super::error::{invalid, not_ready, MotionError};
 use super::handle::MotionHandle;
 use super::panel::{Panel, Shown};
-use super::{MotionEvent, RobotState, Started};
 use cablebot_app::wire::{
-    ChallengeMode, ChallengeResult, ChallengeStartRequest, ChallengeState, ChallengeTarget, MotionName, Said,
+    ChallengeMode, ChallengeResult, ChallengeStartRequest, ChallengeState, ChallengeTarget, MotionEvent, MotionName,
+    RobotState, Said, Started,
 };
 use cablebot_shared::{RobotDesign, Vec3};
 use std::sync::{Arc, Mutex, MutexGuard};

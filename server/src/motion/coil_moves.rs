@@ -1,11 +1,11 @@
 //! One coil at a time: winding or unwinding it by drum turns, running it until STOP (calibrating by hand),
 //! zeroing it at its cable mark, and giving every coil that lost its zero its last known length.
 
+use super::coils::Coil;
 use super::error::{drive_error, invalid, not_ready, turning, MotionError};
 use super::handle::MotionHandle;
-use super::{Coil, Started};
 use crate::drive::DriveStatus;
-use cablebot_app::wire::{MotionName, Said};
+use cablebot_app::wire::{MotionName, Said, Started};
 use cablebot_shared::{coil_name, RobotDesign};
 
 #[derive(Clone)]

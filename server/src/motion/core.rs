@@ -3,11 +3,12 @@
 //! state and events, the running motion's line, the last lengths and the commanded log. No kind of motion has
 //! a slot here: each keeps its own state, and shows it through a [`Panel`].
 
+use super::coils::Coil;
 use super::commanded_log::CommandedLog;
+use super::lock::MotionLock;
 use super::panel::Panel;
-use super::{Coil, MotionEvent, MotionLock, RobotState};
 use crate::config::ConfigStore;
-use cablebot_app::wire::Said;
+use cablebot_app::wire::{MotionEvent, RobotState, Said};
 use cablebot_shared::{MotionLimits, SuspendedDesign, Vec3};
 use std::sync::{Arc, Mutex, MutexGuard, RwLock};
 use std::time::Instant;

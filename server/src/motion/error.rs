@@ -1,8 +1,8 @@
 //! Why a command was not carried out, the few ways of saying it that every kind of motion shares, and the
 //! checks of a request's numbers that answer with them.
 
+use super::coils::Coil;
 use super::lock::Busy;
-use super::Coil;
 use crate::config::ConfigError;
 use crate::drive::{DriveError, DriveStatus};
 use cablebot_app::wire::Said;

@@ -3,16 +3,19 @@
 //! the commanded log — and [`MotionHandle::begin`], the one way to move: it takes the motion lock and hands
 //! back a [`Lease`]. Reading never waits for the lock; the emergency stop waits for nothing.
 
+use super::coils::Coil;
+use super::commanded_log::CommandedLine;
 use super::core::Core;
 use super::error::{geometry_error, not_ready, ready_status, MotionError};
 use super::lease::Lease;
 use super::lock::MotionGuard;
+use super::monitor;
 use super::panel::Panel;
+use super::stream;
 use super::supervisor::{never, Supervisor};
-use super::{monitor, stream, Coil, CommandedLine, MotionEvent, RobotState, Started};
 use crate::config::{ConfigError, ConfigStore, SavedPosition};
 use crate::drive::DriveError;
-use cablebot_app::wire::{MotionName, Said};
+use cablebot_app::wire::{MotionEvent, MotionName, RobotState, Said, Started};
 use cablebot_shared::{LinePlan, MotionLimits, RobotDesign, SuspendedDesign, Vec3};
 use std::sync::Arc;
 use std::time::Instant;

@@ -7,12 +7,13 @@
 //!
 //! [`MotionHandle::begin`]: super::handle::MotionHandle::begin
 
+use super::coils::Coil;
 use super::core::{lock, Core, Running};
 use super::lock::MotionGuard;
+use super::stream;
 use super::supervisor::{never, Halt, LineEnd, Supervisor};
-use super::{stream, Coil, MotionEvent, Started};
 use crate::drive::DriveError;
-use cablebot_app::wire::{MotionName, Said, SequenceCause};
+use cablebot_app::wire::{MotionEvent, MotionName, Said, SequenceCause, Started};
 use cablebot_shared::{LinePlan, Refusal, RobotDesign, SuspendedDesign, Vec3};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};

@@ -3,9 +3,7 @@
 
 use super::core::Core;
 use super::panel::Shown;
-use super::Progress;
-use super::{CoilState, CoilStatus, MotionEvent, RobotState};
-use cablebot_app::wire::{MotionName, Said};
+use cablebot_app::wire::{CoilState, CoilStatus, MotionEvent, MotionName, Progress, RobotState, Said};
 use cablebot_shared::RobotDesign;
 use std::sync::Arc;
 use std::time::{Duration, Instant};

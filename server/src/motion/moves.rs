@@ -3,9 +3,8 @@
 
 use super::error::{axis_index, finite_point, invalid, not_ready, MotionError};
 use super::handle::MotionHandle;
-use super::Started;
 use crate::config::SavedPosition;
-use cablebot_app::wire::{MotionName, Said};
+use cablebot_app::wire::{MotionName, Said, Started};
 
 #[derive(Clone)]
 pub struct Moves {

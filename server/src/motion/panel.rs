@@ -2,7 +2,7 @@
 //! (a sequence's progress, a program's instant, the challenge's timer) registers a panel, and the monitor
 //! asks every panel at every state it publishes.
 
-use super::RobotState;
+use cablebot_app::wire::RobotState;
 
 /// How often a panel's part changes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -12,8 +12,9 @@ use super::handle::MotionHandle;
 use super::lease::Lease;
 use super::panel::{Panel, Shown};
 use super::supervisor::{Halt, Verdict};
-use super::{MotionEvent, RobotState, Started};
-use cablebot_app::wire::{MotionName, ProgramCause, ProgramEnd, ProgramInstant, ProgramRun, Said};
+use cablebot_app::wire::{
+    MotionEvent, MotionName, ProgramCause, ProgramEnd, ProgramInstant, ProgramRun, RobotState, Said, Started,
+};
 use cablebot_shared::reactive::{
     compile, Builtin, CheckedProgram, Command, Diagnostic, Inputs, Machine, Motion, MotionId, Signal, DEFAULT_TICK_S,
 };

@@ -10,9 +10,9 @@ use super::handle::MotionHandle;
 use super::lease::Lease;
 use super::panel::{Panel, Shown};
 use super::supervisor::Halt;
-use super::{RobotState, Started};
 use cablebot_app::wire::{
-    MotionName, RepeatProgress, Said, Sequence, SequenceCause, SequenceEnd, SequenceRun, SequenceStep, StepLabel,
+    MotionName, RepeatProgress, RobotState, Said, Sequence, SequenceCause, SequenceEnd, SequenceRun, SequenceStep,
+    Started, StepLabel,
 };
 use cablebot_shared::{RobotDesign, Vec3};
 use std::sync::{Arc, Mutex};

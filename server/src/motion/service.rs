@@ -7,6 +7,7 @@
 use super::calibration::Calibration;
 use super::challenge::Challenge;
 use super::coil_moves::CoilMoves;
+use super::coils::Coil;
 use super::coordinates::Coordinates;
 use super::drum::Drum;
 use super::handle::MotionHandle;
@@ -14,7 +15,6 @@ use super::hold::HoldJog;
 use super::moves::Moves;
 use super::program::Programs;
 use super::sequence::Sequences;
-use super::Coil;
 use crate::config::ConfigStore;
 use cablebot_shared::{MotionLimits, SuspendedDesign};
 

@@ -2,13 +2,13 @@
 //! to every drive at once, waiting for the coils to come to rest, and the end of a motion (lock released,
 //! lengths remembered, clients told).
 
+use super::coils::Coil;
 use super::core::Core;
 use super::lock::MotionGuard;
 use super::supervisor::{Halt, LineEnd, Supervisor, Verdict};
-use super::{Coil, MotionEvent};
 use crate::config::ConfigError;
 use crate::drive::DriveError;
-use cablebot_app::wire::{DriveFault, Said};
+use cablebot_app::wire::{DriveFault, MotionEvent, Said};
 use cablebot_shared::{LinePlan, MotionLimits, RobotDesign, Vec3};
 use std::future::Future;
 use std::time::Duration;
