@@ -5,7 +5,7 @@
 
 use super::coils::Coil;
 use super::commanded_log::CommandedLine;
-use super::core::Core;
+use super::core::{lock, Core};
 use super::error::{geometry_error, not_ready, ready_status, MotionError};
 use super::lease::Lease;
 use super::lock::MotionGuard;
@@ -137,11 +137,7 @@ impl MotionHandle {
     /// The emergency stop for another reason than the STOP button (a bump on the platform, a phone gone
     /// silent): the same stop, and every motion it ends says `said`.
     pub async fn stop_because(&self, said: Said) -> Vec<(String, DriveError)> {
-        *self
-            .core
-            .stop_reason
-            .lock()
-            .unwrap_or_else(|poisoned| poisoned.into_inner()) = said.clone();
+        *lock(&self.core.stop_reason) = said.clone();
         self.core.stops.send_modify(|generation| *generation += 1);
         let failures = stream::stop_drives(&self.core).await;
         self.publish(MotionEvent::MotionStopped {

@@ -14,7 +14,7 @@ use super::stream;
 use super::supervisor::{never, Halt, LineEnd, Supervisor};
 use crate::drive::DriveError;
 use cablebot_app::wire::{MotionEvent, MotionName, Said, SequenceCause, Started};
-use cablebot_shared::{LinePlan, Refusal, RobotDesign, SuspendedDesign, Vec3};
+use cablebot_shared::{LinePlan, Refusal, RobotDesign, Vec3};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
@@ -44,10 +44,6 @@ impl Lease {
         }
     }
 
-    pub fn what(&self) -> &MotionName {
-        &self.what
-    }
-
     /// Announces the motion, its planned duration (0: until it ends) and its line, which every client's
     /// progress and preview show.
     pub fn started(&self, duration_s: f64, line: Option<(Vec3, Vec3)>) -> Started {
@@ -73,11 +69,6 @@ impl Lease {
             duration_s,
         });
         Started { motion, duration_s }
-    }
-
-    /// The geometry the lines are checked with (it cannot change while the lease holds the lock).
-    pub fn design(&self) -> Arc<SuspendedDesign> {
-        self.core.design()
     }
 
     /// The coil at `index`.
