@@ -238,8 +238,9 @@ fn the_own_page_moves_the_robot_and_its_stop_form_posts_without_a_body() {
     ];
     let response = post(&server, "/api/move", &headers, r#"{"target": [1.9, 1.2, 0.8]}"#);
     assert_eq!(response.status, 200, "{}", response.text());
-    server.wait_for("the move to start", Duration::from_secs(10), |state| {
-        state["moving"] == true
+    // Moved, not only started: a STOP taken before the first setpoint goes out leaves the robot where it was.
+    server.wait_for("the move to move the robot", Duration::from_secs(10), |state| {
+        state["moving"] == true && state["position"] != start
     });
     // The STOP button without scripts: a form's empty urlencoded post from the page.
     let form = [
