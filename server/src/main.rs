@@ -77,6 +77,8 @@ async fn run(args: cli::Args) -> Result<(), Box<dyn std::error::Error>> {
     if let Ok(tls_listener) = &https {
         router = router.layer(axum::Extension(addresses::TlsListening(tls_listener.local)));
     }
+    // Listening for the stop signals before the addresses are printed: whoever reads them may signal at once.
+    let shutdown = shutdown_signal();
     say_where(addr, &https);
     match &https {
         Ok(tls_listener) => {
@@ -87,7 +89,7 @@ async fn run(args: cli::Args) -> Result<(), Box<dyn std::error::Error>> {
     // Both ports stop together, once open requests finish.
     let (stop, stopped) = tokio::sync::watch::channel(false);
     tokio::spawn(async move {
-        shutdown_signal().await;
+        shutdown.await;
         let _ = stop.send(true);
     });
     let until_stopped = |mut stopped: tokio::sync::watch::Receiver<bool>| async move {
@@ -164,30 +166,36 @@ fn say_where(addr: SocketAddr, https: &Result<Https, Option<String>>) {
     let _ = stdout.write_all(text.as_bytes()).and_then(|()| stdout.flush());
 }
 
-/// Resolves on Ctrl-C (SIGINT) or SIGTERM, so that open requests finish before the process ends.
-async fn shutdown_signal() {
-    let interrupt = async {
-        if let Err(error) = tokio::signal::ctrl_c().await {
-            tracing::warn!("cannot listen for Ctrl-C: {error}");
-            std::future::pending::<()>().await;
-        }
-    };
+/// Listens for SIGTERM from this call on (not from the future's first poll: a signal in between would kill the
+/// process); the future resolves on Ctrl-C (SIGINT) or SIGTERM, so that open requests finish before the process
+/// ends.
+fn shutdown_signal() -> impl std::future::Future<Output = ()> {
     #[cfg(unix)]
-    let terminate = async {
-        match tokio::signal::unix::signal(tokio::signal::unix::SignalKind::terminate()) {
-            Ok(mut signal) => {
-                signal.recv().await;
-            }
-            Err(error) => {
-                tracing::warn!("cannot listen for SIGTERM: {error}");
+    let terminate = tokio::signal::unix::signal(tokio::signal::unix::SignalKind::terminate());
+    async move {
+        let interrupt = async {
+            if let Err(error) = tokio::signal::ctrl_c().await {
+                tracing::warn!("cannot listen for Ctrl-C: {error}");
                 std::future::pending::<()>().await;
             }
+        };
+        #[cfg(unix)]
+        let terminate = async {
+            match terminate {
+                Ok(mut signal) => {
+                    signal.recv().await;
+                }
+                Err(error) => {
+                    tracing::warn!("cannot listen for SIGTERM: {error}");
+                    std::future::pending::<()>().await;
+                }
+            }
+        };
+        #[cfg(not(unix))]
+        let terminate = std::future::pending::<()>();
+        tokio::select! {
+            () = interrupt => tracing::info!("SIGINT received, shutting down"),
+            () = terminate => tracing::info!("SIGTERM received, shutting down"),
         }
-    };
-    #[cfg(not(unix))]
-    let terminate = std::future::pending::<()>();
-    tokio::select! {
-        () = interrupt => tracing::info!("SIGINT received, shutting down"),
-        () = terminate => tracing::info!("SIGTERM received, shutting down"),
     }
 }
