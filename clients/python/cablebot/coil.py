@@ -3,15 +3,16 @@
 from typing import TYPE_CHECKING, Any, Dict, Optional
 
 from . import motion
+from .checks import positive
 
 if TYPE_CHECKING:
-    from .robot import Robot
+    from .parts import RobotParts
 
 
 class Coil:
     """`robot.coil("B")`: `wind(turns)` shortens its cable, `unwind(turns)` pays it out (0.5: half a turn)."""
 
-    def __init__(self, robot: "Robot", name: str) -> None:
+    def __init__(self, robot: "RobotParts", name: str) -> None:
         self._robot = robot
         self.name = name
 
@@ -44,6 +45,5 @@ class Coil:
 
 def _turns(turns: Any, lang: str) -> float:
     """A positive number of turns: which way is the method's name."""
-    from .robot import _positive
 
-    return _positive("turns", turns, lang)
+    return positive("turns", turns, lang)

@@ -12,7 +12,7 @@ from .events import Events
 from .words import say
 
 if TYPE_CHECKING:
-    from .robot import Robot
+    from .parts import RobotParts
 
 # Beyond the planned duration, what a blocking call allows by default (the robot brakes, the lock is freed).
 MARGIN_S = 10.0
@@ -20,7 +20,7 @@ MARGIN_S = 10.0
 POLL_S = 0.01
 
 
-def run(robot: "Robot", path: str, body: Dict[str, Any], timeout: Optional[float]) -> Dict[str, Any]:
+def run(robot: "RobotParts", path: str, body: Dict[str, Any], timeout: Optional[float]) -> Dict[str, Any]:
     """Sends the motion at `path`; returns the state once it ended where it was going."""
     try:
         with Events(robot._http) as events:
@@ -34,7 +34,7 @@ def run(robot: "Robot", path: str, body: Dict[str, Any], timeout: Optional[float
         raise interrupted(robot) from None
 
 
-def _until_ended(robot: "Robot", stream: Iterator[Tuple[str, Any]], motion: str, limit: float) -> Dict[str, Any]:
+def _until_ended(robot: "RobotParts", stream: Iterator[Tuple[str, Any]], motion: str, limit: float) -> Dict[str, Any]:
     deadline = time.monotonic() + limit
     started = False
     ended: Optional[Dict[str, Any]] = None
@@ -67,7 +67,7 @@ def _until_ended(robot: "Robot", stream: Iterator[Tuple[str, Any]], motion: str,
     return dict(state)
 
 
-def _late(robot: "Robot", motion: str, limit: float) -> Timeout:
+def _late(robot: "RobotParts", motion: str, limit: float) -> Timeout:
     robot.stop()
     return Timeout(
         say(robot.lang, "timeout", what=motion, seconds=limit),
@@ -77,7 +77,7 @@ def _late(robot: "Robot", motion: str, limit: float) -> Timeout:
     )
 
 
-def stopped(robot: "Robot", said: Any, reason: str) -> Stopped:
+def stopped(robot: "RobotParts", said: Any, reason: str) -> Stopped:
     """The Stopped exception for a `said` the server pushed, worded in the script's language."""
     from .errors import code_and_numbers
 
@@ -85,7 +85,7 @@ def stopped(robot: "Robot", said: Any, reason: str) -> Stopped:
     return Stopped(robot.word(said, reason), code=code, numbers=numbers, lang=robot.lang)
 
 
-def interrupted(robot: "Robot") -> KeyboardInterrupt:
+def interrupted(robot: "RobotParts") -> KeyboardInterrupt:
     """Ctrl-C: the robot is stopped first, then the script ends as Ctrl-C ends it, saying so."""
     try:
         robot.stop()

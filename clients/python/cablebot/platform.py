@@ -5,8 +5,10 @@ import io
 import time
 from typing import TYPE_CHECKING, Any, Callable, Dict, List, Optional
 
+from .checks import positive
+
 if TYPE_CHECKING:
-    from .robot import Robot
+    from .parts import RobotParts
 
 Row = Dict[str, float]
 
@@ -15,7 +17,7 @@ class Platform:
     """`robot.platform`: `record(seconds)` or `start()` … `stop()`, each row a dict of floats: `t_s`,
     `measured_x_m_s2` … `commanded_z_m_s2` (m/s², gravity removed)."""
 
-    def __init__(self, robot: "Robot") -> None:
+    def __init__(self, robot: "RobotParts") -> None:
         self._robot = robot
 
     @property
@@ -50,10 +52,8 @@ class Platform:
     def record(self, seconds: Optional[float] = None, during: Optional[Callable[[], Any]] = None) -> List[Row]:
         """Records for `seconds`, or while `during()` runs (e.g. `lambda: robot.move_by(0.1, 0, 0)`), or both
         (the seconds after it); Ctrl-C ends the recording too."""
-        from .robot import _positive
-
         if seconds is not None:
-            _positive("seconds", seconds, self._robot.lang)
+            positive("seconds", seconds, self._robot.lang)
         self.start()
         try:
             if during is not None:

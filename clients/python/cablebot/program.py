@@ -7,7 +7,7 @@ from .errors import Timeout
 from .words import say
 
 if TYPE_CHECKING:
-    from .robot import Robot
+    from .parts import RobotParts
 
 # How often `wait` looks at the program's state.
 POLL_S = 0.05
@@ -16,7 +16,7 @@ POLL_S = 0.05
 class Run:
     """`robot.run_program(source)`: `press("red")`, `wait()`, `abort()`, `pause()`, `resume()`."""
 
-    def __init__(self, robot: "Robot", accepted: Dict[str, Any]) -> None:
+    def __init__(self, robot: "RobotParts", accepted: Dict[str, Any]) -> None:
         self._robot = robot
         self.accepted = accepted
 

@@ -1,10 +1,10 @@
 """The robot as a student's script sees it: where it is, moving it, its coils, its saved positions, its geometry."""
 
-import math
 import time
 from typing import Any, Callable, Dict, Iterator, List, Optional, Sequence, Tuple, Union
 
 from . import motion
+from .checks import number, positive
 from .coil import Coil
 from .errors import BadArgument, Refused
 from .events import Events
@@ -72,7 +72,7 @@ class Robot:
         """The live state as it comes (50 times a second while it moves, twice a second at rest), for
         `seconds` (forever if None)."""
         if seconds is not None:
-            _positive("seconds", seconds, self.lang)
+            positive("seconds", seconds, self.lang)
         end = None if seconds is None else time.monotonic() + seconds
         with Events(self._http) as events:
             for name, data in events:
@@ -186,7 +186,7 @@ class Robot:
             values = list(lengths) if isinstance(lengths, (list, tuple)) else []
             if len(values) != len(self.coils):
                 raise _bad_lengths(lengths, self.coils, self.lang)
-        checked = [_number(f"lengths[{i}]", v, self.lang) for i, v in enumerate(values)]
+        checked = [number(f"lengths[{i}]", v, self.lang) for i, v in enumerate(values)]
         return Forward(self._http.call("POST", "/api/kinematics/fk", {"lengths": checked}))
 
     # Who drives.
@@ -231,26 +231,13 @@ class Robot:
         self.close()
 
 
-def _number(field: str, value: Any, lang: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-        raise BadArgument(say(lang, "not_a_number", field=field, value=value), code="invalid", field=field, lang=lang)
-    return float(value)
-
-
-def _positive(field: str, value: Any, lang: str) -> float:
-    number = _number(field, value, lang)
-    if number <= 0:
-        raise BadArgument(say(lang, "not_positive", field=field, value=value), code="invalid", field=field, lang=lang)
-    return number
-
-
 def _point(field: str, x: Any, y: Any, z: Any, lang: str) -> List[float]:
     """Three numbers, given as x, y, z or as one (x, y, z)."""
     if y is None and z is None:
         if not isinstance(x, (list, tuple)) or len(x) != 3:
             raise BadArgument(say(lang, "not_a_point", field=field, value=x), code="invalid", field=field, lang=lang)
         x, y, z = x
-    return [_number(f"{field}[{i}]", v, lang) for i, v in enumerate((x, y, z))]
+    return [number(f"{field}[{i}]", v, lang) for i, v in enumerate((x, y, z))]
 
 
 def _bad_lengths(value: Any, coils: Tuple[str, ...], lang: str) -> BadArgument:
