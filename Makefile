@@ -132,6 +132,9 @@ dist-arm64: build $(TOOLS)/.cargo-deb-$(CARGO_DEB_VERSION) $(TOOLS)/.$(ARM64)
 
 # ---- tests ----
 
+# The phases after `build` take its release server as it is (each phase is its own make): none there is an error.
+NEED_SERVER = test -x $(SERVER) || { echo "no release server at $(SERVER): run make build first" >&2; exit 1; }
+
 # Each phase timed, a table at the end (scripts/timed-phases.sh; docs/PERFORMANCE.md keeps the figures).
 test:
 	@scripts/timed-phases.sh tools=test-tools fmt=fmt-check clippy=clippy unit=unit wasm=wasm-test build=build \
@@ -166,7 +169,7 @@ wasm-test:
 # server has the Phidget backend: the test of a build without it ran in `unit`, against the debug build; and its
 # start with the real libphidget22 and no boards is tested here (tests/phidget_real.rs).
 api-release:
-	test -x $(SERVER) || { echo "no release server at $(SERVER): run make build first" >&2; exit 1; }
+	$(NEED_SERVER)
 	CABLEBOT_SERVER=$(SERVER) cargo test -p cablebot --test api -- --skip the_phidget_backend_of_a_build_without_it
 	CABLEBOT_SERVER=$(SERVER) cargo test -p cablebot --test phidget_real -- --ignored
 
@@ -176,7 +179,7 @@ api-release:
 # Like api-release and e2e it takes the build that is there (`make test` runs each phase as its own make, so a
 # dependency on the phony `build` would run the bundle steps again).
 install-test: $(TOOLS)/.cargo-deb-$(CARGO_DEB_VERSION)
-	test -x $(SERVER) || { echo "no release server at $(SERVER): run make build first" >&2; exit 1; }
+	$(NEED_SERVER)
 	packaging/test-install.sh
 
 # The Python client (clients/python) against the release server that `build` made: its pytest suite and every
@@ -190,7 +193,7 @@ $(PYTHON_VENV)/.installed: clients/python/tests/requirements.txt
 	@touch $@
 
 python-test: $(PYTHON_VENV)/.installed
-	test -x $(SERVER) || { echo "no release server at $(SERVER): run make build first" >&2; exit 1; }
+	$(NEED_SERVER)
 	CABLEBOT_SERVER=$(SERVER) PYTHONPATH=$(ROOT)/clients/python \
 	  $(PYTHON_VENV)/bin/python -m pytest -q -p no:cacheprovider clients/python/tests
 
