@@ -12,7 +12,6 @@ pub mod page;
 pub mod pages;
 pub mod program_said;
 pub mod said;
-pub mod sequence_program;
 pub mod shell;
 pub mod text;
 pub mod wire;

@@ -1,11 +1,11 @@
-//! What the server says ([`Said`], [`MotionName`], [`DriveFault`]) and the sequence steps, in a language: the page
+//! What the server says ([`Said`], [`MotionName`], [`DriveFault`]) and a program's steps, in a language: the page
 //! calls these with its own language, the server with English for the JSON's `reason`. The words live only in
 //! `locales/*.json`; a code without a translation does not compile (every match here is exhaustive).
 
 use crate::components::refusal::refusal_text;
 pub use crate::geometry_said::geometry;
 use crate::i18n::*;
-use crate::wire::{DriveFault, MotionName, Said, SequenceStep, StepLabel};
+use crate::wire::{DriveFault, MotionName, Said, Step};
 
 fn f1(v: f64) -> String {
     format!("{v:.1}")
@@ -95,9 +95,6 @@ pub fn said(locale: Locale, what: &Said) -> String {
         Said::NoSavedPosition { name } => td_string!(l, said.no_saved_position, name = name.clone()).to_string(),
         Said::SavedPositionGone { name } => td_string!(l, said.saved_position_gone, name = name.clone()).to_string(),
         Said::SavedName => td_string!(l, said.saved_name).to_string(),
-        Said::NoSequence { name } => td_string!(l, said.no_sequence, name = name.clone()).to_string(),
-        Said::SequenceNotRunning => td_string!(l, said.sequence_not_running).to_string(),
-        Said::SequenceFinished => td_string!(l, said.sequence_finished).to_string(),
         Said::Aborted => td_string!(l, said.aborted).to_string(),
         Said::ProgramInvalid { diagnostics } => {
             let mut errors = diagnostics.iter().filter(|d| d.is_error());
@@ -119,24 +116,14 @@ pub fn said(locale: Locale, what: &Said) -> String {
         Said::InLine { line, said: inner } => {
             td_string!(l, said.in_line, line = line.to_string(), said = said(l, inner)).to_string()
         }
-        Said::AbortedDuring { step } => td_string!(l, said.aborted_during, step = step_label(l, step)).to_string(),
-        Said::InStep { step, said: inner } => {
-            td_string!(l, said.in_step, step = step_label(l, step), said = said(l, inner)).to_string()
-        }
-        Said::CoilFaultDuring { step, said: inner } => td_string!(
-            l,
-            said.coil_fault_during,
-            step = step_label(l, step),
-            said = said(l, inner)
-        )
-        .to_string(),
         Said::WorkspaceRefused { refusal: r } => {
             td_string!(l, said.workspace_refused, refusal = refusal(r)).to_string()
         }
         Said::TensionLimit { refusal: r } => td_string!(l, said.tension_limit, refusal = refusal(r)).to_string(),
-        Said::SequenceName => td_string!(l, said.sequence_name).to_string(),
+        Said::ProgramName => td_string!(l, said.program_name).to_string(),
         Said::NoSteps => td_string!(l, said.no_steps).to_string(),
         Said::NamesNoPosition => td_string!(l, said.names_no_position).to_string(),
+        Said::UnquotableName { name } => td_string!(l, said.unquotable_name, name = name.clone()).to_string(),
         Said::NotFiniteMetres => td_string!(l, said.not_finite_metres).to_string(),
         Said::WaitSeconds { value, max } => {
             td_string!(l, said.wait_seconds, value = plain(*value), max = plain(*max)).to_string()
@@ -144,6 +131,7 @@ pub fn said(locale: Locale, what: &Said) -> String {
         Said::NestedRepeat => td_string!(l, said.nested_repeat).to_string(),
         Said::Times { value, max } => td_string!(l, said.times, value = *value, max = *max).to_string(),
         Said::TooManySteps { count, max } => td_string!(l, said.too_many_steps, count = *count, max = *max).to_string(),
+        Said::SequencesGone { programs } => td_string!(l, said.sequences_gone, programs = programs.clone()).to_string(),
         Said::RadiusRange { value, min, max } => td_string!(
             l,
             said.radius_range,
@@ -263,7 +251,6 @@ pub fn motion(locale: Locale, motion: &MotionName) -> String {
             sign = if *forward { "+" } else { "-" }
         )
         .to_string(),
-        MotionName::Sequence { name } => td_string!(l, said.motion.sequence, name = name.clone()).to_string(),
         MotionName::ChangeCoils => td_string!(l, said.motion.change_coils).to_string(),
         MotionName::ChangeDrum => td_string!(l, said.motion.change_drum).to_string(),
         MotionName::RecordPose => td_string!(l, said.motion.record_pose).to_string(),
@@ -272,7 +259,10 @@ pub fn motion(locale: Locale, motion: &MotionName) -> String {
         MotionName::ResetSimulator => td_string!(l, said.motion.reset_simulator).to_string(),
         MotionName::TakeUpSlack => td_string!(l, said.motion.take_up_slack).to_string(),
         MotionName::BackToStart => td_string!(l, said.motion.back_to_start).to_string(),
-        MotionName::Program => td_string!(l, said.motion.program).to_string(),
+        MotionName::Program { name: None } => td_string!(l, said.motion.program).to_string(),
+        MotionName::Program { name: Some(name) } => {
+            td_string!(l, said.motion.program_named, name = name.clone()).to_string()
+        }
         MotionName::AlignPlatform => td_string!(l, said.motion.align_platform).to_string(),
     }
 }
@@ -337,15 +327,15 @@ pub fn fault(locale: Locale, fault: &DriveFault) -> String {
     }
 }
 
-/// A sequence step in words, in `locale` (`move by (+0.300, +0.000, +0.000)`).
-pub fn step(locale: Locale, step: &SequenceStep) -> String {
+/// A program's step in words, in `locale` (`move by (+0.300, +0.000, +0.000)`).
+pub fn step(locale: Locale, step: &Step) -> String {
     let l = locale;
     match step {
-        SequenceStep::GoToPosition { name } => td_string!(l, said.step.go_to_position, name = name.clone()).to_string(),
-        SequenceStep::GoTo { target: [x, y, z] } => {
+        Step::GoToPosition { name } => td_string!(l, said.step.go_to_position, name = name.clone()).to_string(),
+        Step::GoTo { target: [x, y, z] } => {
             td_string!(l, said.step.go_to, x = f3(*x), y = f3(*y), z = f3(*z)).to_string()
         }
-        SequenceStep::MoveBy { delta: [x, y, z] } => td_string!(
+        Step::MoveBy { delta: [x, y, z] } => td_string!(
             l,
             said.step.move_by,
             x = format!("{x:+.3}"),
@@ -353,28 +343,16 @@ pub fn step(locale: Locale, step: &SequenceStep) -> String {
             z = format!("{z:+.3}")
         )
         .to_string(),
-        SequenceStep::Wait { seconds } => td_string!(l, said.step.wait, seconds = plain(*seconds)).to_string(),
-        SequenceStep::Repeat { times, steps } => {
+        Step::Wait { seconds } => td_string!(l, said.step.wait, seconds = plain(*seconds)).to_string(),
+        Step::Repeat { times, steps } => {
             td_string!(l, said.step.repeat, times = *times, steps = steps.len()).to_string()
         }
     }
 }
 
-/// Which step of a run, in `locale`: `step 2 (move by …)`, `step 2 (repeat 1/3, step 1: wait 1 s)`.
-pub fn step_label(locale: Locale, label: &StepLabel) -> String {
+/// A step of a program by its number in the editor (`3`, `2.1` inside a repeat block) and in words, in
+/// `locale`: `step 2.1 (move by (+0.100, +0.000, +0.000))`.
+pub fn step_label(locale: Locale, number: &str, doing: &Step) -> String {
     let l = locale;
-    let doing = step(l, &label.step);
-    match label.repeat {
-        Some((iteration, times, inner)) => td_string!(
-            l,
-            said.step.label_in_repeat,
-            number = label.number,
-            iteration = iteration,
-            times = times,
-            inner = inner,
-            doing = doing.clone()
-        )
-        .to_string(),
-        None => td_string!(l, said.step.label, number = label.number, doing = doing).to_string(),
-    }
+    td_string!(l, said.step.label, number = number.to_string(), doing = step(l, doing)).to_string()
 }

@@ -3,7 +3,7 @@
 
 use cablebot_app::i18n::Locale;
 use cablebot_app::said::{fault, geometry, motion, said, step};
-use cablebot_app::wire::{DriveFault, MotionName, Said, SequenceStep, StepLabel};
+use cablebot_app::wire::{DriveFault, MotionName, Said, Step};
 use cablebot_shared::sensors::AlignRefusal;
 use cablebot_shared::{vec3, GeometryError, Refusal, TetraDistances, TrilaterationOptions, WinchModel};
 use serde_json::Value;
@@ -147,78 +147,66 @@ fn kind(said: &Said) -> usize {
         Said::NoSavedPosition { .. } => 30,
         Said::SavedPositionGone { .. } => 31,
         Said::SavedName => 32,
-        Said::NoSequence { .. } => 33,
-        Said::SequenceNotRunning => 34,
-        Said::SequenceFinished => 35,
-        Said::Aborted => 36,
-        Said::AbortedDuring { .. } => 37,
-        Said::InStep { .. } => 38,
-        Said::CoilFaultDuring { .. } => 39,
-        Said::WorkspaceRefused { .. } => 40,
-        Said::TensionLimit { .. } => 41,
-        Said::SequenceName => 42,
-        Said::NoSteps => 43,
-        Said::NamesNoPosition => 44,
-        Said::NotFiniteMetres => 45,
-        Said::WaitSeconds { .. } => 46,
-        Said::NestedRepeat => 47,
-        Said::Times { .. } => 48,
-        Said::TooManySteps { .. } => 49,
-        Said::RadiusRange { .. } => 50,
-        Said::StudentName => 51,
-        Said::TargetWithinRadius { .. } => 52,
-        Said::ChallengeRunning => 53,
-        Said::ChallengeNotRunning => 54,
-        Said::CoilsTooClose { .. } => 55,
-        Said::CoilsOnALine => 56,
-        Said::CoilBelowFloor { .. } => 57,
-        Said::RecordTurning { .. } => 58,
-        Said::NoFit => 59,
-        Said::FitOutdated => 60,
-        Said::NoCalibrationHistory => 61,
-        Said::NoPoses { .. } => 62,
-        Said::Geometry { .. } => 63,
-        Said::Detail { .. } => 64,
-        Said::DrumRadiusRange { .. } => 65,
-        Said::NoChallengeRound => 66,
-        Said::ProgramInvalid { .. } => 67,
-        Said::ProgramNotRunning => 68,
-        Said::ProgramFinished => 69,
-        Said::NoSuchButton { .. } => 70,
-        Said::UnknownSignal { .. } => 71,
-        Said::InLine { .. } => 72,
-        Said::Bump { .. } => 73,
-        Said::PlatformPhoneLost { .. } => 74,
-        Said::PlatformTaken { .. } => 75,
-        Said::SimulatedPhoneOnPlatform => 76,
-        Said::PlatformNotDesignated => 77,
-        Said::PlatformReplaced => 78,
-        Said::PlatformUndesignated => 79,
-        Said::NoPlatformPhone => 80,
-        Said::NoProgram { .. } => 81,
-        Said::FewGoodPoses { .. } => 82,
-        Said::ConfigNotSaved { .. } => 83,
-        Said::NoAnswer => 84,
-        Said::AnswerNotUnderstood => 85,
-        Said::HttpStatus { .. } => 86,
-        Said::AlignRefused { .. } => 87,
-        Said::AlignPhoneChanged => 88,
+        Said::Aborted => 33,
+        Said::WorkspaceRefused { .. } => 34,
+        Said::TensionLimit { .. } => 35,
+        Said::ProgramName => 36,
+        Said::NoSteps => 37,
+        Said::NamesNoPosition => 38,
+        Said::NotFiniteMetres => 39,
+        Said::WaitSeconds { .. } => 40,
+        Said::NestedRepeat => 41,
+        Said::Times { .. } => 42,
+        Said::TooManySteps { .. } => 43,
+        Said::RadiusRange { .. } => 44,
+        Said::StudentName => 45,
+        Said::TargetWithinRadius { .. } => 46,
+        Said::ChallengeRunning => 47,
+        Said::ChallengeNotRunning => 48,
+        Said::CoilsTooClose { .. } => 49,
+        Said::CoilsOnALine => 50,
+        Said::CoilBelowFloor { .. } => 51,
+        Said::RecordTurning { .. } => 52,
+        Said::NoFit => 53,
+        Said::FitOutdated => 54,
+        Said::NoCalibrationHistory => 55,
+        Said::NoPoses { .. } => 56,
+        Said::Geometry { .. } => 57,
+        Said::Detail { .. } => 58,
+        Said::DrumRadiusRange { .. } => 59,
+        Said::NoChallengeRound => 60,
+        Said::ProgramInvalid { .. } => 61,
+        Said::ProgramNotRunning => 62,
+        Said::ProgramFinished => 63,
+        Said::NoSuchButton { .. } => 64,
+        Said::UnknownSignal { .. } => 65,
+        Said::InLine { .. } => 66,
+        Said::Bump { .. } => 67,
+        Said::PlatformPhoneLost { .. } => 68,
+        Said::PlatformTaken { .. } => 69,
+        Said::SimulatedPhoneOnPlatform => 70,
+        Said::PlatformNotDesignated => 71,
+        Said::PlatformReplaced => 72,
+        Said::PlatformUndesignated => 73,
+        Said::NoPlatformPhone => 74,
+        Said::NoProgram { .. } => 75,
+        Said::FewGoodPoses { .. } => 76,
+        Said::ConfigNotSaved { .. } => 77,
+        Said::NoAnswer => 78,
+        Said::AnswerNotUnderstood => 79,
+        Said::HttpStatus { .. } => 80,
+        Said::AlignRefused { .. } => 81,
+        Said::AlignPhoneChanged => 82,
+        Said::UnquotableName { .. } => 83,
+        Said::SequencesGone { .. } => 84,
     }
 }
-const KINDS: usize = 89;
+const KINDS: usize = 85;
 
 fn below_floor() -> Refusal {
     Refusal::BelowFloor {
         z_m: -0.2,
         floor_m: 0.0,
-    }
-}
-
-fn label() -> StepLabel {
-    StepLabel {
-        number: 2,
-        repeat: Some((1, 3, 1)),
-        step: SequenceStep::MoveBy { delta: [0.3, 0.0, 0.0] },
     }
 }
 
@@ -292,19 +280,7 @@ fn examples() -> Vec<Said> {
         Said::NoSavedPosition { name: name() },
         Said::SavedPositionGone { name: name() },
         Said::SavedName,
-        Said::NoSequence { name: name() },
-        Said::SequenceNotRunning,
-        Said::SequenceFinished,
         Said::Aborted,
-        Said::AbortedDuring { step: label() },
-        Said::InStep {
-            step: label(),
-            said: Box::new(Said::SavedPositionGone { name: name() }),
-        },
-        Said::CoilFaultDuring {
-            step: label(),
-            said: Box::new(Said::CoilNotZeroed { coil: coil() }),
-        },
         Said::WorkspaceRefused { refusal: below_floor() },
         Said::TensionLimit {
             refusal: Refusal::TensionTooHigh {
@@ -313,19 +289,28 @@ fn examples() -> Vec<Said> {
                 max_n: 2.0,
             },
         },
-        Said::SequenceName,
+        Said::ProgramName,
         Said::NoSteps,
         Said::NamesNoPosition,
+        Said::UnquotableName {
+            name: "le \"bureau\"".into(),
+        },
         Said::NotFiniteMetres,
         Said::WaitSeconds {
             value: -1.0,
-            max: 3600.0,
+            max: 86_400.0,
         },
         Said::NestedRepeat,
-        Said::Times { value: 0, max: 1000 },
+        Said::Times {
+            value: 0,
+            max: 1_000_000,
+        },
         Said::TooManySteps {
-            count: 20_000,
-            max: 10_000,
+            count: 2_001,
+            max: 2_000,
+        },
+        Said::SequencesGone {
+            programs: "/api/programs".into(),
         },
         Said::RadiusRange {
             value: 2.0,
@@ -529,7 +514,6 @@ fn motions() -> Vec<MotionName> {
             axis: "x".into(),
             forward: true,
         },
-        MotionName::Sequence { name: "square".into() },
         MotionName::ChangeCoils,
         MotionName::ChangeDrum,
         MotionName::RecordPose,
@@ -538,7 +522,10 @@ fn motions() -> Vec<MotionName> {
         MotionName::ResetSimulator,
         MotionName::TakeUpSlack,
         MotionName::BackToStart,
-        MotionName::Program,
+        MotionName::Program { name: None },
+        MotionName::Program {
+            name: Some("square".into()),
+        },
         MotionName::AlignPlatform,
     ]
 }
@@ -780,20 +767,23 @@ fn the_json_reason_keeps_the_english_words_scripts_know() {
         "heartbeat lost: no heartbeat for 0.50 s (at most 0.5 s allowed)"
     );
     assert_eq!(
-        Said::InStep {
-            step: label(),
+        Said::InLine {
+            line: 2,
             said: Box::new(Said::WorkspaceRefused { refusal: below_floor() }),
         }
         .to_string(),
-        "step 2 (repeat 1/3, step 1: move by (+0.300, +0.000, +0.000)): refused by the workspace check: the \
-         target is -0.200 m high, below the floor at 0.000 m"
+        "line 2: refused by the workspace check: the target is -0.200 m high, below the floor at 0.000 m"
+    );
+    assert_eq!(
+        cablebot_app::said::step_label(Locale::en, "2.1", &Step::MoveBy { delta: [0.3, 0.0, 0.0] }),
+        "step 2.1 (move by (+0.300, +0.000, +0.000))"
     );
     assert_eq!(
         Said::Bump { magnitude_m_s2: 4.2 }.to_string(),
         "bump: 4.2 m/s² measured on the platform"
     );
-    assert_eq!(step(Locale::en, &SequenceStep::Wait { seconds: 1.5 }), "wait 1.5 s");
-    assert_eq!(step(Locale::fr, &SequenceStep::Wait { seconds: 1.5 }), "attendre 1.5 s");
+    assert_eq!(step(Locale::en, &Step::Wait { seconds: 1.5 }), "wait 1.5 s");
+    assert_eq!(step(Locale::fr, &Step::Wait { seconds: 1.5 }), "attendre 1.5 s");
 }
 
 #[test]

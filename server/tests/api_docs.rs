@@ -4,7 +4,7 @@
 //!
 //! The sections that unlock with the teacher's PIN run against a server with that PIN, the others against one
 //! in demo mode. As a reader would, the test waits for the robot to stand still after a motion, before the
-//! next command that needs it (not before Stop, a heartbeat, a release or a sequence's pause, resume and
+//! next command that needs it (not before Stop, a heartbeat, a release or a program's pause, resume and
 //! abort, which act on a running motion), and each section starts with the simulated robot back at home
 //! (`POST /api/sim/reset`).
 
@@ -107,9 +107,8 @@ fn acts_on_a_running_motion(command: &str) -> bool {
         "/api/stop",
         "/api/jog/heartbeat",
         "/api/jog/release",
-        "/api/sequences/pause",
-        "/api/sequences/resume",
-        "/api/sequences/abort",
+        "/api/programs/pause",
+        "/api/programs/resume",
         "/api/challenge/stop",
         "/api/challenge/success",
         "/api/programs/button",
@@ -127,7 +126,6 @@ fn may_leave_it_moving(command: &str) -> bool {
         || [
             "/api/move",
             "/api/positions/go",
-            "/api/sequences/run",
             "/api/sim/reset",
             "/api/challenge/back_to_start",
             "/api/programs/run",

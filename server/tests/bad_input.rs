@@ -1,7 +1,7 @@
 //! Bad input, generated (proptest), against the whole HTTP layer in process (the site's router with the access
 //! layer, over the simulated robot; `tower::ServiceExt::oneshot`, no socket) and against the TOML loader:
 //! no panic, every answer a 4xx with `{error, field, reason}` naming the field, and nothing changes (the
-//! configuration file, the robot's state, the saved positions and sequences, the calibration session). Valid
+//! configuration file, the robot's state, the saved positions and programs, the calibration session). Valid
 //! commands from another site, to another name or in another media type are refused by the request guard.
 //!
 //! Each test prints how many cases it ran (`cargo test -p cablebot --test bad_input -- --nocapture`);
@@ -40,7 +40,7 @@ fn temp_folder(name: &str) -> PathBuf {
 }
 
 impl App {
-    /// As `main` builds it, with the simulated robot, a saved position "desk" and a sequence "square".
+    /// As `main` builds it, with the simulated robot, a saved position "desk" and a program "square".
     fn start(name: &str) -> App {
         let config = temp_folder(name).join("cablebot.toml");
         let runtime = tokio::runtime::Builder::new_multi_thread()
@@ -72,10 +72,7 @@ impl App {
         };
         for (path, body) in [
             ("/api/positions/save", r#"{"name":"desk"}"#),
-            (
-                "/api/sequences/save",
-                r#"{"name":"square","steps":[{"kind":"wait","seconds":1}]}"#,
-            ),
+            ("/api/programs/save", r#"{"name":"square","source":"wait 1 s\n"}"#),
         ] {
             let (status, answer) = app.send(Method::POST, path, body.as_bytes().to_vec());
             assert_eq!(status, 200, "{path}: {answer}");
@@ -116,7 +113,7 @@ impl App {
             "file": std::fs::read_to_string(&self.config).unwrap(),
             "state": state,
             "positions": self.service.moves().positions(),
-            "sequences": self.service.sequences().list(),
+            "programs": self.service.programs().list(),
             "calibration": self.service.calibration().summary(),
         })
     }
@@ -201,16 +198,14 @@ fn endpoints() -> Vec<(&'static str, Value, &'static [&'static str])> {
         ("/api/positions/delete", json!({"name": "desk"}), &["name"]),
         ("/api/positions/go", json!({"name": "desk"}), &["name"]),
         (
-            "/api/sequences/save",
-            json!({"name": "zigzag", "steps": [
-                {"kind": "go_to", "target": [1.2, 1.2, 1.0]},
-                {"kind": "repeat", "times": 2, "steps": [{"kind": "move_by", "delta": [0.1, 0, 0]}]},
-                {"kind": "wait", "seconds": 1},
-                {"kind": "go_to_position", "name": "desk"}]}),
-            &["name", "steps"],
+            "/api/programs/save",
+            json!({"name": "zigzag", "source":
+                "move to (1.2, 1.2, 1)\nrepeat 2 {\n  move by (0.1, 0, 0)\n}\nwait 1 s\ngo \"desk\"\n"}),
+            &["name", "source"],
         ),
-        ("/api/sequences/delete", json!({"name": "square"}), &["name"]),
-        ("/api/sequences/run", json!({"name": "square"}), &["name"]),
+        ("/api/programs/delete", json!({"name": "square"}), &["name"]),
+        // Either a `name` or a `source`: neither alone is required.
+        ("/api/programs/run", json!({"name": "square"}), &[]),
         (
             "/api/challenge/start",
             json!({"target": [1.9, 1.2, 0.8], "radius_m": 0.05, "mode": "coils", "student": "Alice"}),
@@ -584,35 +579,37 @@ fn semantically_bad() -> impl Strategy<Value = (&'static str, Value, String)> {
         "[a-z ]{1,20}"
             .prop_filter("not saved", |n| n != "desk")
             .prop_map(move |n| case("/api/positions/delete", json!({"name": n}), "name")),
-        prop_oneof![-1e300..=0.0f64, 3600.001..1e300f64].prop_map(move |s| case(
-            "/api/sequences/save",
-            json!({"name": "w", "steps": [{"kind": "wait", "seconds": s}]}),
-            "steps[0].seconds"
+        // What the step editor writes, with a number it would not take: the text's own check names it.
+        prop_oneof![-1e300..-1e-6f64, 86_400.001..1e300f64].prop_map(move |s| case(
+            "/api/programs/save",
+            json!({"name": "w", "source": format!("wait {s} s\n")}),
+            "source"
         )),
-        prop_oneof![Just(0u32), 1001..u32::MAX].prop_map(move |t| case(
-            "/api/sequences/save",
-            json!({"name": "r", "steps": [{"kind": "repeat", "times": t, "steps": [{"kind": "wait", "seconds": 1}]}]}),
-            "steps[0].times"
+        prop_oneof![1_000_001..u32::MAX].prop_map(move |t| case(
+            "/api/programs/save",
+            json!({"name": "r", "source": format!("repeat {t} {{\n  wait 1 s\n}}\n")}),
+            "source"
         )),
         (0..3usize, far()).prop_map(move |(axis, v)| {
             let mut target = [1.5, 1.5, 1.0];
             target[axis] = v;
+            let [x, y, z] = target;
             case(
-                "/api/sequences/save",
-                json!({"name": "g", "steps": [{"kind": "wait", "seconds": 1}, {"kind": "go_to", "target": target}]}),
-                "steps[1].target",
+                "/api/programs/save",
+                json!({"name": "g", "source": format!("wait 1 s\nmove to ({x}, {y}, {z})\n")}),
+                "source",
             )
         }),
         "[a-z]{1,10}"
             .prop_filter("not saved", |n| n != "desk")
             .prop_map(move |n| case(
-                "/api/sequences/save",
-                json!({"name": "p", "steps": [{"kind": "go_to_position", "name": n}]}),
-                "steps[0].name"
+                "/api/programs/save",
+                json!({"name": "p", "source": format!("go \"{n}\"\n")}),
+                "source"
             )),
         "[a-z ]{1,20}"
             .prop_filter("not saved", |n| n != "square")
-            .prop_map(move |n| case("/api/sequences/run", json!({"name": n}), "name")),
+            .prop_map(move |n| case("/api/programs/run", json!({"name": n}), "name")),
         prop_oneof![-1e300..0.000999f64, 1.0001..1e300f64].prop_map(move |r| case(
             "/api/challenge/start",
             json!({"target": [1.9, 1.2, 0.8], "radius_m": r, "mode": "coils"}),
@@ -750,8 +747,9 @@ proptest! {
     }
 }
 
-/// The default configuration as the server writes it, with a saved position, a sequence, last lengths and
-/// the other names and origins of a reverse proxy.
+/// The default configuration as the server writes it, with a saved position, last lengths and the other
+/// names and origins of a reverse proxy; and a sequence as the previous version kept them, which the loader
+/// makes a program.
 fn valid_toml() -> String {
     let config = Config {
         last_lengths: Some(vec![2.345; 4]),

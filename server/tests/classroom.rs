@@ -157,8 +157,8 @@ fn with_a_pin_a_viewer_moves_nothing_but_reads_everything_and_may_stop() {
         assert_viewer(&server.post(path, body), path);
     }
     for path in [
-        "/api/sequences/save",
-        "/api/sequences/run",
+        "/api/programs/save",
+        "/api/programs/run",
         "/api/challenge/start",
         "/api/session/hand",
     ] {
@@ -538,7 +538,7 @@ fn a_challenge_is_timed_its_distance_shown_live_and_success_detected_at_rest() {
         ("/api/coil/step", r#"{"coil":"A","turns":0.5}"#),
         ("/api/coil/run", r#"{"coil":"A","direction":"wind"}"#),
         ("/api/positions/go", r#"{"name":"x"}"#),
-        ("/api/sequences/run", r#"{"name":"x"}"#),
+        ("/api/programs/run", r#"{"name":"x"}"#),
     ] {
         let answer = server.post(path, body);
         assert_eq!(

@@ -2,7 +2,7 @@
 //! every kill the file loads, and every change that was acknowledged to a client is in it.
 //!
 //! Each round, the kill comes 0 to 120 ms after the first change the server acknowledged. Four clients write
-//! at once: two replace a sequence of their own (its wait holds a counter), one moves
+//! at once: two replace a program of their own (its wait holds a counter), one moves
 //! coil D's height by a micrometre each time, one saves new positions. Each waits for an answer before its next
 //! change, so after a kill the file must hold each client's last acknowledged change, or the one that was on
 //! its way (written, but killed before it could answer). `CABLEBOT_KILL_ROUNDS` sets the number of rounds.
@@ -12,7 +12,6 @@
 mod common;
 
 use cablebot::config::{Config, ConfigStore};
-use cablebot_app::wire::SequenceStep;
 use common::{temp_config, Server};
 use std::collections::BTreeSet;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
@@ -34,16 +33,14 @@ impl Writer {
     }
 }
 
-fn sequence_body(name: &str, value: u64) -> String {
-    format!(r#"{{"name":"{name}","steps":[{{"kind":"wait","seconds":{value}}}]}}"#)
+/// A program of one step, as the step editor writes it: `wait {value} s`.
+fn program_body(name: &str, value: u64) -> String {
+    format!(r#"{{"name":"{name}","source":"wait {value} s\n"}}"#)
 }
 
-fn sequence_value(config: &Config, name: &str) -> Option<u64> {
-    let sequence = config.sequences.iter().find(|s| s.name == name)?;
-    match sequence.steps.first()? {
-        SequenceStep::Wait { seconds } => Some(*seconds as u64),
-        _ => None,
-    }
+fn program_value(config: &Config, name: &str) -> Option<u64> {
+    let program = config.programs.iter().find(|p| p.name == name)?;
+    program.source.strip_prefix("wait ")?.strip_suffix(" s\n")?.parse().ok()
 }
 
 /// Coil D's height for the counter `value`: 2 m plus `value` micrometres (at most a few mm in this test).
@@ -91,7 +88,7 @@ fn every_acknowledged_change_survives_a_hundred_kills_during_saves() {
     let config = temp_config("crash-save");
     let counter = AtomicU64::new(1);
     let writers: [Mutex<Writer>; 3] = Default::default();
-    // The first start writes the default file, which already holds the coil writer's value (no sequences).
+    // The first start writes the default file, which already holds the coil writer's value (no programs).
     writers[2].lock().unwrap().acknowledged = coils_value(&Config::default());
     let mut saved_positions: BTreeSet<String> = BTreeSet::new();
     let mut leftovers = 0;
@@ -115,8 +112,8 @@ fn every_acknowledged_change_survives_a_hundred_kills_during_saves() {
                         counter_ref,
                         writer,
                         stop_ref,
-                        "/api/sequences/save",
-                        |value| sequence_body(name, value),
+                        "/api/programs/save",
+                        |value| program_body(name, value),
                     )
                 });
             }
@@ -194,11 +191,11 @@ fn every_acknowledged_change_survives_a_hundred_kills_during_saves() {
             "round {round}: loading removes what interrupted writes left"
         );
         let found = [
-            sequence_value(&loaded, "first"),
-            sequence_value(&loaded, "second"),
+            program_value(&loaded, "first"),
+            program_value(&loaded, "second"),
             coils_value(&loaded),
         ];
-        for ((what, writer), found) in ["sequence first", "sequence second", "coil D"]
+        for ((what, writer), found) in ["program first", "program second", "coil D"]
             .iter()
             .zip(&writers)
             .zip(found)

@@ -46,8 +46,6 @@ fn body_of(path: &str) -> &'static str {
         "/api/coil/restore" => "{}",
         "/api/positions/save" => r#"{"name": "shelf"}"#,
         "/api/positions/delete" | "/api/positions/go" => r#"{"name": "desk"}"#,
-        "/api/sequences/save" => r#"{"name": "zigzag", "steps": [{"kind": "wait", "seconds": 1}]}"#,
-        "/api/sequences/delete" | "/api/sequences/run" => r#"{"name": "square"}"#,
         "/api/challenge/start" => r#"{"target": [1.9, 1.2, 0.8], "radius_m": 0.05, "mode": "coils"}"#,
         "/api/kinematics/ik" => r#"{"point": [1.5, 1.5, 1.0]}"#,
         "/api/kinematics/fk" => r#"{"lengths": [2.345, 2.345, 2.345, 2.345]}"#,
@@ -73,9 +71,6 @@ fn body_of(path: &str) -> &'static str {
         "/api/jog/heartbeat"
         | "/api/jog/release"
         | "/api/stop"
-        | "/api/sequences/pause"
-        | "/api/sequences/resume"
-        | "/api/sequences/abort"
         | "/api/challenge/stop"
         | "/api/challenge/success"
         | "/api/challenge/back_to_start"
@@ -113,7 +108,7 @@ fn snapshot(server: &Server, config: &std::path::Path) -> Value {
         "file": std::fs::read_to_string(config).expect("the configuration file"),
         "state": state,
         "positions": server.get("/api/positions").json(),
-        "sequences": server.get("/api/sequences").json(),
+        "programs": server.get("/api/programs").json(),
         "calibration": server.get("/api/calibration").json(),
     })
 }
@@ -142,10 +137,7 @@ fn every_post_endpoint_refuses_other_sites_foreign_names_and_bodies_that_are_not
     let server = Server::start_with(&config, 10.0);
     for (path, body) in [
         ("/api/positions/save", r#"{"name": "desk"}"#),
-        (
-            "/api/sequences/save",
-            r#"{"name": "square", "steps": [{"kind": "wait", "seconds": 1}]}"#,
-        ),
+        ("/api/programs/save", r#"{"name": "square", "source": "wait 1 s\n"}"#),
     ] {
         assert_eq!(server.post(path, body).status, 200, "{path}");
     }

@@ -210,9 +210,8 @@ fn a_server_killed_mid_move_restarts_with_its_configuration_intact() {
     let config = temp_config("kill-mid-move");
     let server = Server::start_with(&config, 4.0);
     assert_eq!(server.post("/api/positions/save", r#"{"name":"desk"}"#).status, 200);
-    let sequence =
-        r#"{"name":"up and down","steps":[{"kind":"move_by","delta":[0,0,0.1]},{"kind":"wait","seconds":1}]}"#;
-    assert_eq!(server.post("/api/sequences/save", sequence).status, 200);
+    let program = r#"{"name":"up and down","source":"move by (0, 0, 0.1)\nwait 1 s\n"}"#;
+    assert_eq!(server.post("/api/programs/save", program).status, 200);
     assert_eq!(server.post("/api/jog", r#"{"axis":"x","delta":0.1}"#).status, 200);
     server.wait_until_idle(Duration::from_secs(10));
     let before = load(&config);
@@ -232,7 +231,7 @@ fn a_server_killed_mid_move_restarts_with_its_configuration_intact() {
     assert!(all_zeroed(&state), "{state}");
     assert!(!state["position"].is_null(), "{state}");
     assert_eq!(server.get("/api/positions").json()[0]["name"], "desk");
-    assert_eq!(server.get("/api/sequences").json()[0]["name"], "up and down");
+    assert_eq!(server.get("/api/programs").json()[0]["name"], "up and down");
     assert_eq!(server.post("/api/jog", r#"{"axis":"z","delta":0.02}"#).status, 200);
 }
 
@@ -276,8 +275,8 @@ fn all_at_once(server: &Server, requests: &[(&str, String)]) -> Vec<(u16, Value)
 fn of_a_hundred_motions_sent_at_the_same_instant_exactly_one_runs() {
     let server = Server::start(&temp_config("hundred-at-once"));
     assert_eq!(server.post("/api/positions/save", r#"{"name":"home"}"#).status, 200);
-    let sequence = r#"{"name":"dip","steps":[{"kind":"move_by","delta":[0,0,-0.3]}]}"#;
-    assert_eq!(server.post("/api/sequences/save", sequence).status, 200);
+    let program = r#"{"name":"dip","source":"move by (0, 0, -0.3)\n"}"#;
+    assert_eq!(server.post("/api/programs/save", program).status, 200);
     let mut events = server.events();
     let still = steps(&server.state());
     // Five kinds of motion, twenty of each, interleaved.
@@ -289,7 +288,7 @@ fn of_a_hundred_motions_sent_at_the_same_instant_exactly_one_runs() {
             ),
             1 => ("/api/jog", r#"{"axis":"x","delta":-0.3}"#.to_string()),
             2 => ("/api/coil/step", r#"{"coil":"A","turns":2}"#.to_string()),
-            3 => ("/api/sequences/run", r#"{"name":"dip"}"#.to_string()),
+            3 => ("/api/programs/run", r#"{"name":"dip"}"#.to_string()),
             _ => ("/api/jog/hold", r#"{"axis":"y","direction":1}"#.to_string()),
         })
         .collect();

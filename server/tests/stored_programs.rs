@@ -1,11 +1,13 @@
 #![allow(clippy::unwrap_used)]
 
 //! Programs kept in the configuration: saved only when they compile and can be carried out, kept across a
-//! restart, deleted; and the stored sequences offered as programs, in the configuration's language, that do
-//! what the sequence does.
+//! restart, deleted; and the sequences of a configuration the previous version wrote, read as programs —
+//! nothing lost, in the configuration's language, a name already taken resolved where it shows — that do
+//! what the sequence did, the file rewritten with only `[[programs]]` at its next write.
 
 mod common;
 
+use cablebot_shared::program_steps::{read, read_loose, Step};
 use common::{temp_config, Server};
 use serde_json::json;
 use std::time::Duration;
@@ -58,7 +60,6 @@ fn a_program_is_saved_only_when_it_can_run_survives_a_restart_and_is_deleted() {
     assert_eq!(programs.len(), 1, "{programs:?}");
     assert_eq!(programs[0]["name"], "tour");
     assert_eq!(programs[0]["source"], format!("# again\n{source}"));
-    assert_eq!(programs[0]["from_sequence"], false);
     let file = std::fs::read_to_string(&config).unwrap();
     assert!(file.contains("[[programs]]"), "{file}");
 
@@ -69,65 +70,138 @@ fn a_program_is_saved_only_when_it_can_run_survives_a_restart_and_is_deleted() {
     assert!(listed(&server).is_empty());
 }
 
+/// The configuration the previous version wrote (with `[[sequences]]` and `[[programs]]`): a saved position
+/// "above the desk"; the sequences "square", "there and back" and "dip"; the programs "dip" (another program)
+/// and "there and back" (that sequence, taken into the programs editor and saved under its name).
+const PREVIOUS: &str = include_str!("data/sequences-0.1.toml");
+
+/// The steps of every `[[sequences]]` table of a configuration's text, by name.
+fn sequences_in(text: &str) -> Vec<(String, Vec<Step>)> {
+    let file: toml::Value = toml::from_str(text).unwrap();
+    file["sequences"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| {
+            let steps = serde_json::to_value(&s["steps"]).unwrap();
+            (
+                s["name"].as_str().unwrap().to_string(),
+                serde_json::from_value(steps).unwrap(),
+            )
+        })
+        .collect()
+}
+
 #[test]
-fn a_stored_sequence_loads_as_a_program_in_the_classes_language_and_goes_where_the_sequence_goes() {
+fn a_configuration_with_sequences_from_the_previous_version_is_read_as_programs_nothing_lost() {
+    let config = temp_config("previous-version");
+    std::fs::write(&config, PREVIOUS).unwrap();
+    let server = Server::start(&config);
+    let programs = listed(&server);
+    let names: Vec<&str> = programs.iter().map(|p| p["name"].as_str().unwrap()).collect();
+    assert_eq!(
+        names,
+        ["dip", "there and back", "square", "dip (sequence)"],
+        "{programs:?}"
+    );
+    let source = |name: &str| {
+        programs
+            .iter()
+            .find(|p| p["name"] == name)
+            .and_then(|p| p["source"].as_str())
+            .unwrap()
+            .to_string()
+    };
+    assert_eq!(
+        source("square"),
+        "move to (1.2, 1.2, 1)\nrepeat 2 {\n  move by (0.3, 0, 0)\n  wait 1 s\n}\ngo \"above the desk\"\n"
+    );
+    assert_eq!(
+        source("dip"),
+        "every bump {\n  wait 2 s\n}\n",
+        "the program of that name is kept"
+    );
+    assert!(
+        source("dip (sequence)").starts_with("# The sequence \"dip\": a program had that name already.\n"),
+        "the renamed one says why: {}",
+        source("dip (sequence)")
+    );
+    // Nothing lost: every sequence's steps are a program's, shown as steps.
+    for (name, steps) in sequences_in(PREVIOUS) {
+        let found = programs.iter().any(|p| {
+            let text = p["source"].as_str().unwrap();
+            read(text).is_some_and(|(shown, _)| shown.steps == steps)
+                || read_loose(text).is_some_and(|shown| shown.steps == steps)
+        });
+        assert!(found, "the sequence {name:?} is a program: {programs:?}");
+    }
+    // The file is the previous version's until the next write, which has only programs.
+    assert_eq!(std::fs::read_to_string(&config).unwrap(), PREVIOUS);
+    assert_eq!(server.post("/api/positions/save", r#"{"name":"start"}"#).status, 200);
+    let written = std::fs::read_to_string(&config).unwrap();
+    assert!(!written.contains("sequences"), "{written}");
+    assert_eq!(written.matches("[[programs]]").count(), 4, "{written}");
+
+    // A migrated program runs by its name and goes where the sequence went.
+    let started = server.post("/api/programs/run", r#"{"name":"square"}"#);
+    assert_eq!(started.status, 200, "{}", started.text());
+    let end = server.wait_for("the program's end", Duration::from_secs(60), |s| {
+        s["program"]["running"] == false && s["motion"].is_null()
+    });
+    assert_eq!(end["program"]["ended"]["cause"], "finished", "{end}");
+    assert_eq!(end["program"]["name"], "square", "{end}");
+    let desk: toml::Value = toml::from_str(PREVIOUS).unwrap();
+    let desk = desk["positions"][0]["position"].as_array().unwrap().clone();
+    for axis in 0..3 {
+        let (at, want) = (end["position"][axis].as_f64().unwrap(), desk[axis].as_float().unwrap());
+        assert!(
+            (at - want).abs() < 2e-3,
+            "axis {axis}: at {}, the desk at {desk:?}",
+            end["position"]
+        );
+    }
+    server.kill();
+    let server = Server::start(&config);
+    let again: Vec<_> = listed(&server).iter().map(|p| p["name"].clone()).collect();
+    assert_eq!(again, names, "read back the same");
+}
+
+#[test]
+fn a_sequence_becomes_a_program_in_the_classes_language_and_goes_where_the_sequence_went() {
     let config = temp_config("sequence-as-program");
     std::fs::write(
         &config,
-        "language = \"fr\"\n\n[[sequences]]\nname = \"aller-retour\"\nsteps = [\n  { kind = \"go_to\", target = [1.2, 1.0, 1.0] },\n  { kind = \"wait\", seconds = 0.2 },\n  { kind = \"repeat\", times = 2, steps = [{ kind = \"move_by\", delta = [0.1, 0.0, 0.0] }] },\n]\n",
+        "language = \"fr\"\n\n[[sequences]]\nname = \"aller-retour\"\n\n[[sequences.steps]]\nkind = \"go_to\"\ntarget = [1.2, 1.0, 1.0]\n\n[[sequences.steps]]\nkind = \"wait\"\nseconds = 0.2\n\n[[sequences.steps]]\nkind = \"repeat\"\ntimes = 2\n\n[[sequences.steps.steps]]\nkind = \"move_by\"\ndelta = [0.1, 0.0, 0.0]\n",
     )
     .unwrap();
     let server = Server::start(&config);
     let programs = listed(&server);
     assert_eq!(programs.len(), 1, "{programs:?}");
     let program = &programs[0];
-    assert_eq!(
-        (program["name"].as_str(), program["from_sequence"].as_bool()),
-        (Some("aller-retour"), Some(true))
-    );
+    assert_eq!(program["name"], "aller-retour");
     let source = program["source"].as_str().unwrap();
-    assert!(
-        source.contains("aller à (1.2, 1, 1)") && source.contains("répéter 2"),
-        "French keywords: {source}"
+    assert_eq!(
+        source, "aller à (1.2, 1, 1)\nattendre 0.2 s\nrépéter 2 {\n  déplacer de (0.1, 0, 0)\n}\n",
+        "French keywords"
     );
-
     let checked = server
         .post("/api/programs/check", &json!({ "source": source }).to_string())
         .json();
     assert_eq!(checked["ok"], true, "{checked}");
-    let started = server.post("/api/programs/run", &json!({ "source": source }).to_string());
+    let started = server.post("/api/programs/run", r#"{"name":"aller-retour"}"#);
     assert_eq!(started.status, 200, "{}", started.text());
     let end = server.wait_for("the program's end", Duration::from_secs(30), |s| {
         s["program"]["running"] == false
     });
     assert_eq!(end["program"]["ended"]["cause"], "finished", "{end}");
-    let by_program = end["position"].clone();
-
-    // The sequence itself, from the same start, ends at the same place; it keeps its own API.
-    assert_eq!(server.post("/api/move", r#"{"target":[1.0,1.0,1.0]}"#).status, 200);
-    server.wait_until_idle(Duration::from_secs(20));
-    assert_eq!(
-        server.post("/api/sequences/run", r#"{"name":"aller-retour"}"#).status,
-        200
-    );
-    let end = server.wait_for("the sequence's end", Duration::from_secs(30), |s| {
-        s["sequence_run"]["running"] == false
-    });
-    for axis in 0..3 {
-        let (a, b) = (
-            by_program[axis].as_f64().unwrap(),
-            end["position"][axis].as_f64().unwrap(),
-        );
-        assert!(
-            (a - b).abs() < 2e-3,
-            "axis {axis}: program {by_program}, sequence {}",
-            end["position"]
-        );
+    let at = end["position"].clone();
+    // Where the sequence went: (1.2, 1.0, 1.0), then twice 10 cm along x.
+    for (axis, want) in [1.4, 1.0, 1.0].into_iter().enumerate() {
+        assert!((at[axis].as_f64().unwrap() - want).abs() < 2e-3, "{at}");
     }
-    assert!((by_program[0].as_f64().unwrap() - 1.4).abs() < 2e-3, "{by_program}");
-    // A saved program of the same name takes the sequence's place in the list.
+    // Saved again under its name from the editor: one program, as text now.
     assert_eq!(save(&server, "aller-retour", "attendre 1 s").status, 200);
     let programs = listed(&server);
     assert_eq!(programs.len(), 1);
-    assert_eq!(programs[0]["from_sequence"], false);
+    assert_eq!(programs[0]["source"], "attendre 1 s");
 }

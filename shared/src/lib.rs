@@ -18,6 +18,7 @@ pub mod per_cable;
 pub mod planner;
 pub mod point;
 pub mod profile;
+pub mod program_steps;
 pub mod reactive;
 pub mod refusal;
 pub mod sensors;

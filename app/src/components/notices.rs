@@ -18,12 +18,10 @@ pub fn MotionBar() -> impl IntoView {
             None => state.motion.clone(),
         })
     };
-    // A paused program or sequence still holds the motion, but nothing moves: the bar says so.
+    // A paused program still holds the motion, but nothing moves: the bar says so.
     let paused = move || {
-        live.state.with(|state| {
-            state.program.as_ref().is_some_and(|p| p.running && p.paused)
-                || state.sequence_run.as_ref().is_some_and(|s| s.running && s.paused)
-        })
+        live.state
+            .with(|state| state.program.as_ref().is_some_and(|p| p.running && p.paused))
     };
     let progress = move || live.state.with(|state| state.progress.clone()).filter(|_| !paused());
     view! {

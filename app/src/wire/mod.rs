@@ -12,9 +12,9 @@ mod program;
 mod requests;
 mod said;
 mod saved_position;
-mod sequence;
 mod session;
 mod state;
+mod steps;
 
 pub use addresses::Addresses;
 pub use answers::*;
@@ -29,16 +29,14 @@ pub use platform::{
 };
 pub use program::{
     ListedProgram, ProgramButton, ProgramCause, ProgramChecked, ProgramEnd, ProgramInstant, ProgramName,
-    ProgramRequest, ProgramRun, SavedProgram, SimSignalRequest, SimSignaled,
+    ProgramRequest, ProgramRun, ProgramRunRequest, SavedProgram, SimSignalRequest, SimSignaled,
 };
 pub use requests::*;
-pub use said::{DriveFault, MotionName, Said, StepLabel};
+pub use said::{DriveFault, MotionName, Said};
 pub use saved_position::SavedPosition;
-pub use sequence::{
-    RepeatProgress, Sequence, SequenceCause, SequenceEnd, SequenceNameRequest, SequenceRun, SequenceStep, StepError,
-};
 pub use session::{ClientInfo, ClientNameRequest, HandRequest, Role, SessionInfo, UnlockRequest};
 pub use state::{CoilState, CoilStatus, Progress, RobotState};
+pub use steps::{run_steps, statements, validate_steps, Step, StepError, StepPlace, StepProgram};
 
 /// `POST /api/trilaterate/report` answers with the geometry layer's report as it is.
 pub use cablebot_shared::TrilaterationReport;

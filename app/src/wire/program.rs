@@ -1,16 +1,29 @@
-//! Reactive robot programs (docs/REACTIVE.md): run one, press its buttons, abort it; the state shows the
-//! running program's instant, and an event carries every instant in which something happened.
+//! Reactive robot programs (docs/REACTIVE.md): the one way to script the robot — kept in the configuration
+//! (`[[programs]]`), written as text or with the step editor — run one, pause, resume, press its buttons, abort
+//! it; the state shows the running program's instant, and an event carries every instant in which something
+//! happened.
 
 use super::Said;
 use cablebot_shared::reactive::{Signal, Span};
 use serde::{Deserialize, Serialize};
 
-/// `POST /api/programs/run` and `POST /api/programs/check`.
+/// `POST /api/programs/check` (and `run` with a text).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ProgramRequest {
     /// The program's text, in English or French keywords.
     pub source: String,
+}
+
+/// `POST /api/programs/run`: a text (`{"source": "wait 1 s"}`), or a saved program by its name
+/// (`{"name": "square"}`) — one of the two.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ProgramRunRequest {
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub source: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub name: Option<String>,
 }
 
 /// A program kept in the configuration (`[[programs]]`), as `POST /api/programs/save` takes it.
@@ -22,13 +35,12 @@ pub struct SavedProgram {
     pub source: String,
 }
 
-/// `GET /api/programs`: every saved program, then every stored sequence written as a program.
+/// `GET /api/programs`: every saved program, in the order they were saved (the sequences of an older
+/// configuration among them, written as programs).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ListedProgram {
     pub name: String,
     pub source: String,
-    /// Written from the sequence of this name (`[[sequences]]`); it is changed or deleted as a sequence.
-    pub from_sequence: bool,
 }
 
 /// `POST /api/programs/delete`.
@@ -45,7 +57,7 @@ pub struct ProgramButton {
     pub button: String,
 }
 
-/// How a program run ended.
+/// How a program run ended: the causes a sequence's run ended with, and `refused` for the program's own error.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum ProgramCause {
@@ -55,10 +67,32 @@ pub enum ProgramCause {
     Aborted,
     /// The emergency stop.
     EmergencyStop,
-    /// A motion could not be carried out (outside the workspace, a tension limit, a saved position gone).
+    /// A motion's target or line failed the workspace check.
+    Workspace,
+    /// The statics along a motion need more than the design's maximum tension.
+    TensionLimit,
+    /// A coil fault (not detected, a failed command) or a position that cannot be read.
+    CoilFault,
+    /// A motion that cannot run (a saved position that no longer exists).
+    Invalid,
+    /// The program itself could not go on (an error of the language at run time).
     Refused,
-    /// A coil fault.
-    Fault,
+}
+
+impl ProgramCause {
+    /// The cause as the API spells it (`tension_limit`), for the page's attributes.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            ProgramCause::Finished => "finished",
+            ProgramCause::Aborted => "aborted",
+            ProgramCause::EmergencyStop => "emergency_stop",
+            ProgramCause::Workspace => "workspace",
+            ProgramCause::TensionLimit => "tension_limit",
+            ProgramCause::CoilFault => "coil_fault",
+            ProgramCause::Invalid => "invalid",
+            ProgramCause::Refused => "refused",
+        }
+    }
 }
 
 /// The end of a run, as the state keeps it until the next run.
@@ -83,6 +117,9 @@ impl ProgramEnd {
 /// The running program (or the last one) in `RobotState.program`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ProgramRun {
+    /// The saved program's name, when it was run by name (`null` for a text run as it is).
+    #[serde(default)]
+    pub name: Option<String>,
     pub running: bool,
     /// Paused by `POST /api/programs/pause`: no instant passes until `resume`.
     #[serde(default)]

@@ -1,8 +1,7 @@
-//! What the server says to a person — refusals, faults, how a motion or a sequence ended, what is moving — as a
+//! What the server says to a person — refusals, faults, how a motion or a program ended, what is moving — as a
 //! code with its numbers. The page shows it in its own language (`crate::said`, `locales/*.json`); the JSON's
 //! English `reason` (and `motion`, `message`, `doing`) is the same text in English, for scripts and logs.
 
-use super::SequenceStep;
 use cablebot_shared::Refusal;
 use serde::{Deserialize, Serialize};
 
@@ -21,7 +20,7 @@ pub enum Said {
     ChallengeCoilsOnly,
     /// During a challenge in Cartesian mode, a coil command.
     ChallengeCartesianOnly,
-    /// During a challenge, a saved position or a sequence.
+    /// During a challenge, a saved position or a program.
     ChallengeOthersOff,
     WrongPin {
         left: u32,
@@ -98,7 +97,7 @@ pub enum Said {
         fault: DriveFault,
     },
 
-    // Saved positions, sequences.
+    // Saved positions.
     NoSavedPosition {
         name: String,
     },
@@ -106,11 +105,6 @@ pub enum Said {
         name: String,
     },
     SavedName,
-    NoSequence {
-        name: String,
-    },
-    SequenceNotRunning,
-    SequenceFinished,
     Aborted,
 
     // Reactive programs.
@@ -134,18 +128,6 @@ pub enum Said {
         line: u32,
         said: Box<Said>,
     },
-    AbortedDuring {
-        step: StepLabel,
-    },
-    /// Something said about one step of a running sequence.
-    InStep {
-        step: StepLabel,
-        said: Box<Said>,
-    },
-    CoilFaultDuring {
-        step: StepLabel,
-        said: Box<Said>,
-    },
     WorkspaceRefused {
         refusal: Refusal,
     },
@@ -153,9 +135,16 @@ pub enum Said {
         refusal: Refusal,
     },
 
-    SequenceName,
+    /// A program's name: 1 to 60 characters, no spaces at either end.
+    ProgramName,
+    // The step editor's rules (`wire::validate_steps`).
     NoSteps,
     NamesNoPosition,
+    /// A saved position's name that a program cannot quote (`go "…"`): a double quote or a line end in it, or
+    /// spaces at either end.
+    UnquotableName {
+        name: String,
+    },
     NotFiniteMetres,
     WaitSeconds {
         value: f64,
@@ -169,6 +158,10 @@ pub enum Said {
     TooManySteps {
         count: usize,
         max: usize,
+    },
+    /// `/api/sequences/…`: the sequences became programs (`/api/programs/…`, docs/API.md).
+    SequencesGone {
+        programs: String,
     },
 
     // The challenge.
@@ -333,9 +326,6 @@ pub enum MotionName {
         axis: String,
         forward: bool,
     },
-    Sequence {
-        name: String,
-    },
     ChangeCoils,
     ChangeDrum,
     RecordPose,
@@ -344,19 +334,13 @@ pub enum MotionName {
     ResetSimulator,
     TakeUpSlack,
     BackToStart,
-    Program,
+    /// A program; `name` when it was run by the name it is saved under.
+    Program {
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        name: Option<String>,
+    },
     /// The platform phone's align run (small moves along x and y).
     AlignPlatform,
-}
-
-/// One step of a running sequence, for what is said about it: `step 2 (repeat 1/3, step 1: wait 1 s)`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct StepLabel {
-    /// 1-based top-level step.
-    pub number: usize,
-    /// Inside a repeat block: (iteration, times, 1-based step in the block).
-    pub repeat: Option<(u32, u32, usize)>,
-    pub step: SequenceStep,
 }
 
 impl From<String> for Said {

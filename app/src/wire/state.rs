@@ -69,9 +69,6 @@ pub struct RobotState {
     /// when every attached coil is zeroed or no lengths are known.
     #[serde(default)]
     pub restorable: Option<Vec<f64>>,
-    /// The running sequence's progress, or how the last one ended; `null` before the first run.
-    #[serde(default)]
-    pub sequence_run: Option<super::SequenceRun>,
     /// The running Pythagoras challenge, with the live distance to its target; `null` when none runs.
     #[serde(default)]
     pub challenge: Option<super::ChallengeState>,

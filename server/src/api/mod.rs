@@ -20,7 +20,7 @@ pub(crate) use crate::json::body;
 pub use robot::robot_info;
 
 use crate::motion::MotionService;
-use axum::routing::{get, post};
+use axum::routing::{any, get, post};
 use axum::Router;
 
 pub fn router() -> Router<MotionService> {
@@ -45,13 +45,9 @@ pub fn router() -> Router<MotionService> {
         .route("/api/positions/save", post(positions::save))
         .route("/api/positions/delete", post(positions::delete))
         .route("/api/positions/go", post(positions::go))
-        .route("/api/sequences", get(sequences::list))
-        .route("/api/sequences/save", post(sequences::save))
-        .route("/api/sequences/delete", post(sequences::delete))
-        .route("/api/sequences/run", post(sequences::run))
-        .route("/api/sequences/pause", post(sequences::pause))
-        .route("/api/sequences/resume", post(sequences::resume))
-        .route("/api/sequences/abort", post(sequences::abort))
+        // Gone: the sequences are programs (`410`, naming `/api/programs`).
+        .route("/api/sequences", any(sequences::gone))
+        .route("/api/sequences/{*rest}", any(sequences::gone))
         .route("/api/challenge/start", post(challenge::start))
         .route("/api/challenge/stop", post(challenge::stop))
         .route("/api/challenge/success", post(challenge::success))

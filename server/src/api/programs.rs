@@ -1,5 +1,7 @@
-//! `/api/programs/...`: reactive robot programs (docs/REACTIVE.md): check one, run it (one motion holding the
-//! lock), pause and resume it, press its buttons, abort it. The state's `program` and the `program_instant` events show it running.
+//! `/api/programs/...`: the robot's programs (docs/REACTIVE.md), written as text or as steps: the saved ones
+//! (list, save, delete), check one, run one — a text, or a saved one by name — (one motion holding the lock),
+//! pause and resume it, press its buttons, abort it. The state's `program` and the `program_instant` events
+//! show it running.
 
 use super::body::Body;
 use super::ApiError;
@@ -7,7 +9,8 @@ use crate::motion::{MotionService, Started};
 use axum::extract::State;
 use axum::Json;
 use cablebot_app::wire::{
-    ListedProgram, ProgramButton, ProgramChecked, ProgramName, ProgramRequest, ProgramRun, SavedProgram,
+    ListedProgram, ProgramButton, ProgramChecked, ProgramName, ProgramRequest, ProgramRun, ProgramRunRequest, Said,
+    SavedProgram,
 };
 use cablebot_shared::reactive::examples::EXAMPLES;
 
@@ -19,11 +22,28 @@ pub async fn check(State(service): State<MotionService>, Body(request): Body<Pro
     })
 }
 
+/// `{"source": …}` runs that text; `{"name": …}` the saved program of that name.
 pub async fn run(
     State(service): State<MotionService>,
-    Body(request): Body<ProgramRequest>,
+    Body(request): Body<ProgramRunRequest>,
 ) -> Result<Json<Started>, ApiError> {
-    Ok(Json(service.programs().run(&request.source)?))
+    let programs = service.programs();
+    match (request.source, request.name) {
+        (Some(source), None) => Ok(Json(programs.run(&source)?)),
+        (None, Some(name)) => Ok(Json(programs.run_saved(&name)?)),
+        (Some(_), Some(_)) => Err(ApiError::bad_request(
+            "name",
+            Said::Detail {
+                text: "give either a source or the name of a saved program, not both".into(),
+            },
+        )),
+        (None, None) => Err(ApiError::bad_request(
+            "source",
+            Said::Detail {
+                text: "give a source, or the name of a saved program".into(),
+            },
+        )),
+    }
 }
 
 pub async fn abort(State(service): State<MotionService>) -> Result<Json<serde_json::Value>, ApiError> {
@@ -47,7 +67,7 @@ pub async fn button(
     Ok(Json(serde_json::json!({ "pressed": request.button })))
 }
 
-/// Every saved program, then every stored sequence written as a program.
+/// Every saved program, in the order they were saved.
 pub async fn list(State(service): State<MotionService>) -> Json<Vec<ListedProgram>> {
     Json(service.programs().list())
 }

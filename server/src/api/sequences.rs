@@ -1,47 +1,22 @@
-//! `/api/sequences/...`: programmed sequences, stored in the configuration; run, pause, resume, abort.
+//! `/api/sequences/...`: gone. The sequences became programs (one store, one runner): every route of the old
+//! family, whatever its method, answers `410 Gone` with the API's error body naming `/api/programs`, worded in
+//! the language the request asks for like every refusal — so a script written for an older version says what
+//! to use instead of failing with a bare `404`. docs/API.md ("Sequences: gone") says why they stay.
 
-use super::body::Body;
 use super::ApiError;
-use crate::motion::{MotionService, Started};
-use axum::extract::State;
-use axum::Json;
-use cablebot_app::wire::{Deleted, Sequence, SequenceNameRequest, SequenceRun};
+use axum::http::StatusCode;
+use cablebot_app::wire::Said;
 
-pub async fn list(State(service): State<MotionService>) -> Json<Vec<Sequence>> {
-    Json(service.sequences().list())
-}
+/// Where the sequences went.
+pub const PROGRAMS: &str = "/api/programs";
 
-/// Saved to the configuration before the answer (replacing one of the same name).
-pub async fn save(
-    State(service): State<MotionService>,
-    Body(request): Body<Sequence>,
-) -> Result<Json<Sequence>, ApiError> {
-    Ok(Json(service.sequences().save(request)?))
-}
-
-pub async fn delete(
-    State(service): State<MotionService>,
-    Body(request): Body<SequenceNameRequest>,
-) -> Result<Json<Deleted>, ApiError> {
-    service.sequences().delete(&request.name)?;
-    Ok(Json(Deleted { deleted: request.name }))
-}
-
-pub async fn run(
-    State(service): State<MotionService>,
-    Body(request): Body<SequenceNameRequest>,
-) -> Result<Json<Started>, ApiError> {
-    Ok(Json(service.sequences().run(&request.name)?))
-}
-
-pub async fn pause(State(service): State<MotionService>) -> Result<Json<SequenceRun>, ApiError> {
-    Ok(Json(service.sequences().pause()?))
-}
-
-pub async fn resume(State(service): State<MotionService>) -> Result<Json<SequenceRun>, ApiError> {
-    Ok(Json(service.sequences().resume()?))
-}
-
-pub async fn abort(State(service): State<MotionService>) -> Result<Json<SequenceRun>, ApiError> {
-    Ok(Json(service.sequences().abort()?))
+pub async fn gone() -> ApiError {
+    ApiError::new(
+        StatusCode::GONE,
+        "gone",
+        None,
+        Said::SequencesGone {
+            programs: PROGRAMS.into(),
+        },
+    )
 }

@@ -31,7 +31,9 @@ pub struct ConfigStore {
 }
 
 impl ConfigStore {
-    /// Reads and validates the file; creates it with the documented defaults if it does not exist yet.
+    /// Reads and validates the file; creates it with the documented defaults if it does not exist yet. The
+    /// `[[sequences]]` of a file an older version wrote become programs here (`super::sequences`); the file
+    /// has them as programs from its next write on.
     pub fn open(path: &Path) -> Result<Self, ConfigError> {
         let shown = path.display().to_string();
         let removed = remove_stale_temporary_files(path);
@@ -40,10 +42,13 @@ impl ConfigStore {
         }
         let config = match std::fs::read_to_string(path) {
             Ok(text) => {
-                let config: Config = toml::from_str(&text).map_err(|source| ConfigError::Parse {
+                let mut config: Config = toml::from_str(&text).map_err(|source| ConfigError::Parse {
                     path: shown.clone(),
                     source: Box::new(source),
                 })?;
+                for migrated in super::sequences::migrate(&mut config) {
+                    log_migrated(&shown, &migrated);
+                }
                 config.validate().map_err(|error| ConfigError::Invalid {
                     path: shown,
                     reason: error,
@@ -94,6 +99,32 @@ impl ConfigStore {
         off_the_workers(|| write_atomically(&self.path, &next))?;
         *self.current.lock().unwrap_or_else(|poisoned| poisoned.into_inner()) = next.clone();
         Ok(next)
+    }
+}
+
+/// What the server's log says of a sequence that became a program.
+fn log_migrated(path: &str, migrated: &super::Migrated) {
+    use super::Migrated;
+    match migrated {
+        Migrated::Program { name } => {
+            tracing::info!(path, sequence = %name, "the sequence is a program of the same name now")
+        }
+        Migrated::Same { name } => {
+            tracing::info!(path, sequence = %name, "the sequence was a saved program already, with the same steps")
+        }
+        Migrated::Renamed { name, renamed } => tracing::warn!(
+            path,
+            sequence = %name,
+            program = %renamed,
+            "a program had the sequence's name already: the sequence's program has another name"
+        ),
+        Migrated::Comments { name, program, why } => tracing::warn!(
+            path,
+            sequence = %name,
+            program = %program,
+            why = %why,
+            "the sequence's steps cannot be a program: the program keeps them as comments"
+        ),
     }
 }
 
@@ -217,52 +248,39 @@ mod tests {
     }
 
     #[test]
-    fn sequences_and_the_pin_are_written_and_read_back() {
-        use cablebot_app::wire::{Sequence, SequenceStep};
+    fn the_sequences_of_an_older_file_are_read_as_programs_and_the_next_write_has_only_programs() {
         let path = temp_path("sequences");
-        let store = ConfigStore::open(&path).unwrap();
-        let sequence = Sequence {
-            name: "square".into(),
-            steps: vec![
-                SequenceStep::GoTo {
-                    target: [1.0, 1.0, 1.0],
-                },
-                SequenceStep::Repeat {
-                    times: 2,
-                    steps: vec![
-                        SequenceStep::MoveBy { delta: [0.1, 0.0, 0.0] },
-                        SequenceStep::Wait { seconds: 1.5 },
-                    ],
-                },
-                SequenceStep::GoToPosition { name: "desk".into() },
-            ],
-        };
-        store
-            .update(|config| {
-                config.sequences.push(sequence.clone());
-                config.teacher_pin = Some("2468".into());
-            })
-            .unwrap();
-        let read = ConfigStore::open(&path).unwrap().get();
-        assert_eq!(read.sequences, vec![sequence]);
-        assert_eq!(read.teacher_pin.as_deref(), Some("2468"));
-        std::fs::write(
-            &path,
-            "[[sequences]]\nname = \"s\"\nsteps = [{ kind = \"wait\", seconds = 0 }]\n",
-        )
-        .unwrap();
-        let error = ConfigStore::open(&path).unwrap_err().to_string();
-        assert!(error.contains("sequences[0].steps[0].seconds"), "{error}");
-        // The example of docs/CONFIG.md reads.
+        // The example of docs/CONFIG.md, in the shape older versions wrote (and a PIN, which stays).
         let doc = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../docs/CONFIG.md")).unwrap();
         let example = doc
             .split("```toml\n[[sequences]]")
             .nth(1)
             .and_then(|rest| rest.split("```").next())
             .unwrap();
-        std::fs::write(&path, format!("[[sequences]]{example}")).unwrap();
-        let read = ConfigStore::open(&path).unwrap().get();
-        assert_eq!(read.sequences[0].steps.len(), 3);
+        std::fs::write(&path, format!("teacher_pin = \"2468\"\n\n[[sequences]]{example}")).unwrap();
+        let before = std::fs::read_to_string(&path).unwrap();
+        let store = ConfigStore::open(&path).unwrap();
+        let read = store.get();
+        assert!(read.sequences.is_empty());
+        assert_eq!(read.programs.len(), 1, "{:?}", read.programs);
+        assert_eq!(read.programs[0].name, "square");
+        let (steps, _) = cablebot_shared::program_steps::read(&read.programs[0].source).unwrap();
+        assert_eq!(steps.steps.len(), 3, "{}", read.programs[0].source);
+        assert_eq!(read.teacher_pin.as_deref(), Some("2468"));
+        assert_eq!(
+            std::fs::read_to_string(&path).unwrap(),
+            before,
+            "reading writes nothing"
+        );
+        store
+            .update(|config| config.last_lengths = Some(vec![1.0, 2.0, 3.0, 4.0]))
+            .unwrap();
+        let written = std::fs::read_to_string(&path).unwrap();
+        assert!(
+            !written.contains("sequences") && written.contains("[[programs]]"),
+            "{written}"
+        );
+        assert_eq!(ConfigStore::open(&path).unwrap().get(), store.get());
         std::fs::write(&path, "teacher_pin = \"12\"\n").unwrap();
         let error = ConfigStore::open(&path).unwrap_err().to_string();
         assert!(error.contains("teacher_pin"), "{error}");

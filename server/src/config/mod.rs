@@ -2,10 +2,12 @@
 
 mod file;
 mod phidget;
+pub mod sequences;
 
-pub use cablebot_app::wire::{SavedPosition, SavedProgram, Sequence};
+pub use cablebot_app::wire::{SavedPosition, SavedProgram};
 pub use file::{ConfigError, ConfigStore};
 pub use phidget::PhidgetConfig;
+pub use sequences::{Migrated, Sequence};
 
 use cablebot_shared::{MotionLimits, RobotDesign, SuspendedConfig, SuspendedDesign, Vec3, WinchModel};
 use serde::{Deserialize, Serialize};
@@ -29,10 +31,11 @@ pub struct Config {
     pub platform: cablebot_shared::sensors::SensorConfig,
     /// Cable lengths (metres) when the server last saw the robot, so a restart can offer to restore them.
     pub last_lengths: Option<Vec<f64>>,
-    /// Programmed sequences (`[[sequences]]`), in the order they were saved.
-    #[serde(skip_serializing_if = "Vec::is_empty")]
+    /// The sequences of a file an older version wrote (`[[sequences]]`): read, then made programs when the
+    /// file is opened (`sequences::migrate`), never written.
+    #[serde(skip_serializing)]
     pub sequences: Vec<Sequence>,
-    /// Reactive programs (`[[programs]]`, docs/REACTIVE.md), in the order they were saved.
+    /// The programs (`[[programs]]`, docs/REACTIVE.md) — text or steps — in the order they were saved.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub programs: Vec<SavedProgram>,
     /// The teacher's PIN, stored as typed. Absent: demo mode, everyone may drive.
@@ -69,7 +72,7 @@ pub struct CalibrationHistoryEntry {
     pub winches: Vec<WinchModel>,
 }
 
-/// A program's name: 1 to 60 characters, no spaces at either end (as a sequence's).
+/// A program's name: 1 to 60 characters, no spaces at either end.
 pub fn valid_program_name(name: &str) -> bool {
     let count = name.chars().count();
     (1..=60).contains(&count) && name.trim() == name
@@ -106,14 +109,6 @@ impl Config {
             }
             if let Some(bad) = lengths.iter().position(|l| !l.is_finite()) {
                 return Err(format!("last_lengths[{bad}] is not a finite number"));
-            }
-        }
-        for (i, sequence) in self.sequences.iter().enumerate() {
-            sequence
-                .validate()
-                .map_err(|error| format!("sequences[{i}].{}: {}", error.field, error.reason))?;
-            if self.sequences[..i].iter().any(|other| other.name == sequence.name) {
-                return Err(format!("sequences[{i}].name: {:?} is used twice", sequence.name));
             }
         }
         for (i, program) in self.programs.iter().enumerate() {

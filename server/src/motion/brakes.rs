@@ -1,5 +1,5 @@
 //! Why a running motion should not go on now: frozen (a pause, a `suspend`: it goes on later) or killed (an
-//! abort: it ends). A sequence has one; each motion of a program has its own, under the program's, so that
+//! abort: it ends). A program has one; each motion of it has its own, under the program's, so that
 //! pausing the program freezes whatever it moves.
 
 use super::supervisor::Verdict;

@@ -1,27 +1,25 @@
-//! One straight line of a sequence or a program, under its brakes: braked on itself while frozen and taken up
+//! One straight line of a program, under its brakes: braked on itself while frozen and taken up
 //! again to the same target, checked against the workspace and the tension limit every time it (re)starts,
 //! and shown in the state as the running line while it moves.
 
 use super::brakes::Brakes;
 use super::lease::Lease;
 use super::supervisor::{Halt, LineEnd, Supervisor};
-use cablebot_app::wire::{Said, SequenceCause};
+use cablebot_app::wire::{ProgramCause, Said};
 use cablebot_shared::Vec3;
 
 /// How a line ended.
 pub(super) enum Followed {
     Arrived,
-    /// Killed by its brakes; `moving`: while the line moved (not before it started).
-    Killed {
-        moving: bool,
-    },
+    /// Killed by its brakes (an abort, the program's end).
+    Killed,
     Emergency,
     /// Where the platform is could not be read (a coil fault, a coil not zeroed).
     NoPosition(Said),
     /// Where the line goes could not be found (a saved position deleted meanwhile).
     NoTarget(Said),
     /// The workspace check or the tension limit refused the line, or its end was refused on the way.
-    Refused(SequenceCause, Said),
+    Refused(ProgramCause, Said),
     /// A coil fault while moving.
     Fault(Said),
 }
@@ -32,11 +30,10 @@ impl Lease {
     pub(super) async fn follow_line(&self, brakes: &Brakes, target: impl Fn(Vec3) -> Result<Vec3, Said>) -> Followed {
         let mut stops = self.stops();
         let mut fixed: Option<Vec3> = None;
-        let mut moving = false;
         loop {
             if !brakes.until_free(&mut stops).await {
                 return if brakes.killed() {
-                    Followed::Killed { moving }
+                    Followed::Killed
                 } else {
                     Followed::Emergency
                 };
@@ -56,7 +53,6 @@ impl Lease {
                 return Followed::Refused(cause, said);
             }
             self.show_line(from, to);
-            moving = true;
             let supervisor = Supervisor {
                 verdict: &|| brakes.verdict(),
                 woken: Some(brakes.changes()),
@@ -69,7 +65,7 @@ impl Lease {
                 Ok(LineEnd::Braked) => continue,
                 Err(Halt::Emergency) => return Followed::Emergency,
                 Err(Halt::Fault(said)) => return Followed::Fault(said),
-                Err(halt) => return Followed::Refused(SequenceCause::Workspace, halt.said()),
+                Err(halt) => return Followed::Refused(ProgramCause::Workspace, halt.said()),
             }
         }
     }

@@ -13,7 +13,7 @@ use super::lock::MotionGuard;
 use super::stream;
 use super::supervisor::{never, Halt, LineEnd, Supervisor};
 use crate::drive::DriveError;
-use cablebot_app::wire::{MotionEvent, MotionName, Said, SequenceCause, Started};
+use cablebot_app::wire::{MotionEvent, MotionName, ProgramCause, Said, Started};
 use cablebot_shared::{LinePlan, Refusal, RobotDesign, Vec3};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
@@ -55,7 +55,7 @@ impl Lease {
         self.announce(duration_s)
     }
 
-    /// Announces a motion of unknown length (a sequence, a program): no progress; each line shows itself
+    /// Announces a motion of unknown length (a program): no progress; each line shows itself
     /// while it runs ([`Lease::show_line`]).
     pub fn started_untimed(&self) -> Started {
         self.announce(0.0)
@@ -105,17 +105,17 @@ impl Lease {
     }
 
     /// The target and the whole line through the workspace check, a too-high tension told apart.
-    pub fn check_line(&self, from: &Vec3, to: &Vec3) -> Result<(), (SequenceCause, Said)> {
+    pub fn check_line(&self, from: &Vec3, to: &Vec3) -> Result<(), (ProgramCause, Said)> {
         let design = self.core.design();
         let classify = |refusal: Refusal| match refusal {
-            Refusal::TensionTooHigh { .. } => (SequenceCause::TensionLimit, Said::TensionLimit { refusal }),
-            refusal => (SequenceCause::Workspace, Said::WorkspaceRefused { refusal }),
+            Refusal::TensionTooHigh { .. } => (ProgramCause::TensionLimit, Said::TensionLimit { refusal }),
+            refusal => (ProgramCause::Workspace, Said::WorkspaceRefused { refusal }),
         };
         design.check(to).map_err(classify)?;
         match LinePlan::new(&*design, from, to, &self.core.limits) {
             Ok(_) => Ok(()),
             Err(cablebot_shared::GeometryError::Refused(refusal)) => Err(classify(refusal)),
-            Err(error) => Err((SequenceCause::Workspace, Said::Geometry { error })),
+            Err(error) => Err((ProgramCause::Workspace, Said::Geometry { error })),
         }
     }
 

@@ -3,7 +3,7 @@
 //! Floors, from the ground up: the leaves (`coils`, `lock`, `commanded_log`, `supervisor`, `panel`, `error`,
 //! `brakes`); the core (`core`) and the engine that alone touches it (`stream`, `monitor`), with its faces
 //! `handle` and `lease`; the kinds of motion, one file each, on the handle and the lease (`moves`,
-//! `coil_moves`, `hold`, `sequence`, `program` with `program_store`, `challenge`, `calibration`,
+//! `coil_moves`, `hold`, `program` with `program_store`, `challenge`, `calibration`,
 //! `coordinates`, `drum`; `follow` is the lease's line under brakes); `service` on top.
 
 mod brakes;
@@ -26,7 +26,6 @@ mod moves;
 mod panel;
 mod program;
 mod program_store;
-mod sequence;
 mod service;
 mod stream;
 mod supervisor;
@@ -46,5 +45,4 @@ pub use lease::Lease;
 pub use lock::{Busy, MotionGuard, MotionLock};
 pub use moves::Moves;
 pub use program::Programs;
-pub use sequence::Sequences;
 pub use service::MotionService;

@@ -1,5 +1,5 @@
 //! A kind of motion's part of the published state. The monitor knows no kind: each kind that shows something
-//! (a sequence's progress, a program's instant, the challenge's timer) registers a panel, and the monitor
+//! (a program's instant, the challenge's timer) registers a panel, and the monitor
 //! asks every panel at every state it publishes.
 
 use cablebot_app::wire::RobotState;

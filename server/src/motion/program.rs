@@ -4,6 +4,10 @@
 //! braked when an abort kills it, braked and taken up again along the same line when a suspend freezes it —
 //! and feeds it the instant's inputs: the program's buttons, the platform's signals, and `arrived` when a
 //! motion ends. The emergency stop ends everything within one tick.
+//!
+//! The one runner: a program written with the step editor (what a sequence was) runs here like any other, and
+//! ends with the causes a sequence ended with — `aborted`, `emergency_stop`, `workspace`, `tension_limit`,
+//! `coil_fault`, `invalid` — naming the line (the page turns it into the step).
 
 use super::brakes::Brakes;
 use super::error::{invalid, not_ready, MotionError};
@@ -44,7 +48,7 @@ enum Outcome {
     Arrived,
     /// Braked because the program no longer wants it (an abort, the program's end, the emergency stop).
     Killed,
-    /// It could not be carried out: the program ends, saying why.
+    /// It could not be carried out: the program ends with this cause, saying why.
     Halted(ProgramCause, Said),
 }
 
@@ -96,16 +100,27 @@ impl Programs {
     /// of a motion that cannot be carried out (a target outside the workspace, a saved position or a coil
     /// that does not exist), and `busy` while anything else moves.
     pub fn run(&self, source: &str) -> Result<Started, MotionError> {
+        self.start(source, None)
+    }
+
+    /// Starts the saved program `name` (as [`Programs::run`] its text); the state and a `busy` answer name it.
+    pub fn run_saved(&self, name: &str) -> Result<Started, MotionError> {
+        let saved = self.saved(name)?;
+        self.start(&saved.source, Some(saved.name))
+    }
+
+    fn start(&self, source: &str, name: Option<String>) -> Result<Started, MotionError> {
         let program = compile(source).map_err(|diagnostics| invalid("source", Said::ProgramInvalid { diagnostics }))?;
         self.check_motions(&program)?;
         self.handle.position()?;
-        let lease = self.handle.begin(MotionName::Program)?;
+        let lease = self.handle.begin(MotionName::Program { name: name.clone() })?;
         let control = Arc::new(ProgramControl {
             buttons: program.buttons().to_vec(),
             ..ProgramControl::default()
         });
         *lock(&self.shown.control) = Some(control.clone());
         *lock(&self.shown.run) = Some(ProgramRun {
+            name,
             running: true,
             paused: false,
             instant: 0,
@@ -387,9 +402,10 @@ async fn carry_out(
             let target = |from| line_target(&handle, line, from);
             match lease.follow_line(&brakes, target).await {
                 Followed::Arrived => Outcome::Arrived,
-                Followed::Killed { .. } | Followed::Emergency => Outcome::Killed,
-                Followed::NoPosition(said) | Followed::Fault(said) => Outcome::Halted(ProgramCause::Fault, said),
-                Followed::NoTarget(said) | Followed::Refused(_, said) => Outcome::Halted(ProgramCause::Refused, said),
+                Followed::Killed | Followed::Emergency => Outcome::Killed,
+                Followed::NoPosition(said) | Followed::Fault(said) => Outcome::Halted(ProgramCause::CoilFault, said),
+                Followed::NoTarget(said) => Outcome::Halted(ProgramCause::Invalid, said),
+                Followed::Refused(cause, said) => Outcome::Halted(cause, said),
             }
         }
     };
@@ -412,7 +428,7 @@ async fn turn_coil(lease: &Lease, index: usize, turns: f64, brakes: &Brakes) -> 
     let status = coil.drive.status();
     if !status.attached || status.error.is_some() {
         return Outcome::Halted(
-            ProgramCause::Fault,
+            ProgramCause::CoilFault,
             Said::CoilFault {
                 coil: coil.name.clone(),
                 fault: crate::drive::status_fault(status.error.as_deref()),
@@ -422,7 +438,7 @@ async fn turn_coil(lease: &Lease, index: usize, turns: f64, brakes: &Brakes) -> 
     let target = status.position + coil.counts_for_turns(turns);
     let fault = |error| {
         Outcome::Halted(
-            ProgramCause::Fault,
+            ProgramCause::CoilFault,
             Said::CoilFault {
                 coil: coil.name.clone(),
                 fault: crate::drive::fault_of(&error),
@@ -445,7 +461,7 @@ async fn turn_coil(lease: &Lease, index: usize, turns: f64, brakes: &Brakes) -> 
             let status = coil.drive.status();
             if !status.attached || status.error.is_some() {
                 return Outcome::Halted(
-                    ProgramCause::Fault,
+                    ProgramCause::CoilFault,
                     Said::CoilFault {
                         coil: coil.name.clone(),
                         fault: crate::drive::status_fault(status.error.as_deref()),

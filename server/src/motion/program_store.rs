@@ -1,44 +1,47 @@
-//! Programs kept in the configuration (`[[programs]]`) beside the sequences, and every stored sequence offered
-//! as a program too — written in the configuration's language — so a class that built sequences finds them in
-//! the Programs editor. The sequences themselves stay as they are, with their own API.
+//! The programs kept in the configuration (`[[programs]]`): the one store. Whatever wrote them — the text
+//! editor, the step editor, a script, or the server itself when it read the `[[sequences]]` of an older
+//! configuration (`config::sequences`) — they are listed, saved, run and deleted alike.
 
 use super::error::{invalid, MotionError};
 use super::program::Programs;
-use crate::config::{valid_program_name, Language, SavedProgram};
-use cablebot_app::sequence_program::program_source;
+use crate::config::{valid_program_name, SavedProgram};
 use cablebot_app::wire::{ListedProgram, Said};
-use cablebot_shared::reactive::{compile, Lang};
+use cablebot_shared::reactive::compile;
 
 impl Programs {
-    /// Every saved program, then every sequence written as a program (unless a saved program has its name).
+    /// Every saved program, in the order they were saved.
     pub fn list(&self) -> Vec<ListedProgram> {
-        let config = self.handle.config().get();
-        let lang = match config.language {
-            Language::En => Lang::En,
-            Language::Fr => Lang::Fr,
-        };
-        let saved = config.programs.iter().map(|p| ListedProgram {
-            name: p.name.clone(),
-            source: p.source.clone(),
-            from_sequence: false,
-        });
-        let sequences = config
-            .sequences
-            .iter()
-            .filter(|s| !config.programs.iter().any(|p| p.name == s.name))
-            .map(|s| ListedProgram {
-                name: s.name.clone(),
-                source: program_source(s, lang),
-                from_sequence: true,
-            });
-        saved.chain(sequences).collect()
+        self.handle
+            .config()
+            .get()
+            .programs
+            .into_iter()
+            .map(|p| ListedProgram {
+                name: p.name,
+                source: p.source,
+            })
+            .collect()
+    }
+
+    /// The saved program `name`.
+    pub(super) fn saved(&self, name: &str) -> Result<SavedProgram, MotionError> {
+        self.handle
+            .config()
+            .get()
+            .programs
+            .into_iter()
+            .find(|p| p.name == name)
+            .ok_or_else(|| MotionError::NotFound {
+                field: "name".into(),
+                said: Said::NoProgram { name: name.into() },
+            })
     }
 
     /// Saves a program (replacing one of the same name) once it compiles and every motion it names can be
     /// carried out (targets in the workspace, saved positions and coils that exist).
     pub fn save(&self, program: SavedProgram) -> Result<SavedProgram, MotionError> {
         if !valid_program_name(&program.name) {
-            return Err(invalid("name", Said::SequenceName));
+            return Err(invalid("name", Said::ProgramName));
         }
         let checked =
             compile(&program.source).map_err(|diagnostics| invalid("source", Said::ProgramInvalid { diagnostics }))?;
@@ -53,12 +56,7 @@ impl Programs {
     }
 
     pub fn delete(&self, name: &str) -> Result<(), MotionError> {
-        if !self.handle.config().get().programs.iter().any(|p| p.name == name) {
-            return Err(MotionError::NotFound {
-                field: "name".into(),
-                said: Said::NoProgram { name: name.into() },
-            });
-        }
+        self.saved(name)?;
         self.handle
             .config()
             .update(|config| config.programs.retain(|p| p.name != name))?;

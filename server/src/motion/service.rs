@@ -14,7 +14,6 @@ use super::handle::MotionHandle;
 use super::hold::HoldJog;
 use super::moves::Moves;
 use super::program::Programs;
-use super::sequence::Sequences;
 use crate::config::ConfigStore;
 use cablebot_shared::{MotionLimits, SuspendedDesign};
 
@@ -24,7 +23,6 @@ pub struct MotionService {
     moves: Moves,
     coil_moves: CoilMoves,
     hold: HoldJog,
-    sequences: Sequences,
     programs: Programs,
     challenge: Challenge,
     calibration: Calibration,
@@ -40,7 +38,6 @@ impl MotionService {
             moves: Moves::new(handle.clone()),
             coil_moves: CoilMoves::new(handle.clone()),
             hold: HoldJog::new(handle.clone()),
-            sequences: Sequences::new(handle.clone()),
             programs: Programs::new(handle.clone()),
             challenge: Challenge::new(handle.clone()),
             calibration: Calibration::new(handle.clone()),
@@ -48,7 +45,6 @@ impl MotionService {
             drum: Drum::new(handle.clone()),
             handle,
         };
-        service.handle.show(service.sequences.panel());
         service.handle.show(service.programs.panel());
         service.handle.show(service.challenge.panel());
         service
@@ -74,10 +70,7 @@ impl MotionService {
         &self.hold
     }
 
-    pub fn sequences(&self) -> &Sequences {
-        &self.sequences
-    }
-
+    /// Reactive programs, the step editor's among them: the store (`[[programs]]`) and the one runner.
     pub fn programs(&self) -> &Programs {
         &self.programs
     }

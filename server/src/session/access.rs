@@ -42,7 +42,7 @@ pub enum Control {
     Cartesian,
     /// One coil's step or run.
     Coils,
-    /// Any other motion (go to a saved position, a sequence): not allowed during a challenge.
+    /// Any other motion (go to a saved position, a program): not allowed during a challenge.
     Other,
 }
 
@@ -70,7 +70,9 @@ pub fn class(method: &Method, path: &str) -> Class {
         | "/api/trilaterate"
         | "/api/said" => Class::Open,
         _ if control(path).is_some() => Class::Drive,
-        "/api/sequences/pause" | "/api/sequences/resume" | "/api/sequences/abort" => Class::Drive,
+        // Gone (`410`, naming `/api/programs`): everyone gets that answer, whatever they may do.
+        "/api/sequences" => Class::Open,
+        _ if path.starts_with("/api/sequences/") => Class::Open,
         "/api/programs/button" | "/api/programs/pause" | "/api/programs/resume" | "/api/programs/abort" => Class::Drive,
         // The obstacle stop: whoever may move the robot may make it stop on a bump.
         "/api/platform/obstacle" => Class::Drive,
@@ -85,9 +87,7 @@ pub fn control(path: &str) -> Option<Control> {
     match path {
         "/api/move" | "/api/jog" | "/api/jog/hold" | "/api/jog/heartbeat" => Some(Control::Cartesian),
         "/api/coil/step" | "/api/coil/run" => Some(Control::Coils),
-        "/api/positions/go" | "/api/sequences/run" | "/api/programs/run" | "/api/platform/align" => {
-            Some(Control::Other)
-        }
+        "/api/positions/go" | "/api/programs/run" | "/api/platform/align" => Some(Control::Other),
         _ => None,
     }
 }

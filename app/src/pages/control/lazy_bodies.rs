@@ -1,7 +1,7 @@
-//! The Control page's classroom blocks — who drives, the phone on the platform, the challenge, sequences, the
-//! programs editor, the workspace map and the maths view — each folded at first and fetched as a WASM chunk of its own when first
-//! unfolded (docs/PERFORMANCE.md, "The page a phone gets"). A block whose activity runs (a challenge, a
-//! sequence, a program) unfolds itself.
+//! The Control page's classroom blocks — who drives, the phone on the platform, the challenge, the programs
+//! (their one list, the step editor and the text editor), the workspace map and the maths view — each folded
+//! at first and fetched as a WASM chunk of its own when first unfolded (docs/PERFORMANCE.md, "The page a phone
+//! gets"). A block whose activity runs (a challenge, a program) unfolds itself.
 // The `wasm_split` attribute declares each chunk's import and export (`unsafe extern "C"`, generated; sound by
 // its contract: one crate, one ABI).
 #![allow(unsafe_code)]
@@ -13,7 +13,6 @@ use super::challenge::Challenge;
 use super::maths::Maths;
 use super::platform::Platform;
 use super::programs::Programs;
-use super::sequences::Sequences;
 use crate::components::lazy_block::{LazyBlock, LazyBody};
 use crate::components::session::Session;
 use crate::components::workspace_map::WorkspaceMap;
@@ -63,40 +62,13 @@ pub fn ChallengeBlock(
 }
 
 #[component]
-pub fn SequencesBlock(
-    /// The Programs editor's text: "As a program" writes a sequence there.
-    program: RwSignal<String>,
-    /// Unfolds the Programs block and brings its editor into view.
-    show_program: Callback<()>,
+pub fn ProgramsBlock(
+    /// The editor's text.
+    source: RwSignal<String>,
 ) -> impl IntoView {
     let i18n = use_i18n();
     let live = use_live();
     // The last run stays in the state once it has ended (its cause is shown): only a running one unfolds.
-    let running = Signal::derive(move || {
-        live.state
-            .with(|state| state.sequence_run.as_ref().is_some_and(|run| run.running))
-    });
-    view! {
-        <LazyBlock
-            id="sequences"
-            title=move || text(i18n, |l| td_string!(l, sequence.title))
-            load=move || sequences(program, show_program)
-            open_when=running
-        />
-    }
-}
-
-#[component]
-pub fn ProgramsBlock(
-    /// The editor's text, which the Sequences block may write.
-    source: RwSignal<String>,
-    /// Whether the block is unfolded (the Sequences block unfolds it).
-    open: RwSignal<bool>,
-    /// Set when the editor must be brought into view.
-    reveal: RwSignal<bool>,
-) -> impl IntoView {
-    let i18n = use_i18n();
-    let live = use_live();
     let running = Signal::derive(move || {
         live.state
             .with(|state| state.program.as_ref().is_some_and(|p| p.running))
@@ -105,9 +77,8 @@ pub fn ProgramsBlock(
         <LazyBlock
             id="programs"
             title=move || text(i18n, |l| td_string!(l, program.title))
-            load=move || programs(source, reveal)
+            load=move || programs(source)
             open_when=running
-            open
         />
     }
 }
@@ -139,14 +110,9 @@ fn challenge(picked: RwSignal<Option<[f64; 2]>>) -> LazyBody {
     Ok(view! { <Challenge picked /> }.into_any())
 }
 
-#[wasm_split(control_sequences, fallible, wasm_split_path = ::leptos::wasm_split)]
-fn sequences(program: RwSignal<String>, show_program: Callback<()>) -> LazyBody {
-    Ok(view! { <Sequences program show_program /> }.into_any())
-}
-
 #[wasm_split(control_programs, fallible, wasm_split_path = ::leptos::wasm_split)]
-fn programs(source: RwSignal<String>, reveal: RwSignal<bool>) -> LazyBody {
-    Ok(view! { <Programs source reveal /> }.into_any())
+fn programs(source: RwSignal<String>) -> LazyBody {
+    Ok(view! { <Programs source /> }.into_any())
 }
 
 #[wasm_split(control_workspace_map, fallible, wasm_split_path = ::leptos::wasm_split)]

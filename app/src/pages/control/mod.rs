@@ -1,5 +1,5 @@
 //! Control: move the platform — go to a point, jog an axis (or hold to move), turn one coil, revisit saved
-//! positions, run sequences — and the classroom: who drives, the phone on the platform, the Pythagoras challenge,
+//! positions, run programs (written as steps or as text) — and the classroom: who drives, the phone on the platform, the Pythagoras challenge,
 //! the workspace map.
 
 mod challenge;
@@ -17,14 +17,12 @@ mod program_dry_run;
 mod program_library;
 pub(crate) mod programs;
 mod saved;
-mod sequences;
+mod step_editor;
 
 use crate::components::{picture::PictureBlock, status::StatusBlock};
 use crate::i18n::*;
 use crate::text::text;
-use lazy_bodies::{
-    ChallengeBlock, MathsBlock, PlatformBlock, ProgramsBlock, SequencesBlock, SessionBlock, WorkspaceMapBlock,
-};
+use lazy_bodies::{ChallengeBlock, MathsBlock, PlatformBlock, ProgramsBlock, SessionBlock, WorkspaceMapBlock};
 use leptos::prelude::*;
 use leptos_meta::Title;
 
@@ -34,21 +32,12 @@ pub fn ControlPage() -> impl IntoView {
     // A tap on the picture's top view, for the challenge's target.
     let picked = RwSignal::new(None::<[f64; 2]>);
     let on_top_click = Callback::new(move |point: [f64; 2]| picked.set(Some(point)));
-    // The Programs editor's text, which a stored sequence can be written into.
+    // The Programs editor's text (the picture draws its dry run), kept while the block is folded.
     let program = RwSignal::new(
         cablebot_shared::reactive::examples::EXAMPLES[0]
             .source(crate::program_said::lang(i18n.get_locale_untracked()))
             .to_string(),
     );
-    // "As a program" in Sequences unfolds the Programs block and brings its editor into view.
-    let programs_open = RwSignal::new(false);
-    let reveal_editor = RwSignal::new(false);
-    let show_program = Callback::new(move |()| {
-        if !programs_open.get_untracked() {
-            programs_open.set(true);
-        }
-        reveal_editor.set(true);
-    });
     view! {
         <Title text=move || t_string!(i18n, nav.control) />
         <h1>{text(i18n, |l| td_string!(l, nav.control))}</h1>
@@ -65,8 +54,7 @@ pub fn ControlPage() -> impl IntoView {
             <join::JoinBlock />
             <PlatformBlock />
             <ChallengeBlock picked />
-            <SequencesBlock program show_program />
-            <ProgramsBlock source=program open=programs_open reveal=reveal_editor />
+            <ProgramsBlock source=program />
             <WorkspaceMapBlock />
             <MathsBlock />
         </div>

@@ -1,88 +1,71 @@
-//! The programs the robot keeps (`[[programs]]`) and the stored sequences written as programs: Load puts one in
-//! the editor, Delete removes a saved one; Save keeps the editor's program under a name (the teacher's, checked
-//! by the server as a run is).
+//! The one list of the programs the robot keeps (`[[programs]]`), whatever wrote them — the step editor, the
+//! text editor, a script, or the server from an older configuration's sequences: Run starts one by its name,
+//! Edit puts it in the editor (as steps if it is made only of steps), Delete removes it.
 
-use crate::client;
 use crate::i18n::*;
-use crate::live::use_live;
+use crate::live::{use_live, ControlKind};
 use crate::text::text;
-use crate::wire::{ListedProgram, ProgramName, SavedProgram};
+use crate::wire::{run_steps, ListedProgram, ProgramName};
+use cablebot_shared::program_steps::read;
 use leptos::prelude::*;
-use leptos::task::spawn_local;
 
 #[component]
 pub fn ProgramLibrary(
-    /// The editor's text, which Load replaces …
-    source: RwSignal<String>,
-    /// … and then asks the Programs block to bring the editor into view.
-    reveal: RwSignal<bool>,
+    /// The saved programs, as the block last fetched them …
+    programs: RwSignal<Vec<ListedProgram>>,
+    /// … and how to fetch them again.
+    refresh: Callback<()>,
+    /// Runs the saved program of this name.
+    run: Callback<String>,
+    /// Puts this program in the editor.
+    edit: Callback<ListedProgram>,
 ) -> impl IntoView {
     let i18n = use_i18n();
     let live = use_live();
-    let programs = RwSignal::new(Vec::<ListedProgram>::new());
-    let name = RwSignal::new(String::new());
-    let refresh = move || {
-        spawn_local(async move {
-            if let Ok(list) = client::get::<Vec<ListedProgram>>("/api/programs").await {
-                programs.set(list);
-            }
-        })
-    };
-    // Only the browser asks: the server's page is rendered before any list is needed.
-    Effect::new(move |_| refresh());
-    let save = move || {
-        let program = SavedProgram {
-            name: name.get().trim().to_string(),
-            source: source.get(),
-        };
-        live.send_then("/api/programs/save", program, move |_, _: SavedProgram| refresh());
-    };
+    let running = move || live.state.with(|s| s.program.as_ref().is_some_and(|p| p.running));
     let delete = move |name: String| {
         live.send_then(
             "/api/programs/delete",
             ProgramName { name },
-            move |_, _: serde_json::Value| refresh(),
+            move |_, _: serde_json::Value| refresh.run(()),
         )
     };
     let rows = move || {
         programs.with(|list| {
             list.iter()
                 .map(|program| {
-                    let text_of = program.source.clone();
-                    let name_of = program.name.clone();
-                    let for_delete = program.name.clone();
-                    let from_sequence = program.from_sequence;
+                    let steps = read(&program.source).map(|(p, _)| run_steps(&p.steps));
+                    let kind = if steps.is_some() { "steps" } else { "text" };
+                    let (for_run, for_delete, for_edit) = (program.name.clone(), program.name.clone(), program.clone());
                     view! {
-                        <li class="program" data-name=program.name.clone() class:from-sequence=from_sequence>
+                        <li class="program" data-name=program.name.clone() data-kind=kind>
                             <span class="name">{program.name.clone()}</span>
-                            <Show when=move || from_sequence>
-                                <span class="where">{text(i18n, |l| td_string!(l, program.from_sequence))}</span>
-                            </Show>
+                            <span class="where">
+                                {move || match steps {
+                                    Some(count) => t_string!(i18n, sequence.step_count, count = count).to_string(),
+                                    None => t_string!(i18n, program.as_text_kind).to_string(),
+                                }}
+                            </span>
                             <div class="sequence-actions">
                                 <button
                                     type="button"
-                                    class="load"
-                                    on:click=move |_| {
-                                        source.set(text_of.clone());
-                                        name.set(name_of.clone());
-                                        reveal.set(true);
-                                    }
+                                    class="run primary"
+                                    disabled=move || running() || live.lock(ControlKind::Other).is_some()
+                                    on:click=move |_| run.run(for_run.clone())
                                 >
-                                    {text(i18n, |l| td_string!(l, program.load))}
+                                    {text(i18n, |l| td_string!(l, program.run))}
                                 </button>
-                                <Show when=move || !from_sequence>
-                                    <button
-                                        type="button"
-                                        class="delete"
-                                        disabled=move || !live.may_set_up()
-                                        on:click={
-                                            let for_delete = for_delete.clone();
-                                            move |_| delete(for_delete.clone())
-                                        }
-                                    >
-                                        {text(i18n, |l| td_string!(l, program.delete))}
-                                    </button>
-                                </Show>
+                                <button type="button" class="edit" on:click=move |_| edit.run(for_edit.clone())>
+                                    {text(i18n, |l| td_string!(l, program.edit))}
+                                </button>
+                                <button
+                                    type="button"
+                                    class="delete"
+                                    disabled=move || !live.may_set_up()
+                                    on:click=move |_| delete(for_delete.clone())
+                                >
+                                    {text(i18n, |l| td_string!(l, program.delete))}
+                                </button>
                             </div>
                         </li>
                     }
@@ -98,29 +81,5 @@ pub fn ProgramLibrary(
         >
             <ul class="sequence-list" id="program-list" aria-labelledby="program-library-title">{rows}</ul>
         </Show>
-        <form
-            class="inline-form"
-            on:submit=move |event| {
-                event.prevent_default();
-                save();
-            }
-        >
-            <label for="program-name">{text(i18n, |l| td_string!(l, program.name))}</label>
-            <input
-                id="program-name"
-                type="text"
-                maxlength="60"
-                autocomplete="off"
-                prop:value=move || name.get()
-                on:input=move |event| name.set(event_target_value(&event))
-            />
-            <button
-                type="submit"
-                id="program-save"
-                disabled=move || !live.may_set_up() || name.with(|n| n.trim().is_empty())
-            >
-                {text(i18n, |l| td_string!(l, program.save))}
-            </button>
-        </form>
     }
 }

@@ -1,34 +1,40 @@
-//! The sequence editor: a name and a list of steps (go to a saved or an absolute point, a shift, a wait, a
-//! repeat block), each with its fields; add, remove, move up and down; saved to the server's configuration.
-//! A bad field is named next to the step and marked, whether this page or the server found it.
+//! The step editor, a view of a program: a list of steps (go to a saved or an absolute point, a shift, a
+//! wait, a repeat block), each with its fields; add, remove, move up and down — how a student on a phone
+//! writes a program without typing. It edits the program's text (`super::super::programs`): the steps are
+//! written into it as they change. A bad field is named next to the step and marked, whether this page or the
+//! server found it.
 
-use super::draft::{sequence_of, Draft, FieldError, Kind, Reason};
-use crate::client::{self, Failure};
+use super::draft::{checked_steps, steps_of, Draft, FieldError, Kind, Reason};
 use crate::components::decimal_input::DecimalInput;
 use crate::i18n::*;
-use crate::live::{use_live, Notice};
+use crate::live::use_live;
 use crate::text::text;
-use crate::wire::Sequence;
+use crate::wire::{Step, StepProgram};
+use cablebot_shared::program_steps::write;
+use cablebot_shared::reactive::Lang;
 use leptos::prelude::*;
-use leptos::task::spawn_local;
 
-/// What the editor holds; the block loads a stored sequence into it with [`Editor::load`].
+/// What the step view holds; the Programs block puts a program's steps into it with [`Editor::load`].
 #[derive(Clone, Copy)]
 pub struct Editor {
-    pub name: RwSignal<String>,
+    /// The comment lines above the steps, kept as they are.
+    pub notes: RwSignal<Vec<String>>,
     pub steps: RwSignal<Vec<Draft>>,
     pub error: RwSignal<Option<FieldError>>,
+    /// The keywords the text is written in: the program's own, or the page's for a new one.
+    pub lang: RwSignal<Lang>,
     next_id: StoredValue<u64>,
     /// Steps added by a click are owned by the editor, not by whatever runs the click.
     owner: StoredValue<Option<Owner>>,
 }
 
 impl Editor {
-    pub fn new() -> Self {
+    pub fn new(lang: Lang) -> Self {
         Self {
-            name: RwSignal::new(String::new()),
+            notes: RwSignal::new(Vec::new()),
             steps: RwSignal::new(Vec::new()),
             error: RwSignal::new(None),
+            lang: RwSignal::new(lang),
             next_id: StoredValue::new(0),
             owner: StoredValue::new(Owner::current()),
         }
@@ -50,25 +56,52 @@ impl Editor {
         self.in_owner(|| Draft::new(self.new_id(), kind))
     }
 
-    /// Puts a stored sequence in the editor, to change it or to save it under another name.
-    pub fn load(self, sequence: &Sequence) {
+    /// Puts a program's steps in the editor, written in `lang`.
+    pub fn load(self, program: &StepProgram, lang: Lang) {
         let drafts = self.in_owner(|| {
             let mut next = move || self.new_id();
-            sequence
+            program
                 .steps
                 .iter()
                 .map(|step| Draft::from_step(step, &mut next))
                 .collect()
         });
-        self.name.set(sequence.name.clone());
+        self.notes.set(program.notes.clone());
         self.steps.set(drafts);
         self.error.set(None);
+        self.lang.set(lang);
     }
 
-    pub fn clear(self) {
-        self.name.set(String::new());
-        self.steps.set(Vec::new());
-        self.error.set(None);
+    /// No step, no note: a new program, in `lang`.
+    pub fn clear(self, lang: Lang) {
+        self.load(&StepProgram::default(), lang);
+    }
+
+    /// Makes the caller follow every step and field (an effect that writes the text).
+    pub fn track(self) {
+        self.notes.track();
+        self.lang.track();
+        self.steps.with(|steps| steps.iter().for_each(|draft| draft.track()));
+    }
+
+    /// The program's text, if every typed field reads as a number.
+    pub fn text(self) -> Option<String> {
+        let steps = self.steps.with_untracked(|drafts| steps_of(drafts, "steps")).ok()?;
+        Some(self.write(steps))
+    }
+
+    /// The program's text once its steps pass the step editor's rules; the first bad field otherwise.
+    pub fn checked_text(self) -> Result<String, FieldError> {
+        let steps = self.steps.with_untracked(|drafts| checked_steps(drafts))?;
+        Ok(self.write(steps))
+    }
+
+    fn write(self, steps: Vec<Step>) -> String {
+        let program = StepProgram {
+            notes: self.notes.get_untracked(),
+            steps,
+        };
+        write(&program, self.lang.get_untracked())
     }
 }
 
@@ -88,84 +121,46 @@ fn remove(list: RwSignal<Vec<Draft>>, id: u64) {
     list.update(|steps| steps.retain(|d| d.id != id));
 }
 
+/// The steps view: the notes above, the steps with their fields, a row to add one, the first bad field.
 #[component]
-pub fn SequenceEditor(editor: Editor, on_saved: Callback<Sequence>) -> impl IntoView {
+pub fn StepEditor(editor: Editor) -> impl IntoView {
     let i18n = use_i18n();
-    let live = use_live();
     let add_kind = RwSignal::new(Kind::MoveBy);
-    let save = move |event: leptos::ev::SubmitEvent| {
-        event.prevent_default();
-        let sequence = match sequence_of(&editor.name.get_untracked(), &editor.steps.get_untracked()) {
-            Ok(sequence) => sequence,
-            Err(error) => {
-                editor.error.set(Some(error));
-                return;
-            }
-        };
-        editor.error.set(None);
-        spawn_local(async move {
-            match client::post::<_, Sequence>("/api/sequences/save", &sequence).await {
-                Ok(saved) => {
-                    let what = t_string!(i18n, sequence.saved, name = saved.name.clone()).to_string();
-                    live.notice.set(Some(Notice::Done { what }));
-                    on_saved.run(saved);
-                }
-                Err(Failure::Refused(body)) => {
-                    editor.error.set(Some(FieldError {
-                        field: body.field.unwrap_or_default(),
-                        reason: Reason::Said(body.said),
-                    }));
-                }
-                Err(failure) => live.notice.set(Some(Notice::from(failure))),
-            }
-        });
+    let notes = move || {
+        editor.notes.with(|notes| {
+            (!notes.is_empty()).then(|| {
+                let lines = notes.join("\n");
+                view! { <pre class="step-notes" id="program-step-notes">{lines}</pre> }
+            })
+        })
     };
-    let name_invalid = move || editor.error.with(|e| e.as_ref().is_some_and(|e| e.field == "name"));
     view! {
-        <form class="sequence-editor" id="sequence-editor" on:submit=save novalidate>
-            <h3>{text(i18n, |l| td_string!(l, sequence.editor))}</h3>
-            <label for="sequence-name">{text(i18n, |l| td_string!(l, sequence.name))}</label>
-            <input
-                id="sequence-name"
-                type="text"
-                autocomplete="off"
-                maxlength="60"
-                aria-invalid=move || name_invalid().to_string()
-                prop:value=move || editor.name.get()
-                on:input=move |event| editor.name.set(event_target_value(&event))
-            />
+        <div class="step-editor" id="program-steps-view">
+            {notes}
             <Show
                 when=move || editor.steps.with(|s| !s.is_empty())
                 fallback=move || view! { <p class="empty">{text(i18n, |l| td_string!(l, sequence.no_steps))}</p> }
             >
-                <ol class="steps" id="sequence-steps">
+                <ol class="steps" id="program-steps">
                     <For each=move || editor.steps.get() key=|draft| draft.id let:draft>
                         <StepRow editor draft />
                     </For>
                 </ol>
             </Show>
-            <AddStep editor list=editor.steps kind=add_kind allow_repeat=true id="sequence-add" />
+            <AddStep editor list=editor.steps kind=add_kind allow_repeat=true id="program-steps-add" />
             {move || {
                 editor
                     .error
                     .get()
                     .map(|error| {
                         view! {
-                            <p class="field-error" id="sequence-error" role="alert">
+                            <p class="field-error" id="program-steps-error" role="alert">
                                 {error_text(i18n, &error)}
                             </p>
                         }
                     })
             }}
-            <div class="editor-actions">
-                <button type="submit" class="primary" id="sequence-save" disabled=move || !live.may_set_up()>
-                    {text(i18n, |l| td_string!(l, sequence.save))}
-                </button>
-                <button type="button" id="sequence-new" on:click=move |_| editor.clear()>
-                    {text(i18n, |l| td_string!(l, sequence.new_sequence))}
-                </button>
-            </div>
-        </form>
+        </div>
     }
 }
 

@@ -1,11 +1,12 @@
-//! A sequence being edited: each step's fields as typed (text), turned into the API's steps on save. A
-//! typed field that is not a number is caught here, named like the server names it (`steps[1].seconds`).
+//! A program being edited as steps: each step's fields as typed (text), turned into steps (and so into the
+//! program's text) whenever they read as numbers. A typed field that is not a number is caught here, named
+//! the way the step editor names its fields (`steps[1].seconds`).
 
-use crate::format::{fixed3, parse_number};
-use crate::wire::{Sequence, SequenceStep};
+use crate::format::parse_number;
+use crate::wire::{validate_steps, Step};
 use leptos::prelude::*;
 
-/// The kinds of step, as the API spells them.
+/// The kinds of step, as their JSON spells them.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Kind {
     GoToPosition,
@@ -108,25 +109,27 @@ impl Draft {
         }
     }
 
-    /// The draft of a stored step; `next_id` numbers it and the steps inside it.
-    pub fn from_step(step: &SequenceStep, next_id: &mut impl FnMut() -> u64) -> Self {
+    /// The draft of a program's step; `next_id` numbers it and the steps inside it. Numbers are shown as
+    /// short as they read back exactly (`1.2`, `0.30000000000000004`), so that a program shown as steps and
+    /// saved untouched keeps every digit of its text.
+    pub fn from_step(step: &Step, next_id: &mut impl FnMut() -> u64) -> Self {
         let kind = match step {
-            SequenceStep::GoToPosition { .. } => Kind::GoToPosition,
-            SequenceStep::GoTo { .. } => Kind::GoTo,
-            SequenceStep::MoveBy { .. } => Kind::MoveBy,
-            SequenceStep::Wait { .. } => Kind::Wait,
-            SequenceStep::Repeat { .. } => Kind::Repeat,
+            Step::GoToPosition { .. } => Kind::GoToPosition,
+            Step::GoTo { .. } => Kind::GoTo,
+            Step::MoveBy { .. } => Kind::MoveBy,
+            Step::Wait { .. } => Kind::Wait,
+            Step::Repeat { .. } => Kind::Repeat,
         };
         let draft = Draft::new(next_id(), kind);
         match step {
-            SequenceStep::GoToPosition { name } => draft.name.set(name.clone()),
-            SequenceStep::GoTo { target: point } | SequenceStep::MoveBy { delta: point } => {
+            Step::GoToPosition { name } => draft.name.set(name.clone()),
+            Step::GoTo { target: point } | Step::MoveBy { delta: point } => {
                 for (field, value) in draft.xyz.iter().zip(point) {
-                    field.set(fixed3(*value));
+                    field.set(value.to_string());
                 }
             }
-            SequenceStep::Wait { seconds } => draft.seconds.set(seconds.to_string()),
-            SequenceStep::Repeat { times, steps } => {
+            Step::Wait { seconds } => draft.seconds.set(seconds.to_string()),
+            Step::Repeat { times, steps } => {
                 draft.times.set(times.to_string());
                 draft
                     .inner
@@ -136,15 +139,25 @@ impl Draft {
         draft
     }
 
-    /// The API's step, or the first field that is not a number; `prefix` names this step (`steps[2]`).
-    pub fn to_step(self, prefix: &str) -> Result<SequenceStep, FieldError> {
+    /// Makes the caller (an effect, a memo) follow every field of this step and of the steps inside it.
+    pub fn track(self) {
+        self.kind.track();
+        self.name.track();
+        self.xyz.iter().for_each(Track::track);
+        self.seconds.track();
+        self.times.track();
+        self.inner.with(|inner| inner.iter().for_each(|draft| draft.track()));
+    }
+
+    /// The step, or the first field that is not a number; `prefix` names this step (`steps[2]`).
+    pub fn to_step(self, prefix: &str) -> Result<Step, FieldError> {
         let error = |what: String, reason: Reason| FieldError {
             field: format!("{prefix}.{what}"),
             reason,
         };
         let kind = self.kind.get_untracked();
         Ok(match kind {
-            Kind::GoToPosition => SequenceStep::GoToPosition {
+            Kind::GoToPosition => Step::GoToPosition {
                 name: self.name.get_untracked(),
             },
             Kind::GoTo | Kind::MoveBy => {
@@ -155,18 +168,18 @@ impl Draft {
                         .ok_or_else(|| error(format!("{}[{k}]", kind.point_field()), Reason::NotANumber))?;
                 }
                 if kind == Kind::GoTo {
-                    SequenceStep::GoTo { target: point }
+                    Step::GoTo { target: point }
                 } else {
-                    SequenceStep::MoveBy { delta: point }
+                    Step::MoveBy { delta: point }
                 }
             }
-            Kind::Wait => SequenceStep::Wait {
+            Kind::Wait => Step::Wait {
                 seconds: self
                     .seconds
                     .with_untracked(|text| parse_number(text))
                     .ok_or_else(|| error("seconds".into(), Reason::NotANumber))?,
             },
-            Kind::Repeat => SequenceStep::Repeat {
+            Kind::Repeat => Step::Repeat {
                 times: self
                     .times
                     .with_untracked(|text| text.trim().parse::<u32>().ok())
@@ -177,8 +190,8 @@ impl Draft {
     }
 }
 
-/// The API's steps of `drafts`, named from `field` (`steps`, `steps[1].steps`).
-pub fn steps_of(drafts: &[Draft], field: &str) -> Result<Vec<SequenceStep>, FieldError> {
+/// The steps of `drafts`, named from `field` (`steps`, `steps[1].steps`).
+pub fn steps_of(drafts: &[Draft], field: &str) -> Result<Vec<Step>, FieldError> {
     drafts
         .iter()
         .enumerate()
@@ -186,17 +199,15 @@ pub fn steps_of(drafts: &[Draft], field: &str) -> Result<Vec<SequenceStep>, Fiel
         .collect()
 }
 
-/// The sequence to save: typed numbers checked here, then the structure by the same rules as the server's.
-pub fn sequence_of(name: &str, drafts: &[Draft]) -> Result<Sequence, FieldError> {
-    let sequence = Sequence {
-        name: name.trim().to_string(),
-        steps: steps_of(drafts, "steps")?,
-    };
-    sequence.validate().map_err(|error| FieldError {
+/// The steps to save: typed numbers checked here, then the structure by the step editor's rules
+/// (`wire::validate_steps`).
+pub fn checked_steps(drafts: &[Draft]) -> Result<Vec<Step>, FieldError> {
+    let steps = steps_of(drafts, "steps")?;
+    validate_steps(&steps).map_err(|error| FieldError {
         field: error.field,
         reason: Reason::Said(error.reason),
     })?;
-    Ok(sequence)
+    Ok(steps)
 }
 
 #[cfg(test)]
@@ -212,31 +223,33 @@ mod tests {
     }
 
     #[test]
-    fn a_stored_sequence_comes_back_the_same_through_its_draft() {
+    fn a_programs_steps_come_back_the_same_through_their_drafts() {
         // The drafts hold signals: they need a reactive owner (an arena of their own in the test).
         let owner = Owner::new();
         owner.set();
-        let stored = Sequence {
-            name: "square".into(),
-            steps: vec![
-                SequenceStep::GoTo {
-                    target: [1.2, 1.5, 1.0],
-                },
-                SequenceStep::Repeat {
-                    times: 2,
-                    steps: vec![
-                        SequenceStep::MoveBy {
-                            delta: [0.1, 0.0, -0.05],
-                        },
-                        SequenceStep::Wait { seconds: 0.5 },
-                    ],
-                },
-                SequenceStep::GoToPosition { name: "desk".into() },
-            ],
-        };
+        let stored = vec![
+            Step::GoTo {
+                target: [1.2, 1.5, 1.0],
+            },
+            Step::Repeat {
+                times: 2,
+                steps: vec![
+                    Step::MoveBy {
+                        delta: [0.1 + 0.2, -0.0, -0.05],
+                    },
+                    Step::Wait { seconds: 0.5 },
+                ],
+            },
+            Step::GoToPosition { name: "desk".into() },
+        ];
         let mut next = ids();
-        let drafts: Vec<Draft> = stored.steps.iter().map(|s| Draft::from_step(s, &mut next)).collect();
-        assert_eq!(sequence_of("square", &drafts), Ok(stored));
+        let drafts: Vec<Draft> = stored.iter().map(|s| Draft::from_step(s, &mut next)).collect();
+        let back = checked_steps(&drafts);
+        assert_eq!(back, Ok(stored.clone()));
+        // Every digit kept, the sign of a zero too: the program's text is the same.
+        let text =
+            |steps: &[Step]| cablebot_shared::program_steps::write_steps(steps, cablebot_shared::reactive::Lang::En);
+        assert_eq!(text(&back.unwrap()), text(&stored));
     }
 
     #[test]
@@ -253,7 +266,7 @@ mod tests {
         go.xyz[0].set("1".into());
         go.xyz[1].set("1,5".into());
         go.xyz[2].set("x".into());
-        let error = sequence_of("s", &[go, repeat]).map(|_| ());
+        let error = checked_steps(&[go, repeat]).map(|_| ());
         assert_eq!(
             error,
             Err(FieldError {
@@ -262,23 +275,23 @@ mod tests {
             })
         );
         go.xyz[2].set("1".into());
-        let error = sequence_of("s", &[go, repeat]).map(|_| ()).map_err(|e| e.field);
+        let error = checked_steps(&[go, repeat]).map(|_| ()).map_err(|e| e.field);
         assert_eq!(error, Err("steps[1].steps[1].seconds".into()));
         wait.seconds.set("-2".into());
-        let error = sequence_of("s", &[go, repeat]).map(|_| ()).map_err(|e| e.field);
+        let error = checked_steps(&[go, repeat]).map(|_| ()).map_err(|e| e.field);
         assert_eq!(
             error,
             Err("steps[1].steps[1].seconds".into()),
             "the shared rules: above 0"
         );
+        let quoted = Draft::new(next(), Kind::GoToPosition);
+        quoted.name.set("the \"desk\"".into());
         assert_eq!(
-            sequence_of(" ", &[go]).map(|_| ()).map_err(|e| e.field),
-            Err("name".into())
+            checked_steps(&[go, quoted]).map(|_| ()).map_err(|e| e.field),
+            Err("steps[1].name".into()),
+            "a name a program cannot quote"
         );
-        assert_eq!(
-            sequence_of("s", &[]).map(|_| ()).map_err(|e| e.field),
-            Err("steps".into())
-        );
+        assert_eq!(checked_steps(&[]).map(|_| ()).map_err(|e| e.field), Err("steps".into()));
     }
 
     #[test]
