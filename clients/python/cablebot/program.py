@@ -11,6 +11,8 @@ if TYPE_CHECKING:
 
 # How often `wait` looks at the program's state.
 POLL_S = 0.05
+# The ends that `wait` raises Stopped for: every `ended.cause` but finished and aborted.
+STOPPED_BY = ("emergency_stop", "workspace", "tension_limit", "coil_fault", "invalid", "refused")
 
 
 class Run:
@@ -43,8 +45,9 @@ class Run:
         self._robot._http.call("POST", "/api/programs/abort")
 
     def wait(self, timeout: float = 60.0) -> Dict[str, Any]:
-        """Waits for the program's end; returns how it ended (`cause`: finished, aborted…). Raises Stopped
-        when STOP or a fault ended it, Timeout (the robot stopped) after `timeout` seconds."""
+        """Waits for the program's end; returns how it ended (`cause`: finished, aborted). Raises Stopped
+        when STOP, a refused motion (workspace, tension_limit, invalid), a coil fault or the program's own
+        error ended it, Timeout (the robot stopped) after `timeout` seconds."""
         from . import motion
 
         deadline = time.monotonic() + timeout
@@ -53,7 +56,7 @@ class Run:
                 program = self._robot.state.raw.get("program") or {}
                 ended = program.get("ended")
                 if not program.get("running") and ended is not None and self._robot.state.motion is None:
-                    if ended.get("cause") in ("emergency_stop", "fault", "refused"):
+                    if ended.get("cause") in STOPPED_BY:
                         raise motion.stopped(self._robot, ended.get("said"), str(ended.get("reason")))
                     return dict(ended)
                 if time.monotonic() > deadline:

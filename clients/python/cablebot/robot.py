@@ -161,6 +161,11 @@ class Robot:
         """Starts a reactive program; raises Refused with its line and column if it does not compile."""
         return Run(self, self._http.call("POST", "/api/programs/run", {"source": source}))
 
+    def run_saved_program(self, name: str) -> Run:
+        """Starts a program the robot keeps (written on the Control page, as steps or as text) by its name;
+        raises Refused (field `name`) when none has that name."""
+        return Run(self, self._http.call("POST", "/api/programs/run", {"name": name}))
+
     def check_program(self, source: str) -> Dict[str, Any]:
         """The checker's verdict, running nothing: `{"ok": …, "diagnostics": […]}`."""
         return dict(self._http.call("POST", "/api/programs/check", {"source": source}))

@@ -37,3 +37,18 @@ def test_a_button_the_program_does_not_have_is_refused(robot):
     assert refused.value.field == "button"
     run.abort()
     assert run.wait(timeout=10)["cause"] == "aborted"
+
+
+def test_a_program_saved_as_steps_runs_by_its_name_and_a_refused_step_stops_it(robot):
+    # What the Control page's step editor writes: one step a line.
+    saved = robot._http.call("POST", "/api/programs/save", {"name": "down", "source": "move by (0, 0, 0.02)\nmove by (0, 0, -5)\n"})
+    assert saved["name"] == "down"
+    run = robot.run_saved_program("down")
+    assert run.program["name"] == "down"
+    with pytest.raises(cablebot.Stopped) as stopped:
+        run.wait(timeout=30)
+    assert run.program["ended"]["cause"] == "workspace", run.program
+    assert "line 2" in str(stopped.value)
+    with pytest.raises(cablebot.Refused) as refused:
+        robot.run_saved_program("nowhere")
+    assert refused.value.field == "name"
