@@ -1,5 +1,5 @@
 // French all the way through: every error the API documents (docs/API.md, Errors), and what the server pushes
-// (a motion stopped, a coil fault, a sequence's end, a lost heartbeat), provoked from the French page, comes out
+// (a motion stopped, a coil fault, a program's end, a lost heartbeat), provoked from the French page, comes out
 // in French — the server sends codes with their numbers, the page words them.
 import { expect, test, type Browser, type Locator, type Page } from "@playwright/test";
 import { PIN_URL, TEACHER_PIN, goHome, open, shot, waitUntilIdle } from "./helpers";
@@ -103,18 +103,19 @@ test.describe("on the demo server", () => {
 
   test("a target out of reach, coils that cannot hold a platform, a fit without data", async ({ page, baseURL }) => {
     await openFrench(page, "/", baseURL!);
-    // 422 unreachable: a sequence step below the floor, refused by the server when saved.
-    const block = page.locator("#block-sequences");
-    await block.locator("#sequence-name").fill(`fr-${test.info().project.name}`);
-    const add = block.locator("#sequence-editor > .add-step");
+    // A program's step below the floor, refused by the server when saved, said at the step.
+    const block = page.locator("#block-programs");
+    await block.locator("#program-new").click();
+    await block.locator("#program-name").fill(`fr-${test.info().project.name}`);
+    const add = block.locator("#program-steps-view > .add-step");
     await add.locator("select").selectOption("go_to");
     await add.locator("button").click();
-    const step = block.locator("#sequence-steps > li.step").first();
+    const step = block.locator("#program-steps > li.step").first();
     await step.locator('input[name="x"]').fill("1,5");
     await step.locator('input[name="y"]').fill("1,5");
     await step.locator('input[name="z"]').fill("-3");
-    await block.locator("#sequence-save").click();
-    await expectFrench(block.locator("#sequence-error"), "la cible est à -3.000 m de haut, sous le sol");
+    await block.locator("#program-save").click();
+    await expectFrench(block.locator("#program-steps-error"), "la cible est à -3.000 m de haut, sous le sol");
 
     // 400 invalid: two coils 5 mm apart, refused by the page or by the server, in French either way.
     await openFrench(page, "/setup", baseURL!);
@@ -141,22 +142,16 @@ test.describe("on the demo server", () => {
     await page.locator("#selfcal-clear").click();
   });
 
-  test("a sequence's end and its current step", async ({ page, baseURL }) => {
+  test("a program of steps' end and its current step", async ({ page, baseURL }) => {
     const name = `fr-end-${test.info().project.name}`;
-    await post(page, "/api/sequences/save", {
-      name,
-      steps: [
-        { kind: "wait", seconds: 1 },
-        { kind: "move_by", delta: [0, 0, -5] },
-      ],
-    });
+    await post(page, "/api/programs/save", { name, source: "attendre 1 s\ndéplacer de (0, 0, -5)\n" });
     await openFrench(page, "/", baseURL!);
-    await page.locator(`li.sequence[data-name="${name}"] button.run`).click();
-    await expectFrench(page.locator("#sequence-run"), "attendre 1 s");
-    await expectFrench(page.locator("#sequence-ended"), "étape 2 (décaler de (+0.000, +0.000, -5.000))");
-    await expectFrench(page.locator("#sequence-ended"), "refusée par le contrôle de l'espace de travail");
-    await expectFrench(page.locator(".notice.stopped"), "Arrêté : étape 2");
-    await post(page, "/api/sequences/delete", { name });
+    await page.locator(`#program-list li.program[data-name="${name}"] button.run`).click();
+    await expectFrench(page.locator("#program-run-state"), "attendre 1 s");
+    await expectFrench(page.locator("#program-ended"), "étape 2 (décaler de (+0.000, +0.000, -5.000))");
+    await expectFrench(page.locator("#program-ended"), "refusée par le contrôle de l'espace de travail");
+    await expectFrench(page.locator(".notice.stopped"), "Arrêté : ligne 2");
+    await post(page, "/api/programs/delete", { name });
   });
 
   test("Setup shows what half a turn of the drum is, and edits the radius", async ({ page, baseURL, request }) => {

@@ -20,7 +20,7 @@ function watchChunks(page: Page): string[] {
 test("the classroom's blocks start folded and fetch their code when first unfolded", async ({ page }, info) => {
   const chunks = watchChunks(page);
   await open(page, "/", { folded: true });
-  for (const id of ["session", "platform", "challenge", "sequences", "programs", "workspace", "maths"]) {
+  for (const id of ["session", "platform", "challenge", "programs", "workspace", "maths"]) {
     await expect(page.locator(`#block-${id} .block-title`)).toHaveAttribute("aria-expanded", "false");
     await expect(page.locator(`#block-${id}-body`)).toBeHidden();
   }
@@ -32,12 +32,12 @@ test("the classroom's blocks start folded and fetch their code when first unfold
   await page.locator("#block-maths .block-title").click();
   await expect(page.locator("#maths-lengths")).toBeVisible();
   expect(chunks.some((path) => path.includes("/split_control_maths.")), `the maths view's code: ${chunks}`).toBe(true);
-  expect(chunks.some((path) => path.includes("/split_control_sequences.")), "only the block opened").toBe(false);
+  expect(chunks.some((path) => path.includes("/split_control_programs.")), "only the block opened").toBe(false);
   // Remembered: the next visit unfolds it again by itself.
   await page.reload();
   await expect(page.locator("main")).toHaveAttribute("data-hydrated", "true");
   await expect(page.locator("#maths-lengths")).toBeVisible();
-  await expect(page.locator("#block-sequences-body")).toBeHidden();
+  await expect(page.locator("#block-programs-body")).toBeHidden();
 });
 
 for (const { language, failed, retry } of [
@@ -73,21 +73,19 @@ for (const { language, failed, retry } of [
   });
 }
 
-test("a running sequence unfolds its block", async ({ page, request }) => {
+test("a running program unfolds its block", async ({ page, request }) => {
   await goHome(request);
   const name = `unfold-${test.info().project.name}`;
-  const saved = await request.post("/api/sequences/save", {
-    data: { name, steps: [{ kind: "wait", seconds: 3 }] },
-  });
+  const saved = await request.post("/api/programs/save", { data: { name, source: "wait 3 s\n" } });
   expect(saved.ok(), await saved.text()).toBeTruthy();
   await open(page, "/", { folded: true });
-  await expect(page.locator("#block-sequences-body")).toBeHidden();
-  const run = await request.post("/api/sequences/run", { data: { name } });
+  await expect(page.locator("#block-programs-body")).toBeHidden();
+  const run = await request.post("/api/programs/run", { data: { name } });
   expect(run.ok(), await run.text()).toBeTruthy();
-  await expect(page.locator("#block-sequences-body")).toBeVisible();
-  await expect(page.locator("#block-sequences .sequence-run")).toBeVisible();
-  await request.post("/api/sequences/abort");
-  await request.post("/api/sequences/delete", { data: { name } });
+  await expect(page.locator("#block-programs-body")).toBeVisible();
+  await expect(page.locator("#block-programs .program-run")).toBeVisible();
+  await request.post("/api/programs/abort");
+  await request.post("/api/programs/delete", { data: { name } });
 });
 
 test("the self-calibration steps start folded and fetch their code when first unfolded", async ({ page }) => {

@@ -54,7 +54,8 @@ test("the square tour runs, the red button pressed on a second device aborts it,
   await phone.context().close();
   // The press is one instant's mark in the button's row; then the then-block brings the platform home.
   await expect(block.locator("#program-chronogram rect.mark").first()).toBeAttached();
-  await expect(block.locator("#program-ended")).toContainText("the program ended", { timeout: 30_000 });
+  await expect(block.locator("#program-ended")).toHaveText("Finished", { timeout: 30_000 });
+  await expect(block.locator("#program-run-state")).toHaveAttribute("data-cause", "finished");
   await waitUntilIdle(request);
   const state = await (await request.get("/api/state")).json();
   expect(Math.hypot(state.position[0] - 1.5, state.position[1] - 1.5)).toBeLessThan(0.002);
@@ -63,18 +64,21 @@ test("the square tour runs, the red button pressed on a second device aborts it,
   expect(errors).toEqual([]);
 });
 
-test("a stored sequence opens in the editor as a program, in the page's language, ready to run", async ({ page, request }) => {
-  const saved = await request.post("/api/sequences/save", {
-    data: { name: "zigzag", steps: [{ kind: "repeat", times: 2, steps: [{ kind: "move_by", delta: [0.1, 0, 0] }, { kind: "wait", seconds: 0.5 }] }] },
+test("a saved program of steps opens in the editor as its steps, as text at a click, ready to run", async ({ page, request }) => {
+  const saved = await request.post("/api/programs/save", {
+    data: { name: "zigzag", source: "repeat 2 {\n  move by (0.1, 0, 0)\n  wait 0.5 s\n}\n" },
   });
   expect(saved.ok(), await saved.text()).toBeTruthy();
   await open(page, "/");
-  await page.locator('#block-sequences li.sequence[data-name="zigzag"] button.as-program').click();
+  await page.locator('#program-list li.program[data-name="zigzag"] button.edit').click();
+  await expect(page.locator("#program-steps")).toBeInViewport();
+  await expect(page.locator("#program-steps > li.step")).toHaveCount(1);
+  await page.locator("#program-as-text").click();
   const editor = page.locator("#program-source");
-  await expect(editor).toHaveValue(/repeat 2 \{\n  move by \(0\.1, 0, 0\)\n  wait 0\.5 s\n\}/);
-  await expect(editor).toBeInViewport();
+  await expect(editor).toHaveValue("repeat 2 {\n  move by (0.1, 0, 0)\n  wait 0.5 s\n}\n");
   await expect(page.locator("#program-diagnostics .ok")).toBeVisible();
   await expect(page.locator("#program-run")).toBeEnabled();
+  await request.post("/api/programs/delete", { data: { name: "zigzag" } });
 });
 
 test("a dry run against a timed button shows the line braked and the way home, sending nothing", async ({ page }, info) => {
@@ -157,7 +161,9 @@ test("a program is saved under a name, loaded back, paused and resumed, then del
   await expect(saved).toBeVisible();
   // Kept by the robot: another program in the editor, then Load brings it back.
   await block.locator("#program-source").fill("wait 1 s");
-  await saved.getByRole("button", { name: "Load" }).click();
+  await saved.getByRole("button", { name: "Edit" }).click();
+  // Not exactly what the step editor writes ("1.0", no last line end): it shows as text, as it is.
+  await expect(block.locator("#program-view")).toHaveAttribute("data-view", "text");
   await expect(block.locator("#program-source")).toHaveValue(source);
   // Brought into view inside the page: the frame itself never scrolls, the top bar stays where it is.
   expect(await page.evaluate(() => [document.documentElement.scrollTop, document.body.scrollTop])).toEqual([0, 0]);
@@ -180,7 +186,7 @@ test("a program is saved under a name, loaded back, paused and resumed, then del
   await pause.click();
   await expect(pause).toHaveText("Pause");
   await expect(page.locator(".motion-bar .moving.paused")).toHaveCount(0);
-  await expect(block.locator("#program-ended")).toContainText("the program ended", { timeout: 30_000 });
+  await expect(block.locator("#program-ended")).toHaveText("Finished", { timeout: 30_000 });
   await waitUntilIdle(request);
   const state = await (await request.get("/api/state")).json();
   expect(Math.hypot(state.position[0] - 1.5, state.position[1] - 1.5)).toBeLessThan(0.002);

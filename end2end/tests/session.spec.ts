@@ -138,7 +138,8 @@ test("the teacher unlocks, hands control to a named student device, and takes it
   await student.locator("#jog-plus-x").click();
   await expectShownPosition(student, [before[0] + 0.05, before[1], before[2]]);
   // Setting up stays the teacher's.
-  await expect(student.locator("#sequence-save")).toBeDisabled();
+  await student.locator("#program-name").fill("a name");
+  await expect(student.locator("#program-save")).toBeDisabled();
 
   await teacher.locator("#session-take").click();
   await expect(teacher.locator("#session-driver")).toContainText("No student device has control.");

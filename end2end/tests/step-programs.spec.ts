@@ -1,6 +1,8 @@
-// Sequences from the UI: write one (with a field the page refuses, by name), reorder, save to the server's
-// configuration, run it with live progress, pause and resume, abort; the emergency stop and a refused step
-// preempt it and the page says why.
+// Programs written as steps — what sequences were — from the Control page: write one without typing a word of
+// the language (with a field the page refuses, by name), reorder, save to the server's configuration, run it
+// from the one list with live progress, pause and resume, abort; the emergency stop and a refused step preempt
+// it and the page says why, naming the step. The same program is text too: "edit as text" shows it, and a
+// program that says more than steps stays text.
 import { expect, test, type Locator, type Page } from "@playwright/test";
 import { goHome, open, shot, waitUntilIdle, watchErrors } from "./helpers";
 
@@ -15,31 +17,38 @@ async function addStep(addRow: Locator, kind: string) {
 }
 
 async function runAndWaitFor(page: Page, name: string, state: string) {
-  await page.locator(`li.sequence[data-name="${name}"]`).getByRole("button", { name: "Run" }).click();
-  await expect(page.locator("#sequence-run")).toHaveAttribute("data-state", state, { timeout: 5_000 });
+  await page.locator(`#program-list li.program[data-name="${name}"]`).getByRole("button", { name: "Run" }).click();
+  await expect(page.locator("#program-run-state")).toHaveAttribute("data-state", state, { timeout: 5_000 });
 }
 
-test("write, save, run with progress, pause, resume and abort a sequence", async ({ page, request }, info) => {
+type Listed = { name: string; source: string };
+
+async function saved(page: Page): Promise<Listed[]> {
+  return (await page.request.get("/api/programs")).json();
+}
+
+test("write, save, run with progress, pause, resume and abort a program of steps", async ({ page }, info) => {
   const errors = watchErrors(page);
   await open(page, "/");
-  const block = page.locator("#block-sequences");
+  const block = page.locator("#block-programs");
   const name = `tour-${info.project.name}`;
-  const steps = block.locator("#sequence-steps > li.step");
-  const topAdd = block.locator("#sequence-editor > .add-step");
+  const steps = block.locator("#program-steps > li.step");
+  const topAdd = block.locator("#program-steps-view > .add-step");
 
-  await block.locator("#sequence-name").fill(name);
+  await block.locator("#program-new").click();
+  await expect(block.locator("#program-view")).toHaveAttribute("data-view", "steps");
+  await block.locator("#program-name").fill(name);
   await addStep(topAdd, "move_by");
   await steps.nth(0).locator('input[name="x"]').fill("0.1");
   await addStep(topAdd, "wait");
   await steps.nth(1).locator('input[name="seconds"]').fill("soon");
-  await block.locator("#sequence-save").click();
-  // Refused by the page, naming the field the way the server would, and nothing is saved.
-  await expect(block.locator("#sequence-error")).toContainText("steps[1].seconds");
-  await expect(block.locator("#sequence-error")).toContainText("not a number");
+  await block.locator("#program-save").click();
+  // Refused by the page, naming the field, and nothing is saved.
+  await expect(block.locator("#program-steps-error")).toContainText("steps[1].seconds");
+  await expect(block.locator("#program-steps-error")).toContainText("not a number");
   await expect(steps.nth(1).locator('input[name="seconds"]')).toHaveAttribute("aria-invalid", "true");
   await expect(steps.nth(1)).toHaveClass(/invalid/);
-  const none = await (await request.get("/api/sequences")).json();
-  expect(none.map((s: { name: string }) => s.name)).not.toContain(name);
+  expect((await saved(page)).map((p) => p.name)).not.toContain(name);
   await steps.nth(1).locator('input[name="seconds"]').fill("1");
 
   // A repeat block with two shifts inside.
@@ -61,93 +70,156 @@ test("write, save, run with progress, pause, resume and abort a sequence", async
   await expect(steps.nth(0)).toHaveAttribute("data-kind", "move_by");
   await addStep(topAdd, "go_to");
   await expect(steps).toHaveCount(4);
-  // An absolute point far below the floor: the server refuses it, naming the step's target.
+  // An absolute point far below the floor: the server refuses the program's line, the page names the step.
   await steps.nth(3).locator('input[name="x"]').fill("1.5");
   await steps.nth(3).locator('input[name="y"]').fill("1.5");
   await steps.nth(3).locator('input[name="z"]').fill("-3");
-  await block.locator("#sequence-save").click();
-  await expect(block.locator("#sequence-error")).toContainText("steps[3].target");
+  await block.locator("#program-save").click();
+  await expect(block.locator("#program-steps-error")).toContainText("steps[3].target");
+  await expect(block.locator("#program-steps-error")).toContainText("below the floor");
   await expect(steps.nth(3).locator('input[name="z"]')).toHaveAttribute("aria-invalid", "true");
-  await block.locator("#sequence-editor").screenshot({ path: shot(info.project.name, "sequence-editor-error") });
+  await block.locator("#program-steps-view").screenshot({ path: shot(info.project.name, "steps-editor-error") });
   await steps.nth(3).locator("button.remove").click();
   await expect(steps).toHaveCount(3);
 
-  await block.locator("#sequence-save").click();
-  await expect(block.locator("#sequence-error")).toHaveCount(0);
-  const row = block.locator(`li.sequence[data-name="${name}"]`);
+  await block.locator("#program-save").click();
+  await expect(block.locator("#program-steps-error")).toHaveCount(0);
+  const row = block.locator(`#program-list li.program[data-name="${name}"]`);
   await expect(row).toBeVisible();
+  await expect(row).toHaveAttribute("data-kind", "steps");
   await expect(row).toContainText("6 steps");
-  const stored = (await (await request.get("/api/sequences")).json()).find((s: { name: string }) => s.name === name);
-  expect(stored.steps).toEqual([
-    { kind: "move_by", delta: [0.1, 0, 0] },
-    { kind: "wait", seconds: 1 },
-    {
-      kind: "repeat",
-      times: 2,
-      steps: [
-        { kind: "move_by", delta: [0, 0.05, 0] },
-        { kind: "move_by", delta: [0, -0.05, 0] },
-      ],
-    },
-  ]);
+  // Kept as the program's text, one step a line.
+  const stored = (await saved(page)).find((p) => p.name === name)!;
+  expect(stored.source).toBe(
+    "move by (0.1, 0, 0)\nwait 1 s\nrepeat 2 {\n  move by (0, 0.05, 0)\n  move by (0, -0.05, 0)\n}\n",
+  );
 
-  // Run: the progress follows live, pause and resume, then abort.
+  // Run from the list: the progress follows live, pause and resume, then abort.
   await runAndWaitFor(page, name, "running");
-  const run = block.locator("#sequence-run");
-  await expect(run).toContainText(`"${name}": step 1 of 3`);
-  await expect(page.locator(".moving")).toContainText(`sequence "${name}"`);
+  const run = block.locator("#program-run-state");
+  await expect(run).toContainText(`"${name}" · step 1 of 3`);
+  await expect(page.locator(".moving")).toContainText(`program "${name}"`);
   await expect(run).toContainText("step 2 of 3", { timeout: 10_000 });
-  await block.locator("#sequence-pause").click();
+  await block.locator("#program-pause").click();
   await expect(run).toHaveAttribute("data-state", "paused");
   await expect(run).toContainText("paused");
-  await block.locator("#sequence-pause").click();
+  await block.locator("#program-pause").click();
   await expect(run).toHaveAttribute("data-state", "running");
-  await expect(run).toContainText("repetition 1 of 2", { timeout: 10_000 });
+  await expect(run).toContainText("in the repeat, step 1 of 2", { timeout: 10_000 });
   await run.scrollIntoViewIfNeeded();
-  await page.screenshot({ path: shot(info.project.name, "sequence-running"), fullPage: false });
-  await block.locator("#sequence-abort").click();
+  await page.screenshot({ path: shot(info.project.name, "steps-running"), fullPage: false });
+  await block.locator("#program-abort").click();
   await expect(run).toHaveAttribute("data-state", "ended");
   await expect(run).toHaveAttribute("data-cause", "aborted");
-  await expect(block.locator("#sequence-ended")).toContainText("Aborted — aborted during step 3");
-  await waitUntilIdle(request);
+  await expect(block.locator("#program-ended")).toHaveText("Aborted");
+  await waitUntilIdle(page.request);
 
   // The emergency stop preempts it and says so.
   await runAndWaitFor(page, name, "running");
   await page.locator("#estop").click();
   await expect(run).toHaveAttribute("data-cause", "emergency_stop");
-  await expect(block.locator("#sequence-ended")).toHaveText("Stopped by the emergency stop");
+  await expect(block.locator("#program-ended")).toHaveText("Stopped by the emergency stop");
   await run.scrollIntoViewIfNeeded();
-  await page.screenshot({ path: shot(info.project.name, "sequence-preempted"), fullPage: false });
+  await page.screenshot({ path: shot(info.project.name, "steps-preempted"), fullPage: false });
 
-  // Edit loads it back; Delete removes it from the configuration.
-  await block.locator("#sequence-new").click();
+  // Edit loads it back as steps; "edit as text" shows the same program as its text, untouched.
+  await block.locator("#program-new").click();
   await expect(steps).toHaveCount(0);
   await row.getByRole("button", { name: "Edit" }).click();
-  await expect(block.locator("#sequence-name")).toHaveValue(name);
+  await expect(block.locator("#program-name")).toHaveValue(name);
+  await expect(block.locator("#program-view")).toHaveAttribute("data-view", "steps");
+  await expect(steps).toHaveCount(3);
+  await block.locator("#program-as-text").click();
+  await expect(block.locator("#program-view")).toHaveAttribute("data-view", "text");
+  await expect(block.locator("#program-source")).toHaveValue(stored.source);
+  // Said as steps can: back to steps. Said more (an emit): it stays text.
+  await block.locator("#program-source").fill(`${stored.source}emit done\n`);
+  await expect(block.locator("#program-as-steps")).toBeDisabled();
+  await block.locator("#program-source").fill(stored.source);
+  await block.locator("#program-as-steps").click();
   await expect(steps).toHaveCount(3);
   await row.getByRole("button", { name: "Delete" }).click();
   await expect(row).toHaveCount(0);
-  // The browser logs the server's refusal of the unreachable target (422); nothing else may go wrong.
-  expect(errors.filter((e) => !e.includes("status of 422"))).toEqual([]);
+  // The browser logs the server's refusal of the unreachable target (400); nothing else may go wrong.
+  expect(errors.filter((e) => !e.includes("status of 400"))).toEqual([]);
 });
 
 test("a step the workspace check refuses stops the run, naming the step and the rule", async ({ page }, info) => {
   await open(page, "/");
-  const block = page.locator("#block-sequences");
+  const block = page.locator("#block-programs");
   const name = `down-${info.project.name}`;
-  await block.locator("#sequence-name").fill(name);
-  const topAdd = block.locator("#sequence-editor > .add-step");
-  await addStep(topAdd, "wait");
-  const steps = block.locator("#sequence-steps > li.step");
-  await steps.nth(0).locator('input[name="seconds"]').fill("0.2");
-  await addStep(topAdd, "move_by");
-  await steps.nth(1).locator('input[name="z"]').fill("-5");
-  await block.locator("#sequence-save").click();
-  await expect(block.locator(`li.sequence[data-name="${name}"]`)).toBeVisible();
+  // Saved as the step editor writes it; the check at the save cannot see where the shift ends.
+  const answer = await page.request.post("/api/programs/save", {
+    data: { name, source: "wait 0.2 s\nmove by (0, 0, -5)\n" },
+  });
+  expect(answer.ok(), await answer.text()).toBeTruthy();
+  await open(page, "/");
+  await expect(block.locator(`#program-list li.program[data-name="${name}"]`)).toHaveAttribute("data-kind", "steps");
   await runAndWaitFor(page, name, "ended");
-  await expect(block.locator("#sequence-run")).toHaveAttribute("data-cause", "workspace");
-  await expect(block.locator("#sequence-ended")).toContainText("refused by the workspace check");
-  await expect(block.locator("#sequence-ended")).toContainText("step 2");
-  await expect(block.locator("#sequence-ended")).toContainText("below the floor");
-  await block.locator(`li.sequence[data-name="${name}"]`).getByRole("button", { name: "Delete" }).click();
+  await expect(block.locator("#program-run-state")).toHaveAttribute("data-cause", "workspace");
+  const ended = block.locator("#program-ended");
+  await expect(ended).toContainText("refused by the workspace check");
+  await expect(ended).toContainText("step 2 (move by (+0.000, +0.000, -5.000))");
+  await expect(ended).toContainText("below the floor");
+  await block.locator(`#program-list li.program[data-name="${name}"]`).getByRole("button", { name: "Delete" }).click();
+});
+
+test("the one list and both views, in French: steps for a program of steps, text for any other", async ({ browser }, info) => {
+  const context = await browser.newContext({ locale: "fr-FR", viewport: info.project.use.viewport });
+  const page = await context.newPage();
+  const errors = watchErrors(page);
+  const steps = `étapes-${info.project.name}`;
+  const text = `texte-${info.project.name}`;
+  for (const [name, source] of [
+    [steps, "aller à (1.4, 1.5, 1)\nrépéter 2 {\n  déplacer de (0.05, 0, 0)\n  attendre 0.5 s\n}\n"],
+    [text, "interrompre {\n  boucle { déplacer de (0.05, 0, 0) }\n} quand bouton rouge\n"],
+  ]) {
+    const answer = await page.request.post("/api/programs/save", { data: { name, source } });
+    expect(answer.ok(), await answer.text()).toBeTruthy();
+  }
+  await open(page, "/");
+  const block = page.locator("#block-programs");
+  await expect(block.locator(`li.program[data-name="${steps}"]`)).toContainText("5 étapes en tout");
+  await expect(block.locator(`li.program[data-name="${text}"]`)).toHaveAttribute("data-kind", "text");
+  await block.locator(`li.program[data-name="${steps}"]`).getByRole("button", { name: "Modifier" }).click();
+  await expect(block.locator("#program-view")).toHaveText("Étapes");
+  await expect(block.locator("#program-steps > li.step")).toHaveCount(2);
+  await expect(block.locator("#program-steps > li.step").nth(1).locator(':scope > .step-fields input[name="times"]')).toHaveValue("2");
+  await expect(block.locator("#program-as-text")).toHaveText("Modifier en texte");
+  await block.locator("#program-editor").scrollIntoViewIfNeeded();
+  await page.screenshot({ path: shot(info.project.name, "steps-view-fr") });
+  // A step changed on the phone: the text follows, in the program's own (French) keywords.
+  await block.locator("#program-steps > li.step").nth(1).locator(':scope > .step-fields input[name="times"]').fill("3");
+  await block.locator("#program-as-text").click();
+  await expect(block.locator("#program-source")).toHaveValue(/^aller à \(1\.4, 1\.5, 1\)\nrépéter 3 \{/);
+  await block.locator(`li.program[data-name="${text}"]`).getByRole("button", { name: "Modifier" }).click();
+  await expect(block.locator("#program-view")).toHaveText("Texte");
+  await expect(block.locator("#program-as-steps")).toBeDisabled();
+  await expect(block.locator("#program-source")).toHaveValue(/quand bouton rouge/);
+  await block.locator("#program-editor").scrollIntoViewIfNeeded();
+  await page.screenshot({ path: shot(info.project.name, "text-view-fr") });
+  await block.locator("#program-list").scrollIntoViewIfNeeded();
+  await page.screenshot({ path: shot(info.project.name, "program-list-fr") });
+  for (const name of [steps, text]) await page.request.post("/api/programs/delete", { data: { name } });
+  expect(errors).toEqual([]);
+  await context.close();
+});
+
+test("the same views in English at the phone's size", async ({ page, request }, info) => {
+  const name = `square-${info.project.name}`;
+  const answer = await request.post("/api/programs/save", {
+    data: { name, source: "# Round the desk\nmove to (1.2, 1.2, 1)\nrepeat 2 {\n  move by (0.3, 0, 0)\n  wait 1 s\n}\n" },
+  });
+  expect(answer.ok(), await answer.text()).toBeTruthy();
+  await open(page, "/");
+  const block = page.locator("#block-programs");
+  await block.locator(`li.program[data-name="${name}"]`).getByRole("button", { name: "Edit" }).click();
+  await expect(block.locator("#program-view")).toHaveText("Steps");
+  // The comment above the steps is kept, shown as a note.
+  await expect(block.locator("#program-step-notes")).toHaveText("# Round the desk");
+  await block.locator("#program-editor").scrollIntoViewIfNeeded();
+  await page.screenshot({ path: shot(info.project.name, "steps-view-en") });
+  await block.locator("#program-list").scrollIntoViewIfNeeded();
+  await page.screenshot({ path: shot(info.project.name, "program-list-en") });
+  await request.post("/api/programs/delete", { data: { name } });
 });

@@ -210,7 +210,7 @@ fn command(i: usize, dice: &mut Dice) -> (Kind, &'static str, String, String) {
         ),
         15 => (Kind::Stop, "POST", "/api/stop".into(), String::new()),
         n => {
-            let path = ["/api/state", "/api/robot", "/api/positions", "/api/sequences"][n % 4];
+            let path = ["/api/state", "/api/robot", "/api/positions", "/api/programs"][n % 4];
             (Kind::Read, "GET", path.into(), String::new())
         }
     }
