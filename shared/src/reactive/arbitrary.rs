@@ -2,7 +2,10 @@
 
 use proptest::prelude::*;
 
-use super::ast::{Count, Motion, Program, Signal, SignalRef, Span, Stmt, StmtKind, Within};
+use super::ast::{
+    BinOp, CmpOp, Cond, CondKind, Count, Expr, ExprKind, Function, Motion, Program, Signal, SignalRef, Span, Stmt,
+    StmtKind, Within,
+};
 use super::lang::Builtin;
 
 /// The names the generated programs emit and test.
@@ -11,6 +14,67 @@ pub(crate) const NAMES: [&str; 5] = ["a", "b", "done", "x_1", "Zèbre"];
 pub(crate) const TRAPS: [&str; 2] = ["t", "u"];
 /// The buttons they test (`go` and `loop` are keywords elsewhere).
 pub(crate) const BUTTONS: [&str; 4] = ["red", "go", "rouge", "loop"];
+
+/// The variables they declare, change and read (an undeclared one is refused by the checker).
+pub(crate) const VARS: [&str; 3] = ["n", "total_2", "hé"];
+
+fn e(kind: ExprKind) -> Expr {
+    Expr {
+        kind,
+        span: Span::default(),
+    }
+}
+
+/// A number expression: numbers, variables, `?S`, `pre(?S)`, signs, the four operations, functions.
+fn expr() -> impl Strategy<Value = Expr> {
+    let leaf = prop_oneof![
+        3 => prop_oneof![-3.0..3.0f64, Just(0.0), Just(2.0)].prop_map(|value| e(ExprKind::Number { value })),
+        2 => proptest::sample::select(VARS.to_vec()).prop_map(|n| e(ExprKind::Var { name: n.into() })),
+        1 => proptest::sample::select(NAMES.to_vec()).prop_map(|n| e(ExprKind::Value { name: n.into() })),
+        1 => proptest::sample::select(NAMES.to_vec()).prop_map(|n| e(ExprKind::PreValue { name: n.into() })),
+    ];
+    leaf.prop_recursive(3, 12, 3, |inner| {
+        prop_oneof![
+            inner.clone().prop_map(|x| e(ExprKind::Neg { operand: Box::new(x) })),
+            (
+                proptest::sample::select(vec![BinOp::Add, BinOp::Sub, BinOp::Mul, BinOp::Div]),
+                inner.clone(),
+                inner.clone()
+            )
+                .prop_map(|(op, l, r)| e(ExprKind::Binary {
+                    op,
+                    left: Box::new(l),
+                    right: Box::new(r)
+                })),
+            inner.clone().prop_map(|x| e(ExprKind::Call {
+                function: Function::Sqrt,
+                args: vec![x]
+            })),
+            (
+                proptest::sample::select(vec![Function::Min, Function::Max]),
+                proptest::collection::vec(inner, 2..4)
+            )
+                .prop_map(|(function, args)| e(ExprKind::Call { function, args })),
+        ]
+    })
+}
+
+/// A condition of `if`: a comparison or `pre(S)`.
+fn cond() -> impl Strategy<Value = Cond> {
+    let ops = vec![CmpOp::Lt, CmpOp::Le, CmpOp::Gt, CmpOp::Ge, CmpOp::Eq, CmpOp::Ne];
+    prop_oneof![
+        (proptest::sample::select(ops), expr(), expr()).prop_map(|(op, left, right)| CondKind::Compare {
+            op,
+            left,
+            right
+        }),
+        present_signal().prop_map(|signal| CondKind::Pre { signal }),
+    ]
+    .prop_map(|kind| Cond {
+        kind,
+        span: Span::default(),
+    })
+}
 
 fn stmt(kind: StmtKind) -> Stmt {
     Stmt {
@@ -96,6 +160,25 @@ fn leaf() -> impl Strategy<Value = Stmt> {
         Just(stmt(StmtKind::Halt)),
         proptest::sample::select(NAMES.to_vec()).prop_map(|n| stmt(StmtKind::Sustain { name: n.into() })),
         proptest::sample::select(TRAPS.to_vec()).prop_map(|n| stmt(StmtKind::Exit { name: n.into() })),
+        (proptest::sample::select(NAMES.to_vec()), expr())
+            .prop_map(|(n, value)| stmt(StmtKind::EmitValue { name: n.into(), value })),
+        (proptest::sample::select(VARS.to_vec()), expr())
+            .prop_map(|(n, value)| stmt(StmtKind::Var { name: n.into(), value })),
+        (proptest::sample::select(VARS.to_vec()), expr())
+            .prop_map(|(n, value)| stmt(StmtKind::Assign { name: n.into(), value })),
+        // At least one coordinate reads a variable or a signal: numbers only make a plain motion.
+        (
+            any::<bool>(),
+            proptest::sample::select(VARS.to_vec()),
+            expr(),
+            expr(),
+            0..3usize
+        )
+            .prop_map(|(relative, var, a, b, at)| {
+                let mut point = [e(ExprKind::Var { name: var.into() }), a, b];
+                point.rotate_right(at);
+                stmt(StmtKind::ComputedMove { relative, point })
+            }),
     ]
 }
 
@@ -142,6 +225,23 @@ pub(crate) fn program() -> impl Strategy<Value = Program> {
                 name: name.into(),
                 body
             })),
+            (proptest::sample::select(NAMES.to_vec()), body.clone()).prop_map(|(name, body)| stmt(StmtKind::Signal {
+                name: name.into(),
+                body
+            })),
+            (cond(), body.clone(), proptest::option::of(body.clone()))
+                .prop_map(|(cond, then, otherwise)| stmt(StmtKind::If { cond, then, otherwise })),
+            // A variable and what uses it, in one block, so that accepted programs often compute.
+            (proptest::sample::select(VARS.to_vec()), expr(), body.clone()).prop_map(|(name, value, mut body)| {
+                body.insert(
+                    0,
+                    stmt(StmtKind::Var {
+                        name: name.into(),
+                        value,
+                    }),
+                );
+                stmt(StmtKind::Block { body })
+            }),
             // Traps with an exit of their own: after a body, or ending one `par` branch of two, so that accepted
             // programs often leave a trap (a leaf `exit` seldom falls inside a trap of its name).
             (proptest::sample::select(TRAPS.to_vec()), body.clone()).prop_map(|(name, mut body)| {

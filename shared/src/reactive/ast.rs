@@ -250,6 +250,256 @@ pub enum StmtKind {
         /// T.
         name: String,
     },
+    /// `signal S { P }`: a signal of P's own, named S inside P only (it hides a signal S of the program there),
+    /// fresh each time the statement starts: absent, with no value, whatever an earlier round did with it.
+    Signal {
+        /// S.
+        name: String,
+        /// P.
+        body: Vec<Stmt>,
+    },
+    /// `emit NAME(value)`: makes the signal present in this instant, carrying a number (`?NAME` reads it).
+    EmitValue {
+        /// The program's own name.
+        name: String,
+        /// The number, computed when the statement runs.
+        value: Expr,
+    },
+    /// `var NAME = value`: a variable, visible in the rest of its block, fresh each time its block starts.
+    Var {
+        /// The variable's name.
+        name: String,
+        /// Its first value (computed before the variable exists: `var n = n + 1` reads an outer `n`).
+        value: Expr,
+    },
+    /// `NAME = value`: gives a variable a new value.
+    Assign {
+        /// The variable.
+        name: String,
+        /// The new value.
+        value: Expr,
+    },
+    /// `if C { P } [else { Q }]`: P if the condition holds in this instant, else Q. (`if S { … }` with a signal
+    /// alone is a [`StmtKind::Present`].)
+    If {
+        /// C.
+        cond: Cond,
+        /// P.
+        then: Vec<Stmt>,
+        /// Q.
+        otherwise: Option<Vec<Stmt>>,
+    },
+    /// `move to (x, y, z)` or `move by (dx, dy, dz)` with coordinates computed in the instant it starts
+    /// (`move to (1.5, 1.5, ?height)`); with numbers only, the parser makes a [`StmtKind::Motion`].
+    ComputedMove {
+        /// `move by`: a shift from where the platform is; `move to`: a point.
+        relative: bool,
+        /// The three coordinates, metres.
+        point: [Expr; 3],
+    },
+}
+
+/// A number computed while the program runs (`n + 1`, `?height`, `√(x × x + 1)`), and where it is written.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Expr {
+    /// What it computes.
+    pub kind: ExprKind,
+    /// Where it is written (a run-time error names it).
+    pub span: Span,
+}
+
+/// The kinds of number expressions.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case", tag = "kind")]
+pub enum ExprKind {
+    /// A number as written.
+    Number {
+        /// Its value (finite).
+        value: f64,
+    },
+    /// A variable's value.
+    Var {
+        /// The variable.
+        name: String,
+    },
+    /// `?S`: the value S carries: the one emitted in this instant, else the last one emitted before.
+    Value {
+        /// The program's own signal name.
+        name: String,
+    },
+    /// `pre(?S)`: the value S carried at the end of the previous instant.
+    PreValue {
+        /// The program's own signal name.
+        name: String,
+    },
+    /// `-e`.
+    Neg {
+        /// e.
+        operand: Box<Expr>,
+    },
+    /// `a + b`, `a - b`, `a × b`, `a ÷ b`.
+    Binary {
+        /// The operation.
+        op: BinOp,
+        /// a.
+        left: Box<Expr>,
+        /// b.
+        right: Box<Expr>,
+    },
+    /// `√e`, `sqrt(e)`, `min(a, b, …)`, `max(a, b, …)`.
+    Call {
+        /// Which.
+        function: Function,
+        /// The arguments (one for `sqrt`, two or more for `min` and `max`).
+        args: Vec<Expr>,
+    },
+}
+
+/// The four operations.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum BinOp {
+    /// `+`.
+    Add,
+    /// `-` or `−`.
+    Sub,
+    /// `*` or `×`.
+    Mul,
+    /// `/` or `÷`.
+    Div,
+}
+
+/// The functions an expression may call.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Function {
+    /// `sqrt(e)`, `racine(e)`, `√e`.
+    Sqrt,
+    /// `min(a, b, …)`.
+    Min,
+    /// `max(a, b, …)`.
+    Max,
+}
+
+impl Function {
+    /// Every function.
+    pub const ALL: [Function; 3] = [Function::Sqrt, Function::Min, Function::Max];
+
+    /// The function's name in `lang` (the parser takes either).
+    pub fn word(self, lang: Lang) -> &'static str {
+        match (self, lang) {
+            (Function::Sqrt, Lang::En) => "sqrt",
+            (Function::Sqrt, Lang::Fr) => "racine",
+            (Function::Min, _) => "min",
+            (Function::Max, _) => "max",
+        }
+    }
+}
+
+/// A condition of `if`, tested in the instant the statement runs, and where it is written.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Cond {
+    /// What it tests.
+    pub kind: CondKind,
+    /// Where it is written.
+    pub span: Span,
+}
+
+/// The kinds of conditions.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case", tag = "kind")]
+pub enum CondKind {
+    /// `a < b`, `a ≤ b`, `a = b`, … (equality up to a billionth: `0.1 + 0.2 = 0.3` holds).
+    Compare {
+        /// The comparison.
+        op: CmpOp,
+        /// a.
+        left: Expr,
+        /// b.
+        right: Expr,
+    },
+    /// `pre(S)`: S was present in the previous instant (false in the first instant, and in the first instant
+    /// of a fresh local signal).
+    Pre {
+        /// S (any signal, inputs too).
+        signal: SignalRef,
+    },
+}
+
+/// The comparisons.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum CmpOp {
+    /// `<`.
+    Lt,
+    /// `<=` or `≤`.
+    Le,
+    /// `>`.
+    Gt,
+    /// `>=` or `≥`.
+    Ge,
+    /// `=` or `==`.
+    Eq,
+    /// `!=` or `≠`.
+    Ne,
+}
+
+impl CmpOp {
+    /// The sign the pretty-printer writes.
+    pub fn sign(self) -> &'static str {
+        match self {
+            CmpOp::Lt => "<",
+            CmpOp::Le => "<=",
+            CmpOp::Gt => ">",
+            CmpOp::Ge => ">=",
+            CmpOp::Eq => "==",
+            CmpOp::Ne => "!=",
+        }
+    }
+}
+
+impl Expr {
+    /// The sub-expressions, in source order.
+    pub fn children(&self) -> Vec<&Expr> {
+        match &self.kind {
+            ExprKind::Number { .. } | ExprKind::Var { .. } | ExprKind::Value { .. } | ExprKind::PreValue { .. } => {
+                vec![]
+            }
+            ExprKind::Neg { operand } => vec![operand],
+            ExprKind::Binary { left, right, .. } => vec![left, right],
+            ExprKind::Call { args, .. } => args.iter().collect(),
+        }
+    }
+
+    /// Calls `visit` on this expression and every one inside it, outer ones first.
+    pub fn walk<'a>(&'a self, visit: &mut impl FnMut(&'a Expr)) {
+        visit(self);
+        for child in self.children() {
+            child.walk(visit);
+        }
+    }
+
+    /// The signals whose value this expression reads in the instant it is computed (`?S`, not `pre(?S)`):
+    /// for a causality analysis, a read of `?S` waits for every `emit S(…)` of the instant, as a test of S does.
+    pub fn reads_now(&self) -> Vec<&str> {
+        let mut out = Vec::new();
+        self.walk(&mut |e| {
+            if let ExprKind::Value { name } = &e.kind {
+                out.push(name.as_str());
+            }
+        });
+        out
+    }
+}
+
+impl Cond {
+    /// The expressions of the condition.
+    pub fn exprs(&self) -> Vec<&Expr> {
+        match &self.kind {
+            CondKind::Compare { left, right, .. } => vec![left, right],
+            CondKind::Pre { .. } => vec![],
+        }
+    }
 }
 
 /// The timeout of `await S within T else { … }`.
@@ -278,7 +528,15 @@ impl Stmt {
             | StmtKind::Pause
             | StmtKind::Halt
             | StmtKind::Sustain { .. }
-            | StmtKind::Exit { .. } => vec![],
+            | StmtKind::Exit { .. }
+            | StmtKind::EmitValue { .. }
+            | StmtKind::Var { .. }
+            | StmtKind::Assign { .. }
+            | StmtKind::ComputedMove { .. } => vec![],
+            StmtKind::Signal { body, .. } => vec![body],
+            StmtKind::If { then, otherwise, .. } => {
+                std::iter::once(then.as_slice()).chain(otherwise.as_deref()).collect()
+            }
             StmtKind::Block { body }
             | StmtKind::Repeat { body, .. }
             | StmtKind::Loop { body }
@@ -297,11 +555,28 @@ impl Stmt {
         }
     }
 
-    /// The name this statement emits (`emit NAME`, `sustain NAME`), if any.
+    /// The name this statement emits (`emit NAME`, `emit NAME(v)`, `sustain NAME`), if any.
     pub fn emits(&self) -> Option<&str> {
         match &self.kind {
-            StmtKind::Emit { name } | StmtKind::Sustain { name } => Some(name),
+            StmtKind::Emit { name } | StmtKind::Sustain { name } | StmtKind::EmitValue { name, .. } => Some(name),
             _ => None,
+        }
+    }
+
+    /// True for the statements that start a motion (`move`, `go`, `coil`, a computed `move`).
+    pub fn is_motion(&self) -> bool {
+        matches!(self.kind, StmtKind::Motion { .. } | StmtKind::ComputedMove { .. })
+    }
+
+    /// The expressions this statement computes itself (not those of nested statements), in source order.
+    pub fn exprs(&self) -> Vec<&Expr> {
+        match &self.kind {
+            StmtKind::EmitValue { value, .. } | StmtKind::Var { value, .. } | StmtKind::Assign { value, .. } => {
+                vec![value]
+            }
+            StmtKind::If { cond, .. } => cond.exprs(),
+            StmtKind::ComputedMove { point, .. } => point.iter().collect(),
+            _ => vec![],
         }
     }
 

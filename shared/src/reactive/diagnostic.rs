@@ -90,6 +90,12 @@ pub enum Expected {
     StatementEnd,
     /// `at` (`à`) between a timed input's signal and its time.
     At,
+    /// A number expression: a number, a variable, `?S`, `(`, `-`, `√`, a function.
+    Expression,
+    /// A condition: a comparison (`n > 2`), `pre(S)`, or a signal alone.
+    Condition,
+    /// `=` after `var NAME`.
+    Equals,
 }
 
 /// What the parser found instead.
@@ -203,6 +209,40 @@ pub enum Code {
         /// The name.
         name: String,
     },
+    // --- values (after the warning above so that older codes keep their place)
+    /// A variable used or changed where no `var NAME` is in scope (before its `var`, or outside its block).
+    UnknownVariable {
+        /// The name.
+        name: String,
+    },
+    /// `foo(…)` in an expression: not one of `sqrt`, `min`, `max`, `pre`.
+    UnknownFunction {
+        /// The name written.
+        name: String,
+    },
+    /// `?bump`: the robot's signals and the buttons carry no value; only the program's own names do.
+    InputValue {
+        /// The signal.
+        signal: Signal,
+    },
+    /// A division by zero in numbers written in the program (`move to (1 / 0, …)`).
+    DivisionByZero,
+    /// The square root of a negative number written in the program.
+    SquareRootOfNegative,
+    /// A variable changed in one branch of a `par` and used in another: the result would depend on which
+    /// branch runs first (branches share values through signals: `emit S(v)`, `?S`).
+    SharedVariable {
+        /// The variable.
+        name: String,
+        /// Where the other branch uses or changes it.
+        other: Pos,
+    },
+    /// `if n { … }` (or `await n`) where `n` is a variable and nothing emits a signal `n`: a condition compares
+    /// a value (`if n > 0`).
+    VariableNotSignal {
+        /// The name.
+        name: String,
+    },
 }
 
 impl fmt::Display for Expected {
@@ -225,6 +265,9 @@ impl fmt::Display for Expected {
             Expected::Comma => f.write_str("`,`"),
             Expected::StatementEnd => f.write_str("a new line or `;`"),
             Expected::At => f.write_str("`at`"),
+            Expected::Expression => f.write_str("a number, a variable or `?signal`"),
+            Expected::Condition => f.write_str("a condition (`n > 2`, `pre(S)`, a signal)"),
+            Expected::Equals => f.write_str("`=`"),
         }
     }
 }
@@ -288,6 +331,26 @@ impl fmt::Display for Code {
             Code::NeverEmitted { name } => {
                 write!(f, "nothing emits `{name}` (a button is written `button {name}`)")
             }
+            Code::UnknownVariable { name } => {
+                write!(f, "there is no variable `{name}` here (declare it first: `var {name} = 0`)")
+            }
+            Code::UnknownFunction { name } => {
+                write!(f, "there is no function `{name}`: the functions are sqrt, min, max and pre")
+            }
+            Code::InputValue { signal } => write!(
+                f,
+                "`{signal}` carries no value: only the program's own signals do (`emit height(0.8)`, `?height`)"
+            ),
+            Code::DivisionByZero => f.write_str("division by zero"),
+            Code::SquareRootOfNegative => f.write_str("the square root of a negative number"),
+            Code::SharedVariable { name, other } => write!(
+                f,
+                "the variable `{name}` is changed in one branch of this `par` and used in another, at {other}: share values between branches with a signal (`emit S(v)`, `?S`)"
+            ),
+            Code::VariableNotSignal { name } => write!(
+                f,
+                "`{name}` is a variable, not a signal: a condition compares it (`if {name} > 0`)"
+            ),
         }
     }
 }

@@ -82,11 +82,18 @@ pub enum Keyword {
     Exit,
     /// `weak abort { } when S`.
     Weak,
+    /// `signal S { }`: a local signal (the same word in French).
+    Signal,
+    /// `var n = 0`: a variable (`variable` in French; `var` is understood too).
+    Var,
+    /// `if n > 2 { } else { }`: a condition on values, or on `pre(S)`. The French word is `si`, as `present`'s:
+    /// `si S { }` with a signal alone tests it in this instant, `si n > 2 { }` compares.
+    If,
 }
 
 impl Keyword {
     /// Every keyword, for tables and tests.
-    pub const ALL: [Keyword; 30] = [
+    pub const ALL: [Keyword; 33] = [
         Keyword::MoveTo,
         Keyword::MoveBy,
         Keyword::Go,
@@ -118,6 +125,10 @@ impl Keyword {
         Keyword::Trap,
         Keyword::Exit,
         Keyword::Weak,
+        Keyword::Signal,
+        Keyword::Var,
+        // After `Present`: `si` alone is `present`'s word (the parser reads a condition after either).
+        Keyword::If,
     ];
 
     /// The keyword as written in `lang` (the form the pretty-printer and the messages use).
@@ -161,6 +172,9 @@ impl Keyword {
             Keyword::Trap => ("trap", "piège"),
             Keyword::Exit => ("exit", "sortir"),
             Keyword::Weak => ("weak", "faible"),
+            Keyword::Signal => ("signal", "signal"),
+            Keyword::Var => ("var", "variable"),
+            Keyword::If => ("if", "si"),
         }
     }
 }
@@ -329,5 +343,11 @@ mod tests {
         assert_eq!(classify("SI"), Word::Keyword(Keyword::Present));
         assert_eq!(classify("chaque"), Word::Keyword(Keyword::Every));
         assert_eq!(classify("each"), Word::Keyword(Keyword::Each));
+        assert_eq!(classify("Signal"), Word::Keyword(Keyword::Signal));
+        assert_eq!(classify("var"), Word::Keyword(Keyword::Var));
+        assert_eq!(classify("variable"), Word::Keyword(Keyword::Var));
+        assert_eq!(classify("if"), Word::Keyword(Keyword::If));
+        assert_eq!(classify("si"), Word::Keyword(Keyword::Present));
+        assert_eq!(classify("pre"), Word::Name, "functions are not reserved");
     }
 }

@@ -15,3 +15,6 @@ pub const MAX_REPEAT: u32 = 1_000_000;
 pub const MAX_TURNS: f64 = 1_000.0;
 /// Largest coordinate or shift, metres (the geometry layer checks the workspace itself).
 pub const MAX_COORD_M: f64 = 1_000.0;
+/// Deepest nesting of an expression (parentheses, signs, functions, and chains of operations: `1 + 1 + …`
+/// counts one a `+`), so that computing one never runs out of stack.
+pub const MAX_EXPR_DEPTH: usize = 64;

@@ -7,7 +7,8 @@
 //! the two agree. For a program the checker accepted (no causality cycle) this converges to the one
 //! consistent answer in at most one round per emitted name, whatever the order of the `par` branches.
 
-use std::collections::BTreeSet;
+use std::collections::{BTreeMap, BTreeSet};
+use std::sync::Arc;
 
 use serde::{Deserialize, Serialize};
 
@@ -15,7 +16,8 @@ use super::ast::{Program, Signal, Span};
 use super::check::CheckedProgram;
 use super::command::{Command, MotionId};
 use super::lang::Builtin;
-use super::step::{active_seq, Instant, Outcome, St, TICK};
+pub use super::runtime_error::RuntimeError;
+use super::step::{active_seq, Emissions, Instant, Memory, Outcome, St, TICK};
 
 /// The motion service's tick, seconds: the default instant length.
 pub const DEFAULT_TICK_S: f64 = 0.02;
@@ -56,13 +58,22 @@ impl Inputs {
     }
 }
 
-/// Why a reaction failed at run time (the checker refuses every program that could).
-#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize, thiserror::Error)]
-#[serde(rename_all = "snake_case")]
-pub enum RuntimeError {
-    /// The instant's signals did not settle: the program ended and its motions were braked.
-    #[error("the signals of this instant did not settle (a causality cycle)")]
-    NotConstructive,
+/// A signal that carried a value in an instant (`emit height(0.8)`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SignalValue {
+    /// The signal's name (a local signal's too).
+    pub name: String,
+    /// Its value in that instant.
+    pub value: f64,
+}
+
+/// A variable's value at the end of an instant.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct VariableValue {
+    /// The variable's name.
+    pub name: String,
+    /// Its value.
+    pub value: f64,
 }
 
 /// What happened in one instant.
@@ -80,6 +91,13 @@ pub struct Reaction {
     pub ended: bool,
     /// Set when the reaction failed; the program has then ended.
     pub error: Option<RuntimeError>,
+    /// The values the signals emitted with one carried in this instant (`emit height(0.8)`), by name.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub values: Vec<SignalValue>,
+    /// The variables' values at the end of the instant (and the last ones of variables whose block ended in it),
+    /// by name.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub variables: Vec<VariableValue>,
 }
 
 /// Bad host parameters.
@@ -100,7 +118,8 @@ enum Phase {
 /// A running program.
 #[derive(Debug, Clone)]
 pub struct Machine {
-    program: Program,
+    /// Shared by clones, and never moved: a local signal's declaration is told apart by its address in it.
+    program: Arc<Program>,
     tick_s: f64,
     phase: Phase,
     next_id: u32,
@@ -108,6 +127,10 @@ pub struct Machine {
     instant: u64,
     rounds: usize,
     reverse_par: bool,
+    /// The values and signals of the earlier instants (`?S`, `pre`).
+    memory: Memory,
+    /// How many times each local signal declaration has started.
+    incarnations: BTreeMap<usize, u32>,
 }
 
 impl Machine {
@@ -118,14 +141,18 @@ impl Machine {
             return Err(MachineError::Tick(tick_s));
         }
         Ok(Machine {
-            program: program.program().clone(),
+            program: Arc::new(program.program().clone()),
             tick_s,
             phase: Phase::NotStarted,
             next_id: 0,
             finished: BTreeSet::new(),
             instant: 0,
-            rounds: program.emitted().len() + 2,
+            // One round per signal along the longest chain of signals that wait for each other, and a local
+            // signal may meet its next incarnation in one instant: twice the names, and some.
+            rounds: 2 * program.emitted().len() + 3,
             reverse_par: false,
+            memory: Memory::default(),
+            incarnations: BTreeMap::new(),
         })
     }
 
@@ -186,22 +213,29 @@ impl Machine {
         let mut finished = self.finished.clone();
         finished.extend(inputs.arrived.iter().copied());
 
-        let mut assumed = BTreeSet::new();
+        let mut assumed = Emissions::default();
+        let program = Arc::clone(&self.program);
         for _ in 0..self.rounds {
             let mut now = Instant {
                 inputs: &present,
                 assumed: &assumed,
-                emitted: BTreeSet::new(),
+                memory: &self.memory,
+                emitted: Emissions::default(),
                 commands: Vec::new(),
                 finished: finished.clone(),
                 next_id: self.next_id,
                 tick_s: self.tick_s,
                 reverse_par: self.reverse_par,
                 traps: Vec::new(),
+                scopes: Vec::new(),
+                frames: Vec::new(),
+                incarnations: self.incarnations.clone(),
+                errors: Vec::new(),
+                ended_vars: Vec::new(),
             };
             let outcome = match state.clone() {
-                None => now.start_seq(&self.program.body, 0),
-                Some(st) => now.resume_seq(&self.program.body, st),
+                None => now.start_seq(&program.body, 0),
+                Some(st) => now.resume_seq(&program.body, st),
             };
             if now.emitted != assumed {
                 assumed = now.emitted;
@@ -212,16 +246,39 @@ impl Machine {
                 mut commands,
                 finished,
                 next_id,
+                incarnations,
+                errors,
+                ended_vars,
                 ..
             } = now;
+            let emitted_names = emitted.present.iter().map(|k| Signal::Emitted(k.name().to_string()));
+            // The first error in the source ends the program (the same whatever the order of the branches).
+            if let Some(error) = errors.into_iter().min_by_key(|e| (e.span(), e.clone())) {
+                let mut present = present;
+                present.extend(emitted_names);
+                // A motion that arrived in this instant is not braked.
+                self.finished = finished;
+                let commands = self.kill();
+                return Reaction {
+                    instant,
+                    present: present.into_iter().collect(),
+                    commands,
+                    active: Vec::new(),
+                    ended: true,
+                    error: Some(error),
+                    values: Vec::new(),
+                    variables: Vec::new(),
+                };
+            }
             self.next_id = next_id;
+            self.incarnations = incarnations;
             commands.sort_by_key(Command::order);
             let mut active = Vec::new();
             self.phase = match outcome {
                 // An exit always has its trap (the checker refuses one without).
                 Outcome::Done | Outcome::Exit(_) => Phase::Ended,
                 Outcome::Paused(st) => {
-                    active_seq(&self.program.body, &st, &mut active);
+                    active_seq(&program.body, &st, &mut active);
                     Phase::Running(st)
                 }
             };
@@ -235,7 +292,8 @@ impl Machine {
                 .into_iter()
                 .filter(|id| held.iter().any(|(h, _)| h == id))
                 .collect();
-            present.extend(emitted.into_iter().map(Signal::Emitted));
+            let (values, variables) = self.remember(&present, &emitted, ended_vars);
+            present.extend(emitted_names);
             return Reaction {
                 instant,
                 present: present.into_iter().collect(),
@@ -243,8 +301,11 @@ impl Machine {
                 active,
                 ended: self.ended(),
                 error: None,
+                values,
+                variables,
             };
         }
+        self.finished = finished;
         let commands = self.kill();
         Reaction {
             instant,
@@ -253,7 +314,56 @@ impl Machine {
             active: Vec::new(),
             ended: true,
             error: Some(RuntimeError::NotConstructive),
+            values: Vec::new(),
+            variables: Vec::new(),
         }
+    }
+
+    /// Keeps what the next instants read of this one (its signals for `pre`, the values for `?S`), forgets the
+    /// local signals that ended, and gives the instant's values and variables for the chronogram.
+    fn remember(
+        &mut self,
+        inputs: &BTreeSet<Signal>,
+        emitted: &Emissions,
+        ended_vars: Vec<super::step::VarSlot>,
+    ) -> (Vec<SignalValue>, Vec<VariableValue>) {
+        let mut alive = BTreeSet::new();
+        let mut vars = Vec::new();
+        if let Phase::Running(st) = &self.phase {
+            st.locals(&mut alive);
+            st.variables(&mut vars);
+        }
+        let memory = &mut self.memory;
+        for (key, (value, _)) in &emitted.values {
+            memory.values.insert(key.clone(), *value);
+        }
+        memory
+            .values
+            .retain(|key, _| matches!(key, super::step::Key::Global(_)) || alive.contains(key));
+        memory.pre_present = emitted.present.clone();
+        memory.pre_inputs = inputs.clone();
+
+        let mut values: Vec<SignalValue> = emitted
+            .values
+            .iter()
+            .map(|(key, (value, _))| SignalValue {
+                name: key.name().to_string(),
+                value: *value,
+            })
+            .collect();
+        values.sort_by(|a, b| a.name.cmp(&b.name).then(a.value.total_cmp(&b.value)));
+        values.dedup();
+        let mut variables: Vec<VariableValue> = vars
+            .into_iter()
+            .chain(ended_vars.iter())
+            .map(|v| VariableValue {
+                name: v.name.clone(),
+                value: v.value,
+            })
+            .collect();
+        variables.sort_by(|a, b| a.name.cmp(&b.name).then(a.value.total_cmp(&b.value)));
+        variables.dedup();
+        (values, variables)
     }
 }
 
@@ -266,6 +376,8 @@ impl Reaction {
             active: vec![],
             ended: true,
             error: None,
+            values: vec![],
+            variables: vec![],
         }
     }
 }

@@ -1,6 +1,7 @@
 //! Reactive robot programs: a small synchronous language in the style of Esterel and HipHop
 //! (`await`, `abort`, `weak abort`, `suspend`, `every`, `par`, `present`, `trap`/`exit`, `sustain`, `loop … each`,
-//! counted and timed tests), with English and French keywords.
+//! counted and timed tests, local signals, `pre`, valued signals, variables and arithmetic), with English and
+//! French keywords.
 //!
 //! Pure and WASM-compatible: no I/O, no threads, no clock. The host (the server's motion service, or the
 //! browser's [`dry_run`]) calls [`Machine::react`] once per tick, gives the signals of that instant and
@@ -23,25 +24,33 @@ pub mod command;
 pub mod diagnostic;
 pub mod dry_run;
 pub mod examples;
+mod expr;
 pub mod lang;
 mod lexer;
 pub mod limits;
 pub mod machine;
 pub mod parser;
 pub mod pretty;
+mod runtime_error;
+mod signal_syntax;
 mod step;
 pub mod timed_inputs;
 
-pub use ast::{CoilTurn, Count, Motion, Pos, Program, Signal, SignalRef, Span, Stmt, StmtKind, Within};
+pub use ast::{
+    BinOp, CmpOp, CoilTurn, Cond, CondKind, Count, Expr, ExprKind, Function, Motion, Pos, Program, Signal, SignalRef,
+    Span, Stmt, StmtKind, Within,
+};
 pub use check::{check, compile, CheckedProgram};
 pub use command::{Command, MotionId};
 pub use diagnostic::{Code, Diagnostic, Expected, Found, LoopKind, Severity};
 pub use dry_run::{dry_run, DryRun, DryRunError, DryRunOptions, InstantTrace, MoveOutcome, PlannedMove, TimedSignal};
 pub use lang::{Builtin, Keyword, Lang};
-pub use machine::{Inputs, Machine, MachineError, Reaction, RuntimeError, DEFAULT_TICK_S};
+pub use machine::{Inputs, Machine, MachineError, Reaction, RuntimeError, SignalValue, VariableValue, DEFAULT_TICK_S};
 pub use parser::parse;
 pub use pretty::pretty;
 pub use timed_inputs::parse_timed_signals;
 
 #[cfg(test)]
 mod semantics_tests;
+#[cfg(test)]
+mod values_tests;

@@ -6,14 +6,16 @@
 
 use winnow::stream::{Location, Stream};
 
-use super::ast::{CoilTurn, Count, Motion, Program, Signal, SignalRef, Stmt, StmtKind, Within};
+use super::ast::{CoilTurn, Count, Expr, Motion, Program, Signal, SignalRef, Stmt, StmtKind, Within};
 use super::diagnostic::{Code, Diagnostic, Expected};
-use super::lang::{classify, Builtin, Keyword, Lang, Word};
+use super::expr::{condition_or_signal, constant_value, expression, is_constant};
+use super::lang::{classify, same_word, Builtin, Keyword, Lang, Word};
 use super::lexer::{
     at_line_end, expect_punct, expect_word, fail, keyword_words, optional_word, peek, run, skip, token, In, PResult,
     Tok,
 };
 use super::limits::{MAX_COORD_M, MAX_DEPTH, MAX_REPEAT, MAX_SECONDS, MAX_TURNS};
+use super::signal_syntax::{button_name, plain_signal};
 use crate::point::MAX_COILS;
 
 /// Parses a whole program. Does not check it: see [`check`](super::check::check).
@@ -76,13 +78,9 @@ fn statement(i: &mut In<'_>, depth: usize) -> PResult<Stmt> {
         Word::Move => {
             let t = token(i)?;
             if t.is_word(&["to"]) {
-                StmtKind::Motion {
-                    motion: Motion::MoveTo { target: triple(i)? },
-                }
+                move_statement(i, false)?
             } else if t.is_word(&["by"]) {
-                StmtKind::Motion {
-                    motion: Motion::MoveBy { delta: triple(i)? },
-                }
+                move_statement(i, true)?
             } else {
                 return t.unexpected(Expected::ToOrBy);
             }
@@ -91,9 +89,7 @@ fn statement(i: &mut In<'_>, depth: usize) -> PResult<Stmt> {
             let t = peek(i)?;
             if t.is_word(&["à"]) {
                 token(i)?;
-                StmtKind::Motion {
-                    motion: Motion::MoveTo { target: triple(i)? },
-                }
+                move_statement(i, false)?
             } else if let Tok::Quoted(_) = t.tok {
                 StmtKind::Motion {
                     motion: Motion::Go { name: quoted(i)? },
@@ -104,9 +100,7 @@ fn statement(i: &mut In<'_>, depth: usize) -> PResult<Stmt> {
         }
         Word::Deplacer => {
             expect_word(i, &["de"], Expected::Keyword(Keyword::MoveBy))?;
-            StmtKind::Motion {
-                motion: Motion::MoveBy { delta: triple(i)? },
-            }
+            move_statement(i, true)?
         }
         Word::En => {
             expect_word(i, &["parallèle"], Expected::Keyword(Keyword::Par))?;
@@ -157,18 +151,50 @@ fn statement(i: &mut In<'_>, depth: usize) -> PResult<Stmt> {
                 StmtKind::Loop { body }
             }
         }
-        Word::Keyword(Keyword::Present) => {
-            let signal = plain_signal(i)?;
+        // `present S`, `if S`, `si S`: a signal alone is tested in this instant; `if n > 2`, `if pre(S)`, `si n > 2`:
+        // a condition (the English `present` takes a signal only).
+        Word::Keyword(Keyword::Present | Keyword::If) => {
+            let test = if same_word(word, Keyword::Present.word(Lang::En)) {
+                Err(plain_signal(i)?)
+            } else {
+                condition_or_signal(i)?
+            };
             let then = block(i, depth)?;
             let otherwise = if optional_word(i, &keyword_words(Keyword::Else))? {
                 Some(block(i, depth)?)
             } else {
                 None
             };
-            StmtKind::Present {
-                signal,
-                then,
-                otherwise,
+            match test {
+                Err(signal) => StmtKind::Present {
+                    signal,
+                    then,
+                    otherwise,
+                },
+                Ok(cond) => StmtKind::If { cond, then, otherwise },
+            }
+        }
+        Word::Keyword(Keyword::Signal) => {
+            let name = trap_name(i)?;
+            StmtKind::Signal {
+                name,
+                body: block(i, depth)?,
+            }
+        }
+        Word::Keyword(Keyword::Var) => {
+            let name = trap_name(i)?;
+            expect_punct(i, '=', Expected::Equals)?;
+            StmtKind::Var {
+                name,
+                value: expression(i)?,
+            }
+        }
+        // `n = n + 1` (a single `=`: `n == 1` is no statement).
+        Word::Name if peek(i)?.tok == Tok::Punct('=') && !equals_twice(i)? => {
+            token(i)?;
+            StmtKind::Assign {
+                name: word.to_string(),
+                value: expression(i)?,
             }
         }
         Word::Keyword(Keyword::Pause) => StmtKind::Pause,
@@ -205,9 +231,17 @@ fn statement(i: &mut In<'_>, depth: usize) -> PResult<Stmt> {
                 body: block(i, depth)?,
             }
         }
-        Word::Keyword(Keyword::Emit) => StmtKind::Emit {
-            name: own_name(i, first.start)?,
-        },
+        Word::Keyword(Keyword::Emit) => {
+            let name = own_name(i, first.start)?;
+            if peek(i)?.tok == Tok::Punct('(') {
+                token(i)?;
+                let value = expression(i)?;
+                expect_punct(i, ')', Expected::CloseParen)?;
+                StmtKind::EmitValue { name, value }
+            } else {
+                StmtKind::Emit { name }
+            }
+        }
         _ => return first.unexpected(Expected::Statement),
     };
     Ok(Stmt {
@@ -339,35 +373,6 @@ fn counted_ref(i: &mut In<'_>, time: bool) -> PResult<SignalRef> {
     Ok(signal)
 }
 
-/// A signal, without `immediate` or a count.
-fn plain_signal(i: &mut In<'_>) -> PResult<SignalRef> {
-    let t = token(i)?;
-    let signal = match t.tok {
-        Tok::Word(w) => match classify(w) {
-            Word::Builtin(b) => Signal::Builtin(b),
-            Word::Keyword(Keyword::Button) => Signal::Button(button_name(i)?),
-            Word::Name => Signal::Emitted(w.to_string()),
-            _ => return t.unexpected(Expected::Signal),
-        },
-        _ => return t.unexpected(Expected::Signal),
-    };
-    Ok(SignalRef {
-        signal,
-        span: i.state.span(t.start, i.current_token_start()),
-        immediate: false,
-        count: None,
-    })
-}
-
-/// A button's name: any word, reserved or not (`button go`), since nothing else can stand there.
-fn button_name(i: &mut In<'_>) -> PResult<String> {
-    let t = token(i)?;
-    match t.tok {
-        Tok::Word(w) => Ok(w.to_string()),
-        _ => t.unexpected(Expected::Name),
-    }
-}
-
 fn quoted(i: &mut In<'_>) -> PResult<String> {
     let t = token(i)?;
     match t.tok {
@@ -440,16 +445,52 @@ pub(crate) fn duration(i: &mut In<'_>) -> PResult<f64> {
     Ok(seconds)
 }
 
-/// `(x, y, z)`.
-fn triple(i: &mut In<'_>) -> PResult<[f64; 3]> {
+/// True when the `=` that comes next is followed at once by another (`==`, a comparison).
+fn equals_twice(i: &mut In<'_>) -> PResult<bool> {
+    let checkpoint = i.checkpoint();
+    token(i)?;
+    let twice = i.peek_token() == Some('=');
+    i.reset(&checkpoint);
+    Ok(twice)
+}
+
+/// `(x, y, z)` of a `move to` (`relative`: `move by`): numbers only make a [`Motion`], checked against
+/// ±[`MAX_COORD_M`] here; expressions that read variables or signals make a [`StmtKind::ComputedMove`],
+/// computed when it starts.
+fn move_statement(i: &mut In<'_>, relative: bool) -> PResult<StmtKind> {
     expect_punct(i, '(', Expected::OpenParen)?;
-    let x = bounded(i, -MAX_COORD_M, MAX_COORD_M)?;
+    let x = expression(i)?;
     expect_punct(i, ',', Expected::Comma)?;
-    let y = bounded(i, -MAX_COORD_M, MAX_COORD_M)?;
+    let y = expression(i)?;
     expect_punct(i, ',', Expected::Comma)?;
-    let z = bounded(i, -MAX_COORD_M, MAX_COORD_M)?;
+    let z = expression(i)?;
     expect_punct(i, ')', Expected::CloseParen)?;
-    Ok([x, y, z])
+    let point = [x, y, z];
+    if !point.iter().all(is_constant) {
+        return Ok(StmtKind::ComputedMove { relative, point });
+    }
+    let mut numbers = [0.0; 3];
+    for (n, e) in numbers.iter_mut().zip(&point) {
+        *n = coordinate(e)?;
+    }
+    let motion = if relative {
+        Motion::MoveBy { delta: numbers }
+    } else {
+        Motion::MoveTo { target: numbers }
+    };
+    Ok(StmtKind::Motion { motion })
+}
+
+fn coordinate(e: &Expr) -> PResult<f64> {
+    let v = constant_value(e)?;
+    if v.abs() > MAX_COORD_M {
+        return fail(
+            e.span.start.offset,
+            e.span.end.offset,
+            Code::NumberTooLarge { max: MAX_COORD_M },
+        );
+    }
+    Ok(v)
 }
 
 /// `coil` has been read: `A wind 0.5` / `A unwind 0.5`.

@@ -3,7 +3,7 @@
 
 use std::fmt::{self, Write};
 
-use super::ast::{Count, Motion, Program, SignalRef, Stmt, StmtKind};
+use super::ast::{BinOp, Cond, CondKind, Count, Expr, ExprKind, Function, Motion, Program, SignalRef, Stmt, StmtKind};
 use super::lang::{Keyword, Lang};
 use crate::point::coil_name;
 
@@ -44,6 +44,65 @@ fn signal(sig: &SignalRef, lang: Lang) -> String {
         format!("{} {written}", Keyword::Immediate.word(lang))
     } else {
         written
+    }
+}
+
+/// How tightly an expression binds: a sum 1, a product 2, a sign 3, the rest 4.
+fn precedence(e: &Expr) -> u8 {
+    match &e.kind {
+        ExprKind::Binary {
+            op: BinOp::Add | BinOp::Sub,
+            ..
+        } => 1,
+        ExprKind::Binary { .. } => 2,
+        ExprKind::Neg { .. } => 3,
+        _ => 4,
+    }
+}
+
+/// `e` as source, in parentheses if it binds less tightly than `at_least`. Every tree prints so that it parses
+/// back to itself: `a - (b - c)` keeps its parentheses, `-(2)` is the sign of 2 (`-2` is the number).
+pub(crate) fn expr(e: &Expr, at_least: u8, lang: Lang) -> String {
+    let text = match &e.kind {
+        ExprKind::Number { value } => format!("{value}"),
+        ExprKind::Var { name } => name.clone(),
+        ExprKind::Value { name } => format!("?{name}"),
+        ExprKind::PreValue { name } => format!("pre(?{name})"),
+        ExprKind::Neg { operand } => match operand.kind {
+            ExprKind::Number { .. } => format!("-({})", expr(operand, 0, lang)),
+            _ => format!("-{}", expr(operand, 3, lang)),
+        },
+        ExprKind::Binary { op, left, right } => {
+            let p = precedence(e);
+            let sign = match op {
+                BinOp::Add => "+",
+                BinOp::Sub => "-",
+                BinOp::Mul => "*",
+                BinOp::Div => "/",
+            };
+            format!("{} {sign} {}", expr(left, p, lang), expr(right, p + 1, lang))
+        }
+        ExprKind::Call { function, args } => {
+            let args: Vec<String> = args.iter().map(|a| expr(a, 0, lang)).collect();
+            let name = match function {
+                Function::Sqrt | Function::Min | Function::Max => function.word(lang),
+            };
+            format!("{name}({})", args.join(", "))
+        }
+    };
+    if precedence(e) < at_least {
+        format!("({text})")
+    } else {
+        text
+    }
+}
+
+fn condition(cond: &Cond, lang: Lang) -> String {
+    match &cond.kind {
+        CondKind::Compare { op, left, right } => {
+            format!("{} {} {}", expr(left, 0, lang), op.sign(), expr(right, 0, lang))
+        }
+        CondKind::Pre { signal: s } => format!("pre({})", signal(s, lang)),
     }
 }
 
@@ -152,6 +211,27 @@ fn statement(out: &mut String, stmt: &Stmt, level: usize, lang: Lang) -> fmt::Re
             block(out, body, level, lang)
         }
         StmtKind::Exit { name } => write!(out, "{} {name}", w(Keyword::Exit)),
+        StmtKind::Signal { name, body } => {
+            write!(out, "{} {name} ", w(Keyword::Signal))?;
+            block(out, body, level, lang)
+        }
+        StmtKind::EmitValue { name, value } => write!(out, "{} {name}({})", w(Keyword::Emit), expr(value, 0, lang)),
+        StmtKind::Var { name, value } => write!(out, "{} {name} = {}", w(Keyword::Var), expr(value, 0, lang)),
+        StmtKind::Assign { name, value } => write!(out, "{name} = {}", expr(value, 0, lang)),
+        StmtKind::If { cond, then, otherwise } => {
+            write!(out, "{} {} ", w(Keyword::If), condition(cond, lang))?;
+            block(out, then, level, lang)?;
+            if let Some(otherwise) = otherwise {
+                write!(out, " {} ", w(Keyword::Else))?;
+                block(out, otherwise, level, lang)?;
+            }
+            Ok(())
+        }
+        StmtKind::ComputedMove { relative, point } => {
+            let keyword = if *relative { Keyword::MoveBy } else { Keyword::MoveTo };
+            let [x, y, z] = point.each_ref().map(|e| expr(e, 0, lang));
+            write!(out, "{} ({x}, {y}, {z})", w(keyword))
+        }
     }?;
     out.push('\n');
     Ok(())

@@ -5,12 +5,12 @@ use super::{
     compile, Builtin, Command, Inputs, Machine, MachineError, Motion, MotionId, Reaction, Signal, DEFAULT_TICK_S,
 };
 
-fn machine(source: &str) -> Machine {
+pub(super) fn machine(source: &str) -> Machine {
     let program = compile(source).unwrap_or_else(|e| panic!("{source}: {e:?}"));
     Machine::new(&program, DEFAULT_TICK_S).expect("tick")
 }
 
-fn run_machine(mut m: Machine, instants: u64, script: &dyn Fn(u64) -> Inputs) -> Vec<Reaction> {
+pub(super) fn run_machine(mut m: Machine, instants: u64, script: &dyn Fn(u64) -> Inputs) -> Vec<Reaction> {
     let mut trace = Vec::new();
     for k in 0..instants {
         let r = m.react(&script(k));
@@ -24,19 +24,19 @@ fn run_machine(mut m: Machine, instants: u64, script: &dyn Fn(u64) -> Inputs) ->
 }
 
 /// Runs `source` for at most `instants` instants (stopping at its end), inputs from `script`.
-fn run(source: &str, instants: u64, script: impl Fn(u64) -> Inputs) -> Vec<Reaction> {
+pub(super) fn run(source: &str, instants: u64, script: impl Fn(u64) -> Inputs) -> Vec<Reaction> {
     let forward = run_machine(machine(source), instants, &script);
     let backward = run_machine(machine(source).reversed(), instants, &script);
     assert_eq!(forward, backward, "par branch order changed the trace of {source}");
     forward
 }
 
-fn button(name: &str) -> Signal {
+pub(super) fn button(name: &str) -> Signal {
     Signal::Button(name.to_string())
 }
 
 /// `signal` at the instants listed.
-fn at(signal: Signal, instants: &'static [u64]) -> impl Fn(u64) -> Inputs {
+pub(super) fn at(signal: Signal, instants: &'static [u64]) -> impl Fn(u64) -> Inputs {
     move |k| {
         if instants.contains(&k) {
             Inputs::signals([signal.clone()])
@@ -47,7 +47,7 @@ fn at(signal: Signal, instants: &'static [u64]) -> impl Fn(u64) -> Inputs {
 }
 
 /// The instants in which the emitted name was present.
-fn when(trace: &[Reaction], name: &str) -> Vec<u64> {
+pub(super) fn when(trace: &[Reaction], name: &str) -> Vec<u64> {
     let signal = Signal::Emitted(name.to_string());
     trace
         .iter()
@@ -56,11 +56,11 @@ fn when(trace: &[Reaction], name: &str) -> Vec<u64> {
         .collect()
 }
 
-fn end(trace: &[Reaction]) -> Option<u64> {
+pub(super) fn end(trace: &[Reaction]) -> Option<u64> {
     trace.iter().find(|r| r.ended).map(|r| r.instant)
 }
 
-fn commands(trace: &[Reaction]) -> Vec<(u64, String)> {
+pub(super) fn commands(trace: &[Reaction]) -> Vec<(u64, String)> {
     trace
         .iter()
         .flat_map(|r| {
@@ -347,11 +347,11 @@ fn english_and_french_versions_give_the_same_trace() {
     assert!(!when(&a, "ouch").is_empty() && !when(&a, "moved").is_empty());
 }
 
-fn bump_at(instants: &'static [u64]) -> impl Fn(u64) -> Inputs {
+pub(super) fn bump_at(instants: &'static [u64]) -> impl Fn(u64) -> Inputs {
     at(Signal::Builtin(Builtin::Bump), instants)
 }
 
-const NEVER: [u64; 0] = [];
+pub(super) const NEVER: [u64; 0] = [];
 
 #[test]
 fn present_tests_its_signal_in_this_instant() {
@@ -666,7 +666,7 @@ mod properties {
     /// Runs `m` with a host that reports every moving motion arrived when `step.1` says so, and checks the
     /// host's view at every instant: commands name motions the program started and did not finish, at most
     /// one motion exists at a time, none is left when the program ends.
-    fn hosted(mut m: Machine, steps: &[(u8, bool)]) -> Result<Vec<Reaction>, TestCaseError> {
+    fn hosted(mut m: Machine, steps: &[(u8, bool)], reads_now: bool) -> Result<Vec<Reaction>, TestCaseError> {
         let mut live: BTreeSet<MotionId> = BTreeSet::new();
         let mut paused: BTreeSet<MotionId> = BTreeSet::new();
         let mut trace = Vec::new();
@@ -684,7 +684,12 @@ mod properties {
                 live.retain(|id| !inputs.arrived.contains(id));
             }
             let r = m.react(&inputs);
-            prop_assert_eq!(&r.error, &None);
+            // A computation may fail (a division by zero, a value read before any): it ends the program, the
+            // same way in any order. Only a program that reads a value of its instant (`?S`) may fail to
+            // settle: the causality rule does not look at values.
+            if r.error == Some(crate::reactive::RuntimeError::NotConstructive) {
+                prop_assert!(reads_now, "{:?}", r.error);
+            }
             for c in &r.commands {
                 match c {
                     Command::Start { id, .. } => prop_assert!(live.insert(*id)),
@@ -747,9 +752,13 @@ mod properties {
         ) {
             // Most random programs are refused (instantaneous loops, motions in two branches, cycles).
             let Ok(checked) = check(p) else { return Ok(()) };
+            let mut reads_now = false;
+            crate::reactive::ast::walk(&checked.program().body, &mut |stmt| {
+                reads_now |= stmt.exprs().iter().any(|e| !e.reads_now().is_empty());
+            });
             let machine = Machine::new(&checked, DEFAULT_TICK_S).expect("tick");
-            let forward = hosted(machine.clone(), &steps)?;
-            let backward = hosted(machine.reversed(), &steps)?;
+            let forward = hosted(machine.clone(), &steps, reads_now)?;
+            let backward = hosted(machine.reversed(), &steps, reads_now)?;
             prop_assert_eq!(forward, backward);
         }
 

@@ -4,11 +4,61 @@
 //! The state of a paused program is a tree that mirrors the syntax tree ([`St`]); a reaction reads the
 //! signals of the instant from [`Instant`] and never looks at the clock.
 
-use std::collections::BTreeSet;
+use std::collections::{BTreeMap, BTreeSet};
 
-use super::ast::{Count, Signal, SignalRef, Span, Stmt, StmtKind};
+use super::ast::{Cond, CondKind, Count, Expr, Motion, Pos, Signal, SignalRef, Span, Stmt, StmtKind};
 use super::command::{Command, MotionId};
+use super::expr::{compare, eval, same_number, Env};
 use super::lang::Builtin;
+use super::limits::MAX_COORD_M;
+use super::runtime_error::RuntimeError;
+
+/// A signal the program emits, as the machine tells them apart: a name of the program's, or one incarnation of
+/// a local signal — its declaration (the statement's address in the machine's program, which never moves) and
+/// which start of that declaration it is. A local signal started again (a loop's next round) is another key:
+/// absent, with no value, whatever the last round did, even in the instant the two rounds meet.
+#[derive(Debug, Clone, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub(crate) enum Key {
+    Global(String),
+    Local { name: String, decl: usize, round: u32 },
+}
+
+impl Key {
+    pub(crate) fn name(&self) -> &str {
+        match self {
+            Key::Global(name) | Key::Local { name, .. } => name,
+        }
+    }
+}
+
+/// What the program emitted in one instant (or is assumed to have emitted).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub(crate) struct Emissions {
+    pub present: BTreeSet<Key>,
+    /// The values emitted, each with the `emit` that gave it. Of two different values the one written first
+    /// is kept (and it is an error), so that the order of the `par` branches never shows.
+    pub values: BTreeMap<Key, (f64, Span)>,
+}
+
+/// What an instant knows of the earlier ones.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct Memory {
+    /// The last value each signal carried, up to the end of the previous instant (`pre(?S)`; `?S` when S is
+    /// not emitted now).
+    pub values: BTreeMap<Key, f64>,
+    /// The program's signals present in the previous instant (`pre(S)`).
+    pub pre_present: BTreeSet<Key>,
+    /// The host's signals present in the previous instant.
+    pub pre_inputs: BTreeSet<Signal>,
+}
+
+/// A variable: its name, where its `var` is, and its value.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct VarSlot {
+    pub name: String,
+    pub at: Pos,
+    pub value: f64,
+}
 
 /// Where a paused statement is.
 #[derive(Debug, Clone, PartialEq)]
@@ -22,10 +72,11 @@ pub(crate) enum St {
     Wait {
         left: u32,
     },
-    /// A statement list paused at `index`.
+    /// A statement list paused at `index`, with the variables its `var`s declared so far.
     Seq {
         index: usize,
         child: Box<St>,
+        vars: Vec<VarSlot>,
     },
     /// `done` iterations finished, the next one is in `child`.
     Repeat {
@@ -67,7 +118,12 @@ pub(crate) enum St {
         body: Option<Box<St>>,
         seen: u32,
     },
-    /// The branch a `present` took.
+    /// The body of a local signal, one incarnation of it.
+    Local {
+        key: Key,
+        child: Box<St>,
+    },
+    /// The branch a `present` (or an `if`) took.
     Present {
         then: bool,
         child: Box<St>,
@@ -107,9 +163,11 @@ impl Outcome {
 pub(crate) struct Instant<'a> {
     /// The host's signals this instant (with `tick`, and `arrived` if a motion arrived).
     pub inputs: &'a BTreeSet<Signal>,
-    /// The emitted names assumed present this instant (the machine iterates until it equals `emitted`).
-    pub assumed: &'a BTreeSet<String>,
-    pub emitted: BTreeSet<String>,
+    /// The signals (and values) assumed emitted this instant (the machine iterates until it equals `emitted`).
+    pub assumed: &'a Emissions,
+    /// The earlier instants' values and signals.
+    pub memory: &'a Memory,
+    pub emitted: Emissions,
     pub commands: Vec<Command>,
     /// Motions the host reported arrived and no statement has taken note of yet.
     pub finished: BTreeSet<MotionId>,
@@ -119,6 +177,40 @@ pub(crate) struct Instant<'a> {
     pub reverse_par: bool,
     /// The names of the traps around the statement reacting, outermost first.
     pub traps: Vec<String>,
+    /// The local signals around the statement reacting, outermost first.
+    pub scopes: Vec<(String, Key)>,
+    /// The variables in scope: one frame per statement list around the statement reacting, outermost first.
+    pub frames: Vec<Vec<VarSlot>>,
+    /// How many times each local signal declaration has started (its incarnations).
+    pub incarnations: BTreeMap<usize, u32>,
+    /// What went wrong in this reaction (it counts only if the instant settles on it).
+    pub errors: Vec<RuntimeError>,
+    /// The variables of the statement lists that ended in this instant, with their last values.
+    pub ended_vars: Vec<VarSlot>,
+}
+
+impl Env for Instant<'_> {
+    fn var(&self, name: &str) -> Option<f64> {
+        self.frames
+            .iter()
+            .rev()
+            .flat_map(|f| f.iter().rev())
+            .find(|v| v.name == name)
+            .map(|v| v.value)
+    }
+
+    fn value(&self, name: &str) -> Option<f64> {
+        let key = self.key(name);
+        self.assumed
+            .values
+            .get(&key)
+            .map(|(v, _)| *v)
+            .or_else(|| self.memory.values.get(&key).copied())
+    }
+
+    fn pre_value(&self, name: &str) -> Option<f64> {
+        self.memory.values.get(&self.key(name)).copied()
+    }
 }
 
 /// Instants a duration lasts: at least one, rounded up (with slack for 2 s / 0.02 s = 100.000…01).
@@ -132,11 +224,120 @@ pub(crate) fn instants(seconds: f64, tick_s: f64) -> u32 {
 }
 
 impl Instant<'_> {
+    /// The signal a name of the program means here: the innermost local signal of that name, else the
+    /// program's own.
+    fn key(&self, name: &str) -> Key {
+        self.scopes
+            .iter()
+            .rev()
+            .find(|(n, _)| n == name)
+            .map_or_else(|| Key::Global(name.to_string()), |(_, key)| key.clone())
+    }
+
     fn present(&self, signal: &SignalRef) -> bool {
         match &signal.signal {
-            Signal::Emitted(name) => self.assumed.contains(name),
+            Signal::Emitted(name) => self.assumed.present.contains(&self.key(name)),
             other => self.inputs.contains(other),
         }
+    }
+
+    /// `pre(S)`: present in the previous instant (this incarnation, for a local signal).
+    fn was_present(&self, signal: &SignalRef) -> bool {
+        match &signal.signal {
+            Signal::Emitted(name) => self.memory.pre_present.contains(&self.key(name)),
+            other => self.memory.pre_inputs.contains(other),
+        }
+    }
+
+    fn emit(&mut self, name: &str) {
+        let key = self.key(name);
+        self.emitted.present.insert(key);
+    }
+
+    fn emit_value(&mut self, name: &str, value: f64, at: Span) {
+        let key = self.key(name);
+        self.emitted.present.insert(key.clone());
+        match self.emitted.values.get_mut(&key) {
+            None => {
+                self.emitted.values.insert(key, (value, at));
+            }
+            Some((old, old_at)) => {
+                if !same_number(*old, value) {
+                    self.errors.push(RuntimeError::ValueConflict {
+                        signal: name.to_string(),
+                        at: at.min(*old_at),
+                    });
+                }
+                // The same whatever the order of the emits: the first in the source (then the smaller value).
+                if (at, value.to_bits()) < (*old_at, old.to_bits()) {
+                    *old = value;
+                    *old_at = at;
+                }
+            }
+        }
+    }
+
+    /// Computes `e`; an error is noted (it ends the program if the instant settles on it) and counts as 0.
+    fn number(&mut self, e: &Expr) -> f64 {
+        match eval(e, &*self) {
+            Ok(v) => v,
+            Err(error) => {
+                self.errors.push(error);
+                0.0
+            }
+        }
+    }
+
+    fn holds(&mut self, cond: &Cond) -> bool {
+        match &cond.kind {
+            CondKind::Compare { op, left, right } => {
+                let (a, b) = (self.number(left), self.number(right));
+                compare(*op, a, b)
+            }
+            CondKind::Pre { signal } => self.was_present(signal),
+        }
+    }
+
+    fn start_motion(&mut self, motion: Motion, stmt: &Stmt) -> Outcome {
+        let id = MotionId(self.next_id);
+        self.next_id += 1;
+        self.commands.push(Command::Start {
+            id,
+            motion,
+            line: stmt.span.start.line,
+            span: stmt.span,
+        });
+        Outcome::Paused(St::Motion { id, paused: false })
+    }
+
+    /// The branch a `present` or an `if` took, started.
+    fn branch_start(&mut self, then: bool, then_body: &[Stmt], otherwise: Option<&[Stmt]>) -> Outcome {
+        match if then { Some(then_body) } else { otherwise } {
+            None => Outcome::Done,
+            Some(b) => self.start_seq(b, 0).map(|c| St::Present {
+                then,
+                child: Box::new(c),
+            }),
+        }
+    }
+
+    fn branch_resume(&mut self, then: bool, then_body: &[Stmt], otherwise: Option<&[Stmt]>, child: St) -> Outcome {
+        let branch = if then { then_body } else { otherwise.unwrap_or_default() };
+        self.resume_seq(branch, child).map(|c| St::Present {
+            then,
+            child: Box::new(c),
+        })
+    }
+
+    /// The body of a local signal, with the signal in scope.
+    fn local(&mut self, name: &str, key: Key, react: impl FnOnce(&mut Self) -> Outcome) -> Outcome {
+        self.scopes.push((name.to_string(), key.clone()));
+        let outcome = react(self);
+        self.scopes.pop();
+        outcome.map(|c| St::Local {
+            key,
+            child: Box::new(c),
+        })
     }
 
     /// Counts an occurrence of `signal` if it is present; true when it is the one the test waits for.
@@ -161,7 +362,34 @@ impl Instant<'_> {
         }
     }
 
+    /// Starts a statement list (a block, a body, a branch): its variables are fresh.
     pub(crate) fn start_seq(&mut self, body: &[Stmt], from: usize) -> Outcome {
+        self.frames.push(Vec::new());
+        let outcome = self.seq_from(body, from);
+        self.close_frame(outcome)
+    }
+
+    pub(crate) fn resume_seq(&mut self, body: &[Stmt], st: St) -> Outcome {
+        let St::Seq { index, child, vars } = st else {
+            return Outcome::Done;
+        };
+        let Some(stmt) = body.get(index) else {
+            return Outcome::Done;
+        };
+        self.frames.push(vars);
+        let outcome = match self.resume(stmt, *child) {
+            Outcome::Done => self.seq_from(body, index + 1),
+            other => other.map(|st| St::Seq {
+                index,
+                child: Box::new(st),
+                vars: Vec::new(),
+            }),
+        };
+        self.close_frame(outcome)
+    }
+
+    /// The statements of a list from `from` on, in the list's frame (on top of `frames`).
+    fn seq_from(&mut self, body: &[Stmt], from: usize) -> Outcome {
         for (index, stmt) in body.iter().enumerate().skip(from) {
             match self.start(stmt) {
                 Outcome::Done => {}
@@ -169,6 +397,7 @@ impl Instant<'_> {
                     return Outcome::Paused(St::Seq {
                         index,
                         child: Box::new(st),
+                        vars: Vec::new(),
                     })
                 }
                 exit => return exit,
@@ -177,40 +406,96 @@ impl Instant<'_> {
         Outcome::Done
     }
 
-    pub(crate) fn resume_seq(&mut self, body: &[Stmt], st: St) -> Outcome {
-        let St::Seq { index, child } = st else {
-            return Outcome::Done;
-        };
-        let Some(stmt) = body.get(index) else {
-            return Outcome::Done;
-        };
-        match self.resume(stmt, *child) {
-            Outcome::Done => self.start_seq(body, index + 1),
-            other => other.map(|st| St::Seq {
-                index,
-                child: Box::new(st),
-            }),
+    /// The list has reacted: its frame stays in its state if it paused; if it ended, its variables end too.
+    fn close_frame(&mut self, outcome: Outcome) -> Outcome {
+        let vars = self.frames.pop().unwrap_or_default();
+        match outcome {
+            Outcome::Paused(St::Seq { index, child, .. }) => Outcome::Paused(St::Seq { index, child, vars }),
+            other => {
+                self.ended_vars.extend(vars);
+                other
+            }
         }
     }
 
     fn start(&mut self, stmt: &Stmt) -> Outcome {
         match &stmt.kind {
-            StmtKind::Motion { motion } => {
-                let id = MotionId(self.next_id);
-                self.next_id += 1;
-                self.commands.push(Command::Start {
-                    id,
-                    motion: motion.clone(),
-                    line: stmt.span.start.line,
-                    span: stmt.span,
-                });
-                Outcome::Paused(St::Motion { id, paused: false })
+            StmtKind::Motion { motion } => self.start_motion(motion.clone(), stmt),
+            StmtKind::ComputedMove { relative, point } => {
+                let errors = self.errors.len();
+                let mut xyz = [0.0; 3];
+                for (v, e) in xyz.iter_mut().zip(point) {
+                    *v = self.number(e);
+                    if self.errors.len() == errors && v.abs() > MAX_COORD_M {
+                        self.errors.push(RuntimeError::CoordinateTooLarge { at: e.span });
+                    }
+                }
+                if self.errors.len() > errors {
+                    // The program ends in this instant (if it settles so): the move is never started.
+                    return Outcome::Done;
+                }
+                let motion = if *relative {
+                    Motion::MoveBy { delta: xyz }
+                } else {
+                    Motion::MoveTo { target: xyz }
+                };
+                self.start_motion(motion, stmt)
+            }
+            StmtKind::Signal { name, body } => {
+                let decl = std::ptr::from_ref(stmt) as usize;
+                let round = self.incarnations.entry(decl).or_insert(0);
+                *round = round.saturating_add(1);
+                let key = Key::Local {
+                    name: name.clone(),
+                    decl,
+                    round: *round,
+                };
+                self.local(name, key, |now| now.start_seq(body, 0))
+            }
+            StmtKind::EmitValue { name, value } => {
+                let v = self.number(value);
+                self.emit_value(name, v, stmt.span);
+                Outcome::Done
+            }
+            StmtKind::Var { name, value } => {
+                let value = self.number(value);
+                let slot = VarSlot {
+                    name: name.clone(),
+                    at: stmt.span.start,
+                    value,
+                };
+                match self.frames.last_mut() {
+                    Some(frame) => frame.push(slot),
+                    None => self.frames.push(vec![slot]),
+                }
+                Outcome::Done
+            }
+            StmtKind::Assign { name, value } => {
+                let value = self.number(value);
+                let slot = self
+                    .frames
+                    .iter_mut()
+                    .rev()
+                    .flat_map(|f| f.iter_mut().rev())
+                    .find(|v| &v.name == name);
+                match slot {
+                    Some(slot) => slot.value = value,
+                    None => self.errors.push(RuntimeError::UnknownVariable {
+                        name: name.clone(),
+                        at: stmt.span,
+                    }),
+                }
+                Outcome::Done
+            }
+            StmtKind::If { cond, then, otherwise } => {
+                let holds = self.holds(cond);
+                self.branch_start(holds, then, otherwise.as_deref())
             }
             StmtKind::Wait { seconds } => Outcome::Paused(St::Wait {
                 left: instants(*seconds, self.tick_s),
             }),
             StmtKind::Emit { name } => {
-                self.emitted.insert(name.clone());
+                self.emit(name);
                 Outcome::Done
             }
             StmtKind::Block { body } => self.start_seq(body, 0),
@@ -267,23 +552,13 @@ impl Instant<'_> {
                 then,
                 otherwise,
             } => {
-                let (then, branch) = if self.present(signal) {
-                    (true, Some(then.as_slice()))
-                } else {
-                    (false, otherwise.as_deref())
-                };
-                match branch {
-                    None => Outcome::Done,
-                    Some(b) => self.start_seq(b, 0).map(|c| St::Present {
-                        then,
-                        child: Box::new(c),
-                    }),
-                }
+                let present = self.present(signal);
+                self.branch_start(present, then, otherwise.as_deref())
             }
             StmtKind::Pause => Outcome::Paused(St::Pause),
             StmtKind::Halt => Outcome::Paused(St::Halted),
             StmtKind::Sustain { name } => {
-                self.emitted.insert(name.clone());
+                self.emit(name);
                 Outcome::Paused(St::Sustain)
             }
             StmtKind::Trap { name, body } => {
@@ -320,7 +595,7 @@ impl Instant<'_> {
     fn resume(&mut self, stmt: &Stmt, st: St) -> Outcome {
         match (&stmt.kind, st) {
             (_, St::Halted) => Outcome::Paused(St::Halted),
-            (StmtKind::Motion { .. }, St::Motion { id, paused }) => {
+            (StmtKind::Motion { .. } | StmtKind::ComputedMove { .. }, St::Motion { id, paused }) => {
                 if self.finished.remove(&id) {
                     Outcome::Done
                 } else {
@@ -427,22 +702,20 @@ impl Instant<'_> {
                     then: then_body,
                     otherwise,
                     ..
+                }
+                | StmtKind::If {
+                    then: then_body,
+                    otherwise,
+                    ..
                 },
                 St::Present { then, child },
-            ) => {
-                let branch = if then {
-                    then_body.as_slice()
-                } else {
-                    otherwise.as_deref().unwrap_or_default()
-                };
-                self.resume_seq(branch, *child).map(|c| St::Present {
-                    then,
-                    child: Box::new(c),
-                })
+            ) => self.branch_resume(then, then_body, otherwise.as_deref(), *child),
+            (StmtKind::Signal { name, body }, St::Local { key, child }) => {
+                self.local(name, key, |now| now.resume_seq(body, *child))
             }
             (StmtKind::Pause, St::Pause) => Outcome::Done,
             (StmtKind::Sustain { name }, St::Sustain) => {
-                self.emitted.insert(name.clone());
+                self.emit(name);
                 Outcome::Paused(St::Sustain)
             }
             (StmtKind::Trap { name, body }, St::Trap { child }) => {
@@ -605,6 +878,7 @@ impl St {
             | St::AbortHandler { child }
             | St::Present { child, .. }
             | St::Trap { child }
+            | St::Local { child, .. }
             | St::Abort { body: child, .. } => Some(child),
             St::Suspend { child } | St::Every { body: child, .. } => child.as_deref_mut(),
             St::Motion { .. }
@@ -626,6 +900,7 @@ impl St {
             | St::AbortHandler { child }
             | St::Present { child, .. }
             | St::Trap { child }
+            | St::Local { child, .. }
             | St::Abort { body: child, .. } => vec![child],
             St::Suspend { child } | St::Every { body: child, .. } => child.as_deref().into_iter().collect(),
             St::Par { branches } => branches.iter().flatten().collect(),
@@ -642,11 +917,31 @@ impl St {
             child.motions(out);
         }
     }
+
+    /// The variables alive in this state.
+    pub(crate) fn variables<'s>(&'s self, out: &mut Vec<&'s VarSlot>) {
+        if let St::Seq { vars, .. } = self {
+            out.extend(vars);
+        }
+        for child in self.children() {
+            child.variables(out);
+        }
+    }
+
+    /// The incarnations of local signals alive in this state.
+    pub(crate) fn locals<'s>(&'s self, out: &mut BTreeSet<&'s Key>) {
+        if let St::Local { key, .. } = self {
+            out.insert(key);
+        }
+        for child in self.children() {
+            child.locals(out);
+        }
+    }
 }
 
 /// The spans of the statements the program is paused in (the lines to highlight), in no special order.
 pub(crate) fn active_seq(body: &[Stmt], st: &St, out: &mut Vec<Span>) {
-    if let St::Seq { index, child } = st {
+    if let St::Seq { index, child, .. } = st {
         if let Some(stmt) = body.get(*index) {
             active(stmt, child, out);
         }
@@ -663,8 +958,14 @@ fn active(stmt: &Stmt, st: &St, out: &mut Vec<Span>) {
         (StmtKind::Suspend { body, .. }, St::Suspend { child: Some(child) })
         | (StmtKind::Every { body, .. }, St::Every { body: Some(child), .. })
         | (StmtKind::LoopEach { body, .. }, St::Every { body: Some(child), .. }) => active_seq(body, child, out),
-        (StmtKind::Present { then, .. }, St::Present { then: true, child }) => active_seq(then, child, out),
-        (StmtKind::Present { otherwise: Some(o), .. }, St::Present { then: false, child }) => active_seq(o, child, out),
+        (StmtKind::Present { then, .. } | StmtKind::If { then, .. }, St::Present { then: true, child }) => {
+            active_seq(then, child, out)
+        }
+        (
+            StmtKind::Present { otherwise: Some(o), .. } | StmtKind::If { otherwise: Some(o), .. },
+            St::Present { then: false, child },
+        ) => active_seq(o, child, out),
+        (StmtKind::Signal { body, .. }, St::Local { child, .. }) => active_seq(body, child, out),
         (StmtKind::Abort { handler: Some(h), .. }, St::AbortHandler { child }) => active_seq(h, child, out),
         (StmtKind::Await { within: Some(w), .. }, St::AwaitElse { child }) => {
             active_seq(w.handler.as_deref().unwrap_or_default(), child, out)

@@ -91,8 +91,18 @@ fn visit_stmt(stmt: &Stmt, after: &BTreeSet<String>, graph: &mut Graph) {
         | StmtKind::Pause
         | StmtKind::Halt
         | StmtKind::Sustain { .. }
-        | StmtKind::Exit { .. } => {}
-        StmtKind::Trap { body, .. } => visit(body, after, graph),
+        | StmtKind::Exit { .. }
+        | StmtKind::EmitValue { .. }
+        | StmtKind::Var { .. }
+        | StmtKind::Assign { .. }
+        | StmtKind::ComputedMove { .. } => {}
+        // A local signal is counted with the program's names of the same spelling (which may only refuse more).
+        StmtKind::Trap { body, .. } | StmtKind::Signal { body, .. } => visit(body, after, graph),
+        // `if` tests values and `pre`, not a signal of this instant.
+        StmtKind::If { then, otherwise, .. } => {
+            visit(then, after, graph);
+            visit(otherwise.as_deref().unwrap_or_default(), after, graph);
+        }
         StmtKind::Block { body } => visit(body, after, graph),
         StmtKind::Repeat { body, .. } | StmtKind::Loop { body } => {
             // The body restarts in the instant it ends.

@@ -8,7 +8,7 @@ use crate::reactive::diagnostic::{Code, Diagnostic};
 fn first_motion(body: &[Stmt]) -> Option<Span> {
     let mut found = None;
     walk(body, &mut |stmt| {
-        if found.is_none() && matches!(stmt.kind, StmtKind::Motion { .. }) {
+        if found.is_none() && stmt.is_motion() {
             found = Some(stmt.span);
         }
     });

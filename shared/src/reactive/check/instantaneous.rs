@@ -62,11 +62,16 @@ fn never(exits: BTreeSet<String>) -> Surface {
 fn surface(stmt: &Stmt) -> Surface {
     match &stmt.kind {
         StmtKind::Motion { .. }
+        | StmtKind::ComputedMove { .. }
         | StmtKind::Wait { .. }
         | StmtKind::Pause
         | StmtKind::Halt
         | StmtKind::Sustain { .. } => Surface::default(),
-        StmtKind::Emit { .. } => Surface::ends(),
+        StmtKind::Emit { .. } | StmtKind::EmitValue { .. } | StmtKind::Var { .. } | StmtKind::Assign { .. } => {
+            Surface::ends()
+        }
+        StmtKind::Signal { body, .. } => seq(body),
+        StmtKind::If { then, otherwise, .. } => seq(then).or(otherwise.as_deref().map_or_else(Surface::ends, seq)),
         StmtKind::Loop { body } | StmtKind::LoopEach { body, .. } => never(seq(body).exits),
         StmtKind::Every { signal, body } => never(if signal.immediate {
             seq(body).exits

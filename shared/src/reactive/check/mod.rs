@@ -5,13 +5,15 @@
 //! - motions in two branches of one `par` ([`concurrent_motion`]);
 //! - causality cycles ([`causality`]);
 //! - an `exit` outside its `trap` ([`traps`]);
-//! - and, as warnings, names tested that nothing emits ([`signals`]).
+//! - variables used outside their scope or shared between `par` branches ([`values`]);
+//! - and, as warnings, names tested (or whose values are read) that nothing emits ([`signals`], [`values`]).
 
 mod causality;
 mod concurrent_motion;
 pub(crate) mod instantaneous;
 mod signals;
 mod traps;
+mod values;
 
 use serde::Serialize;
 
@@ -81,6 +83,14 @@ pub fn check(program: Program) -> Result<CheckedProgram, Vec<Diagnostic>> {
         causality::check(&program.body, &mut out);
         traps::check(&program.body, &mut out);
         signals::check(&program.body, &mut out);
+        values::check(&program.body, &mut out);
+        // `if n { }` with a variable n: the error says it, the warning "nothing emits n" would only repeat it.
+        let variables: Vec<Span> = out
+            .iter()
+            .filter(|d| matches!(d.code, Code::VariableNotSignal { .. }))
+            .map(|d| d.span)
+            .collect();
+        out.retain(|d| !(matches!(d.code, Code::NeverEmitted { .. }) && variables.contains(&d.span)));
     }
     out.sort_by_key(|d| d.span.start);
     if out.iter().any(Diagnostic::is_error) {
@@ -99,4 +109,19 @@ pub fn check(program: Program) -> Result<CheckedProgram, Vec<Diagnostic>> {
 /// Parses and checks: what the editor calls on every keystroke.
 pub fn compile(source: &str) -> Result<CheckedProgram, Vec<Diagnostic>> {
     check(parse(source).map_err(|e| vec![e])?)
+}
+
+/// A program parsed and not checked, for the machine's tests of what the checker's rules refuse but Esterel
+/// accepts (the causality rule on the text refuses every local signal that meets its next incarnation).
+#[cfg(test)]
+pub(crate) fn unchecked(source: &str) -> CheckedProgram {
+    let program = parse(source).unwrap_or_else(|e| panic!("{source}: {e}"));
+    let buttons = signals::buttons(&program.body);
+    let emitted = signals::emitted(&program.body).into_iter().collect();
+    CheckedProgram {
+        program,
+        warnings: Vec::new(),
+        buttons,
+        emitted,
+    }
 }

@@ -3,7 +3,7 @@
 
 use std::collections::BTreeSet;
 
-use crate::reactive::ast::{walk, Signal, Stmt};
+use crate::reactive::ast::{walk, CondKind, Signal, Stmt, StmtKind};
 use crate::reactive::diagnostic::{Code, Diagnostic};
 
 /// Every name the program emits.
@@ -17,12 +17,19 @@ pub(crate) fn emitted(body: &[Stmt]) -> BTreeSet<String> {
     names
 }
 
-/// Every button the program tests, sorted.
+/// Every button the program tests (`pre(button red)` too), sorted.
 pub(crate) fn buttons(body: &[Stmt]) -> Vec<String> {
     let mut names = BTreeSet::new();
     walk(body, &mut |stmt| {
         if let Some(Signal::Button(name)) = stmt.tested().map(|s| &s.signal) {
             names.insert(name.clone());
+        }
+        if let StmtKind::If { cond, .. } = &stmt.kind {
+            if let CondKind::Pre { signal } = &cond.kind {
+                if let Signal::Button(name) = &signal.signal {
+                    names.insert(name.clone());
+                }
+            }
         }
     });
     names.into_iter().collect()
