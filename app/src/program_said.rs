@@ -2,7 +2,7 @@
 //! the same words on the server's refusals and under the editor while a student types.
 
 use crate::i18n::*;
-use cablebot_shared::reactive::{Code, Diagnostic, Expected, Found, Lang, LoopKind};
+use cablebot_shared::reactive::{Code, Diagnostic, Expected, Found, Lang, LoopKind, RuntimeError};
 
 /// The program's keyword set for a locale (messages quote keywords as the student writes them).
 pub fn lang(locale: Locale) -> Lang {
@@ -86,6 +86,56 @@ pub fn message(locale: Locale, code: &Code) -> String {
         )
         .to_string(),
         Code::NeverEmitted { name } => td_string!(l, program_said.never_emitted, name = name.clone()).to_string(),
+        Code::UnknownVariable { name } => td_string!(l, program_said.unknown_variable, name = name.clone()).to_string(),
+        Code::UnknownFunction { name } => td_string!(l, program_said.unknown_function, name = name.clone()).to_string(),
+        Code::InputValue { signal } => {
+            td_string!(l, program_said.input_value, signal = signal.written(lang(locale))).to_string()
+        }
+        Code::DivisionByZero => td_string!(l, program_said.division_by_zero).to_string(),
+        Code::SquareRootOfNegative => td_string!(l, program_said.square_root_of_negative).to_string(),
+        Code::SharedVariable { name, other } => td_string!(
+            l,
+            program_said.shared_variable,
+            name = name.clone(),
+            line = other.line.to_string(),
+            column = other.column.to_string()
+        )
+        .to_string(),
+        Code::VariableNotSignal { name } => {
+            td_string!(l, program_said.variable_not_signal, name = name.clone()).to_string()
+        }
+    }
+}
+
+/// Why a running program stopped (`line 3, column 7: division by zero`), in the page's language.
+pub fn runtime(locale: Locale, error: &RuntimeError) -> String {
+    let l = locale;
+    let message = match error {
+        RuntimeError::NotConstructive => return td_string!(l, program_said.runtime_not_constructive).to_string(),
+        RuntimeError::DivisionByZero { .. } => td_string!(l, program_said.division_by_zero).to_string(),
+        RuntimeError::SquareRootOfNegative { .. } => td_string!(l, program_said.square_root_of_negative).to_string(),
+        RuntimeError::TooLarge { .. } => td_string!(l, program_said.runtime_too_large).to_string(),
+        RuntimeError::NoValue { signal, .. } => {
+            td_string!(l, program_said.runtime_no_value, signal = signal.clone()).to_string()
+        }
+        RuntimeError::UnknownVariable { name, .. } => {
+            td_string!(l, program_said.runtime_unknown_variable, name = name.clone()).to_string()
+        }
+        RuntimeError::ValueConflict { signal, .. } => {
+            td_string!(l, program_said.runtime_value_conflict, signal = signal.clone()).to_string()
+        }
+        RuntimeError::CoordinateTooLarge { .. } => td_string!(l, program_said.runtime_coordinate_too_large).to_string(),
+    };
+    match error.span() {
+        Some(at) => td_string!(
+            l,
+            program_said.at,
+            line = at.start.line.to_string(),
+            column = at.start.column.to_string(),
+            message = message
+        )
+        .to_string(),
+        None => message,
     }
 }
 
@@ -125,6 +175,9 @@ fn expected_text(locale: Locale, expected: &Expected) -> String {
             Locale::en => quoted("at"),
             Locale::fr => quoted("à"),
         },
+        Expected::Expression => td_string!(l, program_said.an_expression).to_string(),
+        Expected::Condition => td_string!(l, program_said.a_condition).to_string(),
+        Expected::Equals => quoted("="),
     }
 }
 

@@ -119,6 +119,21 @@ pub fn said(locale: Locale, what: &Said) -> String {
         Said::InLine { line, said: inner } => {
             td_string!(l, said.in_line, line = line.to_string(), said = said(l, inner)).to_string()
         }
+        Said::ProgramError { error } => {
+            td_string!(l, said.program_error, error = crate::program_said::runtime(l, error)).to_string()
+        }
+        Said::AtColumn {
+            line,
+            column,
+            said: inner,
+        } => td_string!(
+            l,
+            said.at_column,
+            line = line.to_string(),
+            column = column.to_string(),
+            said = said(l, inner)
+        )
+        .to_string(),
         Said::AbortedDuring { step } => td_string!(l, said.aborted_during, step = step_label(l, step)).to_string(),
         Said::InStep { step, said: inner } => {
             td_string!(l, said.in_step, step = step_label(l, step), said = said(l, inner)).to_string()

@@ -203,9 +203,11 @@ fn kind(said: &Said) -> usize {
         Said::HttpStatus { .. } => 86,
         Said::AlignRefused { .. } => 87,
         Said::AlignPhoneChanged => 88,
+        Said::ProgramError { .. } => 89,
+        Said::AtColumn { .. } => 90,
     }
 }
-const KINDS: usize = 89;
+const KINDS: usize = 91;
 
 fn below_floor() -> Refusal {
     Refusal::BelowFloor {
@@ -348,6 +350,19 @@ fn examples() -> Vec<Said> {
         Said::NoProgram { name: "square".into() },
         Said::NoSuchButton { name: "red".into() },
         Said::UnknownSignal { name: "wobble".into() },
+        Said::ProgramError {
+            error: cablebot_shared::reactive::RuntimeError::DivisionByZero {
+                at: cablebot_shared::reactive::Span::default(),
+            },
+        },
+        Said::ProgramError {
+            error: cablebot_shared::reactive::RuntimeError::NotConstructive,
+        },
+        Said::AtColumn {
+            line: 3,
+            column: 7,
+            said: Box::new(Said::WorkspaceRefused { refusal: below_floor() }),
+        },
         Said::InLine {
             line: 3,
             said: Box::new(Said::NoSavedPosition { name: "desk".into() }),
@@ -833,6 +848,16 @@ fn every_program_checker_message_comes_out_in_french_with_its_place() {
         "abort { wait 1 s } whne bump",
         "await 0 bump",
         "trap t { pause }\nexit t",
+        "emit x(n)",
+        "emit x(foo(1))",
+        "emit x(?bump)",
+        "move to (1 / 0, 1, 1)",
+        "move to (√-1, 1, 1)",
+        "var n = 0\npar { n = 1; pause } and { emit x(n) }",
+        "var n = 0\nif n { pause }",
+        "emit x(1 +)",
+        "if { pause }",
+        "var n 0",
     ];
     let mut codes = std::collections::BTreeSet::new();
     for program in programs {
@@ -884,7 +909,48 @@ fn every_program_checker_message_comes_out_in_french_with_its_place() {
         "never_emitted",
         "count_zero",
         "unknown_trap",
+        "unknown_variable",
+        "unknown_function",
+        "input_value",
+        "division_by_zero",
+        "square_root_of_negative",
+        "shared_variable",
+        "variable_not_signal",
     ] {
         assert!(codes.contains(code), "no program above says {code}: {codes:?}");
+    }
+}
+
+/// Every run-time error of a program, in both languages, with its place.
+#[test]
+fn every_program_runtime_error_comes_out_in_french_with_its_place() {
+    use cablebot_app::program_said::runtime;
+    use cablebot_shared::reactive::{Pos, RuntimeError, Span};
+    let at = Span {
+        start: Pos {
+            line: 3,
+            column: 7,
+            offset: 20,
+        },
+        end: Pos::default(),
+    };
+    let errors = [
+        RuntimeError::NotConstructive,
+        RuntimeError::DivisionByZero { at },
+        RuntimeError::SquareRootOfNegative { at },
+        RuntimeError::TooLarge { at },
+        RuntimeError::NoValue { signal: "h".into(), at },
+        RuntimeError::UnknownVariable { name: "n".into(), at },
+        RuntimeError::ValueConflict { signal: "h".into(), at },
+        RuntimeError::CoordinateTooLarge { at },
+    ];
+    for error in errors {
+        let (en, fr) = (runtime(Locale::en, &error), runtime(Locale::fr, &error));
+        assert_ne!(en, fr);
+        assert!(!en.contains("{{") && !fr.contains("{{"), "{en} / {fr}");
+        if error.span().is_some() {
+            assert!(en.starts_with("line 3, column 7: "), "{en}");
+            assert!(fr.starts_with("ligne 3, colonne 7 : "), "{fr}");
+        }
     }
 }

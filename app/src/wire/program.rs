@@ -2,7 +2,7 @@
 //! running program's instant, and an event carries every instant in which something happened.
 
 use super::Said;
-use cablebot_shared::reactive::{Signal, Span};
+use cablebot_shared::reactive::{Signal, SignalValue, Span, VariableValue};
 use serde::{Deserialize, Serialize};
 
 /// `POST /api/programs/run` and `POST /api/programs/check`.
@@ -93,6 +93,9 @@ pub struct ProgramRun {
     pub buttons: Vec<String>,
     /// The names the program emits: the chronogram's rows beside the inputs.
     pub emitted: Vec<String>,
+    /// The program's variables (`var n`): the chronogram's rows with their values.
+    #[serde(default)]
+    pub variables: Vec<String>,
     /// The statements the program waits in, for highlighting.
     pub active: Vec<Span>,
     pub ended: Option<ProgramEnd>,
@@ -105,6 +108,12 @@ pub struct ProgramInstant {
     /// Every signal present, `tick` left out.
     pub present: Vec<Signal>,
     pub active: Vec<Span>,
+    /// The values the signals emitted with one carried (`emit height(0.8)`).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub values: Vec<SignalValue>,
+    /// The variables' values at the end of the instant.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub variables: Vec<VariableValue>,
 }
 
 /// `POST /api/sim/signal`: what a phone on the platform would signal (`bump`, `tilt`, `shake`), or a program's

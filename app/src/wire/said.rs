@@ -275,6 +275,17 @@ pub enum Said {
     },
     /// The platform phone left (or another took its place) during the align run: its samples are gone.
     AlignPhoneChanged,
+    /// A running program stopped at a computation (`line 3, column 7: division by zero`).
+    ProgramError {
+        error: cablebot_shared::reactive::RuntimeError,
+    },
+    /// Something said about one place (line and column) of a running program: a move built from expressions
+    /// that the robot refused when it was attempted.
+    AtColumn {
+        line: u32,
+        column: u32,
+        said: Box<Said>,
+    },
 }
 
 /// What went wrong with a coil's drive.

@@ -16,7 +16,8 @@ use cablebot_app::wire::{
     MotionEvent, MotionName, ProgramCause, ProgramEnd, ProgramInstant, ProgramRun, RobotState, Said, Started,
 };
 use cablebot_shared::reactive::{
-    compile, Builtin, CheckedProgram, Command, Diagnostic, Inputs, Machine, Motion, MotionId, Signal, DEFAULT_TICK_S,
+    compile, Builtin, CheckedProgram, Command, Diagnostic, Inputs, Machine, Motion, MotionId, Signal, Span,
+    DEFAULT_TICK_S,
 };
 use cablebot_shared::{RobotDesign, Vec3};
 use std::collections::HashMap;
@@ -111,6 +112,7 @@ impl Programs {
             instant: 0,
             buttons: program.buttons().to_vec(),
             emitted: program.emitted().to_vec(),
+            variables: program.variables().to_vec(),
             active: Vec::new(),
             ended: None,
         });
@@ -209,9 +211,9 @@ fn lock<T>(mutex: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
     mutex.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
 }
 
-/// A motion the program started and has not heard the end of: its source line and its control.
+/// A motion the program started and has not heard the end of: where its statement is and its control.
 struct Current {
-    line: u32,
+    span: Span,
     brakes: Arc<Brakes>,
 }
 
@@ -226,6 +228,7 @@ async fn run(programs: Programs, lease: Arc<Lease>, control: Arc<ProgramControl>
     let mut ticks = tokio::time::interval(TICK);
     ticks.set_missed_tick_behavior(tokio::time::MissedTickBehavior::Delay);
     let mut shown_active = Vec::new();
+    let mut shown_variables = Vec::new();
     let end = match Machine::new(&program, DEFAULT_TICK_S) {
         Err(error) => ProgramEnd::new(
             ProgramCause::Refused,
@@ -264,11 +267,13 @@ async fn run(programs: Programs, lease: Arc<Lease>, control: Arc<ProgramControl>
                     Outcome::Arrived => inputs.arrived.push(id),
                     Outcome::Killed => {}
                     Outcome::Halted(cause, said) => {
-                        let line = current.map_or(0, |c| c.line);
+                        // Line and column: a move built from expressions is checked only when it starts.
+                        let at = current.map_or(Span::default(), |c| c.span).start;
                         halted = Some(ProgramEnd::new(
                             cause,
-                            Said::InLine {
-                                line,
+                            Said::AtColumn {
+                                line: at.line,
+                                column: at.column,
                                 said: Box::new(said),
                             },
                         ));
@@ -296,7 +301,7 @@ async fn run(programs: Programs, lease: Arc<Lease>, control: Arc<ProgramControl>
                             current.brakes.freeze(false);
                         }
                     }
-                    Command::Start { id, motion, line, .. } => {
+                    Command::Start { id, motion, span, .. } => {
                         let brakes = Arc::new(Brakes::under(control.brakes.clone()));
                         let task = tokio::spawn(carry_out(
                             handle.clone(),
@@ -308,7 +313,7 @@ async fn run(programs: Programs, lease: Arc<Lease>, control: Arc<ProgramControl>
                             id,
                         ));
                         last_task = Some(task);
-                        motions.insert(id, Current { line, brakes });
+                        motions.insert(id, Current { span, brakes });
                     }
                 }
             }
@@ -317,13 +322,17 @@ async fn run(programs: Programs, lease: Arc<Lease>, control: Arc<ProgramControl>
                 .into_iter()
                 .filter(|s| *s != Signal::Builtin(Builtin::Tick))
                 .collect();
-            if !present.is_empty() || reaction.active != shown_active {
+            // Variables are shown when they change; values come with their signals.
+            if !present.is_empty() || reaction.active != shown_active || reaction.variables != shown_variables {
                 shown_active = reaction.active.clone();
+                shown_variables = reaction.variables.clone();
                 handle.publish(MotionEvent::ProgramInstant {
                     instant: ProgramInstant {
                         instant: reaction.instant,
                         present,
                         active: reaction.active.clone(),
+                        values: reaction.values,
+                        variables: reaction.variables,
                     },
                 });
             }
@@ -333,12 +342,7 @@ async fn run(programs: Programs, lease: Arc<Lease>, control: Arc<ProgramControl>
             }
             if reaction.ended {
                 break match reaction.error {
-                    Some(error) => ProgramEnd::new(
-                        ProgramCause::Refused,
-                        Said::Detail {
-                            text: error.to_string(),
-                        },
-                    ),
+                    Some(error) => ProgramEnd::new(ProgramCause::Refused, Said::ProgramError { error }),
                     None => ProgramEnd::new(ProgramCause::Finished, Said::ProgramFinished),
                 };
             }

@@ -12,7 +12,7 @@ use serde::{Deserialize, Serialize};
 use super::ast::{Motion, Signal, Span};
 use super::check::CheckedProgram;
 use super::command::{Command, MotionId};
-use super::machine::{Inputs, Machine, RuntimeError, DEFAULT_TICK_S};
+use super::machine::{Inputs, Machine, RuntimeError, SignalValue, VariableValue, DEFAULT_TICK_S};
 use super::step::instants;
 
 /// Longest dry run: an hour of program time.
@@ -58,6 +58,12 @@ pub struct InstantTrace {
     pub commands: Vec<Command>,
     /// The statements active after it.
     pub active: Vec<Span>,
+    /// The values the signals emitted with one carried.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub values: Vec<SignalValue>,
+    /// The variables' values at its end.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub variables: Vec<VariableValue>,
 }
 
 /// How a planned move ended in the dry run.
@@ -222,6 +228,8 @@ pub fn dry_run(
             present: reaction.present,
             commands: reaction.commands,
             active: reaction.active,
+            values: reaction.values,
+            variables: reaction.variables,
         });
         if reaction.ended {
             run.ended = reaction.error.is_none();

@@ -25,6 +25,7 @@ pub mod diagnostic;
 pub mod dry_run;
 pub mod examples;
 mod expr;
+pub mod help;
 pub mod lang;
 mod lexer;
 pub mod limits;

@@ -29,6 +29,7 @@ pub struct CheckedProgram {
     warnings: Vec<Diagnostic>,
     buttons: Vec<String>,
     emitted: Vec<String>,
+    variables: Vec<String>,
 }
 
 impl CheckedProgram {
@@ -50,6 +51,11 @@ impl CheckedProgram {
     /// The names the program emits, sorted: the chronogram's rows beside the inputs.
     pub fn emitted(&self) -> &[String] {
         &self.emitted
+    }
+
+    /// The names of the program's variables (`var n`), sorted: the chronogram's rows with their values.
+    pub fn variables(&self) -> &[String] {
+        &self.variables
     }
 
     /// Every motion statement, in source order: the host checks absolute targets before the program starts.
@@ -98,12 +104,25 @@ pub fn check(program: Program) -> Result<CheckedProgram, Vec<Diagnostic>> {
     }
     let buttons = signals::buttons(&program.body);
     let emitted = signals::emitted(&program.body).into_iter().collect();
+    let variables = variables(&program.body);
     Ok(CheckedProgram {
         program,
         warnings: out,
         buttons,
         emitted,
+        variables,
     })
+}
+
+/// Every variable's name, sorted, once.
+fn variables(body: &[super::ast::Stmt]) -> Vec<String> {
+    let mut names = std::collections::BTreeSet::new();
+    walk(body, &mut |stmt| {
+        if let StmtKind::Var { name, .. } = &stmt.kind {
+            names.insert(name.clone());
+        }
+    });
+    names.into_iter().collect()
 }
 
 /// Parses and checks: what the editor calls on every keystroke.
@@ -118,10 +137,12 @@ pub(crate) fn unchecked(source: &str) -> CheckedProgram {
     let program = parse(source).unwrap_or_else(|e| panic!("{source}: {e}"));
     let buttons = signals::buttons(&program.body);
     let emitted = signals::emitted(&program.body).into_iter().collect();
+    let variables = variables(&program.body);
     CheckedProgram {
         program,
         warnings: Vec::new(),
         buttons,
         emitted,
+        variables,
     }
 }
