@@ -3,6 +3,7 @@
 //! the workspace map.
 
 mod challenge;
+mod chronogram;
 mod coil_steps;
 mod go_to;
 mod hold;
@@ -14,6 +15,7 @@ mod platform;
 mod platform_designate;
 mod platform_plot;
 mod program_dry_run;
+mod program_help;
 mod program_library;
 pub(crate) mod programs;
 mod saved;

@@ -1,13 +1,16 @@
 //! The dry run: what the program in the editor would do against a list of timed inputs ("button red at 3 s"),
 //! computed in the page with the robot's own planner for the moves' durations — nothing is sent to the robot.
 
+use super::chronogram::{Chronogram, Rows};
 use crate::format::fixed;
 use crate::i18n::*;
 use crate::live::use_live;
 use crate::program_said::{diagnostic, lang};
 use crate::text::text;
+use crate::wire::ProgramInstant;
 use cablebot_shared::reactive::{
-    compile, dry_run, parse_timed_signals, DryRunError, DryRunOptions, Motion, MoveOutcome, PlannedMove,
+    compile, dry_run, parse_timed_signals, Builtin, DryRunError, DryRunOptions, Motion, MoveOutcome, PlannedMove,
+    Signal as ProgramSignal,
 };
 use cablebot_shared::{LinePlan, Vec3};
 use leptos::prelude::*;
@@ -19,6 +22,11 @@ enum Outcome {
         moves: Vec<PlannedMove>,
         ended: bool,
         seconds: f64,
+        /// Why the program stopped, in the page's language (a division by zero, …).
+        error: Option<String>,
+        /// The chronogram's rows and instants, as the robot's run shows them.
+        rows: Rows,
+        trace: Vec<ProgramInstant>,
     },
     Problem(String),
 }
@@ -79,13 +87,38 @@ pub fn DryRun(source: RwSignal<String>) -> impl IntoView {
             tick_s: 0.02,
             horizon_s: 120.0,
         };
+        let mut rows = Rows {
+            signals: [Builtin::Arrived, Builtin::Bump, Builtin::Tilt, Builtin::Shake]
+                .into_iter()
+                .map(ProgramSignal::Builtin)
+                .collect(),
+            variables: program.variables().to_vec(),
+        };
+        rows.signals
+            .extend(program.buttons().iter().cloned().map(ProgramSignal::Button));
+        rows.signals
+            .extend(program.emitted().iter().cloned().map(ProgramSignal::Emitted));
         match dry_run(&program, &timed, &options, &mut seconds_of) {
             Ok(run) => {
                 live.dry_run_path.set(path);
+                let trace = run
+                    .instants
+                    .iter()
+                    .map(|i| ProgramInstant {
+                        instant: i.instant,
+                        present: i.present.clone(),
+                        active: i.active.clone(),
+                        values: i.values.clone(),
+                        variables: i.variables.clone(),
+                    })
+                    .collect();
                 outcome.set(Some(Outcome::Moves {
                     seconds: run.instants.len() as f64 * options.tick_s,
                     moves: run.moves,
                     ended: run.ended,
+                    error: run.error.as_ref().map(|e| crate::program_said::runtime(locale, e)),
+                    rows,
+                    trace,
                 }));
             }
             Err(DryRunError::InputTime { index, at_s }) => problem(
@@ -105,7 +138,15 @@ pub fn DryRun(source: RwSignal<String>) -> impl IntoView {
     let shown = move || {
         outcome.get().map(|outcome| match outcome {
             Outcome::Problem(words) => view! { <p class="error">{words}</p> }.into_any(),
-            Outcome::Moves { moves, ended, seconds } => {
+            Outcome::Moves {
+                moves,
+                ended,
+                seconds,
+                error,
+                rows: chronogram_rows,
+                trace,
+            } => {
+                let instants = trace.len() as u64;
                 let language = lang(i18n.get_locale());
                 let rows = moves
                     .into_iter()
@@ -130,6 +171,14 @@ pub fn DryRun(source: RwSignal<String>) -> impl IntoView {
                 view! {
                     <ol class="dry-run-moves" id="program-dry-run-moves">{rows}</ol>
                     <p class="hint">{text(i18n, |l| td_string!(l, program.dry_run_on_picture))}</p>
+                    {error.map(|words| view! { <p class="error" id="program-dry-run-error">{words}</p> })}
+                    <Chronogram
+                        rows=Signal::stored(chronogram_rows)
+                        trace=Signal::stored(trace)
+                        first=Signal::stored(0)
+                        window=Signal::stored(instants)
+                        id="program-dry-run-chronogram"
+                    />
                     <p class="hint" id="program-dry-run-end">
                         {if ended {
                             t_string!(i18n, program.dry_run_ended, seconds = total).to_string()

@@ -3,6 +3,7 @@
 //! live chronogram — one row per signal, a mark in every instant it was present — with the lines the program
 //! waits in highlighted in the listing.
 
+use super::chronogram::{Chronogram, Rows};
 use crate::components::session::LockNote;
 use crate::i18n::*;
 use crate::live::{use_live, ControlKind};
@@ -90,6 +91,7 @@ pub fn Programs(
     view! {
         <>
             <p class="help">{text(i18n, |l| td_string!(l, program.help))}</p>
+            <super::program_help::ProgramHelp />
             <LockNote kind=ControlKind::Other />
             <div class="program-examples" role="group" aria-label=move || t_string!(i18n, program.examples)>
                 {example_buttons}
@@ -165,7 +167,7 @@ pub fn Programs(
             {move || ended().map(|words| view! { <p class="program-ended" id="program-ended">{words}</p> })}
             <super::program_library::ProgramLibrary source reveal />
             <Listing source />
-            <Chronogram />
+            <LiveChronogram />
             <super::program_dry_run::DryRun source />
         </>
     }
@@ -185,6 +187,11 @@ fn example_title(i18n: leptos_i18n::I18nContext<Locale>, id: &str) -> String {
     match id {
         "square_tour" => t_string!(i18n, program.example_square_tour),
         "bump_and_go_on" => t_string!(i18n, program.example_bump_and_go_on),
+        "abro" => t_string!(i18n, program.example_abro),
+        "seat_belt" => t_string!(i18n, program.example_seat_belt),
+        "runner" => t_string!(i18n, program.example_runner),
+        "stopwatch" => t_string!(i18n, program.example_stopwatch),
+        "three_bumps" => t_string!(i18n, program.example_three_bumps),
         _ => t_string!(i18n, program.example_countdown),
     }
     .to_string()
@@ -258,83 +265,35 @@ fn Listing(source: RwSignal<String>) -> impl IntoView {
     }
 }
 
-/// Chronogram geometry, SVG units.
-const LABEL_W: f64 = 90.0;
-const ROW_H: f64 = 18.0;
-const PLOT_W: f64 = 250.0;
-
-/// One row per signal the program can see, a mark in each instant of the last five seconds it was present.
+/// The running (or last) program's chronogram: the last five seconds.
 #[component]
-fn Chronogram() -> impl IntoView {
-    let i18n = use_i18n();
+fn LiveChronogram() -> impl IntoView {
     let live = use_live();
     let rows = Memo::new(move |_| {
-        let mut rows: Vec<Signal> = [Builtin::Arrived, Builtin::Bump, Builtin::Tilt, Builtin::Shake]
-            .into_iter()
-            .map(Signal::Builtin)
-            .collect();
+        let mut rows = Rows {
+            signals: [Builtin::Arrived, Builtin::Bump, Builtin::Tilt, Builtin::Shake]
+                .into_iter()
+                .map(Signal::Builtin)
+                .collect(),
+            variables: Vec::new(),
+        };
         live.state.with(|s| {
             if let Some(p) = &s.program {
-                rows.extend(p.buttons.iter().cloned().map(Signal::Button));
-                rows.extend(p.emitted.iter().cloned().map(Signal::Emitted));
+                rows.signals.extend(p.buttons.iter().cloned().map(Signal::Button));
+                rows.signals.extend(p.emitted.iter().cloned().map(Signal::Emitted));
+                rows.variables = p.variables.clone();
             }
         });
         rows
     });
-    let marks = move || {
-        let now = live.state.with(|s| s.program.as_ref().map_or(0, |p| p.instant));
-        let first = now.saturating_sub(WINDOW);
-        let language = lang(i18n.get_locale());
-        let rows = rows.get();
-        let labels = rows
-            .iter()
-            .enumerate()
-            .map(|(i, signal)| {
-                view! {
-                    <text class="row-label" x="4" y=(i as f64 + 0.75) * ROW_H>
-                        {signal.written(language)}
-                    </text>
-                }
-            })
-            .collect_view();
-        let dots = live.program_trace.with(|trace| {
-            trace
-                .iter()
-                .filter(|instant| instant.instant >= first)
-                .flat_map(|instant| {
-                    let x = LABEL_W + (instant.instant - first) as f64 * PLOT_W / WINDOW as f64;
-                    instant
-                        .present
-                        .iter()
-                        .filter_map(|signal| rows.iter().position(|row| row == signal))
-                        .map(move |row| {
-                            view! {
-                                <rect class="mark" x=format!("{x:.1}") y=row as f64 * ROW_H + 3.0 width="3" height=ROW_H - 6.0 />
-                            }
-                        })
-                        .collect::<Vec<_>>()
-                })
-                .collect_view()
-        });
-        let height = rows.len() as f64 * ROW_H;
-        view! {
-            <svg
-                class="chronogram"
-                id="program-chronogram"
-                viewBox=format!("0 0 {} {height}", LABEL_W + PLOT_W + 4.0)
-                role="img"
-                aria-labelledby="program-chronogram-caption"
-            >
-                {labels}
-                <line class="axis" x1=LABEL_W y1="0" x2=LABEL_W y2=height />
-                {dots}
-            </svg>
-        }
-    };
+    let now = move || live.state.with(|s| s.program.as_ref().map_or(0, |p| p.instant));
     view! {
-        <figure class="program-chronogram">
-            {marks}
-            <figcaption id="program-chronogram-caption">{text(i18n, |l| td_string!(l, program.chronogram))}</figcaption>
-        </figure>
+        <Chronogram
+            rows=rows.into()
+            trace=live.program_trace.into()
+            first=leptos::prelude::Signal::derive(move || now().saturating_sub(WINDOW))
+            window=leptos::prelude::Signal::derive(|| WINDOW)
+            id="program-chronogram"
+        />
     }
 }
