@@ -240,3 +240,28 @@ fn a_paused_program_brakes_its_line_stops_its_instants_and_takes_the_same_line_u
     assert_eq!(end["cause"], "finished", "{end}");
     assert!((x(&server.state()) - 1.9).abs() < 2e-3, "the same line, to its end");
 }
+
+#[test]
+fn a_computation_that_fails_or_a_computed_move_outside_the_workspace_ends_the_program_at_its_line_and_column() {
+    let server = Server::start(&temp_config("program-values"));
+    // A division by a variable that is 0: accepted, then stopped at its place when it runs.
+    let started = run(&server, "var d = 0\npause\nemit x(1 / d)");
+    assert_eq!(started.status, 200, "{}", started.text());
+    let end = ended(&server, Duration::from_secs(5));
+    assert_eq!(end["cause"], "refused", "{end}");
+    assert_eq!(end["said"]["code"], "program_error", "{end}");
+    assert_eq!(end["said"]["error"]["division_by_zero"]["at"]["start"]["line"], 3, "{end}");
+    assert!(end["reason"].as_str().unwrap().contains("line 3, column 8: division by zero"), "{end}");
+    // A move built from a value, far below the floor: refused when it starts, naming its line and column.
+    let started = run(&server, "emit h(-5)\npause\nmove to (1.5, 1.5, ?h)");
+    assert_eq!(started.status, 200, "{}", started.text());
+    let end = ended(&server, Duration::from_secs(5));
+    assert_eq!(end["cause"], "refused", "{end}");
+    assert_eq!(end["said"]["code"], "at_column", "{end}");
+    assert_eq!((end["said"]["line"].as_u64(), end["said"]["column"].as_u64()), (Some(3), Some(1)), "{end}");
+    // Values and variables come with the instants on the event stream, and the variables' names with the run.
+    let started = run(&server, "var n = 1\nemit h(n * 0.5)\nwait 100 ms");
+    assert_eq!(started.status, 200, "{}", started.text());
+    assert_eq!(server.state()["program"]["variables"], json!(["n"]));
+    ended(&server, Duration::from_secs(5));
+}
