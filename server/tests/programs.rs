@@ -250,15 +250,28 @@ fn a_computation_that_fails_or_a_computed_move_outside_the_workspace_ends_the_pr
     let end = ended(&server, Duration::from_secs(5));
     assert_eq!(end["cause"], "refused", "{end}");
     assert_eq!(end["said"]["code"], "program_error", "{end}");
-    assert_eq!(end["said"]["error"]["division_by_zero"]["at"]["start"]["line"], 3, "{end}");
-    assert!(end["reason"].as_str().unwrap().contains("line 3, column 8: division by zero"), "{end}");
+    assert_eq!(
+        end["said"]["error"]["division_by_zero"]["at"]["start"]["line"], 3,
+        "{end}"
+    );
+    assert!(
+        end["reason"]
+            .as_str()
+            .unwrap()
+            .contains("line 3, column 8: division by zero"),
+        "{end}"
+    );
     // A move built from a value, far below the floor: refused when it starts, naming its line and column.
     let started = run(&server, "emit h(-5)\npause\nmove to (1.5, 1.5, ?h)");
     assert_eq!(started.status, 200, "{}", started.text());
     let end = ended(&server, Duration::from_secs(5));
     assert_eq!(end["cause"], "refused", "{end}");
     assert_eq!(end["said"]["code"], "at_column", "{end}");
-    assert_eq!((end["said"]["line"].as_u64(), end["said"]["column"].as_u64()), (Some(3), Some(1)), "{end}");
+    assert_eq!(
+        (end["said"]["line"].as_u64(), end["said"]["column"].as_u64()),
+        (Some(3), Some(1)),
+        "{end}"
+    );
     // Values and variables come with the instants on the event stream, and the variables' names with the run.
     let started = run(&server, "var n = 1\nemit h(n * 0.5)\nwait 100 ms");
     assert_eq!(started.status, 200, "{}", started.text());
