@@ -2,7 +2,9 @@
 //! the same words on the server's refusals and under the editor while a student types.
 
 use crate::i18n::*;
-use cablebot_shared::reactive::{Code, Diagnostic, Expected, Found, Lang, LoopKind};
+use cablebot_shared::reactive::{
+    Code, Cycle, CycleKind, Diagnostic, ExampleEvent, ExampleInstant, Expected, Found, Keyword, Lang, LoopKind, Pos,
+};
 
 /// The program's keyword set for a locale (messages quote keywords as the student writes them).
 pub fn lang(locale: Locale) -> Lang {
@@ -78,15 +80,189 @@ pub fn message(locale: Locale, code: &Code) -> String {
             column = other.column.to_string()
         )
         .to_string(),
-        Code::CausalityCycle { signal, through } => td_string!(
+        Code::CausalityCycle(cycle) => causality(locale, cycle),
+        Code::CausalityTooLarge { states, signals } => td_string!(
             l,
-            program_said.causality_cycle,
-            signal = signal.clone(),
-            through = through.join(" → ")
+            program_said.causality_too_large,
+            states = states.to_string(),
+            signals = and(locale, signals.clone())
         )
         .to_string(),
         Code::NeverEmitted { name } => td_string!(l, program_said.never_emitted, name = name.clone()).to_string(),
     }
+}
+
+/// A causality refusal that explains: the cycle's signals, what goes wrong, the lines that test and emit them,
+/// and an instant in which it happens (how the program gets there, the inputs).
+fn causality(locale: Locale, cycle: &Cycle) -> String {
+    let l = locale;
+    let kind = match cycle.kind {
+        CycleKind::NoAnswer => td_string!(l, program_said.causality_no_answer).to_string(),
+        CycleKind::SeveralAnswers => td_string!(l, program_said.causality_several_answers).to_string(),
+        CycleKind::OnlyByGuessing => td_string!(l, program_said.causality_only_by_guessing).to_string(),
+        CycleKind::Tangled => td_string!(l, program_said.causality_tangled).to_string(),
+    };
+    let links = cycle
+        .links
+        .iter()
+        .enumerate()
+        .map(|(i, link)| {
+            let (tested, line, emitted, emit_line) = (
+                link.tested.clone(),
+                link.test_at.line.to_string(),
+                link.emitted.clone(),
+                link.emit_at.line.to_string(),
+            );
+            if i == 0 {
+                td_string!(
+                    l,
+                    program_said.causality_link,
+                    tested = tested,
+                    line = line,
+                    emitted = emitted,
+                    emit_line = emit_line
+                )
+                .to_string()
+            } else {
+                td_string!(
+                    l,
+                    program_said.causality_link_next,
+                    tested = tested,
+                    line = line,
+                    emitted = emitted,
+                    emit_line = emit_line
+                )
+                .to_string()
+            }
+        })
+        .collect::<Vec<_>>()
+        .join(", ");
+    let inputs = instant_inputs(locale, &cycle.instant);
+    let when = if cycle.waiting_at.is_empty() {
+        td_string!(l, program_said.causality_first_instant, inputs = inputs).to_string()
+    } else {
+        td_string!(
+            l,
+            program_said.causality_later,
+            lines = and(locale, lines(locale, &cycle.waiting_at)),
+            path = path(locale, &cycle.before),
+            inputs = inputs
+        )
+        .to_string()
+    };
+    let mut signals: Vec<String> = vec![cycle.signal.clone()];
+    signals.extend(cycle.through.iter().filter(|s| **s != cycle.signal).cloned());
+    let many = signals.len() > 1;
+    let signals = and(locale, signals);
+    if many {
+        td_string!(
+            l,
+            program_said.causality_cycle_many,
+            signals = signals,
+            kind = kind,
+            links = links,
+            when = when
+        )
+        .to_string()
+    } else {
+        td_string!(
+            l,
+            program_said.causality_cycle,
+            signals = signals,
+            kind = kind,
+            links = links,
+            when = when
+        )
+        .to_string()
+    }
+}
+
+/// `a`, `a and b`, `a, b and c`.
+fn and(locale: Locale, mut items: Vec<String>) -> String {
+    let l = locale;
+    let Some(last) = items.pop() else {
+        return String::new();
+    };
+    if items.is_empty() {
+        return last;
+    }
+    td_string!(l, program_said.causality_and, first = items.join(", "), second = last).to_string()
+}
+
+/// `line 3` for each place, the same line once.
+fn lines(locale: Locale, at: &[Pos]) -> Vec<String> {
+    let l = locale;
+    let mut numbers: Vec<u32> = at.iter().map(|p| p.line).collect();
+    numbers.dedup();
+    numbers
+        .into_iter()
+        .map(|n| td_string!(l, program_said.causality_line, line = n.to_string()).to_string())
+        .collect()
+}
+
+/// The inputs and events of an instant: `bump and the wait of line 3 ending`, or `no input`.
+fn instant_inputs(locale: Locale, instant: &ExampleInstant) -> String {
+    let l = locale;
+    let mut parts: Vec<String> = instant.inputs.iter().map(|s| s.written(lang(locale))).collect();
+    parts.extend(instant.events.iter().map(|event| {
+        match *event {
+            ExampleEvent::Arrives { at } => {
+                td_string!(l, program_said.causality_arrives, line = at.line.to_string()).to_string()
+            }
+            ExampleEvent::WaitEnds { at } => {
+                td_string!(l, program_said.causality_wait_ends, line = at.line.to_string()).to_string()
+            }
+            ExampleEvent::CountReached { at } => {
+                td_string!(l, program_said.causality_count_reached, line = at.line.to_string()).to_string()
+            }
+            ExampleEvent::TimesOut { at } => {
+                td_string!(l, program_said.causality_times_out, line = at.line.to_string()).to_string()
+            }
+            ExampleEvent::LastRound { at } => td_string!(
+                l,
+                program_said.causality_last_round,
+                repeat = Keyword::Repeat.word(lang(locale)),
+                line = at.line.to_string()
+            )
+            .to_string(),
+        }
+    }));
+    if parts.is_empty() {
+        td_string!(l, program_said.causality_no_input).to_string()
+    } else {
+        and(locale, parts)
+    }
+}
+
+/// The instants before, from the start: `an instant with no input, then an instant with bump`, runs of quiet
+/// instants counted (`3 instants with no input`).
+fn path(locale: Locale, before: &[ExampleInstant]) -> String {
+    let l = locale;
+    let mut steps: Vec<String> = Vec::new();
+    let mut quiet = 0;
+    let flush = |quiet: &mut usize, steps: &mut Vec<String>| {
+        match *quiet {
+            0 => {}
+            1 => steps.push(td_string!(l, program_said.causality_quiet).to_string()),
+            n => steps.push(td_string!(l, program_said.causality_quiet_n, count = n.to_string()).to_string()),
+        }
+        *quiet = 0;
+    };
+    for instant in before {
+        if instant.inputs.is_empty() && instant.events.is_empty() {
+            quiet += 1;
+            continue;
+        }
+        flush(&mut quiet, &mut steps);
+        steps.push(td_string!(l, program_said.causality_step, what = instant_inputs(locale, instant)).to_string());
+    }
+    flush(&mut quiet, &mut steps);
+    let Some(first) = steps.first().cloned() else {
+        return String::new();
+    };
+    steps[1..].iter().fold(first, |acc, step| {
+        td_string!(l, program_said.causality_then, first = acc, second = step.clone()).to_string()
+    })
 }
 
 fn quoted(text: &str) -> String {

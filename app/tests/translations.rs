@@ -888,3 +888,53 @@ fn every_program_checker_message_comes_out_in_french_with_its_place() {
         assert!(codes.contains(code), "no program above says {code}: {codes:?}");
     }
 }
+
+/// A causality refusal explains, in both languages: the signals, what goes wrong, the lines that test and emit
+/// them, and an instant in which it happens (where the program waits, how it gets there, the inputs).
+#[test]
+fn a_causality_refusal_explains_in_both_languages() {
+    use cablebot_app::program_said::{diagnostic, message};
+    use cablebot_shared::reactive::Code;
+    let first = &program_diagnostics("present s { } else { emit s }")[0];
+    assert_eq!(
+        diagnostic(Locale::en, first),
+        "line 1, column 9: whether s is present cannot be settled in the instant without guessing: no answer holds \
+         (present only if absent). s, tested at line 1, decides whether s is emitted at line 1. It happens in the \
+         first instant, with no input"
+    );
+    assert_eq!(
+        diagnostic(Locale::fr, first),
+        "ligne 1, colonne 9 : on ne peut pas savoir sans deviner si s est présent dans l'instant : aucune réponse ne \
+         tient (présent seulement s'il est absent). s, testé ligne 1, décide si s est émis ligne 1. Cela arrive au \
+         premier instant, avec aucune entrée"
+    );
+    let later = &program_diagnostics(
+        "await bump\nwait 1 s\npar {\n  loop { await a; emit b }\n} and {\n  loop { await b; present button go { emit a } }\n}",
+    )[0];
+    assert_eq!(
+        diagnostic(Locale::en, later),
+        "line 4, column 16: whether a and b are present cannot be settled in the instant without guessing: more \
+         than one answer holds (present, or absent), and nothing decides between them. a, tested at line 4, \
+         decides whether b is emitted at line 4, and b, tested at line 6, decides whether a is emitted at line 6. \
+         It happens when the program waits at line 4 and line 6 (after an instant with no input, then an instant \
+         with bump, then an instant with the wait of line 2 ending), in an instant with button go"
+    );
+    assert_eq!(
+        diagnostic(Locale::fr, later),
+        "ligne 4, colonne 16 : on ne peut pas savoir sans deviner si a et b sont présents dans l'instant : \
+         plusieurs réponses tiennent (présent, ou absent), et rien ne les départage. a, testé ligne 4, décide si b \
+         est émis ligne 4, et b, testé ligne 6, décide si a est émis ligne 6. Cela arrive quand le programme \
+         attend à la ligne 4 et à la ligne 6 (après un instant sans entrée, puis un instant avec choc, puis un \
+         instant avec la fin de l'attente de la ligne 2), dans un instant avec bouton go"
+    );
+    let too_large = Code::CausalityTooLarge {
+        states: 4000,
+        signals: vec!["o".into(), "p".into()],
+    };
+    assert_eq!(
+        message(Locale::en, &too_large),
+        "the program is too large for the causality check: it stopped after 4000 situations of the program, before \
+         it could settle o and p. Make it smaller (fewer par branches waiting at once)"
+    );
+    assert!(message(Locale::fr, &too_large).starts_with("le programme est trop grand"));
+}

@@ -17,6 +17,15 @@ fn error(source: &str) -> (u32, u32, Code) {
     )
 }
 
+/// The one causality refusal of `source`: line, column, and "signal: the signals of the cycle after it".
+fn cycle(source: &str) -> (u32, u32, String) {
+    let (line, column, code) = error(source);
+    let Code::CausalityCycle(cycle) = code else {
+        panic!("{source}: {code:?}")
+    };
+    (line, column, format!("{}: {}", cycle.signal, cycle.through.join(" → ")))
+}
+
 fn expected(expected: Expected, found: &str) -> Code {
     Code::Expected {
         expected,
@@ -312,63 +321,25 @@ fn two_motions_in_two_par_branches_are_refused_naming_both() {
 #[test]
 fn causality_cycles_are_refused_with_the_signal_and_its_path() {
     assert_eq!(
-        error("abort {\n  wait 1 s\n  emit s\n} when s"),
-        (
-            4,
-            8,
-            Code::CausalityCycle {
-                signal: "s".into(),
-                through: vec!["s".into()]
-            }
-        )
+        cycle("abort {\n  wait 1 s\n  emit s\n} when s"),
+        (4, 8, "s: s".to_string())
     );
     assert_eq!(
-        error("par { loop { await a; emit b } } and { loop { await b; emit a } }"),
-        (
-            1,
-            20,
-            Code::CausalityCycle {
-                signal: "a".into(),
-                through: vec!["b".into(), "a".into()]
-            }
-        )
+        cycle("par { loop { await a; emit b } } and { loop { await b; emit a } }"),
+        (1, 20, "a: b → a".to_string())
     );
-    assert_eq!(
-        error("loop { await s; emit s }"),
-        (
-            1,
-            14,
-            Code::CausalityCycle {
-                signal: "s".into(),
-                through: vec!["s".into()]
-            }
-        )
-    );
+    assert_eq!(cycle("loop { await s; emit s }"), (1, 14, "s: s".to_string()));
     // The loop restarts in the instant `await s` ends: the emit before it depends on s too.
     assert_eq!(
-        error("loop {\n  emit s\n  suspend { await tick } when s\n}"),
-        (
-            3,
-            31,
-            Code::CausalityCycle {
-                signal: "s".into(),
-                through: vec!["s".into()]
-            }
-        )
+        cycle("loop {\n  emit s\n  suspend { await tick } when s\n}"),
+        (3, 31, "s: s".to_string())
     );
     // One signal waiting on another, without a way back, is fine.
     compile("par { loop { await a; emit b } } and { loop { wait 1 s; emit a } }").expect("acyclic");
     // The abort's body emits x only while y is absent, and y is emitted as soon as x is present.
     assert_eq!(
-        error("par { abort { loop { emit x; await tick } } when y } and { await x; emit y }"),
-        (
-            1,
-            50,
-            Code::CausalityCycle {
-                signal: "y".into(),
-                through: vec!["x".into(), "y".into()]
-            }
-        )
+        cycle("par { abort { loop { emit x; await tick } } when y } and { await x; emit y }"),
+        (1, 50, "y: x → y".to_string())
     );
     compile("par { abort { loop { emit x; await tick } } when button stop } and { await x; emit y }").expect("acyclic");
 }
@@ -528,39 +499,11 @@ fn instantaneous_loops_through_the_kernel_statements() {
 #[test]
 fn causality_through_the_kernel_statements() {
     // Esterel's classic non-constructive program: S present only if absent.
-    assert_eq!(
-        error("present s { } else { emit s }"),
-        (
-            1,
-            9,
-            Code::CausalityCycle {
-                signal: "s".into(),
-                through: vec!["s".into()]
-            }
-        )
-    );
-    assert_eq!(
-        error("present s { sustain s }").2,
-        Code::CausalityCycle {
-            signal: "s".into(),
-            through: vec!["s".into()]
-        }
-    );
-    assert_eq!(
-        error("loop { emit s; pause } each s").2,
-        Code::CausalityCycle {
-            signal: "s".into(),
-            through: vec!["s".into()]
-        }
-    );
+    assert_eq!(cycle("present s { } else { emit s }"), (1, 9, "s: s".to_string()));
+    assert_eq!(cycle("present s { sustain s }").2, "s: s");
+    assert_eq!(cycle("loop { emit s; pause } each s").2, "s: s");
     // An exit from an `every` leads on to what follows the trap, in the same instant.
-    assert_eq!(
-        error("loop {\n  trap t { every s { exit t } }\n  emit s\n}").2,
-        Code::CausalityCycle {
-            signal: "s".into(),
-            through: vec!["s".into()]
-        }
-    );
+    assert_eq!(cycle("loop {\n  trap t { every s { exit t } }\n  emit s\n}").2, "s: s");
     compile("par { sustain s } and { loop { present s { emit t }; pause } }").expect("acyclic");
     compile("trap t { every s { emit u } }\nemit s").expect("no exit: what follows the every never runs");
 }

@@ -112,6 +112,94 @@ pub enum LoopKind {
     Repeat,
 }
 
+/// Why a causality cycle's signals cannot be settled (for the message; the rule is the same).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum CycleKind {
+    /// No presence of the signals is consistent (`present S else emit S`: S present only if absent).
+    NoAnswer,
+    /// Several are (`present S then emit S`: present and absent both hold); nothing decides.
+    SeveralAnswers,
+    /// Exactly one is, but it can only be found by guessing it first (`present S then emit S else emit S`).
+    OnlyByGuessing,
+    /// Too many signals are tangled to tell which (more than a dozen).
+    Tangled,
+}
+
+/// A causality refusal's explanation ([`Code::CausalityCycle`]).
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Cycle {
+    /// The signal tested at the refusal's place (the first of the cycle).
+    pub signal: String,
+    /// The signals of the cycle after `signal`, ending with `signal` (`[s]`: s depends on itself).
+    pub through: Vec<String>,
+    /// What goes wrong: no consistent answer, several, or one that only a guess finds.
+    pub kind: CycleKind,
+    /// The cycle, one link per signal: where it is tested and the emit that test decides.
+    pub links: Vec<CycleLink>,
+    /// Where the program is paused when the instant starts (empty: the program's first instant).
+    pub waiting_at: Vec<Pos>,
+    /// The instants before, from the start, that lead there (empty: none).
+    pub before: Vec<ExampleInstant>,
+    /// The instant in which it happens.
+    pub instant: ExampleInstant,
+}
+
+/// One link of a causality cycle: `tested` is tested at `test_at`, and that decides whether the emit of
+/// `emitted` at `emit_at` runs.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct CycleLink {
+    /// The signal tested.
+    pub tested: String,
+    /// Where.
+    pub test_at: Pos,
+    /// The signal whose emit depends on the test.
+    pub emitted: String,
+    /// Where that emit is.
+    pub emit_at: Pos,
+}
+
+/// An instant of a causality refusal's example: the inputs present (every other input absent) and what
+/// happened in it at the program's statements.
+#[derive(Debug, Clone, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct ExampleInstant {
+    /// The input signals present (`bump`, `button red`), sorted.
+    pub inputs: Vec<Signal>,
+    /// What ends or fires at the program's statements, in source order.
+    pub events: Vec<ExampleEvent>,
+}
+
+/// Something that happens at a statement in an example instant (what the checker does not count itself).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case", tag = "event")]
+pub enum ExampleEvent {
+    /// The motion at `at` arrives.
+    Arrives {
+        /// The motion statement.
+        at: Pos,
+    },
+    /// The `wait` at `at` ends.
+    WaitEnds {
+        /// The wait.
+        at: Pos,
+    },
+    /// The counted test at `at` (`await 3 S`, `every 2 s`) reaches its count.
+    CountReached {
+        /// The signal's place in the statement.
+        at: Pos,
+    },
+    /// The `within` of the `await` at `at` runs out.
+    TimesOut {
+        /// The await.
+        at: Pos,
+    },
+    /// The `repeat` at `at` ends its last round.
+    LastRound {
+        /// The repeat.
+        at: Pos,
+    },
+}
+
 /// Every message, with its arguments. Translations key on the variant name (`snake_case` in JSON).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case", tag = "code")]
@@ -189,13 +277,18 @@ pub enum Code {
         /// Where the other branch's motion is.
         other: Pos,
     },
-    /// The signal's presence in an instant would depend on itself (through the listed signals):
-    /// the program is not constructive.
-    CausalityCycle {
-        /// The signal tested here.
-        signal: String,
-        /// The emitted signals the dependency goes through, ending with `signal`.
-        through: Vec<String>,
+    /// The program is not constructive: in an instant it can reach, whether the signals of a cycle are
+    /// present cannot be settled from what is known, without guessing (Esterel's causality error). The span is
+    /// the first test of the cycle.
+    CausalityCycle(Box<Cycle>),
+    /// The causality check gave up: the program can be in too many states to look at every one within the
+    /// check's bound ([`MAX_CAUSALITY_STATES`](super::limits::MAX_CAUSALITY_STATES),
+    /// [`MAX_CAUSALITY_WORK`](super::limits::MAX_CAUSALITY_WORK)). The span is a test of one of `signals`.
+    CausalityTooLarge {
+        /// The states looked at before it stopped.
+        states: usize,
+        /// The signals that could depend on themselves (what the check had to settle).
+        signals: Vec<String>,
     },
     // --- warnings
     /// A name is awaited but nothing emits it.
@@ -280,14 +373,75 @@ impl fmt::Display for Code {
                     "this motion can run at the same time as the one at {other}, in another `par` branch"
                 )
             }
-            Code::CausalityCycle { signal, through } => write!(
+            Code::CausalityCycle(cycle) => {
+                let Cycle {
+                    through,
+                    kind,
+                    links,
+                    waiting_at,
+                    before,
+                    instant,
+                    ..
+                } = &**cycle;
+                let names = through.iter().map(|s| format!("`{s}`")).collect::<Vec<_>>().join(", ");
+                let kind = match kind {
+                    CycleKind::NoAnswer => "no answer is consistent",
+                    CycleKind::SeveralAnswers => "present and absent are both consistent, nothing decides",
+                    CycleKind::OnlyByGuessing => "only a guess finds the one consistent answer",
+                    CycleKind::Tangled => "too many signals are tangled",
+                };
+                write!(
+                    f,
+                    "whether {names} is present cannot be settled in the instant without guessing ({kind}): "
+                )?;
+                let links: Vec<String> = links
+                    .iter()
+                    .map(|l| {
+                        format!(
+                            "`{}` tested at {} decides the emit of `{}` at {}",
+                            l.tested, l.test_at, l.emitted, l.emit_at
+                        )
+                    })
+                    .collect();
+                write!(f, "{}; it happens ", links.join(", and "))?;
+                if waiting_at.is_empty() {
+                    f.write_str("in the first instant")?;
+                } else {
+                    let at: Vec<String> = waiting_at.iter().map(Pos::to_string).collect();
+                    write!(f, "when the program is at {}", at.join(", "))?;
+                    let steps: Vec<String> = before.iter().map(ExampleInstant::english).collect();
+                    write!(f, " (after {})", steps.join(", then "))?;
+                }
+                write!(f, ", in an instant with {}", instant.english())
+            }
+            Code::CausalityTooLarge { states, signals } => write!(
                 f,
-                "whether `{signal}` is present would depend on itself in the same instant (through {})",
-                through.iter().map(|s| format!("`{s}`")).collect::<Vec<_>>().join(" → ")
+                "the program is too large for the causality check: it stopped after {states} states, before \
+                 it could settle {}",
+                signals.iter().map(|s| format!("`{s}`")).collect::<Vec<_>>().join(", ")
             ),
             Code::NeverEmitted { name } => {
                 write!(f, "nothing emits `{name}` (a button is written `button {name}`)")
             }
+        }
+    }
+}
+
+impl ExampleInstant {
+    /// "bump, the wait at 3:1 ends" / "no input", for logs.
+    fn english(&self) -> String {
+        let mut parts: Vec<String> = self.inputs.iter().map(|s| format!("`{s}`")).collect();
+        parts.extend(self.events.iter().map(|e| match e {
+            ExampleEvent::Arrives { at } => format!("the motion at {at} arriving"),
+            ExampleEvent::WaitEnds { at } => format!("the wait at {at} ending"),
+            ExampleEvent::CountReached { at } => format!("the count at {at} reached"),
+            ExampleEvent::TimesOut { at } => format!("the timeout at {at} running out"),
+            ExampleEvent::LastRound { at } => format!("the last round of the repeat at {at}"),
+        }));
+        if parts.is_empty() {
+            "no input".to_string()
+        } else {
+            parts.join(" and ")
         }
     }
 }

@@ -15,3 +15,9 @@ pub const MAX_REPEAT: u32 = 1_000_000;
 pub const MAX_TURNS: f64 = 1_000.0;
 /// Largest coordinate or shift, metres (the geometry layer checks the workspace itself).
 pub const MAX_COORD_M: f64 = 1_000.0;
+/// Most states the causality check keeps: past it, the program is refused as too large to check
+/// (docs/REACTIVE.md, "Causality").
+pub const MAX_CAUSALITY_STATES: usize = 20_000;
+/// Most statement reactions the causality check computes (over every instant it tries in every state): its
+/// bound on time, counted alike on the server and in the browser.
+pub const MAX_CAUSALITY_WORK: u64 = 3_000_000;

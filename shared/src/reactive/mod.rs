@@ -20,6 +20,7 @@ mod arbitrary;
 pub mod ast;
 pub mod check;
 pub mod command;
+mod constructive;
 pub mod diagnostic;
 pub mod dry_run;
 pub mod examples;
@@ -35,7 +36,9 @@ pub mod timed_inputs;
 pub use ast::{CoilTurn, Count, Motion, Pos, Program, Signal, SignalRef, Span, Stmt, StmtKind, Within};
 pub use check::{check, compile, CheckedProgram};
 pub use command::{Command, MotionId};
-pub use diagnostic::{Code, Diagnostic, Expected, Found, LoopKind, Severity};
+pub use diagnostic::{
+    Code, Cycle, CycleKind, CycleLink, Diagnostic, ExampleEvent, ExampleInstant, Expected, Found, LoopKind, Severity,
+};
 pub use dry_run::{dry_run, DryRun, DryRunError, DryRunOptions, InstantTrace, MoveOutcome, PlannedMove, TimedSignal};
 pub use lang::{Builtin, Keyword, Lang};
 pub use machine::{Inputs, Machine, MachineError, Reaction, RuntimeError, DEFAULT_TICK_S};

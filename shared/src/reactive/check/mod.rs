@@ -3,11 +3,11 @@
 //! - more statements than [`MAX_STATEMENTS`] (the parser already bounds the source and the nesting);
 //! - instantaneous loops ([`instantaneous`]);
 //! - motions in two branches of one `par` ([`concurrent_motion`]);
-//! - causality cycles ([`causality`]);
+//! - programs that are not constructive (Esterel's causality rule: [`constructive`](super::constructive)),
+//!   checked once there is no instantaneous loop (an instant that never ends has no signals to settle);
 //! - an `exit` outside its `trap` ([`traps`]);
 //! - and, as warnings, names tested that nothing emits ([`signals`]).
 
-mod causality;
 mod concurrent_motion;
 pub(crate) mod instantaneous;
 mod signals;
@@ -77,8 +77,11 @@ pub fn check(program: Program) -> Result<CheckedProgram, Vec<Diagnostic>> {
     });
     if out.is_empty() {
         instantaneous::check(&program.body, &mut out);
+        let loops = out.len();
         concurrent_motion::check(&program.body, &mut out);
-        causality::check(&program.body, &mut out);
+        if loops == 0 {
+            super::constructive::check(&program.body, &mut out);
+        }
         traps::check(&program.body, &mut out);
         signals::check(&program.body, &mut out);
     }

@@ -1,24 +1,18 @@
-//! Constructiveness: within one instant, a signal the program emits must not have its presence depend on
-//! itself. The rule, simple and sound (it may refuse a program Esterel would accept, never the reverse):
+//! A quick sufficient condition, tried before the exploration: if no test of a signal can even *textually*
+//! lead to an emit of the same signal in one instant, no instant of any state can leave a signal unsettled, and
+//! the program is constructive without exploring anything. This is the checker's former rule (sound, and
+//! cheap: one pass over the text), kept as a shortcut; what it cannot clear, the exploration settles.
 //!
 //! A test of an emitted signal S (`await`, `abort … when`, `suspend … when`, `every`, `present`,
-//! `loop … each`) *controls* every `emit`
-//! that could run in the same instant because of the test's outcome: the emits in the statement's own bodies
-//! and handlers, and the emits in its continuation (what follows it in its block, what follows the enclosing
-//! statements, the whole body of an enclosing `loop`/`repeat` that restarts, the code after a `par`). Each
-//! controlled `emit T` is an edge S → T. A cycle S → … → S is refused at the first test of S, with the
-//! signals it goes through: `abort { … emit S … } when S`, `loop { await S; emit S }`, or two branches each
-//! waiting for the other's signal.
-//!
-//! Programs without such a cycle react deterministically: the machine finds each instant's signals by
-//! iterating to the one fixed point, whatever order the `par` branches are evaluated in.
+//! `loop … each`) *controls* every `emit` that could run in the same instant because of the test's outcome:
+//! the emits in the statement's own bodies and handlers, and the emits in its continuation (what follows it in
+//! its block, what follows the enclosing statements, the whole body of an enclosing `loop`/`repeat` that
+//! restarts, the code after a `par`). Each controlled `emit T` is an edge S → T. Without a cycle S → … → S,
+//! every instant settles by following the edges (a property test checks that the exploration agrees).
 
 use std::collections::{BTreeMap, BTreeSet, VecDeque};
 
 use crate::reactive::ast::{walk, Signal, SignalRef, Span, Stmt, StmtKind};
-use crate::reactive::diagnostic::{Code, Diagnostic};
-
-use super::signals::emitted;
 
 #[derive(Default)]
 struct Graph {
@@ -62,6 +56,17 @@ impl Graph {
     }
 }
 
+/// Every name `body` emits.
+fn emitted(body: &[Stmt]) -> BTreeSet<String> {
+    let mut names = BTreeSet::new();
+    walk(body, &mut |stmt| {
+        if let Some(name) = stmt.emits() {
+            names.insert(name.to_string());
+        }
+    });
+    names
+}
+
 fn union(a: &BTreeSet<String>, b: BTreeSet<String>) -> BTreeSet<String> {
     let mut all = a.clone();
     all.extend(b);
@@ -83,7 +88,6 @@ fn visit(body: &[Stmt], after: &BTreeSet<String>, graph: &mut Graph) {
 }
 
 fn visit_stmt(stmt: &Stmt, after: &BTreeSet<String>, graph: &mut Graph) {
-    let none = BTreeSet::new();
     match &stmt.kind {
         StmtKind::Motion { .. }
         | StmtKind::Wait { .. }
@@ -109,11 +113,21 @@ fn visit_stmt(stmt: &Stmt, after: &BTreeSet<String>, graph: &mut Graph) {
             visit(handler, after, graph);
         }
         StmtKind::Abort {
-            body, signal, handler, ..
+            body,
+            signal,
+            handler,
+            weak,
         } => {
             let handler = handler.as_deref().unwrap_or_default();
             graph.test(signal, union(&union(after, emitted(body)), emitted(handler)));
-            visit(body, after, graph);
+            // A weak abort's handler runs only if the body is still paused when it reacted in the killing
+            // instant: the body's tests decide it too (the former rule missed this: `weak abort { await c } when
+            // button go then { emit c }` is not constructive).
+            if *weak {
+                visit(body, &union(after, emitted(handler)), graph);
+            } else {
+                visit(body, after, graph);
+            }
             visit(handler, after, graph);
         }
         StmtKind::Suspend { body, signal } => {
@@ -121,9 +135,11 @@ fn visit_stmt(stmt: &Stmt, after: &BTreeSet<String>, graph: &mut Graph) {
             visit(body, after, graph);
         }
         StmtKind::Every { signal, body } | StmtKind::LoopEach { body, signal } => {
-            // They never end by themselves: when the body ends, they wait for the next S. An `exit` in the
-            // body leaves them, on to what follows the trap (in `after`).
-            let after = if has_exit(body) { after } else { &none };
+            // They never end by themselves, but how they complete the instant (pausing, or the body's exit) is
+            // not known before S is: a `par` around them, another branch of which exits, completes only once
+            // they are known (Berry's Must). So their test controls what follows too (the former rule said it
+            // did not unless their body had an exit, and cleared `trap t { par { loop { } each s } and { pause;
+            // exit t } }` followed by `sustain s`).
             graph.test(signal, union(after, emitted(body)));
             visit(body, after, graph);
         }
@@ -140,30 +156,19 @@ fn visit_stmt(stmt: &Stmt, after: &BTreeSet<String>, graph: &mut Graph) {
     }
 }
 
-fn has_exit(body: &[Stmt]) -> bool {
-    let mut found = false;
-    walk(body, &mut |stmt| found |= matches!(stmt.kind, StmtKind::Exit { .. }));
-    found
-}
-
-/// One error per causality cycle, at the first test of the first signal on it.
-pub(crate) fn check(program: &[Stmt], out: &mut Vec<Diagnostic>) {
+/// The first test of each signal on a textual cycle, in source order (empty: constructive, no need to
+/// explore), with the signals of the cycles.
+pub(super) fn cyclic_tests(program: &[Stmt]) -> Vec<(String, Span)> {
     let mut graph = Graph::default();
     visit(program, &BTreeSet::new(), &mut graph);
-    let mut reported = BTreeSet::new();
+    let mut found: Vec<(String, Span)> = Vec::new();
     for (name, span) in &graph.tests {
-        if reported.contains(name) {
+        if found.iter().any(|(n, _)| n == name) {
             continue;
         }
-        if let Some(through) = graph.cycle(name) {
-            reported.extend(through.iter().cloned());
-            out.push(Diagnostic::error(
-                *span,
-                Code::CausalityCycle {
-                    signal: name.clone(),
-                    through,
-                },
-            ));
+        if graph.cycle(name).is_some() {
+            found.push((name.clone(), *span));
         }
     }
+    found
 }
