@@ -28,7 +28,7 @@ LIBPHIDGET22 := $(TOOLS)/libphidget22
 ARM64 := aarch64-unknown-linux-gnu
 
 .PHONY: help tools test-tools libphidget22 run build dist dist-arm64 test fmt-check clippy unit wasm-test \
-        api-release install-test e2e python-test python-wheel bench bench-geometry bench-fk bench-load bench-programs bench-platform bench-web clean
+        api-release install-test e2e python-test python-wheel bench bench-geometry bench-reactive bench-fk bench-load bench-programs bench-platform bench-web clean
 
 help:
 	@echo "make run    install what is missing, build, serve the simulated robot on http://localhost:8080"
@@ -205,10 +205,15 @@ e2e: end2end/node_modules/.installed $(CHROMIUM)
 	  CABLEBOT_PORT=$$(python3 $(CURDIR)/end2end/free_ports.py 6) \
 	  npx playwright test
 
-bench: bench-geometry bench-fk bench-load bench-programs bench-platform bench-web
+bench: bench-geometry bench-reactive bench-fk bench-load bench-programs bench-platform bench-web
 
 bench-geometry:
 	cargo bench -p cablebot-shared --bench geometry -- --warm-up-time 1 --measurement-time 3
+
+# The program checker (with the causality analysis) and one instant of the machine, for the examples and a generated
+# 2 000-statement program (issue 28).
+bench-reactive:
+	cargo bench -p cablebot-shared --bench programs -- --warm-up-time 1 --measurement-time 3
 
 # numpy and scipy from PyPI into tools/venv, at the versions of benches/requirements.txt.
 VENV := $(TOOLS)/venv
