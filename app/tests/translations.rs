@@ -927,6 +927,15 @@ fn a_causality_refusal_explains_in_both_languages() {
          attend à la ligne 4 et à la ligne 6 (après un instant sans entrée, puis un instant avec choc, puis un \
          instant avec la fin de l'attente de la ligne 2), dans un instant avec bouton go"
     );
+    // The refusal quoted in docs/REACTIVE.md ("Causality").
+    let doc = &program_diagnostics("par { loop { await a; emit b } } and { loop { await b; emit a } }")[0];
+    assert_eq!(
+        diagnostic(Locale::en, doc),
+        "line 1, column 20: whether a and b are present cannot be settled in the instant without guessing: more \
+         than one answer holds (present, or absent), and nothing decides between them. a, tested at line 1, \
+         decides whether b is emitted at line 1, and b, tested at line 1, decides whether a is emitted at line 1. \
+         It happens when the program waits at line 1 (after an instant with no input), in an instant with no input"
+    );
     let too_large = Code::CausalityTooLarge {
         states: 4000,
         signals: vec!["o".into(), "p".into()],

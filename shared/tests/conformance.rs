@@ -93,6 +93,8 @@ fn cases() -> Vec<Case> {
         .collect()
 }
 
+// Reads its cases from the repository's folder: native only (the WASM runner has no files).
+#[cfg(not(target_arch = "wasm32"))]
 #[test]
 fn every_reference_program_reacts_as_its_trace_says_or_is_refused_as_its_reference_is() {
     let cases = cases();
