@@ -8,6 +8,9 @@
 //! trace shows), `program` then its lines, `trace` then one line per instant, `inputs -> outputs` (inputs
 //! comma-separated as the program writes them: `button A`, `bump`; outputs space-separated).
 
+// It reads its cases from the repository's folder: native only (the WASM runner has no files).
+#![cfg(not(target_arch = "wasm32"))]
+
 use std::collections::BTreeSet;
 
 use cablebot_shared::reactive::{compile, Builtin, Code, Inputs, Lang, Machine, Signal, DEFAULT_TICK_S};
@@ -93,8 +96,6 @@ fn cases() -> Vec<Case> {
         .collect()
 }
 
-// Reads its cases from the repository's folder: native only (the WASM runner has no files).
-#[cfg(not(target_arch = "wasm32"))]
 #[test]
 fn every_reference_program_reacts_as_its_trace_says_or_is_refused_as_its_reference_is() {
     let cases = cases();
