@@ -21,6 +21,7 @@ mod arbitrary;
 pub mod ast;
 pub mod check;
 pub mod command;
+mod constructive;
 pub mod diagnostic;
 pub mod dry_run;
 pub mod examples;
@@ -43,7 +44,9 @@ pub use ast::{
 };
 pub use check::{check, compile, CheckedProgram};
 pub use command::{Command, MotionId};
-pub use diagnostic::{Code, Diagnostic, Expected, Found, LoopKind, Severity};
+pub use diagnostic::{
+    Code, Cycle, CycleKind, CycleLink, Diagnostic, ExampleEvent, ExampleInstant, Expected, Found, LoopKind, Severity,
+};
 pub use dry_run::{dry_run, DryRun, DryRunError, DryRunOptions, InstantTrace, MoveOutcome, PlannedMove, TimedSignal};
 pub use lang::{Builtin, Keyword, Lang};
 pub use machine::{Inputs, Machine, MachineError, Reaction, RuntimeError, SignalValue, VariableValue, DEFAULT_TICK_S};

@@ -3,12 +3,12 @@
 //! - more statements than [`MAX_STATEMENTS`] (the parser already bounds the source and the nesting);
 //! - instantaneous loops ([`instantaneous`]);
 //! - motions in two branches of one `par` ([`concurrent_motion`]);
-//! - causality cycles ([`causality`]);
+//! - programs that are not constructive (Esterel's causality rule: [`constructive`](super::constructive)),
+//!   checked once there is no instantaneous loop (an instant that never ends has no signals to settle);
 //! - an `exit` outside its `trap` ([`traps`]);
 //! - variables used outside their scope or shared between `par` branches ([`values`]);
 //! - and, as warnings, names tested (or whose values are read) that nothing emits ([`signals`], [`values`]).
 
-mod causality;
 mod concurrent_motion;
 pub(crate) mod instantaneous;
 mod signals;
@@ -85,8 +85,11 @@ pub fn check(program: Program) -> Result<CheckedProgram, Vec<Diagnostic>> {
     });
     if out.is_empty() {
         instantaneous::check(&program.body, &mut out);
+        let loops = out.len();
         concurrent_motion::check(&program.body, &mut out);
-        causality::check(&program.body, &mut out);
+        if loops == 0 {
+            super::constructive::check(&program.body, &mut out);
+        }
         traps::check(&program.body, &mut out);
         signals::check(&program.body, &mut out);
         values::check(&program.body, &mut out);
