@@ -90,6 +90,13 @@ pub fn message(locale: Locale, code: &Code) -> String {
         )
         .to_string(),
         Code::NeverEmitted { name } => td_string!(l, program_said.never_emitted, name = name.clone()).to_string(),
+        Code::ValueCycle { signal, through } => td_string!(
+            l,
+            program_said.value_cycle,
+            signal = signal.clone(),
+            signals = and(locale, through.clone())
+        )
+        .to_string(),
         Code::UnknownVariable { name } => td_string!(l, program_said.unknown_variable, name = name.clone()).to_string(),
         Code::UnknownFunction { name } => td_string!(l, program_said.unknown_function, name = name.clone()).to_string(),
         Code::InputValue { signal } => {
@@ -276,6 +283,9 @@ fn instant_inputs(locale: Locale, instant: &ExampleInstant) -> String {
                 line = at.line.to_string()
             )
             .to_string(),
+            ExampleEvent::Holds { at } => {
+                td_string!(l, program_said.causality_holds, line = at.line.to_string()).to_string()
+            }
         }
     }));
     if parts.is_empty() {

@@ -858,6 +858,7 @@ fn every_program_checker_message_comes_out_in_french_with_its_place() {
         "emit x(1 +)",
         "if { pause }",
         "var n 0",
+        "emit s(?s + 1)",
     ];
     let mut codes = std::collections::BTreeSet::new();
     for program in programs {
@@ -916,6 +917,7 @@ fn every_program_checker_message_comes_out_in_french_with_its_place() {
         "square_root_of_negative",
         "shared_variable",
         "variable_not_signal",
+        "value_cycle",
     ] {
         assert!(codes.contains(code), "no program above says {code}: {codes:?}");
     }
@@ -953,6 +955,7 @@ fn every_program_runtime_error_comes_out_in_french_with_its_place() {
             assert!(fr.starts_with("ligne 3, colonne 7 : "), "{fr}");
         }
     }
+}
 
 /// A causality refusal explains, in both languages: the signals, what goes wrong, the lines that test and emit
 /// them, and an instant in which it happens (where the program waits, how it gets there, the inputs).

@@ -204,6 +204,11 @@ pub enum ExampleEvent {
         /// The repeat.
         at: Pos,
     },
+    /// The condition of the `if` at `at` holds (a test of values or of `pre`, free for the analysis).
+    Holds {
+        /// The if.
+        at: Pos,
+    },
 }
 
 /// Every message, with its arguments. Translations key on the variant name (`snake_case` in JSON).
@@ -336,6 +341,14 @@ pub enum Code {
         /// The name.
         name: String,
     },
+    /// A signal's value depends on itself in one instant (`emit s(?s + 1)`, or through a variable): no value can
+    /// be settled. `through`: the signals of the cycle after `signal`, ending with it.
+    ValueCycle {
+        /// The signal whose value is read at the refusal's place.
+        signal: String,
+        /// The cycle.
+        through: Vec<String>,
+    },
 }
 
 impl fmt::Display for Expected {
@@ -466,6 +479,11 @@ impl fmt::Display for Code {
             Code::NeverEmitted { name } => {
                 write!(f, "nothing emits `{name}` (a button is written `button {name}`)")
             }
+            Code::ValueCycle { signal, through } => write!(
+                f,
+                "the value of `{signal}` depends on itself in the instant (through {}): no value can be settled",
+                through.iter().map(|s| format!("`{s}`")).collect::<Vec<_>>().join(", ")
+            ),
             Code::UnknownVariable { name } => {
                 write!(f, "there is no variable `{name}` here (declare it first: `var {name} = 0`)")
             }
@@ -500,6 +518,7 @@ impl ExampleInstant {
             ExampleEvent::CountReached { at } => format!("the count at {at} reached"),
             ExampleEvent::TimesOut { at } => format!("the timeout at {at} running out"),
             ExampleEvent::LastRound { at } => format!("the last round of the repeat at {at}"),
+            ExampleEvent::Holds { at } => format!("the condition of the if at {at} holding"),
         }));
         if parts.is_empty() {
             "no input".to_string()

@@ -210,8 +210,8 @@ impl Machine {
             Phase::NotStarted => None,
             Phase::Running(st) => Some(st.clone()),
         };
-        let mut finished = self.finished.clone();
-        finished.extend(inputs.arrived.iter().copied());
+        let mut arrived = self.finished.clone();
+        arrived.extend(inputs.arrived.iter().copied());
 
         let mut assumed = Emissions::default();
         let program = Arc::clone(&self.program);
@@ -222,7 +222,7 @@ impl Machine {
                 memory: &self.memory,
                 emitted: Emissions::default(),
                 commands: Vec::new(),
-                finished: finished.clone(),
+                finished: arrived.clone(),
                 next_id: self.next_id,
                 tick_s: self.tick_s,
                 reverse_par: self.reverse_par,
@@ -256,8 +256,9 @@ impl Machine {
             if let Some(error) = errors.into_iter().min_by_key(|e| (e.span(), e.clone())) {
                 let mut present = present;
                 present.extend(emitted_names);
-                // A motion that arrived in this instant is not braked.
-                self.finished = finished;
+                // A motion that arrived in this instant is not braked (even one a statement took note of before
+                // the error: the state killed is the one before the instant).
+                self.finished = arrived;
                 let commands = self.kill();
                 return Reaction {
                     instant,
@@ -305,7 +306,7 @@ impl Machine {
                 variables,
             };
         }
-        self.finished = finished;
+        self.finished = arrived;
         let commands = self.kill();
         Reaction {
             instant,

@@ -67,6 +67,8 @@ pub(super) enum Event {
     TimesOut,
     /// The `repeat`'s round that just ended was its last one.
     LastRound,
+    /// The condition of an `if` holds (a data test or `pre(S)`: free, both ways).
+    Holds,
 }
 
 /// The choices made for one instant (few: only what the instant looked at).
@@ -104,6 +106,8 @@ pub(super) enum A {
     Pause,
     Sustain,
     Trap(Box<A>),
+    /// The body of a local signal.
+    Local(Box<A>),
     /// A loop whose body ended at once (the checker refuses these before this analysis runs).
     Halted,
 }
@@ -214,7 +218,10 @@ pub(super) struct Edge {
 
 /// One pass through the program with the names' presences in `env`.
 pub(super) struct Pass<'a> {
+    /// The presences of the signal slots, then of their pending slots (`ir::Program::names`).
     pub env: &'a [T3],
+    /// How many signal slots (the pending slot of `s` is `s + signals`).
+    pub signals: usize,
     pub choices: &'a Choices,
     /// Names surely emitted, names maybe emitted.
     pub must: Vec<bool>,
@@ -230,6 +237,7 @@ pub(super) struct Pass<'a> {
 impl<'a> Pass<'a> {
     pub(super) fn new(env: &'a [T3], choices: &'a Choices, record: bool) -> Self {
         Pass {
+            signals: env.len() / 2,
             env,
             choices,
             must: vec![false; env.len()],
@@ -263,6 +271,11 @@ impl<'a> Pass<'a> {
             On::Emitted(slot) => self.env[slot],
             On::Input(n) => T3::of(self.choose(Key::Input(n))),
             On::Always => T3::Present,
+            // Never present: once absent, every emit of the signal is settled and its value is known.
+            On::Pending(slot) => match self.env[slot + self.signals] {
+                T3::Absent => T3::Absent,
+                _ => T3::Unknown,
+            },
         }
     }
 
@@ -278,6 +291,7 @@ impl<'a> Pass<'a> {
     fn cause(&self, test: &Test) -> Cause {
         let slot = match test.on {
             On::Emitted(slot) => slot,
+            On::Pending(slot) => slot + self.signals,
             // Inputs and `tick` are never Unknown.
             On::Input(_) | On::Always => usize::MAX,
         };
@@ -289,15 +303,35 @@ impl<'a> Pass<'a> {
         match reach {
             Reach::Sure => self.must[slot] = true,
             Reach::Maybe(cause) => {
+                // An emit that may still come: a read of the signal's value waits.
+                let pending = slot + self.signals;
+                self.can[pending] = true;
                 if let Some(edges) = &mut self.edges {
                     edges.push(Edge {
                         cause,
                         slot,
                         emit: node.span,
                     });
+                    edges.push(Edge {
+                        cause,
+                        slot: pending,
+                        emit: node.span,
+                    });
                 }
             }
         }
+    }
+
+    /// The reads of a statement that computes: each waits until its signal's emits are settled; until then what
+    /// the statement does is reached maybe.
+    fn reads(&mut self, reads: &[Test], reach: Reach) -> (Reach, Option<Cause>) {
+        for test in reads {
+            if self.present(test) != T3::Absent {
+                let cause = self.cause(test);
+                return (Reach::Maybe(cause), Some(cause));
+            }
+        }
+        (reach, None)
     }
 
     /// `then` if the test is present, `otherwise` if absent, both (maybe) if unknown.
@@ -384,7 +418,34 @@ impl<'a> Pass<'a> {
 
     fn start(&mut self, node: &Node, reach: Reach) -> R {
         self.work += 1;
-        match &node.kind {
+        self.start_kind(node, &node.kind, reach)
+    }
+
+    fn start_kind(&mut self, node: &Node, kind: &Kind, reach: Reach) -> R {
+        match kind {
+            Kind::Nop => R::done(),
+            Kind::Data { reads, then } => {
+                let (reach, unknown) = self.reads(reads, reach);
+                let r = self.start_kind(node, then, reach);
+                match unknown {
+                    None => r,
+                    Some(cause) => R {
+                        codes: r.codes,
+                        known: Known::No(cause),
+                    },
+                }
+            }
+            Kind::If { then, otherwise } => {
+                if self.choose(Key::Event(node.id, Event::Holds)) {
+                    self.start_seq(then, 0, reach).map(|a| A::Present(true, Box::new(a)))
+                } else {
+                    match otherwise {
+                        None => R::done(),
+                        Some(o) => self.start_seq(o, 0, reach).map(|a| A::Present(false, Box::new(a))),
+                    }
+                }
+            }
+            Kind::Local { fresh, .. } => self.start_seq(fresh, 0, reach).map(|a| A::Local(Box::new(a))),
             Kind::Motion => R::paused(A::Motion),
             Kind::Wait => R::paused(A::Wait),
             Kind::Emit(slot) => {
@@ -530,8 +591,17 @@ impl<'a> Pass<'a> {
 
     fn resume(&mut self, node: &Node, a: &A, reach: Reach) -> R {
         self.work += 1;
-        match (&node.kind, a) {
+        self.resume_kind(node, &node.kind, a, reach)
+    }
+
+    fn resume_kind(&mut self, node: &Node, kind: &Kind, a: &A, reach: Reach) -> R {
+        match (kind, a) {
             (_, A::Halted) => R::paused(A::Halted),
+            // The reads were done when the statement started.
+            (Kind::Data { then, .. }, a) => self.resume_kind(node, then, a, reach),
+            (Kind::Local { resumed, .. }, A::Local(child)) => {
+                self.resume_seq(resumed, child, reach).map(|a| A::Local(Box::new(a)))
+            }
             (Kind::Motion, A::Motion) => {
                 if self.choose(Key::Event(node.id, Event::Arrives)) {
                     R::done()
@@ -654,7 +724,7 @@ impl<'a> Pass<'a> {
                     },
                 )
             }
-            (Kind::Present { then, otherwise, .. }, A::Present(taken, child)) => {
+            (Kind::Present { then, otherwise, .. } | Kind::If { then, otherwise }, A::Present(taken, child)) => {
                 let branch = if *taken {
                     then.as_slice()
                 } else {

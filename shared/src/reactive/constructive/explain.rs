@@ -144,6 +144,7 @@ fn example(program: &Program, choices: &Choices) -> ExampleInstant {
                     },
                     Event::TimesOut => ExampleEvent::TimesOut { at },
                     Event::LastRound => ExampleEvent::LastRound { at },
+                    Event::Holds => ExampleEvent::Holds { at },
                 });
             }
         }
@@ -154,7 +155,8 @@ fn example(program: &Program, choices: &Choices) -> ExampleInstant {
         | ExampleEvent::WaitEnds { at }
         | ExampleEvent::CountReached { at }
         | ExampleEvent::TimesOut { at }
-        | ExampleEvent::LastRound { at } => *at,
+        | ExampleEvent::LastRound { at }
+        | ExampleEvent::Holds { at } => *at,
     });
     ExampleInstant { inputs, events }
 }
@@ -179,10 +181,21 @@ fn counted_at(body: &[Node], id: u32) -> Option<Pos> {
 }
 
 fn children(node: &Node) -> Vec<&[Node]> {
-    match &node.kind {
-        Kind::Motion | Kind::Wait | Kind::Emit(_) | Kind::Pause | Kind::Halt | Kind::Sustain(_) | Kind::Exit(_) => {
-            vec![]
-        }
+    children_of(&node.kind)
+}
+
+fn children_of(kind: &Kind) -> Vec<&[Node]> {
+    match kind {
+        Kind::Motion
+        | Kind::Wait
+        | Kind::Emit(_)
+        | Kind::Pause
+        | Kind::Halt
+        | Kind::Sustain(_)
+        | Kind::Exit(_)
+        | Kind::Nop => vec![],
+        Kind::Data { then, .. } => children_of(then),
+        Kind::Local { fresh, resumed } => vec![fresh, resumed],
         Kind::Block(body)
         | Kind::Repeat { body, .. }
         | Kind::Loop(body)
@@ -193,7 +206,9 @@ fn children(node: &Node) -> Vec<&[Node]> {
         Kind::Par(branches) => branches.iter().map(Vec::as_slice).collect(),
         Kind::Await { within, .. } => within.iter().filter_map(|w| w.as_deref()).collect(),
         Kind::Abort { body, handler, .. } => std::iter::once(body.as_slice()).chain(handler.as_deref()).collect(),
-        Kind::Present { then, otherwise, .. } => std::iter::once(then.as_slice()).chain(otherwise.as_deref()).collect(),
+        Kind::Present { then, otherwise, .. } | Kind::If { then, otherwise } => {
+            std::iter::once(then.as_slice()).chain(otherwise.as_deref()).collect()
+        }
     }
 }
 
@@ -207,7 +222,21 @@ fn paused_at(body: &[Node], a: &A, out: &mut Vec<Pos>) {
 }
 
 fn node_paused_at(node: &Node, a: &A, out: &mut Vec<Pos>) {
-    match (&node.kind, a) {
+    kind_paused_at(node, &node.kind, a, out);
+}
+
+fn kind_paused_at(node: &Node, kind: &Kind, a: &A, out: &mut Vec<Pos>) {
+    match (kind, a) {
+        (Kind::Data { then, .. }, a) => kind_paused_at(node, then, a, out),
+        (Kind::Local { resumed: body, .. }, A::Local(c)) | (Kind::If { then: body, .. }, A::Present(true, c)) => {
+            paused_at(body, c, out)
+        }
+        (
+            Kind::If {
+                otherwise: Some(body), ..
+            },
+            A::Present(false, c),
+        ) => paused_at(body, c, out),
         (Kind::Block(body), a) => paused_at(body, a, out),
         (Kind::Repeat { body, .. }, A::Repeat(c))
         | (Kind::Loop(body), A::Loop(c))

@@ -7,7 +7,7 @@
 
 use std::collections::BTreeMap;
 
-use crate::reactive::ast::{Count, Signal, SignalRef, Span, Stmt, StmtKind};
+use crate::reactive::ast::{Count, Expr, Signal, SignalRef, Span, Stmt, StmtKind};
 use crate::reactive::lang::Builtin;
 
 /// A statement, numbered in source order (its `id` indexes [`Program::spans`]).
@@ -27,6 +27,9 @@ pub(super) enum On {
     Input(usize),
     /// `tick`: present in every instant.
     Always,
+    /// A read of `?S` (slot `S`): it waits until no emit of S can still come in the instant, i.e. until the
+    /// pending slot of S (`Program::pending`) is `Absent`.
+    Pending(usize),
 }
 
 /// A test of a signal: `await S`, `abort … when S`, `present S`, ….
@@ -92,13 +95,35 @@ pub(super) enum Kind {
     },
     /// `exit T`: the depth of its trap (none: no trap of that name, which the checker refuses).
     Exit(Option<usize>),
+    /// `signal S { P }`: P lowered twice, each copy with slots of its own for S: `fresh` for the incarnation
+    /// started in this instant, `resumed` for the one going on from an earlier instant. Both can be alive in one
+    /// instant (a loop's next round meets the last one), never more (a body that ends at once is refused).
+    Local {
+        fresh: Vec<Node>,
+        resumed: Vec<Node>,
+    },
+    /// An `if` whose condition reads values: its reads of `?T` come first (each waits until T's emits are
+    /// settled), then `then` (the [`Kind::If`]) as the statement itself.
+    Data {
+        reads: Vec<Test>,
+        then: Box<Kind>,
+    },
+    /// `var`, an assignment: instantaneous, no signal.
+    Nop,
+    /// `if C { … } else { … }`: a data test or `pre(S)`, a free choice (both ways), as Esterel v5 treats data.
+    If {
+        then: Vec<Node>,
+        otherwise: Option<Vec<Node>>,
+    },
 }
 
 /// The lowered program and the names its slots stand for.
 #[derive(Debug)]
 pub(super) struct Program {
     pub body: Vec<Node>,
-    /// The program's own names, by slot.
+    /// The program's own names, by slot (a local signal's slots have its name too), then once more for the
+    /// pending slots: slot `s + signals` is the pending slot of `s` (maybe emitted: an emit of `s` reached
+    /// behind an unknown test; never present).
     pub names: Vec<String>,
     /// The inputs it tests, by index.
     pub inputs: Vec<Signal>,
@@ -107,7 +132,12 @@ pub(super) struct Program {
 }
 
 struct Lowering {
-    names: BTreeMap<String, usize>,
+    /// The program-wide names, by spelling.
+    globals: BTreeMap<String, usize>,
+    /// Every slot's name.
+    names: Vec<String>,
+    /// The local signals around the statement being lowered, innermost last.
+    scopes: Vec<(String, usize)>,
     inputs: BTreeMap<Signal, usize>,
     spans: Vec<Span>,
     /// The names of the traps around the statement being lowered, outermost first.
@@ -117,16 +147,16 @@ struct Lowering {
 impl Program {
     pub(super) fn lower(body: &[Stmt]) -> Program {
         let mut l = Lowering {
-            names: BTreeMap::new(),
+            globals: BTreeMap::new(),
+            names: Vec::new(),
+            scopes: Vec::new(),
             inputs: BTreeMap::new(),
             spans: Vec::new(),
             traps: Vec::new(),
         };
         let body = l.seq(body);
-        let mut names = vec![String::new(); l.names.len()];
-        for (name, slot) in l.names {
-            names[slot] = name;
-        }
+        let mut names = l.names.clone();
+        names.extend(l.names);
         let mut inputs = vec![Signal::Builtin(Builtin::Tick); l.inputs.len()];
         for (signal, index) in l.inputs {
             inputs[index] = signal;
@@ -142,8 +172,57 @@ impl Program {
 
 impl Lowering {
     fn slot(&mut self, name: &str) -> usize {
+        if let Some((_, slot)) = self.scopes.iter().rev().find(|(n, _)| n == name) {
+            return *slot;
+        }
         let next = self.names.len();
-        *self.names.entry(name.to_string()).or_insert(next)
+        let slot = *self.globals.entry(name.to_string()).or_insert(next);
+        if slot == next {
+            self.names.push(name.to_string());
+        }
+        slot
+    }
+
+    /// The body of a local signal, with a new slot for it.
+    fn local(&mut self, name: &str, body: &[Stmt]) -> Vec<Node> {
+        let slot = self.names.len();
+        self.names.push(name.to_string());
+        self.scopes.push((name.to_string(), slot));
+        let body = self.seq(body);
+        self.scopes.pop();
+        body
+    }
+
+    /// The reads of `?T` of these expressions, as tests of T's pending slot.
+    fn reads<'a>(&mut self, exprs: impl IntoIterator<Item = &'a Expr>) -> Vec<Test> {
+        let mut out = Vec::new();
+        for e in exprs {
+            e.walk(&mut |e| {
+                if let crate::reactive::ast::ExprKind::Value { name } = &e.kind {
+                    out.push((name.clone(), e.span));
+                }
+            });
+        }
+        out.into_iter()
+            .map(|(name, span)| Test {
+                on: On::Pending(self.slot(&name)),
+                span,
+                immediate: true,
+                counted: false,
+            })
+            .collect()
+    }
+
+    fn data(&mut self, exprs: Vec<&Expr>, then: Kind) -> Kind {
+        let reads = self.reads(exprs);
+        if reads.is_empty() {
+            then
+        } else {
+            Kind::Data {
+                reads,
+                then: Box::new(then),
+            }
+        }
     }
 
     fn test(&mut self, signal: &SignalRef) -> Test {
@@ -242,6 +321,21 @@ impl Lowering {
                 Kind::Trap { depth, body }
             }
             StmtKind::Exit { name } => Kind::Exit(self.traps.iter().rposition(|t| t == name)),
+            StmtKind::Signal { name, body } => Kind::Local {
+                fresh: self.local(name, body),
+                resumed: self.local(name, body),
+            },
+            // A value never decides a presence: the value's own dependencies are checked apart (`data.rs`).
+            StmtKind::EmitValue { name, .. } => Kind::Emit(self.slot(name)),
+            StmtKind::Var { .. } | StmtKind::Assign { .. } => Kind::Nop,
+            StmtKind::If { cond, then, otherwise } => {
+                let kind = Kind::If {
+                    then: self.seq(then),
+                    otherwise: otherwise.as_deref().map(|o| self.seq(o)),
+                };
+                self.data(cond.exprs(), kind)
+            }
+            StmtKind::ComputedMove { .. } => Kind::Motion,
         }
     }
 }

@@ -17,6 +17,7 @@
 //!
 //! Pure: no I/O, no clock; the server and the browser (WASM) give the same verdict.
 
+mod data;
 mod eval;
 mod explain;
 mod explore;
@@ -49,6 +50,9 @@ pub(crate) enum Outcome {
 /// Checks that the program is constructive; the refusals go to `out`. `force` explores even what the textual
 /// shortcut clears (tests).
 pub(crate) fn analyse(program: &[Stmt], bound: Bound, force: bool, out: &mut Vec<Diagnostic>) -> Outcome {
+    if !data::check(program, out) {
+        return Outcome::Refused;
+    }
     let cyclic = quick::cyclic_tests(program);
     if cyclic.is_empty() && !force {
         return Outcome::Quick;

@@ -12,7 +12,7 @@
 
 use std::collections::{BTreeMap, BTreeSet, VecDeque};
 
-use crate::reactive::ast::{walk, Signal, SignalRef, Span, Stmt, StmtKind};
+use crate::reactive::ast::{walk, ExprKind, Signal, SignalRef, Span, Stmt, StmtKind};
 
 #[derive(Default)]
 struct Graph {
@@ -28,6 +28,22 @@ impl Graph {
         };
         self.tests.push((name.clone(), signal.span));
         self.edges.entry(name.clone()).or_default().extend(controlled);
+    }
+
+    /// The reads of `?T` in the statement's own expressions: each waits for T's emits, as a test of T does,
+    /// and what the statement and the rest do depends on it.
+    fn reads(&mut self, stmt: &Stmt, controlled: BTreeSet<String>) {
+        for e in stmt.exprs() {
+            e.walk(&mut |e| {
+                if let ExprKind::Value { name } = &e.kind {
+                    self.tests.push((name.clone(), e.span));
+                    self.edges
+                        .entry(name.clone())
+                        .or_default()
+                        .extend(controlled.iter().cloned());
+                }
+            });
+        }
     }
 
     /// The shortest path S → … → S, without S at its start.
@@ -88,6 +104,13 @@ fn visit(body: &[Stmt], after: &BTreeSet<String>, graph: &mut Graph) {
 }
 
 fn visit_stmt(stmt: &Stmt, after: &BTreeSet<String>, graph: &mut Graph) {
+    let own = match &stmt.kind {
+        StmtKind::If { then, otherwise, .. } => {
+            union(&emitted(then), emitted(otherwise.as_deref().unwrap_or_default()))
+        }
+        _ => emitted(std::slice::from_ref(stmt)),
+    };
+    graph.reads(stmt, union(after, own));
     match &stmt.kind {
         StmtKind::Motion { .. }
         | StmtKind::Wait { .. }

@@ -312,13 +312,48 @@ fn the_bound_refuses_a_program_too_large_to_check_and_says_so() {
     assert_eq!((out[0].span.start.line, out[0].span.start.column), (1, 22));
 }
 
+/// The new statements: a value read waits for its signal's emits only where it decides something (`if`); a
+/// value computed from itself is refused before anything runs; a local signal has its own slots.
+#[test]
+fn values_and_local_signals() {
+    // `?S` seen in its instant, emitted after the read (the machine settles on it).
+    accepted("pause\nemit x(?h + 1)\nemit h(1)");
+    accepted("par { emit h(0.8) } and { emit copy(?h * 2) }");
+    // Data tests and `pre` are free: both ways explored.
+    accepted("loop { if pre(S) { emit O }; emit S; pause }");
+    accepted("var n = 0\nloop { n = n + 1; if n > 3 { emit big }; pause }");
+    // Esterel's reincarnation example: the starting round's S is its own.
+    accepted("loop { signal S { present S { emit O }; pause; emit S } }");
+    accepted("loop { present S { emit O }; pause; emit S }");
+    for (source, signal, through) in [
+        ("emit S(?S + 1)", "S", vec!["S"]),
+        ("var x = ?S\nemit S(x)", "S", vec!["S"]),
+        ("par { emit a(?b) } and { emit b(?a) }", "b", vec!["a", "b"]),
+    ] {
+        let (outcome, out) = explored(source);
+        assert_eq!(outcome, Outcome::Refused, "{source}");
+        assert_eq!(
+            out.iter().map(|d| d.code.clone()).collect::<Vec<_>>(),
+            [Code::ValueCycle {
+                signal: signal.into(),
+                through: through.into_iter().map(String::from).collect()
+            }],
+            "{source}"
+        );
+        assert!(compile(source).is_err());
+    }
+    // An `if` on `?h` decides an emit of h: a causality cycle of h (a value cycle if the emit gives a value).
+    let r = refused("emit h(1)\nif ?h > 0 { emit h }");
+    assert_eq!((r.signal.as_str(), r.through), ("h", vec!["h".to_string()]));
+}
+
 /// The analysis against the machine: on random programs, every instant the machine (`step.rs`) reacts is one
 /// of the analysis's for the same inputs (same names present, same state left, counts and arrivals aside), so
 /// what the analysis settles covers what the machine does; and the textual shortcut never clears a program the
 /// exploration refuses.
 #[cfg(not(target_arch = "wasm32"))]
 mod properties {
-    use std::collections::BTreeSet;
+    use std::collections::{BTreeMap, BTreeSet};
 
     use proptest::prelude::*;
 
@@ -329,14 +364,15 @@ mod properties {
     use crate::reactive::arbitrary::{program, BUTTONS};
     use crate::reactive::ast::Program;
     use crate::reactive::command::MotionId;
-    use crate::reactive::step::{Instant, Outcome as StepOutcome, St, TICK};
+    use crate::reactive::step::{Emissions, Instant, Memory, Outcome as StepOutcome, St, TICK};
 
     fn abstracted(st: &St) -> A {
         let b = |st: &St| Box::new(abstracted(st));
         match st {
             St::Motion { .. } => A::Motion,
             St::Wait { .. } => A::Wait,
-            St::Seq { index, child } => A::Seq(*index as u32, b(child)),
+            St::Seq { index, child, .. } => A::Seq(*index as u32, b(child)),
+            St::Local { child, .. } => A::Local(b(child)),
             St::Repeat { child, .. } => A::Repeat(b(child)),
             St::Loop { child } => A::Loop(b(child)),
             St::Par { branches } => A::Par(branches.iter().map(|s| s.as_ref().map(abstracted)).collect()),
@@ -368,19 +404,27 @@ mod properties {
         present: &BTreeSet<crate::reactive::Signal>,
         finished: BTreeSet<MotionId>,
         next_id: &mut u32,
-    ) -> Option<(BTreeSet<String>, StepOutcome)> {
-        let mut assumed = BTreeSet::new();
+        incarnations: &mut BTreeMap<usize, u32>,
+    ) -> Option<(BTreeSet<String>, StepOutcome, bool)> {
+        let mut assumed = Emissions::default();
+        let memory = Memory::default();
         for _ in 0..64 {
             let mut now = Instant {
                 inputs: present,
                 assumed: &assumed,
-                emitted: BTreeSet::new(),
+                memory: &memory,
+                emitted: Emissions::default(),
                 commands: Vec::new(),
                 finished: finished.clone(),
                 next_id: *next_id,
                 tick_s: 0.02,
                 reverse_par: false,
                 traps: Vec::new(),
+                scopes: Vec::new(),
+                frames: Vec::new(),
+                incarnations: incarnations.clone(),
+                errors: Vec::new(),
+                ended_vars: Vec::new(),
             };
             let outcome = match st.clone() {
                 None => now.start_seq(&p.body, 0),
@@ -391,7 +435,10 @@ mod properties {
                 continue;
             }
             *next_id = now.next_id;
-            return Some((now.emitted, outcome));
+            *incarnations = now.incarnations;
+            let names = now.emitted.present.iter().map(|k| k.name().to_string()).collect();
+            // A run-time error (a value missing, two values) ends the program: not a stuck instant.
+            return Some((names, outcome, !now.errors.is_empty()));
         }
         None
     }
@@ -513,6 +560,10 @@ mod properties {
             let mut out = Vec::new();
             let outcome = analyse(&p.body, BOUND, true, &mut out);
             if outcome == Outcome::Refused {
+                // A value cycle is refused before the shortcut is looked at (`data.rs`).
+                if out.iter().any(|d| matches!(d.code, Code::ValueCycle { .. })) {
+                    return Ok(());
+                }
                 prop_assert!(
                     !super::super::quick::cyclic_tests(&p.body).is_empty(),
                     "the textual shortcut clears a program the exploration refuses: {:?}", out
@@ -522,6 +573,7 @@ mod properties {
             let lowered = ir::Program::lower(&p.body);
             let mut st: Option<St> = None;
             let mut next_id = 0;
+            let mut incarnations = BTreeMap::new();
             for (k, &(what, arrive)) in steps.iter().enumerate() {
                 let mut present: BTreeSet<crate::reactive::Signal> = BTreeSet::from([TICK]);
                 match what {
@@ -548,9 +600,12 @@ mod properties {
                     }
                 }
                 let from = st.as_ref().map(abstracted);
-                let Some((emitted, outcome)) = machine_instant(&p, st.take(), &present, finished, &mut next_id) else {
+                let Some((emitted, outcome, errored)) = machine_instant(&p, st.take(), &present, finished, &mut next_id, &mut incarnations) else {
                     return Err(TestCaseError::fail(format!("the machine did not settle at instant {k}")));
                 };
+                if errored {
+                    break;
+                }
                 let next = match &outcome {
                     StepOutcome::Paused(s) => Some(abstracted(s)),
                     _ => None,
