@@ -1,7 +1,6 @@
 //! Local signals, `pre`, valued signals, variables and arithmetic, instant by instant. Every trace is computed
 //! with the `par` branches evaluated both ways (`run`), and must be the same.
 
-use super::check::unchecked;
 use super::semantics_tests::{at, bump_at, button, commands, end, machine, run, run_machine, when, NEVER};
 use super::{compile, Code, Command, Inputs, Machine, Motion, MotionId, Reaction, RuntimeError, DEFAULT_TICK_S};
 
@@ -91,9 +90,10 @@ fn a_local_signal_is_seen_inside_its_block_only() {
 #[test]
 fn a_local_signal_is_fresh_in_each_loop_round_even_in_the_instant_the_rounds_meet() {
     // Esterel's reincarnation example: the round that ends emits S, the round that starts in that instant
-    // tests its own, new S — absent. (The causality rule on the text refuses it; Esterel accepts it.)
+    // tests its own, new S — absent. (Accepted, as by Esterel: the
+    // constructiveness analysis gives each incarnation its own status.)
     let local = "loop { signal S { present S { emit O }; pause; emit S } }";
-    let m = Machine::new(&unchecked(local), DEFAULT_TICK_S).expect("tick");
+    let m = Machine::new(&compile(local).expect("accepted"), DEFAULT_TICK_S).expect("tick");
     let trace = run_machine(m.clone(), 6, &quiet);
     let backward = run_machine(m.reversed(), 6, &quiet);
     assert_eq!(trace, backward);
@@ -106,7 +106,7 @@ fn a_local_signal_is_fresh_in_each_loop_round_even_in_the_instant_the_rounds_mee
     // The same loop with the program's own S: the new round sees the S the old one emitted in that instant.
     let global = "loop { present S { emit O }; pause; emit S }";
     let trace = run_machine(
-        Machine::new(&unchecked(global), DEFAULT_TICK_S).expect("tick"),
+        Machine::new(&compile(global).expect("accepted"), DEFAULT_TICK_S).expect("tick"),
         6,
         &quiet,
     );

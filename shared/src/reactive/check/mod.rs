@@ -132,20 +132,3 @@ fn variables(body: &[super::ast::Stmt]) -> Vec<String> {
 pub fn compile(source: &str) -> Result<CheckedProgram, Vec<Diagnostic>> {
     check(parse(source).map_err(|e| vec![e])?)
 }
-
-/// A program parsed and not checked, for the machine's tests of what the checker's rules refuse but Esterel
-/// accepts (the causality rule on the text refuses every local signal that meets its next incarnation).
-#[cfg(test)]
-pub(crate) fn unchecked(source: &str) -> CheckedProgram {
-    let program = parse(source).unwrap_or_else(|e| panic!("{source}: {e}"));
-    let buttons = signals::buttons(&program.body);
-    let emitted = signals::emitted(&program.body).into_iter().collect();
-    let variables = variables(&program.body);
-    CheckedProgram {
-        program,
-        warnings: Vec::new(),
-        buttons,
-        emitted,
-        variables,
-    }
-}
