@@ -666,7 +666,7 @@ mod properties {
     /// Runs `m` with a host that reports every moving motion arrived when `step.1` says so, and checks the
     /// host's view at every instant: commands name motions the program started and did not finish, at most
     /// one motion exists at a time, none is left when the program ends.
-    fn hosted(mut m: Machine, steps: &[(u8, bool)], reads_now: bool) -> Result<Vec<Reaction>, TestCaseError> {
+    fn hosted(mut m: Machine, steps: &[(u8, bool)]) -> Result<Vec<Reaction>, TestCaseError> {
         let mut live: BTreeSet<MotionId> = BTreeSet::new();
         let mut paused: BTreeSet<MotionId> = BTreeSet::new();
         let mut trace = Vec::new();
@@ -685,11 +685,12 @@ mod properties {
             }
             let r = m.react(&inputs);
             // A computation may fail (a division by zero, a value read before any): it ends the program, the
-            // same way in any order. Only a program that reads a value of its instant (`?S`) may fail to
-            // settle: the causality rule does not look at values.
-            if r.error == Some(crate::reactive::RuntimeError::NotConstructive) {
-                prop_assert!(reads_now, "{:?}", r.error);
-            }
+            // same way in any order. A checked program always settles: the causality rule looks at values too.
+            prop_assert!(
+                r.error != Some(crate::reactive::RuntimeError::NotConstructive),
+                "{:?}",
+                r.error
+            );
             for c in &r.commands {
                 match c {
                     Command::Start { id, .. } => prop_assert!(live.insert(*id)),
@@ -752,13 +753,9 @@ mod properties {
         ) {
             // Most random programs are refused (instantaneous loops, motions in two branches, cycles).
             let Ok(checked) = check(p) else { return Ok(()) };
-            let mut reads_now = false;
-            crate::reactive::ast::walk(&checked.program().body, &mut |stmt| {
-                reads_now |= stmt.exprs().iter().any(|e| !e.reads_now().is_empty());
-            });
             let machine = Machine::new(&checked, DEFAULT_TICK_S).expect("tick");
-            let forward = hosted(machine.clone(), &steps, reads_now)?;
-            let backward = hosted(machine.reversed(), &steps, reads_now)?;
+            let forward = hosted(machine.clone(), &steps)?;
+            let backward = hosted(machine.reversed(), &steps)?;
             prop_assert_eq!(forward, backward);
         }
 
