@@ -24,3 +24,7 @@ pub const MAX_CAUSALITY_STATES: usize = 20_000;
 /// Most statement reactions the causality check computes (over every instant it tries in every state): its
 /// bound on time, counted alike on the server and in the browser.
 pub const MAX_CAUSALITY_WORK: u64 = 3_000_000;
+/// Most statements the causality check's lowering may make: a local signal's body is lowered twice (its fresh
+/// and its resumed incarnation), so nested ones double it at each level; past this the program is refused as too
+/// large to check, before any memory is spent on it.
+pub const MAX_CAUSALITY_NODES: usize = 100_000;

@@ -144,6 +144,23 @@ struct Lowering {
     traps: Vec<String>,
 }
 
+/// How many statements `Program::lower` makes of `body` (saturating): a local signal's body counts twice.
+pub(super) fn lowered_size(body: &[Stmt]) -> usize {
+    body.iter().fold(0usize, |total, stmt| {
+        let inner = stmt
+            .children()
+            .into_iter()
+            .map(lowered_size)
+            .fold(0usize, usize::saturating_add);
+        let copies = if matches!(stmt.kind, StmtKind::Signal { .. }) {
+            2
+        } else {
+            1
+        };
+        total.saturating_add(1).saturating_add(inner.saturating_mul(copies))
+    })
+}
+
 impl Program {
     pub(super) fn lower(body: &[Stmt]) -> Program {
         let mut l = Lowering {

@@ -24,9 +24,9 @@ mod explore;
 mod ir;
 mod quick;
 
-use crate::reactive::ast::Stmt;
+use crate::reactive::ast::{Span, Stmt};
 use crate::reactive::diagnostic::{Code, Diagnostic};
-use crate::reactive::limits::{MAX_CAUSALITY_STATES, MAX_CAUSALITY_WORK};
+use crate::reactive::limits::{MAX_CAUSALITY_NODES, MAX_CAUSALITY_STATES, MAX_CAUSALITY_WORK};
 
 pub(crate) use explore::Bound;
 
@@ -57,29 +57,39 @@ pub(crate) fn analyse(program: &[Stmt], bound: Bound, force: bool, out: &mut Vec
     if cyclic.is_empty() && !force {
         return Outcome::Quick;
     }
-    let lowered = ir::Program::lower(program);
-    match explore::explore(&lowered, bound) {
-        explore::Verdict::Constructive { states } => Outcome::Explored { states },
-        explore::Verdict::NotConstructive(failure) => {
+    let verdict = if ir::lowered_size(program) > MAX_CAUSALITY_NODES {
+        None
+    } else {
+        let lowered = ir::Program::lower(program);
+        Some((explore::explore(&lowered, bound), lowered))
+    };
+    match verdict {
+        Some((explore::Verdict::Constructive { states }, _)) => Outcome::Explored { states },
+        Some((explore::Verdict::NotConstructive(failure), lowered)) => {
             out.push(explain::diagnostic(&lowered, &failure));
             Outcome::Refused
         }
-        explore::Verdict::TooLarge { states } => {
-            let span = cyclic
-                .first()
-                .map(|(_, span)| *span)
-                .or_else(|| program.first().map(|s| s.span))
-                .unwrap_or_default();
-            out.push(Diagnostic::error(
-                span,
-                Code::CausalityTooLarge {
-                    states,
-                    signals: cyclic.into_iter().map(|(name, _)| name).collect(),
-                },
-            ));
-            Outcome::Refused
-        }
+        Some((explore::Verdict::TooLarge { states }, _)) => too_large(program, cyclic, states, out),
+        // Too many nested local signals to lower at all.
+        None => too_large(program, cyclic, 0, out),
     }
+}
+
+/// The refusal of a program too large to check, at its first cyclic test.
+fn too_large(program: &[Stmt], cyclic: Vec<(String, Span)>, states: usize, out: &mut Vec<Diagnostic>) -> Outcome {
+    let span = cyclic
+        .first()
+        .map(|(_, span)| *span)
+        .or_else(|| program.first().map(|s| s.span))
+        .unwrap_or_default();
+    out.push(Diagnostic::error(
+        span,
+        Code::CausalityTooLarge {
+            states,
+            signals: cyclic.into_iter().map(|(name, _)| name).collect(),
+        },
+    ));
+    Outcome::Refused
 }
 
 /// The checker's call: refusals to `out`.

@@ -312,6 +312,39 @@ fn the_bound_refuses_a_program_too_large_to_check_and_says_so() {
     assert_eq!((out[0].span.start.line, out[0].span.start.column), (1, 22));
 }
 
+/// Nested local signals double the lowered program at each level (fresh and resumed incarnations): thirty of
+/// them around a cycle are refused as too large before the lowering spends any memory, not lowered 2^30 times.
+#[test]
+fn deeply_nested_local_signals_are_too_large_not_a_memory_blow_up() {
+    let depth = 30;
+    let mut source = String::new();
+    for k in 0..depth {
+        source.push_str(&format!("signal s{k} {{ "));
+    }
+    source.push_str("loop { present o { emit i }; pause; emit o }");
+    source.push_str(&" }".repeat(depth));
+    let program = parse(&source).expect("parses");
+    let mut out = Vec::new();
+    assert_eq!(analyse(&program.body, BOUND, false, &mut out), Outcome::Refused);
+    let Code::CausalityTooLarge { states, signals } = &out[0].code else {
+        panic!("{out:?}")
+    };
+    assert_eq!(*states, 0);
+    assert_eq!(signals, &["o".to_string()]);
+    // Ten levels lower to about 2^10 copies: still checked, and accepted.
+    let shallow = format!(
+        "{}loop {{ present o {{ emit i }}; pause; emit o }}{}",
+        (0..10).map(|k| format!("signal s{k} {{ ")).collect::<String>(),
+        " }".repeat(10)
+    );
+    let program = parse(&shallow).expect("parses");
+    let mut out = Vec::new();
+    assert!(
+        matches!(analyse(&program.body, BOUND, false, &mut out), Outcome::Explored { .. }),
+        "{out:?}"
+    );
+}
+
 /// The new statements: a value read waits for its signal's emits only where it decides something (`if`); a
 /// value computed from itself is refused before anything runs; a local signal has its own slots.
 #[test]
