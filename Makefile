@@ -24,16 +24,20 @@ SITE_ROOT := $(ROOT)/target/site
 SERVER := $(CARGO_TARGET_DIR)/release/cablebot
 # Phidgets' own libphidget22 (from their PyPI wheel; Debian has none), for the tests and the package.
 LIBPHIDGET22 := $(TOOLS)/libphidget22
-# The Raspberry Pi's (64-bit Raspberry Pi OS) target, for `make dist-arm64`.
+# The Raspberry Pi's (64-bit Raspberry Pi OS) target, for `make dist-arm64`; everything its build and test make (a
+# Debian sid root with the compiler, bookworm's arm64 C library, a bookworm arm64 root for the test, the cross
+# target directory) lives in this folder, made once and reused (scripts/arm64-toolchain.sh).
 ARM64 := aarch64-unknown-linux-gnu
+ARM64_BUILD := $(CARGO_TARGET_DIR)/arm64
 
 .PHONY: help tools test-tools libphidget22 run build dist dist-arm64 test fmt-check clippy unit wasm-test \
-        api-release install-test e2e python-test python-wheel bench bench-geometry bench-fk bench-load bench-programs bench-platform bench-web clean
+        api-release install-test install-test-arm64 test-slow e2e python-test python-wheel bench bench-geometry bench-fk bench-load bench-programs bench-platform bench-web clean
 
 help:
 	@echo "make run    install what is missing, build, serve the simulated robot on http://localhost:8080"
 	@echo "make test   install what is missing, then format, lint, unit, wasm, build and browser tests"
 	@echo "make bench  benchmarks (figures go to docs/PERFORMANCE.md): geometry, FK side by side, load"
+	@echo "make test-slow  the Raspberry Pi package built and installed in a bookworm arm64 root under qemu (the first time 1–2 h)"
 	@echo "make dist   the Debian package (amd64) in target/debian/; make dist-arm64 for a Raspberry Pi"
 
 # ---- tools: each step checks first and does nothing when the right version is there ----
@@ -81,15 +85,6 @@ $(TOOLS)/.cargo-deb-$(CARGO_DEB_VERSION):
 	  || $(TOOL_BUILD) cargo install --locked cargo-deb@$(CARGO_DEB_VERSION)
 	@touch $@
 
-# Cross-compiling for the Pi: the target's standard library for this very toolchain (from rustup) and Debian's
-# cross linker.
-$(TOOLS)/.$(ARM64):
-	@mkdir -p $(TOOLS)
-	rustup target list --installed | grep -qx $(ARM64) || rustup target add $(ARM64)
-	command -v aarch64-linux-gnu-gcc >/dev/null || \
-	  (apt-get update && apt-get install -y --no-install-recommends gcc-aarch64-linux-gnu libc6-dev-arm64-cross)
-	@touch $@
-
 end2end/node_modules/.installed: end2end/package.json end2end/package-lock.json
 	cd end2end && npm ci --no-audit --no-fund
 	@touch $@
@@ -121,14 +116,18 @@ python-wheel:
 	rm -rf clients/python/build  # setuptools would put a deleted module's stale copy in the wheel
 	python3 -m pip wheel --quiet --disable-pip-version-check --no-deps --wheel-dir $(CARGO_TARGET_DIR)/debian clients/python
 
-# The same for a Raspberry Pi (arm64), without the Phidget backend for now (the variant `simulated` of
-# [package.metadata.deb]): the server cross-compiled, the site as `build` made it (the browser's WASM is the same
-# on every machine), and the bundle's hash list beside the arm64 binary.
-dist-arm64: build $(TOOLS)/.cargo-deb-$(CARGO_DEB_VERSION) $(TOOLS)/.$(ARM64)
-	CARGO_TARGET_AARCH64_UNKNOWN_LINUX_GNU_LINKER=aarch64-linux-gnu-gcc CC_aarch64_unknown_linux_gnu=aarch64-linux-gnu-gcc \
-	  cargo build --release -p cablebot --target $(ARM64)
-	cp $(CARGO_TARGET_DIR)/release/hash.txt $(CARGO_TARGET_DIR)/$(ARM64)/release/hash.txt
-	cargo deb -p cablebot --no-build --target $(ARM64) --variant simulated
+# The same for a Raspberry Pi (arm64, 64-bit Raspberry Pi OS 12): target/debian/cablebot_<version>_arm64.deb, the
+# Phidget backend built in, the same [package.metadata.deb]. The server cross-compiled by Debian sid's rustc and
+# its arm64 standard library in a sid root, linked against bookworm's arm64 C library and Phidgets' arm64
+# libphidget22 (scripts/arm64-build.sh; the roots are made the first time, then reused), staged stripped with
+# libphidget22 and `build`'s hash list; the site is `build`'s (the browser's WASM is the same on every machine).
+# Needs root (debootstrap, chroot). Not part of `make test` (the first cross build took 95 min on the busy two-core
+# machine, one after a change to the server 3 min): `make test-slow`.
+dist-arm64: build $(TOOLS)/.cargo-deb-$(CARGO_DEB_VERSION)
+	scripts/arm64-build.sh $(ARM64_BUILD) $(CARGO_TARGET_DIR)/release/hash.txt
+	mkdir -p $(CARGO_TARGET_DIR)/debian
+	CARGO_TARGET_DIR=$(ARM64_BUILD)/stage cargo deb -p cablebot --no-build --no-strip --target $(ARM64) -o $(CARGO_TARGET_DIR)/debian/
+	@ls -l $(CARGO_TARGET_DIR)/debian/cablebot_*_arm64.deb
 
 # ---- tests ----
 
@@ -181,6 +180,21 @@ api-release:
 install-test: $(TOOLS)/.cargo-deb-$(CARGO_DEB_VERSION)
 	$(NEED_SERVER)
 	packaging/test-install.sh
+
+# The arm64 package in a bookworm arm64 root under qemu-user-static: apt-get install ./…deb, then the amd64 install
+# test's checks there (scripts/test-install-arm64.sh). Takes `make dist-arm64`'s staged build as it is. The root
+# is made once (3 min of processor under qemu, 30 min on a busy machine); a run takes 1.5 min. It needs the arm64
+# build: in `make test-slow`, not `make test`.
+install-test-arm64: $(TOOLS)/.cargo-deb-$(CARGO_DEB_VERSION)
+	@test -x $(ARM64_BUILD)/stage/$(ARM64)/release/cablebot || \
+	  { echo "no arm64 build in $(ARM64_BUILD)/stage: run make dist-arm64 first" >&2; exit 1; }
+	scripts/test-install-arm64.sh $(ARM64_BUILD)
+
+# What is too slow for every `make test` (beside `make bench`): the Raspberry Pi package built, then installed and
+# checked in a bookworm arm64 root under emulation.
+test-slow:
+	@scripts/timed-phases.sh dist-arm64=dist-arm64 test-arm64=install-test-arm64
+	@echo "make test-slow: all checks passed"
 
 # The Python client (clients/python) against the release server that `build` made: its pytest suite and every
 # lesson notebook (lessons/), in a venv of its own with clients/python/tests/requirements.txt's pinned packages.
