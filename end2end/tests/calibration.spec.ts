@@ -2,9 +2,13 @@
 import { expect, test } from "@playwright/test";
 import { goHome, open, shot } from "./helpers";
 
-// Zeroing B where its mark is not leaves the simulated robot inconsistent (as on a real one): put it back.
+// Zeroing B where its mark is not leaves the simulated robot inconsistent (as on a real one): put it back. The
+// reset is refused as busy while the zeroing still holds the motion lock (a moment, longer on a loaded machine):
+// wait for it, or every later spec starts from the inconsistent robot.
 test.afterEach(async ({ request }) => {
-  expect((await request.post("/api/sim/reset", { data: {} })).ok()).toBeTruthy();
+  await expect
+    .poll(async () => (await request.post("/api/sim/reset", { data: {} })).status(), { timeout: 10_000 })
+    .toBe(200);
 });
 
 test("a coil that lost its zero is orange; run, stop and save zero make it green", async ({ page, request }, info) => {
