@@ -116,6 +116,21 @@ pub fn said(locale: Locale, what: &Said) -> String {
         Said::InLine { line, said: inner } => {
             td_string!(l, said.in_line, line = line.to_string(), said = said(l, inner)).to_string()
         }
+        Said::ProgramError { error } => {
+            td_string!(l, said.program_error, error = crate::program_said::runtime(l, error)).to_string()
+        }
+        Said::AtColumn {
+            line,
+            column,
+            said: inner,
+        } => td_string!(
+            l,
+            said.at_column,
+            line = line.to_string(),
+            column = column.to_string(),
+            said = said(l, inner)
+        )
+        .to_string(),
         Said::WorkspaceRefused { refusal: r } => {
             td_string!(l, said.workspace_refused, refusal = refusal(r)).to_string()
         }

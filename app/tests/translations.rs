@@ -199,9 +199,11 @@ fn kind(said: &Said) -> usize {
         Said::AlignPhoneChanged => 82,
         Said::UnquotableName { .. } => 83,
         Said::SequencesGone { .. } => 84,
+        Said::ProgramError { .. } => 85,
+        Said::AtColumn { .. } => 86,
     }
 }
-const KINDS: usize = 85;
+const KINDS: usize = 87;
 
 fn below_floor() -> Refusal {
     Refusal::BelowFloor {
@@ -333,6 +335,19 @@ fn examples() -> Vec<Said> {
         Said::NoProgram { name: "square".into() },
         Said::NoSuchButton { name: "red".into() },
         Said::UnknownSignal { name: "wobble".into() },
+        Said::ProgramError {
+            error: cablebot_shared::reactive::RuntimeError::DivisionByZero {
+                at: cablebot_shared::reactive::Span::default(),
+            },
+        },
+        Said::ProgramError {
+            error: cablebot_shared::reactive::RuntimeError::NotConstructive,
+        },
+        Said::AtColumn {
+            line: 3,
+            column: 7,
+            said: Box::new(Said::WorkspaceRefused { refusal: below_floor() }),
+        },
         Said::InLine {
             line: 3,
             said: Box::new(Said::NoSavedPosition { name: "desk".into() }),
@@ -823,6 +838,17 @@ fn every_program_checker_message_comes_out_in_french_with_its_place() {
         "abort { wait 1 s } whne bump",
         "await 0 bump",
         "trap t { pause }\nexit t",
+        "emit x(n)",
+        "emit x(foo(1))",
+        "emit x(?bump)",
+        "move to (1 / 0, 1, 1)",
+        "move to (√-1, 1, 1)",
+        "var n = 0\npar { n = 1; pause } and { emit x(n) }",
+        "var n = 0\nif n { pause }",
+        "emit x(1 +)",
+        "if { pause }",
+        "var n 0",
+        "emit s(?s + 1)",
     ];
     let mut codes = std::collections::BTreeSet::new();
     for program in programs {
@@ -874,7 +900,108 @@ fn every_program_checker_message_comes_out_in_french_with_its_place() {
         "never_emitted",
         "count_zero",
         "unknown_trap",
+        "unknown_variable",
+        "unknown_function",
+        "input_value",
+        "division_by_zero",
+        "square_root_of_negative",
+        "shared_variable",
+        "variable_not_signal",
+        "value_cycle",
     ] {
         assert!(codes.contains(code), "no program above says {code}: {codes:?}");
     }
+}
+
+/// Every run-time error of a program, in both languages, with its place.
+#[test]
+fn every_program_runtime_error_comes_out_in_french_with_its_place() {
+    use cablebot_app::program_said::runtime;
+    use cablebot_shared::reactive::{Pos, RuntimeError, Span};
+    let at = Span {
+        start: Pos {
+            line: 3,
+            column: 7,
+            offset: 20,
+        },
+        end: Pos::default(),
+    };
+    let errors = [
+        RuntimeError::NotConstructive,
+        RuntimeError::DivisionByZero { at },
+        RuntimeError::SquareRootOfNegative { at },
+        RuntimeError::TooLarge { at },
+        RuntimeError::NoValue { signal: "h".into(), at },
+        RuntimeError::UnknownVariable { name: "n".into(), at },
+        RuntimeError::ValueConflict { signal: "h".into(), at },
+        RuntimeError::CoordinateTooLarge { at },
+    ];
+    for error in errors {
+        let (en, fr) = (runtime(Locale::en, &error), runtime(Locale::fr, &error));
+        assert_ne!(en, fr);
+        assert!(!en.contains("{{") && !fr.contains("{{"), "{en} / {fr}");
+        if error.span().is_some() {
+            assert!(en.starts_with("line 3, column 7: "), "{en}");
+            assert!(fr.starts_with("ligne 3, colonne 7 : "), "{fr}");
+        }
+    }
+}
+
+/// A causality refusal explains, in both languages: the signals, what goes wrong, the lines that test and emit
+/// them, and an instant in which it happens (where the program waits, how it gets there, the inputs).
+#[test]
+fn a_causality_refusal_explains_in_both_languages() {
+    use cablebot_app::program_said::{diagnostic, message};
+    use cablebot_shared::reactive::Code;
+    let first = &program_diagnostics("present s { } else { emit s }")[0];
+    assert_eq!(
+        diagnostic(Locale::en, first),
+        "line 1, column 9: whether s is present cannot be settled in the instant without guessing: no answer holds \
+         (present only if absent). s, tested at line 1, decides whether s is emitted at line 1. It happens in the \
+         first instant, with no input"
+    );
+    assert_eq!(
+        diagnostic(Locale::fr, first),
+        "ligne 1, colonne 9 : on ne peut pas savoir sans deviner si s est présent dans l'instant : aucune réponse ne \
+         tient (présent seulement s'il est absent). s, testé ligne 1, décide si s est émis ligne 1. Cela arrive au \
+         premier instant, avec aucune entrée"
+    );
+    let later = &program_diagnostics(
+        "await bump\nwait 1 s\npar {\n  loop { await a; emit b }\n} and {\n  loop { await b; present button go { emit a } }\n}",
+    )[0];
+    assert_eq!(
+        diagnostic(Locale::en, later),
+        "line 4, column 16: whether a and b are present cannot be settled in the instant without guessing: more \
+         than one answer holds (present, or absent), and nothing decides between them. a, tested at line 4, \
+         decides whether b is emitted at line 4, and b, tested at line 6, decides whether a is emitted at line 6. \
+         It happens when the program waits at line 4 and line 6 (after an instant with no input, then an instant \
+         with bump, then an instant with the wait of line 2 ending), in an instant with button go"
+    );
+    assert_eq!(
+        diagnostic(Locale::fr, later),
+        "ligne 4, colonne 16 : on ne peut pas savoir sans deviner si a et b sont présents dans l'instant : \
+         plusieurs réponses tiennent (présent, ou absent), et rien ne les départage. a, testé ligne 4, décide si b \
+         est émis ligne 4, et b, testé ligne 6, décide si a est émis ligne 6. Cela arrive quand le programme \
+         attend à la ligne 4 et à la ligne 6 (après un instant sans entrée, puis un instant avec choc, puis un \
+         instant avec la fin de l'attente de la ligne 2), dans un instant avec bouton go"
+    );
+    // The refusal quoted in docs/REACTIVE.md ("Causality").
+    let doc = &program_diagnostics("par { loop { await a; emit b } } and { loop { await b; emit a } }")[0];
+    assert_eq!(
+        diagnostic(Locale::en, doc),
+        "line 1, column 20: whether a and b are present cannot be settled in the instant without guessing: more \
+         than one answer holds (present, or absent), and nothing decides between them. a, tested at line 1, \
+         decides whether b is emitted at line 1, and b, tested at line 1, decides whether a is emitted at line 1. \
+         It happens when the program waits at line 1 (after an instant with no input), in an instant with no input"
+    );
+    let too_large = Code::CausalityTooLarge {
+        states: 4000,
+        signals: vec!["o".into(), "p".into()],
+    };
+    assert_eq!(
+        message(Locale::en, &too_large),
+        "the program is too large for the causality check: it stopped after 4000 situations of the program, before \
+         it could settle o and p. Make it smaller (fewer par branches waiting at once)"
+    );
+    assert!(message(Locale::fr, &too_large).starts_with("le programme est trop grand"));
 }

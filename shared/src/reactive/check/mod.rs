@@ -3,15 +3,17 @@
 //! - more statements than [`MAX_STATEMENTS`] (the parser already bounds the source and the nesting);
 //! - instantaneous loops ([`instantaneous`]);
 //! - motions in two branches of one `par` ([`concurrent_motion`]);
-//! - causality cycles ([`causality`]);
+//! - programs that are not constructive (Esterel's causality rule: [`constructive`](super::constructive)),
+//!   checked once there is no instantaneous loop (an instant that never ends has no signals to settle);
 //! - an `exit` outside its `trap` ([`traps`]);
-//! - and, as warnings, names tested that nothing emits ([`signals`]).
+//! - variables used outside their scope or shared between `par` branches ([`values`]);
+//! - and, as warnings, names tested (or whose values are read) that nothing emits ([`signals`], [`values`]).
 
-mod causality;
 mod concurrent_motion;
 pub(crate) mod instantaneous;
 mod signals;
 mod traps;
+mod values;
 
 use serde::Serialize;
 
@@ -27,6 +29,7 @@ pub struct CheckedProgram {
     warnings: Vec<Diagnostic>,
     buttons: Vec<String>,
     emitted: Vec<String>,
+    variables: Vec<String>,
 }
 
 impl CheckedProgram {
@@ -48,6 +51,11 @@ impl CheckedProgram {
     /// The names the program emits, sorted: the chronogram's rows beside the inputs.
     pub fn emitted(&self) -> &[String] {
         &self.emitted
+    }
+
+    /// The names of the program's variables (`var n`), sorted: the chronogram's rows with their values.
+    pub fn variables(&self) -> &[String] {
+        &self.variables
     }
 
     /// Every motion statement, in source order: the host checks absolute targets before the program starts.
@@ -77,10 +85,21 @@ pub fn check(program: Program) -> Result<CheckedProgram, Vec<Diagnostic>> {
     });
     if out.is_empty() {
         instantaneous::check(&program.body, &mut out);
+        let loops = out.len();
         concurrent_motion::check(&program.body, &mut out);
-        causality::check(&program.body, &mut out);
+        if loops == 0 {
+            super::constructive::check(&program.body, &mut out);
+        }
         traps::check(&program.body, &mut out);
         signals::check(&program.body, &mut out);
+        values::check(&program.body, &mut out);
+        // `if n { }` with a variable n: the error says it, the warning "nothing emits n" would only repeat it.
+        let variables: Vec<Span> = out
+            .iter()
+            .filter(|d| matches!(d.code, Code::VariableNotSignal { .. }))
+            .map(|d| d.span)
+            .collect();
+        out.retain(|d| !(matches!(d.code, Code::NeverEmitted { .. }) && variables.contains(&d.span)));
     }
     out.sort_by_key(|d| d.span.start);
     if out.iter().any(Diagnostic::is_error) {
@@ -88,12 +107,25 @@ pub fn check(program: Program) -> Result<CheckedProgram, Vec<Diagnostic>> {
     }
     let buttons = signals::buttons(&program.body);
     let emitted = signals::emitted(&program.body).into_iter().collect();
+    let variables = variables(&program.body);
     Ok(CheckedProgram {
         program,
         warnings: out,
         buttons,
         emitted,
+        variables,
     })
+}
+
+/// Every variable's name, sorted, once.
+fn variables(body: &[super::ast::Stmt]) -> Vec<String> {
+    let mut names = std::collections::BTreeSet::new();
+    walk(body, &mut |stmt| {
+        if let StmtKind::Var { name, .. } = &stmt.kind {
+            names.insert(name.clone());
+        }
+    });
+    names.into_iter().collect()
 }
 
 /// Parses and checks: what the editor calls on every keystroke.
