@@ -265,7 +265,7 @@ fn a_computation_that_fails_or_a_computed_move_outside_the_workspace_ends_the_pr
     let started = run(&server, "emit h(-5)\npause\nmove to (1.5, 1.5, ?h)");
     assert_eq!(started.status, 200, "{}", started.text());
     let end = ended(&server, Duration::from_secs(5));
-    assert_eq!(end["cause"], "refused", "{end}");
+    assert_eq!(end["cause"], "workspace", "{end}");
     assert_eq!(end["said"]["code"], "at_column", "{end}");
     assert_eq!(
         (end["said"]["line"].as_u64(), end["said"]["column"].as_u64()),
