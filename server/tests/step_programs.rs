@@ -348,7 +348,7 @@ fn a_step_the_workspace_check_refuses_preempts_the_program_naming_its_line() {
     );
     let (reason, state) = run_until_preempted(&server, "down", "workspace", |_| {});
     assert!(
-        reason.starts_with("line 2:") && reason.contains("below the floor"),
+        reason.starts_with("line 2, column 1:") && reason.contains("below the floor"),
         "{reason}"
     );
     assert_eq!(state["program"]["ended"]["said"]["line"], 2, "{state}");
@@ -369,7 +369,10 @@ fn a_coil_fault_preempts_a_program_of_steps() {
             200
         );
     });
-    assert!(reason.starts_with("line 1:") && reason.contains("coil B"), "{reason}");
+    assert!(
+        reason.starts_with("line 1, column 1:") && reason.contains("coil B"),
+        "{reason}"
+    );
 }
 
 #[test]
@@ -386,7 +389,7 @@ fn a_step_above_the_tension_limit_preempts_the_program() {
     );
     let (reason, state) = run_until_preempted(&server, "up", "tension_limit", |_| {});
     assert!(
-        reason.starts_with("line 2:") && reason.contains("tension limit"),
+        reason.starts_with("line 2, column 1:") && reason.contains("tension limit"),
         "{reason}"
     );
     assert!(reason.contains("2.00 N"), "{reason}");
@@ -405,7 +408,10 @@ fn a_saved_position_deleted_before_its_step_ends_the_program_as_invalid() {
     let (reason, _) = run_until_preempted(&server, "to the desk", "invalid", |server| {
         assert_eq!(server.post("/api/positions/delete", r#"{"name":"desk"}"#).status, 200);
     });
-    assert!(reason.starts_with("line 2:") && reason.contains("desk"), "{reason}");
+    assert!(
+        reason.starts_with("line 2, column 1:") && reason.contains("desk"),
+        "{reason}"
+    );
 }
 
 #[test]

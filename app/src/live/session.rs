@@ -12,7 +12,7 @@ pub enum ControlKind {
     Cartesian,
     /// One coil's step or run.
     Coils,
-    /// Going to a saved position, running a sequence.
+    /// Going to a saved position, running a program.
     Other,
 }
 
