@@ -31,6 +31,26 @@ pub fn short_number(value: f64) -> String {
     }
 }
 
+/// Which numbers each row has room for. A number that would overlap the row's last one is left out (its mark or
+/// tick stays), so a value that changes every few instants stays readable instead of a smear of digits.
+struct Room(Vec<f64>);
+
+impl Room {
+    fn new(rows: usize) -> Self {
+        Room(vec![f64::NEG_INFINITY; rows])
+    }
+
+    /// Whether `value`, written from `x`, fits after the row's last number; if it does, the room is taken.
+    fn take(&mut self, row: usize, x: f64, value: f64) -> bool {
+        if x < self.0[row] {
+            return false;
+        }
+        // The values' 8 px font is about 5 units a character; a small gap after.
+        self.0[row] = x + short_number(value).chars().count() as f64 * 5.0 + 3.0;
+        true
+    }
+}
+
 #[component]
 pub fn Chronogram(
     rows: Signal<Rows>,
@@ -66,6 +86,7 @@ pub fn Chronogram(
         let dots = trace.with(|trace| {
             let mut shown_values: Vec<Option<f64>> = vec![None; signal_rows];
             let mut shown_vars: Vec<Option<f64>> = vec![None; rows.variables.len()];
+            let mut room = Room::new(signal_rows + rows.variables.len());
             let mut out = Vec::new();
             for instant in trace.iter().filter(|i| i.instant >= first && i.instant < first + window) {
                 let x = x_of(instant.instant);
@@ -82,7 +103,7 @@ pub fn Chronogram(
                     let ProgramSignal::Emitted(name) = signal else { continue };
                     // A valued signal: its number beside the mark, when it changes.
                     if let Some(v) = instant.values.iter().find(|v| &v.name == name) {
-                        if shown_values[row] != Some(v.value) {
+                        if shown_values[row] != Some(v.value) && room.take(row, x + 4.0, v.value) {
                             shown_values[row] = Some(v.value);
                             out.push(
                                 view! {
@@ -100,13 +121,19 @@ pub fn Chronogram(
                     if shown_vars[k] != Some(v.value) {
                         shown_vars[k] = Some(v.value);
                         let y = (signal_rows + k) as f64 * ROW_H;
+                        let row = signal_rows + k;
+                        let number = room.take(row, x + 2.0, v.value).then(|| {
+                            view! {
+                                <text class="value" x=format!("{:.1}", x + 2.0) y=y + 0.75 * ROW_H>
+                                    {short_number(v.value)}
+                                </text>
+                            }
+                        });
                         out.push(
                             view! {
                                 <g class="variable">
                                     <line class="tick" x1=format!("{x:.1}") y1=y + 3.0 x2=format!("{x:.1}") y2=y + ROW_H - 3.0 />
-                                    <text class="value" x=format!("{:.1}", x + 2.0) y=y + 0.75 * ROW_H>
-                                        {short_number(v.value)}
-                                    </text>
+                                    {number}
                                 </g>
                             }
                             .into_any(),
@@ -141,7 +168,7 @@ pub fn Chronogram(
 
 #[cfg(test)]
 mod tests {
-    use super::short_number;
+    use super::{short_number, Room};
 
     #[test]
     fn numbers_are_short() {
@@ -150,5 +177,22 @@ mod tests {
         assert_eq!(short_number(-0.0001), "0");
         assert_eq!(short_number(-1.25), "-1.25");
         assert_eq!(short_number(1.23456), "1.235");
+    }
+
+    #[test]
+    fn a_number_that_would_overlap_the_last_one_is_left_out() {
+        // A stopwatch's tenths, one every 5 instants (2 units apart on a 5 s plot): "0.1" takes 18 units.
+        let mut room = Room::new(2);
+        let written: Vec<(f64, f64)> = (1..=20)
+            .map(|n| (n as f64 * 2.0, n as f64 / 10.0))
+            .filter(|&(x, value)| room.take(0, x, value))
+            .collect();
+        assert_eq!(written.first(), Some(&(2.0, 0.1)));
+        assert!(written.len() >= 2 && written.len() < 20, "{written:?}");
+        // Each written number ends (5 units a character) before the next begins.
+        let ends = |(x, value): (f64, f64)| x + short_number(value).len() as f64 * 5.0;
+        assert!(written.windows(2).all(|w| ends(w[0]) < w[1].0), "{written:?}");
+        // Another row keeps its own room; numbers far apart are all written.
+        assert!(room.take(1, 2.0, 7.0) && room.take(1, 40.0, 8.0) && room.take(1, 80.0, 9.0));
     }
 }
