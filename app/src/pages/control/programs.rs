@@ -496,7 +496,9 @@ fn progress_text(
 /// What ended a run, in the page's language; a line of a program of steps is said as its step.
 fn ended_said(i18n: leptos_i18n::I18nContext<Locale>, said: &crate::wire::Said, steps: Option<&StepProgram>) -> String {
     let locale = i18n.get_locale();
-    if let (crate::wire::Said::InLine { line, said: inner }, Some(steps)) = (said, steps) {
+    use crate::wire::Said::{AtColumn, InLine};
+    // A step is a whole line: its column says nothing more.
+    if let (InLine { line, said: inner } | AtColumn { line, said: inner, .. }, Some(steps)) = (said, steps) {
         if let Some(step) = step_on_line(locale, steps, *line) {
             let inner = crate::said::said(locale, inner);
             return t_string!(i18n, program.at_step, step = step, said = inner).to_string();

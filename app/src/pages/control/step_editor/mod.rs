@@ -16,7 +16,7 @@ use draft::{FieldError, Reason};
 /// does not exist, `steps[1]` for anything else about that step's line. `None` when no step is on that line.
 pub fn refusal_at_step(program: &StepProgram, said: &Said) -> Option<FieldError> {
     let (line, inner) = match said {
-        Said::InLine { line, said } => (*line, (**said).clone()),
+        Said::InLine { line, said } | Said::AtColumn { line, said, .. } => (*line, (**said).clone()),
         Said::ProgramInvalid { diagnostics } => {
             let first = diagnostics.iter().find(|d| d.is_error()).or(diagnostics.first())?;
             (first.span.start.line, said.clone())
@@ -101,6 +101,21 @@ mod tests {
         assert_eq!(
             refusal_at_step(&program, &missing).map(|e| e.field),
             Some("steps[1].steps[0].name".into())
+        );
+        // A refusal met while the program runs names the column too; the step is the same.
+        let at_run = Said::AtColumn {
+            line: 5,
+            column: 3,
+            said: Box::new(Said::WorkspaceRefused {
+                refusal: cablebot_shared::Refusal::BelowFloor {
+                    z_m: -3.0,
+                    floor_m: 0.0,
+                },
+            }),
+        };
+        assert_eq!(
+            refusal_at_step(&program, &at_run).map(|e| e.field),
+            Some("steps[1].steps[1].target".into())
         );
         assert_eq!(refusal_at_step(&program, &refusal), None, "not about a line");
         let brace = Said::InLine {
