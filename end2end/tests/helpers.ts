@@ -76,6 +76,10 @@ export async function waitUntilIdle(request: APIRequestContext) {
 
 /** Brings the platform back to the home point through the API, so each test starts from the same place. */
 export async function goHome(request: APIRequestContext) {
+  // A program that a failed test left running (a tour that loops until a button) would hold the motion for
+  // ever, and every later test would fail on it: end it first.
+  const before = await (await request.get("/api/state")).json();
+  if (before.program?.running) await request.post("/api/programs/abort", { data: "" });
   await waitUntilIdle(request);
   const home = [1.5, 1.5, 1.0];
   const atHome = async () => {
