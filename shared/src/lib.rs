@@ -13,6 +13,7 @@ pub mod ik;
 pub mod layouts;
 pub mod linalg;
 pub mod mds;
+pub mod motion_curves;
 pub mod pairs;
 pub mod per_cable;
 pub mod planner;

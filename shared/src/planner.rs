@@ -211,6 +211,17 @@ impl<'a> LinePlan<'a> {
         &self.summary
     }
 
+    /// The platform's point and velocity (m/s) at time `t_s` of the plan (clamped to its span), from the profile
+    /// the setpoints are taken from: at a setpoint's time, the setpoint's point (the end exactly at the end).
+    pub fn motion_at(&self, t_s: f64) -> (Vec3, Vec3) {
+        let (s, v) = self.profile.sample(t_s);
+        if t_s >= self.profile.duration() {
+            (self.summary.end, Vec3::zeros())
+        } else {
+            (self.summary.start + self.direction * s, self.direction * v)
+        }
+    }
+
     /// Brake now: from the last setpoint handed out, decelerate at the plan's acceleration to rest on the
     /// line (s_stop = s + v²/(2a)). Used when the user releases a jog button or presses stop.
     pub fn stop(&mut self) {
