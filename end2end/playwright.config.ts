@@ -46,6 +46,7 @@ const SIZES: Record<string, [typeof BOTH_SIZES | typeof PHONE_ONLY, string]> = {
   "language": [PHONE_ONLY, "the language switch and its memory: words, not layout"],
   "lazy-blocks": [PHONE_ONLY, "which chunk is fetched when, and the retry: the bundle's behaviour"],
   "load": [PHONE_ONLY, "STOP without the bundle and the cache: a phone's network, not its width"],
+  "motion-curves": [BOTH_SIZES, "three plots stacked on a phone and side by side on a tablet: what each draws, read, and axe on them"],
   "pages": [BOTH_SIZES, "the shell as each size shows it: no sideways scroll, the folded blocks, screenshots"],
   "picture-words": [PHONE_ONLY, "the picture's sentences and when they change: words, the same at any width"],
   "platform": [PHONE_ONLY, "the platform phone's stream, refusals and obstacle stop: behaviour"],

@@ -5,6 +5,8 @@ pub mod decimal_input;
 pub mod ellipse;
 pub mod estop;
 pub mod lazy_block;
+pub mod move_curves;
+pub mod move_curves_slot;
 pub mod nav;
 pub mod notices;
 pub mod picture;

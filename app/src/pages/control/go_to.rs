@@ -4,6 +4,7 @@
 
 use crate::components::block::Block;
 use crate::components::decimal_input::DecimalInput;
+use crate::components::move_curves_slot::{CurvesOwner, MoveCurvesSlot};
 use crate::components::refusal::refusal_text;
 use crate::components::session::LockNote;
 use crate::format::{fixed3, parse_number};
@@ -127,6 +128,14 @@ pub fn GoToBlock() -> impl IntoView {
         })
     });
     on_cleanup(move || live.ghost.set(None));
+    // The move's plots (cable lengths, speeds, tensions over time): a target at least 1 mm away is a move.
+    let curves_preview = Signal::derive(move || match preview.get() {
+        Preview::Reachable { target, .. } => live
+            .position()
+            .filter(|p| (target - p).norm() >= 1e-3)
+            .map(|p| (p, target)),
+        _ => None,
+    });
 
     let go = move |event: leptos::ev::SubmitEvent| {
         event.prevent_default();
@@ -170,6 +179,7 @@ pub fn GoToBlock() -> impl IntoView {
                 <div class="preview" id="goto-preview" aria-live="polite">
                     {move || preview_view(i18n, preview.get())}
                 </div>
+                <MoveCurvesSlot owner=CurvesOwner::GoTo preview=curves_preview />
                 <LockNote kind=ControlKind::Cartesian />
                 <button
                     type="submit"

@@ -3,6 +3,7 @@
 
 use super::hold::Hold;
 use crate::components::block::Block;
+use crate::components::move_curves_slot::{CurvesOwner, MoveCurvesSlot};
 use crate::components::session::LockNote;
 use crate::i18n::*;
 use crate::live::{use_live, ControlKind};
@@ -31,6 +32,15 @@ pub fn JogBlock() -> impl IntoView {
     let hold_mode = RwSignal::new(false);
     let hold = Hold::new(live);
     let locked = move || live.lock(ControlKind::Cartesian).is_some();
+    // The button pointed at or focused (axis, sign): its step's plots before it is pressed; none once pressed.
+    let pointed = RwSignal::new(None::<(usize, f64)>);
+    let curves_preview = Signal::derive(move || {
+        let (axis, sign) = pointed.get().filter(|_| !hold_mode.get())?;
+        let from = live.position()?;
+        let mut to = from;
+        to[axis] += sign * f64::from(step_cm.get()) / 100.0;
+        Some((from, to))
+    });
     let button = move |axis: &'static str, sign: f64| {
         let label = format!("{}{}", if sign > 0.0 { "+" } else { "−" }, axis.to_uppercase());
         let direction = if sign > 0.0 { 1 } else { -1 };
@@ -40,6 +50,9 @@ pub fn JogBlock() -> impl IntoView {
             }
         };
         let release = move || hold.release();
+        let index = usize::from(axis == "y") + 2 * usize::from(axis == "z");
+        let point = move || pointed.set(Some((index, sign)));
+        let unpoint = move || pointed.set(None);
         view! {
             <button
                 type="button"
@@ -48,10 +61,14 @@ pub fn JogBlock() -> impl IntoView {
                 id=format!("jog-{}{axis}", if sign > 0.0 { "plus-" } else { "minus-" })
                 disabled=locked
                 on:click=move |_| {
+                    unpoint();
                     if !hold_mode.get_untracked() {
                         jog(axis, sign)
                     }
                 }
+                on:pointerenter=move |_| point()
+                on:focus=move |_| point()
+                on:blur=move |_| unpoint()
                 on:pointerdown=move |event| {
                     if hold_mode.get_untracked() {
                         // No text selection, no scrolling, no long-press menu while the finger holds it.
@@ -62,7 +79,10 @@ pub fn JogBlock() -> impl IntoView {
                 }
                 on:pointerup=move |_| release()
                 on:pointercancel=move |_| release()
-                on:pointerleave=move |_| release()
+                on:pointerleave=move |_| {
+                    unpoint();
+                    release()
+                }
                 on:contextmenu=move |event| {
                     if hold_mode.get_untracked() {
                         event.prevent_default()
@@ -127,6 +147,7 @@ pub fn JogBlock() -> impl IntoView {
                     {button("z", -1.0)}
                     {button("z", 1.0)}
                 </div>
+                <MoveCurvesSlot owner=CurvesOwner::Jog preview=curves_preview />
             </div>
         </Block>
     }

@@ -1,6 +1,7 @@
 //! The dry run: what the program in the editor would do against a list of timed inputs ("button red at 3 s"),
 //! computed in the page with the robot's own planner for the moves' durations — nothing is sent to the robot.
 
+use crate::components::move_curves::dry_run::{DryRunCurves, DryRunCurvesInput};
 use crate::format::fixed;
 use crate::i18n::*;
 use crate::live::use_live;
@@ -29,6 +30,8 @@ pub fn DryRun(source: RwSignal<String>) -> impl IntoView {
     let live = use_live();
     let inputs = RwSignal::new(String::new());
     let outcome = RwSignal::new(None::<Outcome>);
+    // The cables' lengths over the dry run's timeline (components/move_curves/dry_run.rs).
+    let curves = RwSignal::new(None::<DryRunCurvesInput>);
     // A path drawn for another text would mislead: an edit takes it off the picture.
     Effect::new(move |_| {
         source.track();
@@ -36,6 +39,7 @@ pub fn DryRun(source: RwSignal<String>) -> impl IntoView {
     });
     let problem = move |words: String| {
         live.dry_run_path.set(Vec::new());
+        curves.set(None);
         outcome.set(Some(Outcome::Problem(words)));
     };
     let run = move |_| {
@@ -61,13 +65,18 @@ pub fn DryRun(source: RwSignal<String>) -> impl IntoView {
         let positions = live.positions.get_untracked();
         // Each move from where the last one ended, timed by the planner the robot uses; its end joins the path.
         let mut path = vec![at];
+        let mut lines = Vec::new();
         let mut seconds_of = |motion: &Motion| {
             let to = match motion {
                 Motion::MoveTo { target: [x, y, z] } => Vec3::new(*x, *y, *z),
                 Motion::MoveBy { delta: [x, y, z] } => at + Vec3::new(*x, *y, *z),
                 Motion::Go { name } => positions.iter().find(|p| &p.name == name).map_or(at, |p| p.point()),
-                Motion::Coil { turns, .. } => return turns.abs() * 2.0,
+                Motion::Coil { turns, .. } => {
+                    lines.push(None);
+                    return turns.abs() * 2.0;
+                }
             };
+            lines.push(Some((at, to)));
             let seconds = LinePlan::new(&design, &at, &to, &limits).map_or(0.1, |plan| plan.summary().duration_s);
             if to != at {
                 path.push(to);
@@ -82,11 +91,13 @@ pub fn DryRun(source: RwSignal<String>) -> impl IntoView {
         match dry_run(&program, &timed, &options, &mut seconds_of) {
             Ok(run) => {
                 live.dry_run_path.set(path);
+                let seconds = run.instants.len() as f64 * options.tick_s;
                 outcome.set(Some(Outcome::Moves {
-                    seconds: run.instants.len() as f64 * options.tick_s,
-                    moves: run.moves,
+                    seconds,
+                    moves: run.moves.clone(),
                     ended: run.ended,
                 }));
+                curves.set(Some(DryRunCurvesInput { run, lines, seconds }));
             }
             Err(DryRunError::InputTime { index, at_s }) => problem(
                 t_string!(
@@ -158,6 +169,7 @@ pub fn DryRun(source: RwSignal<String>) -> impl IntoView {
             {text(i18n, |l| td_string!(l, program.dry_run_button))}
         </button>
         <div aria-live="polite">{shown}</div>
+        <DryRunCurves input=curves.into() />
     }
 }
 

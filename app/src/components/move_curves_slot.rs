@@ -1,0 +1,89 @@
+//! Where the move's plots go in "Go to" and "Jog": a placeholder in the page's first download that fetches the
+//! plots' code (`components/move_curves/`, a WASM chunk of its own) the first time a preview needs it — a target
+//! typed, a jog button pointed at — or a move of the block's kind runs. Until then the page carries none of it
+//! (docs/PERFORMANCE.md, issue 32). The server renders nothing here: the plots are the browser's.
+// The `wasm_split` attribute declares the chunk's import and export (`unsafe extern "C"`, generated; sound by
+// its contract: one crate, one ABI).
+#![allow(unsafe_code)]
+// The chunk's entry point passes Rust values (signals) between the main module and a chunk of the same build.
+#![allow(improper_ctypes_definitions, improper_ctypes)]
+
+use super::lazy_block::LazyBody;
+use super::move_curves::MoveCurvesBody;
+use crate::i18n::*;
+use crate::live::use_live;
+use crate::text::text;
+use crate::wire::MotionName;
+use cablebot_shared::Vec3;
+use leptos::either::Either;
+use leptos::prelude::*;
+use leptos::wasm_split::wasm_split;
+
+/// Which block's moves the plots follow.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CurvesOwner {
+    /// "Go to": moves to a point.
+    GoTo,
+    /// "Jog": steps along an axis, and hold-to-jog.
+    Jog,
+}
+
+impl CurvesOwner {
+    /// Whether a running motion is one of this block's.
+    pub fn owns(self, name: &MotionName) -> bool {
+        match self {
+            CurvesOwner::GoTo => matches!(name, MotionName::MoveTo { .. }),
+            CurvesOwner::Jog => matches!(name, MotionName::Jog { .. } | MotionName::HoldJog { .. }),
+        }
+    }
+
+    /// The plots' id in the page.
+    pub fn id(self) -> &'static str {
+        match self {
+            CurvesOwner::GoTo => "goto-curves",
+            CurvesOwner::Jog => "jog-curves",
+        }
+    }
+}
+
+/// The plots of a block's moves, their code fetched when first needed.
+#[component]
+pub fn MoveCurvesSlot(
+    owner: CurvesOwner,
+    /// The move the block would make now (start, target), or `None`.
+    preview: Signal<Option<(Vec3, Vec3)>>,
+) -> impl IntoView {
+    let i18n = use_i18n();
+    let live = use_live();
+    let built = RwSignal::new(false);
+    // Tracks nothing more once built: the chunk follows the preview and the state itself.
+    Effect::new(move |_| {
+        if built.get_untracked() {
+            return;
+        }
+        let runs = live
+            .state
+            .with(|s| s.start.is_some() && s.motion_name.as_ref().is_some_and(|n| owner.owns(n)));
+        if runs || preview.with(Option::is_some) {
+            built.set(true);
+        }
+    });
+    let body = move || {
+        built.get().then(|| {
+            Suspend::new(async move {
+                match curves(owner, preview).await {
+                    Ok(view) => Either::Left(view),
+                    Err(_) => Either::Right(view! {
+                        <p class="hint refused">{text(i18n, |l| td_string!(l, curves.failed))}</p>
+                    }),
+                }
+            })
+        })
+    };
+    view! { <Suspense fallback=|| ()>{body}</Suspense> }
+}
+
+#[wasm_split(move_curves, fallible, wasm_split_path = ::leptos::wasm_split)]
+fn curves(owner: CurvesOwner, preview: Signal<Option<(Vec3, Vec3)>>) -> LazyBody {
+    Ok(view! { <MoveCurvesBody owner preview /> }.into_any())
+}
