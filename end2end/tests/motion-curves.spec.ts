@@ -144,8 +144,9 @@ test("a jog button pointed at shows its step's plots; pressed, its move fills th
   expect(Number(await curves.getAttribute("data-gap-mm"))).toBeLessThan(2);
   await curves.scrollIntoViewIfNeeded();
   await page.screenshot({ path: shot(info.project.name, "curves-jog") });
-  // The go-to block does not plot a jog.
-  await expect(page.locator("#goto-curves")).toHaveCount(0);
+  // The go-to block does not plot a jog: it previews the way back to its typed target (home), 10 cm away now.
+  await expect(page.locator("#goto-curves")).toHaveAttribute("data-phase", "preview");
+  await expect(page.locator("#goto-curves polyline.curve.measured")).toHaveCount(0);
 });
 
 test("a program's dry run plots the cables over its timeline and marks the braked line", async ({ page }, info) => {
