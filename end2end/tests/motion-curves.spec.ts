@@ -18,7 +18,8 @@ test.beforeEach(async ({ request }, info) => {
  * shortens, then lengthens. A, B and D only lengthen or only shorten. */
 const TARGET = ["1.9", "1.2", "1.0"];
 
-/** The plots' time step, and how many points a move of `duration` seconds has: one every 0.1 s and one at the end. */
+/** How many points a move of `duration` seconds has: one every 0.1 s and one at the end, counted as the code's
+ * plot_times counts them, from the duration the page writes at full precision in `data-duration`. */
 const pointsFor = (duration: number) => Math.ceil(duration / 0.1 - 1e-9) + 1;
 
 async function typeTarget(page: Page, target: string[]) {
@@ -75,7 +76,7 @@ test("typing a target draws the three plots before anything moves, and Go fills 
   await page.locator("#goto-x").fill("2.1");
   await expect.poll(async () => Number(await curves.getAttribute("data-duration"))).toBeGreaterThan(duration);
   await typeTarget(page, TARGET);
-  await expect(curves).toHaveAttribute("data-duration", duration.toFixed(4));
+  await expect.poll(async () => Number(await curves.getAttribute("data-duration"))).toBe(duration);
   await curves.scrollIntoViewIfNeeded();
   await page.screenshot({ path: shot(info.project.name, "curves-preview") });
   expect(await axeViolations(page)).toEqual([]);

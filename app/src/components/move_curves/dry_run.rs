@@ -147,7 +147,7 @@ pub fn DryRunCurves(input: Signal<Option<DryRunCurvesInput>>) -> impl IntoView {
                 class="move-curves dry-run-curves"
                 id="dry-run-curves"
                 data-braked=move || computed.with(|c| c.as_ref().map(|c| c.3.to_string()))
-                data-duration=move || computed.with(|c| c.as_ref().map(|c| format!("{:.4}", c.4)))
+                data-duration=move || computed.with(|c| c.as_ref().map(|c| c.4.to_string()))
             >
                 <h4 class="sub">{text(i18n, |l| td_string!(l, curves.heading_dry_run))}</h4>
                 <PlotFigure

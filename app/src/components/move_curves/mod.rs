@@ -282,7 +282,8 @@ pub fn MovePlots(
                 class="move-curves"
                 id=id
                 data-phase=move || phase.get().word()
-                data-duration=move || curves.with(|c| c.as_ref().map(|c| format!("{:.4}", c.summary.duration_s)))
+                // Full precision: a test derives the plot's point count from it as the code does (plot_times).
+                data-duration=move || curves.with(|c| c.as_ref().map(|c| c.summary.duration_s.to_string()))
                 data-points=move || curves.with(|c| c.as_ref().map(|c| c.samples.len().to_string()))
                 data-reversing=move || {
                     curves.with(|c| {
