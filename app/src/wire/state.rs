@@ -38,6 +38,11 @@ pub struct Progress {
     /// 0 to 1.
     pub fraction: f64,
     pub remaining_s: f64,
+    /// A straight line's own time (s): how far along its plan the drives are, on the clock of its setpoints as
+    /// they really went out (a loaded server sends some late, and the platform follows late; `fraction` is
+    /// the wall clock since the motion was announced). `null` for a motion that is not a line.
+    #[serde(default)]
+    pub plan_s: Option<f64>,
 }
 
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]

@@ -160,6 +160,13 @@ impl CommandedLog {
             .collect()
     }
 
+    /// The plan time now of the last line, if it began at or after `since` (the running motion's announcement):
+    /// where along its plan the drives are, on the clock of its setpoints as they went out.
+    pub fn plan_time_since(&self, since: Instant) -> Option<f64> {
+        let (_, line) = self.lines.back()?;
+        (line.started >= since).then(|| line.plan_time(line.started.elapsed().as_secs_f64()))
+    }
+
     /// What the planner commanded at `at` (robot frame, m/s²): zero when no line ran.
     pub fn at(&self, at: Instant) -> Vec3 {
         self.lines
@@ -239,5 +246,28 @@ mod tests {
         assert!(at(0.55) > 0.1 && at(0.65) < -0.1);
         assert!((line.plan_time(0.25) - 0.2).abs() < 1e-9 && (line.plan_time(0.31) - 0.21).abs() < 1e-9);
         assert!((line.ends() - line.started).as_secs_f64() > 1.09);
+    }
+    #[test]
+    fn the_running_lines_plan_time_lags_the_wall_clock_by_its_late_start_and_not_an_earlier_lines() {
+        let design = SuspendedDesign::new(SuspendedConfig::default()).unwrap();
+        let plan = LinePlan::new(
+            &design,
+            &vec3(1.0, 1.5, 1.0),
+            &vec3(2.0, 1.5, 1.0),
+            &MotionLimits::default(),
+        )
+        .unwrap();
+        let announced = Instant::now() - Duration::from_secs(1);
+        let mut log = CommandedLog::default();
+        let id = log.begin(plan.summary(), 0.02);
+        // Its first setpoint went out 0.3 s after the move was announced (the drives engaged first), one every
+        // 20 ms since: 1 s after the announcement the drives are 0.7 s along the plan, not 1 s.
+        let line = log.line(id).unwrap();
+        line.started = announced;
+        line.sent_s = (0..60).map(|k| 0.3 + k as f64 * 0.02).collect();
+        let t = log.plan_time_since(announced).unwrap();
+        assert!((0.7..0.72).contains(&t), "{t}");
+        // A move announced after the last line began has no line of its own yet.
+        assert_eq!(log.plan_time_since(Instant::now()), None);
     }
 }

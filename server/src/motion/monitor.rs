@@ -112,15 +112,27 @@ pub(super) fn read(core: &Core) -> RobotState {
     let progress = running.map(|running| {
         let elapsed = running.started.elapsed().as_secs_f64();
         let duration = running.duration_s;
+        // The line's own time: 0 until its first setpoint goes out (the drives are engaged first).
+        let plan_s = running.line.map(|_| {
+            core.commanded().plan_time_since(running.started).map_or(0.0, |t| {
+                if duration > 0.0 {
+                    t.clamp(0.0, duration)
+                } else {
+                    t.max(0.0)
+                }
+            })
+        });
         if duration > 0.0 {
             Progress {
                 fraction: (elapsed / duration).min(1.0),
                 remaining_s: (duration - elapsed).max(0.0),
+                plan_s,
             }
         } else {
             Progress {
                 fraction: 0.0,
                 remaining_s: 0.0,
+                plan_s,
             }
         }
     });

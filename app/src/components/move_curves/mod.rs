@@ -63,8 +63,8 @@ fn owned_line(owner: CurvesOwner, state: &RobotState) -> Option<(Vec3, Vec3)> {
     Some((Vec3::new(a, b, c), Vec3::new(x, y, z)))
 }
 
-/// One report of the drives on the move's clock: the server's own progress (its elapsed time over the planned
-/// duration) times the plan's duration, so the measured curve lies where the server was in the plan.
+/// One report of the drives at `t_s` on the move's own clock (the server's `progress.plan_s`: how far along
+/// the plan its setpoints are), so the measured curve lies where the drives were in the plan.
 fn measure(
     design: &SuspendedDesign,
     state: &RobotState,
@@ -130,7 +130,13 @@ pub fn MoveCurvesBody(
                     }
                     let duration = planned.with_untracked(|c| c.as_ref().map(|c| c.summary.duration_s));
                     if let (Some(duration), Some(progress)) = (duration, state.progress.as_ref()) {
-                        let t = (progress.fraction * duration).clamp(0.0, duration);
+                        // The line's own time, as the server counts its setpoints out: the wall clock since the
+                        // move was announced (`fraction`) runs ahead of the drives by the time they took to be
+                        // engaged and by every setpoint a loaded server sent late.
+                        let t = progress
+                            .plan_s
+                            .unwrap_or(progress.fraction * duration)
+                            .clamp(0.0, duration);
                         measured.update(|m| {
                             let next = measure(&d, state, t, m.last());
                             m.push(next);
