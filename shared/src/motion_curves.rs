@@ -311,21 +311,7 @@ pub fn timeline_lengths(
     times: &[f64],
 ) -> Vec<Option<PerCable<f64>>> {
     // Each line's plan, braked where the dry run braked it.
-    let plans: Vec<Option<LinePlan<'_>>> = lines
-        .iter()
-        .map(|line| {
-            let mut plan = LinePlan::new(design, &line.from, &line.to, limits).ok()?;
-            if let Some(braked) = line.braked_s {
-                let own = own_time(line, braked);
-                let dt = 1.0 / limits.rate_hz;
-                // The line streams up to the setpoint of the braking instant, then brakes from it.
-                let taken = (own / dt).round() as usize + 1;
-                plan.by_ref().take(taken).for_each(drop);
-                plan.stop();
-            }
-            Some(plan)
-        })
-        .collect();
+    let plans: Vec<Option<LinePlan<'_>>> = lines.iter().map(|line| line_plan(design, limits, line)).collect();
     times
         .iter()
         .map(|&t| {
@@ -338,6 +324,150 @@ pub fn timeline_lengths(
             design.inverse(&plan.motion_at(own).0).ok()
         })
         .collect()
+}
+
+/// A dry run's line as the robot carries it out: its plan, braked from the setpoint of the braking instant
+/// (on the line's own clock) to rest at the plan's acceleration if the dry run braked it. `None` if it cannot
+/// be planned.
+fn line_plan<'a>(design: &'a dyn RobotDesign, limits: &MotionLimits, line: &TimelineLine) -> Option<LinePlan<'a>> {
+    let mut plan = LinePlan::new(design, &line.from, &line.to, limits).ok()?;
+    if let Some(braked) = line.braked_s {
+        let own = own_time(line, braked);
+        let dt = 1.0 / limits.rate_hz;
+        // The line streams up to the setpoint of the braking instant, then brakes from it.
+        let taken = (own / dt).round() as usize + 1;
+        plan.by_ref().take(taken).for_each(drop);
+        plan.stop();
+    }
+    Some(plan)
+}
+
+/// Where a dry run's motion takes the platform, as the page resolves it (a saved position's name, a move by).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum DryRunTarget {
+    /// A straight line to this point (m).
+    Line(Vec3),
+    /// Something that is not a line of the platform (a coil's turns), taking this long (s).
+    Other { seconds: f64 },
+}
+
+/// The simulated host of a program's dry run with the robot's planner: each motion a line from where the
+/// platform is when it starts, as the server carries it out. A motion started while the previous line still
+/// runs or brakes waits for the platform to be still (the server's next motion waits for the last one's task),
+/// and starts from where that line came to rest — after a brake, the point where the brake stopped the
+/// platform, not the braked line's target.
+pub struct PlannedDryRun<'a, R> {
+    design: &'a dyn RobotDesign,
+    limits: MotionLimits,
+    resolve: R,
+    start: Vec3,
+    /// Where the platform comes to rest after the last line, and when (s, the dry run's clock).
+    at: Vec3,
+    free_at_s: f64,
+    /// Each motion's line in [`crate::reactive::DryRun::moves`]' order (`None`: not a line, or not plannable).
+    lines: Vec<Option<TimelineLine>>,
+}
+
+impl<'a, R: FnMut(&crate::reactive::Motion, &Vec3) -> DryRunTarget> PlannedDryRun<'a, R> {
+    /// A dry run from `start`; `resolve` says where a motion goes from a point.
+    pub fn new(design: &'a dyn RobotDesign, limits: MotionLimits, start: Vec3, resolve: R) -> Self {
+        Self {
+            design,
+            limits,
+            resolve,
+            start,
+            at: start,
+            free_at_s: 0.0,
+            lines: Vec::new(),
+        }
+    }
+
+    /// Each motion's line, in the order the motions started.
+    pub fn lines(&self) -> &[Option<TimelineLine>] {
+        &self.lines
+    }
+
+    /// The platform's path: the start, then where each line came to rest (its target, or where it was braked).
+    pub fn path(&self) -> Vec<Vec3> {
+        let mut path = vec![self.start];
+        for line in self.lines.iter().flatten() {
+            if let Some(plan) = line_plan(self.design, &self.limits, line) {
+                let end = plan.summary().end;
+                if path.last() != Some(&end) {
+                    path.push(end);
+                }
+            }
+        }
+        path
+    }
+
+    /// Whether `index` is the last line started (the one the platform's rest depends on).
+    fn is_last_line(&self, index: usize) -> bool {
+        self.lines.iter().rposition(Option::is_some) == Some(index)
+    }
+}
+
+impl<R: FnMut(&crate::reactive::Motion, &Vec3) -> DryRunTarget> crate::reactive::DryRunHost for PlannedDryRun<'_, R> {
+    fn start(&mut self, index: usize, motion: &crate::reactive::Motion, now_s: f64) -> f64 {
+        debug_assert_eq!(index, self.lines.len());
+        let to = match (self.resolve)(motion, &self.at) {
+            DryRunTarget::Line(to) => to,
+            DryRunTarget::Other { seconds } => {
+                self.lines.push(None);
+                return seconds;
+            }
+        };
+        let wait = (self.free_at_s - now_s).max(0.0);
+        let Ok(plan) = LinePlan::new(self.design, &self.at, &to, &self.limits) else {
+            // The robot would refuse it: it does not move the platform.
+            self.lines.push(None);
+            return 0.1;
+        };
+        let duration = plan.summary().duration_s;
+        self.lines.push(Some(TimelineLine {
+            from: self.at,
+            to,
+            start_s: now_s + wait,
+            braked_s: None,
+            pauses: Vec::new(),
+        }));
+        self.at = to;
+        self.free_at_s = now_s + wait + duration;
+        wait + duration
+    }
+
+    fn brake(&mut self, index: usize, now_s: f64) {
+        let last = self.is_last_line(index);
+        let Some(Some(line)) = self.lines.get_mut(index) else {
+            return;
+        };
+        line.braked_s = Some(now_s);
+        let line = line.clone();
+        if let (true, Some(plan)) = (last, line_plan(self.design, &self.limits, &line)) {
+            self.at = plan.summary().end;
+            let left = (plan.summary().duration_s - own_time(&line, now_s)).max(0.0);
+            self.free_at_s = now_s + left;
+        }
+    }
+
+    fn pause(&mut self, index: usize, now_s: f64) {
+        if let Some(Some(line)) = self.lines.get_mut(index) {
+            line.pauses.push((now_s, None));
+        }
+    }
+
+    fn resume(&mut self, index: usize, now_s: f64) {
+        let last = self.is_last_line(index);
+        if let Some(Some(line)) = self.lines.get_mut(index) {
+            if let Some((from, open @ None)) = line.pauses.last_mut() {
+                *open = Some(now_s);
+                if last {
+                    // Frozen, its end came later by as long.
+                    self.free_at_s += (now_s - from.max(line.start_s)).max(0.0);
+                }
+            }
+        }
+    }
 }
 
 /// A line's own time at `t` on the dry run's clock: the time since it started less the time it was frozen.
@@ -594,5 +724,74 @@ mod tests {
         assert!((rest[0] - l_to[0]).abs() > 0.05, "{rest:?} {l_to:?}");
         assert_eq!(at(std::slice::from_ref(&braked), 2.6), rest);
         assert!((at(&[braked], 1.8)[0] - at(&[plain], 1.8)[0]).abs() < 1e-12);
+    }
+    #[test]
+    fn after_a_brake_the_dry_runs_next_line_starts_where_the_brake_stopped_the_platform() {
+        use crate::reactive::examples::SQUARE_TOUR;
+        use crate::reactive::{compile, dry_run_with, parse_timed_signals, DryRunOptions, Lang, Motion};
+        let d = design();
+        let limits = MotionLimits::default();
+        let home = vec3(1.5, 1.5, 1.0);
+        let program = compile(SQUARE_TOUR.source(Lang::En)).unwrap();
+        let red = parse_timed_signals("button red at 3 s").unwrap();
+        let options = DryRunOptions {
+            tick_s: 0.02,
+            horizon_s: 60.0,
+        };
+        let mut host = PlannedDryRun::new(&d, limits, home, |m: &Motion, at: &Vec3| match m {
+            Motion::MoveTo { target: [x, y, z] } => DryRunTarget::Line(vec3(*x, *y, *z)),
+            Motion::MoveBy { delta: [x, y, z] } => DryRunTarget::Line(at + vec3(*x, *y, *z)),
+            _ => DryRunTarget::Other { seconds: 1.0 },
+        });
+        let run = dry_run_with(&program, &red, &options, &mut host).unwrap();
+        assert!(run.ended);
+        let lines: Vec<TimelineLine> = host.lines().iter().flatten().cloned().collect();
+        assert_eq!(lines.len(), 2, "{lines:?}");
+        let (braked, back) = (&lines[0], &lines[1]);
+        assert_eq!(braked.braked_s, Some(3.0));
+        // Braked part-way to (1.2, 1.2, 1): it came to rest on the line, well short of its target.
+        let rest = line_plan(&d, &limits, braked).unwrap().summary().end;
+        let corner = vec3(1.2, 1.2, 1.0);
+        assert!((rest - corner).norm() > 0.1, "{rest:?}");
+        assert!(
+            ((rest - home).cross(&(corner - home))).norm() < 1e-9,
+            "{rest:?} off the line"
+        );
+        // The way home starts there, once the platform is still, and the path goes through it.
+        assert_eq!(back.from, rest);
+        assert_eq!(back.to, home);
+        let braking = line_plan(&d, &limits, braked).unwrap().summary().duration_s - own_time(braked, 3.0);
+        assert!(braking > 0.0);
+        assert!(
+            (back.start_s - (3.0 + braking)).abs() < 1e-9,
+            "{} vs {}",
+            back.start_s,
+            3.0 + braking
+        );
+        assert_eq!(host.path(), vec![home, rest, home]);
+        // The dry run waits for that too: the way home arrives after the braking and its own plan.
+        let home_move = &run.moves[1];
+        let own = LinePlan::new(&d, &rest, &home, &limits).unwrap().summary().duration_s;
+        let arrived = home_move.end_s.unwrap();
+        assert!(
+            arrived >= back.start_s + own - 1e-9 && arrived < back.start_s + own + 0.03,
+            "{arrived}"
+        );
+        // Over the whole timeline no cable length jumps: between two instants none changes by more than the
+        // cable speed limit allows.
+        let end = run.instants.len() as f64 * options.tick_s;
+        let times = plot_times(end, options.tick_s);
+        let lengths: Vec<PerCable<f64>> = timeline_lengths(&d, &limits, &lines, &times)
+            .into_iter()
+            .map(Option::unwrap)
+            .collect();
+        let step = limits.max_cable_speed_m_s * options.tick_s * (1.0 + 1e-6);
+        for (k, pair) in lengths.windows(2).enumerate() {
+            for i in 0..4 {
+                let change = (pair[1][i] - pair[0][i]).abs();
+                assert!(change <= step, "cable {i} jumps {change} m at {} s", times[k + 1]);
+            }
+        }
+        assert!((lengths.last().unwrap()[0] - d.inverse(&home).unwrap()[0]).abs() < 1e-12);
     }
 }

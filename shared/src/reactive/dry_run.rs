@@ -126,13 +126,49 @@ struct Running {
     paused: bool,
 }
 
+/// The simulated host's robot, as the caller models it: how long each motion takes, and told when the program
+/// brakes one, freezes one or takes one up again — so that a motion started after a brake can start where the
+/// brake left the platform, not where the braked motion was going.
+///
+/// `index` is the motion's place in [`DryRun::moves`] (the order the motions started); `now_s` the instant's time.
+pub trait DryRunHost {
+    /// A motion starts: how long until it arrives (seconds; a value that is not a positive number counts as
+    /// one instant).
+    fn start(&mut self, index: usize, motion: &Motion, now_s: f64) -> f64;
+    /// A running motion is braked and forgotten (an abort, a new `every` round).
+    fn brake(&mut self, _index: usize, _now_s: f64) {}
+    /// A running motion is frozen on its line (a `suspend`).
+    fn pause(&mut self, _index: usize, _now_s: f64) {}
+    /// A frozen motion is taken up again.
+    fn resume(&mut self, _index: usize, _now_s: f64) {}
+}
+
+/// A host that only times the motions, by a closure.
+struct Durations<F>(F);
+
+impl<F: FnMut(&Motion) -> f64> DryRunHost for Durations<F> {
+    fn start(&mut self, _index: usize, motion: &Motion, _now_s: f64) -> f64 {
+        (self.0)(motion)
+    }
+}
+
 /// Runs `program` against `inputs`; `duration_s` says how long each motion takes (seconds; a value that is
 /// not a positive number counts as one instant).
 pub fn dry_run(
     program: &CheckedProgram,
     inputs: &[TimedSignal],
     options: &DryRunOptions,
-    mut duration_s: impl FnMut(&Motion) -> f64,
+    duration_s: impl FnMut(&Motion) -> f64,
+) -> Result<DryRun, DryRunError> {
+    dry_run_with(program, inputs, options, &mut Durations(duration_s))
+}
+
+/// Runs `program` against `inputs` with `host` timing the motions and told of their brakes, freezes and resumes.
+pub fn dry_run_with(
+    program: &CheckedProgram,
+    inputs: &[TimedSignal],
+    options: &DryRunOptions,
+    host: &mut dyn DryRunHost,
 ) -> Result<DryRun, DryRunError> {
     let tick = options.tick_s;
     let mut machine = Machine::new(program, tick).map_err(|_| DryRunError::Tick(tick))?;
@@ -185,7 +221,7 @@ pub fn dry_run(
         for command in &reaction.commands {
             match command {
                 Command::Start { id, motion, span, .. } => {
-                    let seconds = duration_s(motion);
+                    let seconds = host.start(run.moves.len(), motion, now);
                     let left = if seconds.is_finite() && seconds > 0.0 {
                         instants(seconds, tick)
                     } else {
@@ -203,15 +239,29 @@ pub fn dry_run(
                     });
                 }
                 Command::Brake { id } => {
-                    running.remove(id);
-                    if let Some(m) = index_of.get(id).and_then(|&i| run.moves.get_mut(i)) {
-                        m.end_s = Some(now);
-                        m.outcome = MoveOutcome::Braked;
+                    let was_running = running.remove(id).is_some();
+                    if let Some(&i) = index_of.get(id) {
+                        if let Some(m) = run.moves.get_mut(i) {
+                            m.end_s = Some(now);
+                            m.outcome = MoveOutcome::Braked;
+                        }
+                        if was_running {
+                            host.brake(i, now);
+                        }
                     }
                 }
                 Command::Pause { id } | Command::Resume { id } => {
+                    let pause = matches!(command, Command::Pause { .. });
                     if let Some(m) = running.get_mut(id) {
-                        m.paused = matches!(command, Command::Pause { .. });
+                        let changed = m.paused != pause;
+                        m.paused = pause;
+                        if let (true, Some(&i)) = (changed, index_of.get(id)) {
+                            if pause {
+                                host.pause(i, now);
+                            } else {
+                                host.resume(i, now);
+                            }
+                        }
                     }
                 }
             }

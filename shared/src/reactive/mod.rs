@@ -36,7 +36,10 @@ pub use ast::{CoilTurn, Count, Motion, Pos, Program, Signal, SignalRef, Span, St
 pub use check::{check, compile, CheckedProgram};
 pub use command::{Command, MotionId};
 pub use diagnostic::{Code, Diagnostic, Expected, Found, LoopKind, Severity};
-pub use dry_run::{dry_run, DryRun, DryRunError, DryRunOptions, InstantTrace, MoveOutcome, PlannedMove, TimedSignal};
+pub use dry_run::{
+    dry_run, dry_run_with, DryRun, DryRunError, DryRunHost, DryRunOptions, InstantTrace, MoveOutcome, PlannedMove,
+    TimedSignal,
+};
 pub use lang::{Builtin, Keyword, Lang};
 pub use machine::{Inputs, Machine, MachineError, Reaction, RuntimeError, DEFAULT_TICK_S};
 pub use parser::parse;

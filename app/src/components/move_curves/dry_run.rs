@@ -9,7 +9,6 @@ use crate::live::use_live;
 use crate::text::text;
 use cablebot_shared::motion_curves::{plot_times, timeline_lengths, TimelineLine, PLOT_STEP_S};
 use cablebot_shared::reactive::{Command, DryRun, MoveOutcome};
-use cablebot_shared::Vec3;
 use leptos::prelude::*;
 
 /// What the dry run found, as the plot needs it.
@@ -17,9 +16,9 @@ use leptos::prelude::*;
 pub struct DryRunCurvesInput {
     /// The dry run.
     pub run: DryRun,
-    /// Each of its moves' line (start, end) as the dry run timed it, in the order of `run.moves`; `None` for a
-    /// coil's turns.
-    pub lines: Vec<Option<(Vec3, Vec3)>>,
+    /// Each of its moves' line as the dry run's host carried it out (from where the platform was when it
+    /// started, braked and frozen where the program did), in the order of `run.moves`; `None` for a coil's turns.
+    pub lines: Vec<Option<TimelineLine>>,
     /// How long it ran (s).
     pub seconds: f64,
 }
@@ -35,28 +34,18 @@ struct Event {
 /// The dry run's lines for the timeline, and its brakes and freezes in time order.
 fn timeline(input: &DryRunCurvesInput) -> (Vec<TimelineLine>, Vec<Event>) {
     let run = &input.run;
-    let mut pauses: Vec<Vec<(f64, Option<f64>)>> = vec![Vec::new(); run.moves.len()];
     let mut events = Vec::new();
     let index = |id| run.moves.iter().position(|m| m.id == id);
     for instant in &run.instants {
         for command in &instant.commands {
-            match command {
-                Command::Pause { id } => {
-                    if let Some(k) = index(*id) {
-                        pauses[k].push((instant.time_s, None));
-                        events.push(Event {
-                            line: run.moves[k].span.start.line as usize,
-                            at_s: instant.time_s,
-                            braked: false,
-                        });
-                    }
+            if let Command::Pause { id } = command {
+                if let Some(k) = index(*id) {
+                    events.push(Event {
+                        line: run.moves[k].span.start.line as usize,
+                        at_s: instant.time_s,
+                        braked: false,
+                    });
                 }
-                Command::Resume { id } => {
-                    if let Some(open) = index(*id).and_then(|k| pauses[k].last_mut()) {
-                        open.1.get_or_insert(instant.time_s);
-                    }
-                }
-                _ => {}
             }
         }
     }
@@ -70,23 +59,7 @@ fn timeline(input: &DryRunCurvesInput) -> (Vec<TimelineLine>, Vec<Event>) {
         }
     }
     events.sort_by(|a, b| a.at_s.total_cmp(&b.at_s));
-    let lines = run
-        .moves
-        .iter()
-        .zip(&input.lines)
-        .zip(pauses)
-        .filter_map(|((m, line), pauses)| {
-            let (from, to) = (*line)?;
-            Some(TimelineLine {
-                from,
-                to,
-                start_s: m.start_s,
-                braked_s: (m.outcome == MoveOutcome::Braked).then_some(m.end_s).flatten(),
-                pauses,
-            })
-        })
-        .collect();
-    (lines, events)
+    (input.lines.iter().flatten().cloned().collect(), events)
 }
 
 /// The plot under the dry run's list of moves (nothing until a dry run has moves).

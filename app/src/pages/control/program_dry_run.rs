@@ -7,10 +7,11 @@ use crate::i18n::*;
 use crate::live::use_live;
 use crate::program_said::{diagnostic, lang};
 use crate::text::text;
+use cablebot_shared::motion_curves::{DryRunTarget, PlannedDryRun};
 use cablebot_shared::reactive::{
-    compile, dry_run, parse_timed_signals, DryRunError, DryRunOptions, Motion, MoveOutcome, PlannedMove,
+    compile, dry_run_with, parse_timed_signals, DryRunError, DryRunOptions, Motion, MoveOutcome, PlannedMove,
 };
-use cablebot_shared::{LinePlan, Vec3};
+use cablebot_shared::Vec3;
 use leptos::prelude::*;
 
 /// What the dry run shows: the moves, or why there is nothing to show.
@@ -58,39 +59,32 @@ pub fn DryRun(source: RwSignal<String>) -> impl IntoView {
             Ok(timed) => timed,
             Err(d) => return problem(diagnostic(locale, &d)),
         };
-        let (Some(design), Some(mut at)) = (live.design(), live.position()) else {
+        let (Some(design), Some(at)) = (live.design(), live.position()) else {
             return problem(t_string!(i18n, program.dry_run_no_position).to_string());
         };
         let limits = live.robot.with_untracked(|info| info.motion);
         let positions = live.positions.get_untracked();
-        // Each move from where the last one ended, timed by the planner the robot uses; its end joins the path.
-        let mut path = vec![at];
-        let mut lines = Vec::new();
-        let mut seconds_of = |motion: &Motion| {
-            let to = match motion {
-                Motion::MoveTo { target: [x, y, z] } => Vec3::new(*x, *y, *z),
-                Motion::MoveBy { delta: [x, y, z] } => at + Vec3::new(*x, *y, *z),
-                Motion::Go { name } => positions.iter().find(|p| &p.name == name).map_or(at, |p| p.point()),
-                Motion::Coil { turns, .. } => {
-                    lines.push(None);
-                    return turns.abs() * 2.0;
-                }
-            };
-            lines.push(Some((at, to)));
-            let seconds = LinePlan::new(&design, &at, &to, &limits).map_or(0.1, |plan| plan.summary().duration_s);
-            if to != at {
-                path.push(to);
+        // Each move a line from where the platform is when it starts (after a brake, where the brake left it),
+        // timed by the planner the robot uses (cablebot_shared::motion_curves::PlannedDryRun).
+        let resolve = |motion: &Motion, at: &Vec3| match motion {
+            Motion::MoveTo { target: [x, y, z] } => DryRunTarget::Line(Vec3::new(*x, *y, *z)),
+            Motion::MoveBy { delta: [x, y, z] } => DryRunTarget::Line(at + Vec3::new(*x, *y, *z)),
+            Motion::Go { name } => {
+                DryRunTarget::Line(positions.iter().find(|p| &p.name == name).map_or(*at, |p| p.point()))
             }
-            at = to;
-            seconds.max(0.02)
+            Motion::Coil { turns, .. } => DryRunTarget::Other {
+                seconds: turns.abs() * 2.0,
+            },
         };
+        let mut host = PlannedDryRun::new(&design, limits, at, resolve);
         let options = DryRunOptions {
             tick_s: 0.02,
             horizon_s: 120.0,
         };
-        match dry_run(&program, &timed, &options, &mut seconds_of) {
+        match dry_run_with(&program, &timed, &options, &mut host) {
             Ok(run) => {
-                live.dry_run_path.set(path);
+                live.dry_run_path.set(host.path());
+                let lines = host.lines().to_vec();
                 let seconds = run.instants.len() as f64 * options.tick_s;
                 outcome.set(Some(Outcome::Moves {
                     seconds,
