@@ -26,6 +26,20 @@ impl From<leptos::wasm_split::SplitLoaderError> for ChunkMissing {
 /// What a lazy body returns.
 pub type LazyBody = Result<AnyView, ChunkMissing>;
 
+/// The view of a body whose chunk is loaded already (its `preload` answered): its future is ready at the first
+/// poll. Should it not be (a bug), nothing is shown and the error is logged.
+pub fn ready(body: impl Future<Output = LazyBody>) -> Option<AnyView> {
+    use std::task::{Context, Poll, Waker};
+    let mut body = std::pin::pin!(body);
+    match body.as_mut().poll(&mut Context::from_waker(Waker::noop())) {
+        Poll::Ready(Ok(view)) => Some(view),
+        _ => {
+            leptos::logging::error!("a chunk was not loaded before its body was built");
+            None
+        }
+    }
+}
+
 /// Tries a chunk that could not be fetched again. The chunks' loader (cargo-leptos's `__wasm_split.js`) keeps a
 /// failed fetch's answer for the page's life, so the attempt is a reload of the page: the block, remembered
 /// unfolded, unfolds itself again and fetches its chunk anew (everything else comes from the browser's cache).

@@ -8,7 +8,7 @@
 // The chunk's entry point passes Rust values (signals) between the main module and a chunk of the same build.
 #![allow(improper_ctypes_definitions, improper_ctypes)]
 
-use super::lazy_block::LazyBody;
+use super::lazy_block::{ready, LazyBody};
 use super::move_curves::MoveCurvesBody;
 use crate::i18n::*;
 use crate::live::use_live;
@@ -47,6 +47,10 @@ impl CurvesOwner {
 }
 
 /// The plots of a block's moves, their code fetched when first needed.
+///
+/// No `Suspense` here: this placeholder is in the page's first download, and a suspense boundary's code, made
+/// for this one view, weighed more than the rest of the placeholder (docs/PERFORMANCE.md, issue 32). The chunk
+/// is fetched in a task of its own (`preload_curves`), and once it is there its function runs at once.
 #[component]
 pub fn MoveCurvesSlot(
     owner: CurvesOwner,
@@ -55,35 +59,35 @@ pub fn MoveCurvesSlot(
 ) -> impl IntoView {
     let i18n = use_i18n();
     let live = use_live();
-    let built = RwSignal::new(false);
-    // Tracks nothing more once built: the chunk follows the preview and the state itself.
-    Effect::new(move |_| {
-        if built.get_untracked() {
-            return;
+    // `None` until the chunk is asked for and has answered: `Some(true)` there, `Some(false)` not fetched.
+    let fetched = RwSignal::new(None::<bool>);
+    // Once asked it reads nothing more, so it never runs again: the chunk follows the preview and the state.
+    Effect::new(move |asked: Option<bool>| {
+        if asked == Some(true) {
+            return true;
         }
         let runs = live
             .state
             .with(|s| s.start.is_some() && s.motion_name.as_ref().is_some_and(|n| owner.owns(n)));
-        if runs || preview.with(Option::is_some) {
-            built.set(true);
+        let ask = runs || preview.with(Option::is_some);
+        if ask {
+            leptos::task::spawn_local(async move { fetched.set(Some(preload_curves().await.is_ok())) });
         }
+        ask
     });
-    let body = move || {
-        built.get().then(|| {
-            Suspend::new(async move {
-                match curves(owner, preview).await {
-                    Ok(view) => Either::Left(view),
-                    Err(_) => Either::Right(view! {
-                        <p class="hint refused">{text(i18n, |l| td_string!(l, curves.failed))}</p>
-                    }),
+    move || {
+        fetched
+            .get()
+            .map(|there| match there.then(|| ready(curves(owner, preview))).flatten() {
+                Some(view) => Either::Left(view),
+                None => {
+                    Either::Right(view! { <p class="hint refused">{text(i18n, |l| td_string!(l, lazy.failed))}</p> })
                 }
             })
-        })
-    };
-    view! { <Suspense fallback=|| ()>{body}</Suspense> }
+    }
 }
 
-#[wasm_split(move_curves, fallible, wasm_split_path = ::leptos::wasm_split)]
+#[wasm_split(move_curves, fallible, preload(preload_curves), wasm_split_path = ::leptos::wasm_split)]
 fn curves(owner: CurvesOwner, preview: Signal<Option<(Vec3, Vec3)>>) -> LazyBody {
     Ok(view! { <MoveCurvesBody owner preview /> }.into_any())
 }

@@ -7,7 +7,7 @@
 
 use super::calibration::CalibrationPage;
 use super::setup::SetupPage;
-use crate::components::lazy_block::LazyBody;
+use crate::components::lazy_block::{ready, LazyBody};
 use crate::page::Page;
 use leptos::prelude::*;
 use leptos::wasm_split::{wasm_split, SplitLoaderError};
@@ -31,26 +31,13 @@ pub async fn preload(page: Page) -> Result<(), SplitLoaderError> {
     }
 }
 
-/// The Setup page, its chunk fetched already (on the server there is no chunk).
+/// The Setup page, its chunk fetched already (on the server there is no chunk). Should it not be (a bug), the
+/// page stays as the server rendered it, its STOP form working.
 pub fn setup() -> AnyView {
-    ready(setup_page())
+    ready(setup_page()).unwrap_or_else(|| ().into_any())
 }
 
 /// The Calibration page, its chunk fetched already.
 pub fn calibration() -> AnyView {
-    ready(calibration_page())
-}
-
-/// The view of a page whose chunk is loaded: its future is ready at the first poll. Should it not be (a bug),
-/// the page stays as the server rendered it, its STOP form working.
-fn ready(page: impl std::future::Future<Output = LazyBody>) -> AnyView {
-    use std::task::{Context, Poll, Waker};
-    let mut page = std::pin::pin!(page);
-    match page.as_mut().poll(&mut Context::from_waker(Waker::noop())) {
-        Poll::Ready(Ok(view)) => view,
-        _ => {
-            leptos::logging::error!("a page's chunk was not loaded before hydration");
-            ().into_any()
-        }
-    }
+    ready(calibration_page()).unwrap_or_else(|| ().into_any())
 }
