@@ -27,11 +27,11 @@ impl From<leptos::wasm_split::SplitLoaderError> for ChunkMissing {
 pub type LazyBody = Result<AnyView, ChunkMissing>;
 
 /// The view of a body whose chunk is loaded already (its `preload` answered): its future is ready at the first
-/// poll. Should it not be (a bug), nothing is shown and the error is logged.
-pub fn ready(body: impl Future<Output = LazyBody>) -> Option<AnyView> {
+/// poll. Should it not be (a bug), nothing is shown and the error is logged. Not generic, so the main module
+/// has one copy whatever the bodies.
+pub fn ready(body: std::pin::Pin<&mut dyn Future<Output = LazyBody>>) -> Option<AnyView> {
     use std::task::{Context, Poll, Waker};
-    let mut body = std::pin::pin!(body);
-    match body.as_mut().poll(&mut Context::from_waker(Waker::noop())) {
+    match body.poll(&mut Context::from_waker(Waker::noop())) {
         Poll::Ready(Ok(view)) => Some(view),
         _ => {
             leptos::logging::error!("a chunk was not loaded before its body was built");

@@ -15,7 +15,6 @@ use crate::live::use_live;
 use crate::text::text;
 use crate::wire::MotionName;
 use cablebot_shared::Vec3;
-use leptos::either::Either;
 use leptos::prelude::*;
 use leptos::wasm_split::wasm_split;
 
@@ -59,8 +58,9 @@ pub fn MoveCurvesSlot(
 ) -> impl IntoView {
     let i18n = use_i18n();
     let live = use_live();
-    // `None` until the chunk is asked for and has answered: `Some(true)` there, `Some(false)` not fetched.
-    let fetched = RwSignal::new(None::<bool>);
+    // Whether the chunk is there, or could not be fetched (signals of a type the page has already).
+    let there = RwSignal::new(false);
+    let missing = RwSignal::new(false);
     // Once asked it reads nothing more, so it never runs again: the chunk follows the preview and the state.
     Effect::new(move |asked: Option<bool>| {
         if asked == Some(true) {
@@ -71,19 +71,20 @@ pub fn MoveCurvesSlot(
             .with(|s| s.start.is_some() && s.motion_name.as_ref().is_some_and(|n| owner.owns(n)));
         let ask = runs || preview.with(Option::is_some);
         if ask {
-            leptos::task::spawn_local(async move { fetched.set(Some(preload_curves().await.is_ok())) });
+            leptos::task::spawn_local(async move {
+                match preload_curves().await {
+                    Ok(()) => there.set(true),
+                    Err(_) => missing.set(true),
+                }
+            });
         }
         ask
     });
-    move || {
-        fetched
-            .get()
-            .map(|there| match there.then(|| ready(curves(owner, preview))).flatten() {
-                Some(view) => Either::Left(view),
-                None => {
-                    Either::Right(view! { <p class="hint refused">{text(i18n, |l| td_string!(l, lazy.failed))}</p> })
-                }
-            })
+    view! {
+        {move || there.get().then(|| ready(std::pin::pin!(curves(owner, preview)))).flatten()}
+        <p class="hint refused" hidden=move || !missing.get()>
+            {text(i18n, |l| td_string!(l, lazy.failed))}
+        </p>
     }
 }
 

@@ -34,10 +34,10 @@ pub async fn preload(page: Page) -> Result<(), SplitLoaderError> {
 /// The Setup page, its chunk fetched already (on the server there is no chunk). Should it not be (a bug), the
 /// page stays as the server rendered it, its STOP form working.
 pub fn setup() -> AnyView {
-    ready(setup_page()).unwrap_or_else(|| ().into_any())
+    ready(std::pin::pin!(setup_page())).unwrap_or_else(|| ().into_any())
 }
 
 /// The Calibration page, its chunk fetched already.
 pub fn calibration() -> AnyView {
-    ready(calibration_page()).unwrap_or_else(|| ().into_any())
+    ready(std::pin::pin!(calibration_page())).unwrap_or_else(|| ().into_any())
 }

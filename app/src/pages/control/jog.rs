@@ -32,13 +32,16 @@ pub fn JogBlock() -> impl IntoView {
     let hold_mode = RwSignal::new(false);
     let hold = Hold::new(live);
     let locked = move || live.lock(ControlKind::Cartesian).is_some();
-    // The button pointed at or focused (axis, sign): its step's plots before it is pressed; none once pressed.
-    let pointed = RwSignal::new(None::<(usize, f64)>);
+    // The button pointed at or focused: its step's plots before it is pressed; none once pressed. As a number,
+    // 0 for none, else 1 + 2·axis + (1 if plus): a signal type the page has already (`step_cm`'s), not one more
+    // in the first download.
+    let pointed = RwSignal::new(0u32);
     let curves_preview = Signal::derive(move || {
-        let (axis, sign) = pointed.get().filter(|_| !hold_mode.get())?;
+        let k = pointed.get().checked_sub(1).filter(|_| !hold_mode.get())?;
         let from = live.position()?;
         let mut to = from;
-        to[axis] += sign * f64::from(step_cm.get()) / 100.0;
+        let sign = if k % 2 == 1 { 1.0 } else { -1.0 };
+        to[(k / 2) as usize] += sign * f64::from(step_cm.get()) / 100.0;
         Some((from, to))
     });
     let button = move |axis: &'static str, sign: f64| {
@@ -50,9 +53,9 @@ pub fn JogBlock() -> impl IntoView {
             }
         };
         let release = move || hold.release();
-        let index = usize::from(axis == "y") + 2 * usize::from(axis == "z");
-        let point = move || pointed.set(Some((index, sign)));
-        let unpoint = move || pointed.set(None);
+        let index = u32::from(axis == "y") + 2 * u32::from(axis == "z");
+        let point = move || pointed.set(1 + 2 * index + u32::from(sign > 0.0));
+        let unpoint = move || pointed.set(0);
         view! {
             <button
                 type="button"
