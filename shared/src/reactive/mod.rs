@@ -47,7 +47,10 @@ pub use command::{Command, MotionId};
 pub use diagnostic::{
     Code, Cycle, CycleKind, CycleLink, Diagnostic, ExampleEvent, ExampleInstant, Expected, Found, LoopKind, Severity,
 };
-pub use dry_run::{dry_run, DryRun, DryRunError, DryRunOptions, InstantTrace, MoveOutcome, PlannedMove, TimedSignal};
+pub use dry_run::{
+    dry_run, dry_run_with, DryRun, DryRunError, DryRunHost, DryRunOptions, InstantTrace, MoveOutcome, PlannedMove,
+    TimedSignal,
+};
 pub use lang::{Builtin, Keyword, Lang};
 pub use machine::{Inputs, Machine, MachineError, Reaction, RuntimeError, SignalValue, VariableValue, DEFAULT_TICK_S};
 pub use parser::parse;

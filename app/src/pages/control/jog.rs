@@ -3,6 +3,7 @@
 
 use super::hold::Hold;
 use crate::components::block::Block;
+use crate::components::move_curves_slot::{CurvesOwner, MoveCurvesSlot};
 use crate::components::session::LockNote;
 use crate::i18n::*;
 use crate::live::{use_live, ControlKind};
@@ -31,6 +32,18 @@ pub fn JogBlock() -> impl IntoView {
     let hold_mode = RwSignal::new(false);
     let hold = Hold::new(live);
     let locked = move || live.lock(ControlKind::Cartesian).is_some();
+    // The button pointed at or focused: its step's plots before it is pressed; none once pressed. As a number,
+    // 0 for none, else 1 + 2·axis + (1 if plus): a signal type the page has already (`step_cm`'s), not one more
+    // in the first download.
+    let pointed = RwSignal::new(0u32);
+    let curves_preview = Signal::derive(move || {
+        let k = pointed.get().checked_sub(1).filter(|_| !hold_mode.get())?;
+        let from = live.position()?;
+        let mut to = from;
+        let sign = if k % 2 == 1 { 1.0 } else { -1.0 };
+        to[(k / 2) as usize] += sign * f64::from(step_cm.get()) / 100.0;
+        Some((from, to))
+    });
     let button = move |axis: &'static str, sign: f64| {
         let label = format!("{}{}", if sign > 0.0 { "+" } else { "−" }, axis.to_uppercase());
         let direction = if sign > 0.0 { 1 } else { -1 };
@@ -40,6 +53,9 @@ pub fn JogBlock() -> impl IntoView {
             }
         };
         let release = move || hold.release();
+        let index = u32::from(axis == "y") + 2 * u32::from(axis == "z");
+        let point = move || pointed.set(1 + 2 * index + u32::from(sign > 0.0));
+        let unpoint = move || pointed.set(0);
         view! {
             <button
                 type="button"
@@ -48,10 +64,14 @@ pub fn JogBlock() -> impl IntoView {
                 id=format!("jog-{}{axis}", if sign > 0.0 { "plus-" } else { "minus-" })
                 disabled=locked
                 on:click=move |_| {
+                    unpoint();
                     if !hold_mode.get_untracked() {
                         jog(axis, sign)
                     }
                 }
+                on:pointerenter=move |_| point()
+                on:focus=move |_| point()
+                on:blur=move |_| unpoint()
                 on:pointerdown=move |event| {
                     if hold_mode.get_untracked() {
                         // No text selection, no scrolling, no long-press menu while the finger holds it.
@@ -62,7 +82,10 @@ pub fn JogBlock() -> impl IntoView {
                 }
                 on:pointerup=move |_| release()
                 on:pointercancel=move |_| release()
-                on:pointerleave=move |_| release()
+                on:pointerleave=move |_| {
+                    unpoint();
+                    release()
+                }
                 on:contextmenu=move |event| {
                     if hold_mode.get_untracked() {
                         event.prevent_default()
@@ -127,6 +150,7 @@ pub fn JogBlock() -> impl IntoView {
                     {button("z", -1.0)}
                     {button("z", 1.0)}
                 </div>
+                <MoveCurvesSlot owner=CurvesOwner::Jog preview=curves_preview />
             </div>
         </Block>
     }
