@@ -787,8 +787,8 @@ mod tests {
             .collect();
         let step = limits.max_cable_speed_m_s * options.tick_s * (1.0 + 1e-6);
         for (k, pair) in lengths.windows(2).enumerate() {
-            for i in 0..4 {
-                let change = (pair[1][i] - pair[0][i]).abs();
+            for (i, (after, before)) in pair[1].iter().zip(pair[0].iter()).enumerate() {
+                let change = (after - before).abs();
                 assert!(change <= step, "cable {i} jumps {change} m at {} s", times[k + 1]);
             }
         }
