@@ -6,6 +6,7 @@ pub mod ellipse;
 pub mod estop;
 pub mod lazy_block;
 pub mod move_curves;
+pub mod move_curves_owner;
 pub mod move_curves_slot;
 pub mod nav;
 pub mod notices;

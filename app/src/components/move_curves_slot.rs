@@ -10,40 +10,13 @@
 
 use super::lazy_block::{ready, LazyBody};
 use super::move_curves::MoveCurvesBody;
+use super::move_curves_owner::CurvesOwner;
 use crate::i18n::*;
 use crate::live::use_live;
 use crate::text::text;
-use crate::wire::MotionName;
 use cablebot_shared::Vec3;
 use leptos::prelude::*;
 use leptos::wasm_split::wasm_split;
-
-/// Which block's moves the plots follow.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum CurvesOwner {
-    /// "Go to": moves to a point.
-    GoTo,
-    /// "Jog": steps along an axis, and hold-to-jog.
-    Jog,
-}
-
-impl CurvesOwner {
-    /// Whether a running motion is one of this block's.
-    pub fn owns(self, name: &MotionName) -> bool {
-        match self {
-            CurvesOwner::GoTo => matches!(name, MotionName::MoveTo { .. }),
-            CurvesOwner::Jog => matches!(name, MotionName::Jog { .. } | MotionName::HoldJog { .. }),
-        }
-    }
-
-    /// The plots' id in the page.
-    pub fn id(self) -> &'static str {
-        match self {
-            CurvesOwner::GoTo => "goto-curves",
-            CurvesOwner::Jog => "jog-curves",
-        }
-    }
-}
 
 /// The plots of a block's moves, their code fetched when first needed.
 ///

@@ -12,7 +12,7 @@ pub mod dry_run;
 pub mod geometry;
 pub mod words;
 
-use crate::components::move_curves_slot::CurvesOwner;
+use crate::components::move_curves_owner::CurvesOwner;
 use crate::i18n::*;
 use crate::live::use_live;
 use crate::text::text;

@@ -4,7 +4,8 @@
 
 use crate::components::block::Block;
 use crate::components::decimal_input::DecimalInput;
-use crate::components::move_curves_slot::{CurvesOwner, MoveCurvesSlot};
+use crate::components::move_curves_owner::CurvesOwner;
+use crate::components::move_curves_slot::MoveCurvesSlot;
 use crate::components::refusal::refusal_text;
 use crate::components::session::LockNote;
 use crate::format::{fixed3, parse_number};

@@ -3,7 +3,8 @@
 
 use super::hold::Hold;
 use crate::components::block::Block;
-use crate::components::move_curves_slot::{CurvesOwner, MoveCurvesSlot};
+use crate::components::move_curves_owner::CurvesOwner;
+use crate::components::move_curves_slot::MoveCurvesSlot;
 use crate::components::session::LockNote;
 use crate::i18n::*;
 use crate::live::{use_live, ControlKind};
