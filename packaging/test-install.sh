@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The Debian package on this machine, as a teacher gets it: install it, run the installed binary with the
 # installed configuration exactly as the systemd unit does (its user, its environment, its first-start copy of
-# the configuration; no systemd needed), serve a page and a move, save a position and a sequence, start it with
+# the configuration; no systemd needed), serve a page and a move, save a position and a program, start it with
 # the Phidget backend (built in, its libphidget22 from /usr/lib/cablebot; no board here, so every coil says
 # "motor not detected"), upgrade and downgrade (the data and an edited /etc file survive both), remove (data
 # kept), purge (nothing left but the system user, which Debian keeps). Loopback only. Needs root, the site
@@ -116,12 +116,12 @@ post() { curl -sS --max-time 10 -o "$WORK/body" -w '%{http_code}' -H 'Content-Ty
 # A Python expression on the JSON body `j`, printed.
 json() { python3 -c 'import json, sys; j = json.load(open(sys.argv[1])); print(eval(sys.argv[2]))' "$WORK/body" "$1"; }
 
-# What the teacher saved: a position and a sequence going back to it.
+# What the teacher saved: a position and a program going back to it.
 robot_data_kept() {
     [ "$(get /api/positions)" = 200 ] || fail "GET /api/positions"
     [ "$(json "'by the window' in [p['name'] for p in j]")" = True ] || return 1
-    [ "$(get /api/sequences)" = 200 ] || fail "GET /api/sequences"
-    [ "$(json "'back to the window' in [s['name'] for s in j]")" = True ]
+    [ "$(get /api/programs)" = 200 ] || fail "GET /api/programs"
+    [ "$(json "'back to the window' in [p['name'] for p in j]")" = True ]
 }
 
 # ---- install ----
@@ -189,9 +189,9 @@ for _ in $(seq 300); do
 done
 at_rest_at_target || fail "the platform did not come to rest at the target within 30 s: $(cat "$WORK/body")"
 [ "$(post /api/positions/save '{"name": "by the window"}')" = 200 ] || fail "saving a position: $(cat "$WORK/body")"
-[ "$(post /api/sequences/save '{"name": "back to the window", "steps": [{"kind": "wait", "seconds": 1},
-    {"kind": "go_to_position", "name": "by the window"}]}')" = 200 ] || fail "saving a sequence: $(cat "$WORK/body")"
-robot_data_kept || fail "the saved position and sequence are not listed"
+[ "$(post /api/programs/save '{"name": "back to the window", "source": "wait 1 s\ngo \"by the window\"\n"}')" = 200 ] \
+    || fail "saving a program: $(cat "$WORK/body")"
+robot_data_kept || fail "the saved position and program are not listed"
 stop_server
 [ "$(stat -c '%U %a' /var/lib/cablebot/cablebot.toml)" = "cablebot 600" ] || fail "the live configuration is readable by others"
 
@@ -224,7 +224,7 @@ for next in "next.deb 0.1.0-2 upgrade" "old.deb 0.1.0-1 downgrade"; do
     install_deb "$WORK/$deb" "$version"
     grep -q '^# kept by the install test$' /etc/cablebot/cablebot.toml || fail "the $what replaced the edited /etc/cablebot/cablebot.toml"
     start_server
-    robot_data_kept || fail "the saved position and sequence did not survive the $what"
+    robot_data_kept || fail "the saved position and program did not survive the $what"
     stop_server
 done
 

@@ -6,7 +6,7 @@
 # the unit verified by the root's systemd-analyze, ldd finding libphidget22 in /usr/lib/cablebot, the installed
 # server started as its unit would start it (systemd does not run under qemu-user: its user, environment and
 # first-start copy of the configuration, as the amd64 test does), a page and a move on the simulated robot, a
-# position and a sequence saved, the Phidget backend with no boards (every coil "motor not detected", no panic),
+# position and a program saved, the Phidget backend with no boards (every coil "motor not detected", no panic),
 # upgrade and downgrade keeping the data and an edited /etc file, remove, purge.
 #
 # The root shares the host's network: the server listens on the host's loopback, curl and python3 check it from
@@ -168,8 +168,8 @@ json() { python3 -c 'import json, sys; j = json.load(open(sys.argv[1])); print(e
 robot_data_kept() {
     [ "$(get /api/positions)" = 200 ] || fail "GET /api/positions"
     [ "$(json "'by the window' in [p['name'] for p in j]")" = True ] || return 1
-    [ "$(get /api/sequences)" = 200 ] || fail "GET /api/sequences"
-    [ "$(json "'back to the window' in [s['name'] for s in j]")" = True ]
+    [ "$(get /api/programs)" = 200 ] || fail "GET /api/programs"
+    [ "$(json "'back to the window' in [p['name'] for p in j]")" = True ]
 }
 
 # ---- install ----
@@ -239,9 +239,9 @@ done
 at_rest_at_target || fail "the platform did not come to rest at the target within 60 s: $(cat "$WORK/body")"
 step "the move came to rest at $TARGET in $(since "$move_start")"
 [ "$(post /api/positions/save '{"name": "by the window"}')" = 200 ] || fail "saving a position: $(cat "$WORK/body")"
-[ "$(post /api/sequences/save '{"name": "back to the window", "steps": [{"kind": "wait", "seconds": 1},
-    {"kind": "go_to_position", "name": "by the window"}]}')" = 200 ] || fail "saving a sequence: $(cat "$WORK/body")"
-robot_data_kept || fail "the saved position and sequence are not listed"
+[ "$(post /api/programs/save '{"name": "back to the window", "source": "wait 1 s\ngo \"by the window\"\n"}')" = 200 ] \
+    || fail "saving a program: $(cat "$WORK/body")"
+robot_data_kept || fail "the saved position and program are not listed"
 stop_server
 [ "$(in_r stat -c '%U %a' /var/lib/cablebot/cablebot.toml)" = "cablebot 600" ] || fail "the live configuration is readable by others"
 
@@ -271,7 +271,7 @@ for next in "$NEXT 0.1.0-2 upgrade" "$OLD 0.1.0-1 downgrade"; do
     apt_install "$deb" "$version"
     grep -q '^# kept by the install test$' "$R/etc/cablebot/cablebot.toml" || fail "the $what replaced the edited /etc/cablebot/cablebot.toml"
     start_server
-    robot_data_kept || fail "the saved position and sequence did not survive the $what"
+    robot_data_kept || fail "the saved position and program did not survive the $what"
     stop_server
 done
 
