@@ -38,11 +38,13 @@ test("go to an absolute point, then shift by a relative vector", async ({ page }
 test("the preview changes while typing, before any request, and explains an unreachable target", async ({ page }, info) => {
   await open(page, "/");
   // Every request the page makes from here on (the event stream was opened before; the session poll, every
-  // 2 s, and the platform phone block's, every second, are the requests that come by themselves).
+  // 2 s, and the platform phone block's, every second, are the requests that come by themselves; the page's own
+  // code, /pkg/ — the move plots' chunk, fetched when the first preview needs it — sends the robot nothing).
   const sent: string[] = [];
   page.on("request", (r) => {
-    const polled = r.url().endsWith("/api/session") || new URL(r.url()).pathname === "/api/platform";
-    if (!polled) sent.push(`${r.method()} ${r.url()}`);
+    const path = new URL(r.url()).pathname;
+    const polled = path === "/api/session" || path === "/api/platform";
+    if (!polled && !path.startsWith("/pkg/")) sent.push(`${r.method()} ${r.url()}`);
   });
   const preview = page.locator("#goto-preview");
   const lengthA = preview.locator('tr[data-cable="A"] .length');
