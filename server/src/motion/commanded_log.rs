@@ -182,22 +182,28 @@ mod tests {
     use super::*;
     use cablebot_shared::{vec3, LinePlan, MotionLimits, SuspendedConfig, SuspendedDesign};
 
-    #[test]
-    fn a_cut_line_commands_nothing_after_its_cut_and_a_braked_one_brakes_early() {
+    /// The plan of the default robot's line from (1, 1.5, 1) along x to `to_x`, at the default limits.
+    fn line_along_x(to_x: f64) -> LinePlanSummary {
         let design = SuspendedDesign::new(SuspendedConfig::default()).unwrap();
         let plan = LinePlan::new(
             &design,
             &vec3(1.0, 1.5, 1.0),
-            &vec3(2.0, 1.5, 1.0),
+            &vec3(to_x, 1.5, 1.0),
             &MotionLimits::default(),
         )
         .unwrap();
+        *plan.summary()
+    }
+
+    #[test]
+    fn a_cut_line_commands_nothing_after_its_cut_and_a_braked_one_brakes_early() {
+        let plan = line_along_x(2.0);
         let mut log = CommandedLog::default();
-        let id = log.begin(plan.summary(), 0.02);
+        let id = log.begin(&plan, 0.02);
         let full = log.line(id).unwrap().clone();
         assert_eq!(full.steps().len(), 2);
         let started = full.started;
-        assert!((full.at(started + Duration::from_millis(100)).x - plan.summary().accel_m_s2).abs() < 1e-12);
+        assert!((full.at(started + Duration::from_millis(100)).x - plan.accel_m_s2).abs() < 1e-12);
         log.brake(id, 1.0);
         let braked = log.line(id).unwrap().clone();
         // Braked at 1 s at cruise speed 0.1 m/s: 0.5 s of braking, ending at 1.5 s instead of 10.5 s.
@@ -210,18 +216,11 @@ mod tests {
 
     #[test]
     fn late_setpoints_delay_the_commanded_steps_as_they_delayed_the_motion() {
-        let design = SuspendedDesign::new(SuspendedConfig::default()).unwrap();
-        let plan = LinePlan::new(
-            &design,
-            &vec3(1.0, 1.5, 1.0),
-            &vec3(1.05, 1.5, 1.0),
-            &MotionLimits::default(),
-        )
-        .unwrap();
+        let plan = line_along_x(1.05);
         let dt = 0.02;
         let mut line = CommandedLine {
             started: Instant::now(),
-            acceleration: CommandedAcceleration::for_line(plan.summary()),
+            acceleration: CommandedAcceleration::for_line(&plan),
             dt,
             sent_s: Vec::new(),
             cut_s: None,
@@ -247,19 +246,13 @@ mod tests {
         assert!((line.plan_time(0.25) - 0.2).abs() < 1e-9 && (line.plan_time(0.31) - 0.21).abs() < 1e-9);
         assert!((line.ends() - line.started).as_secs_f64() > 1.09);
     }
+
     #[test]
     fn the_running_lines_plan_time_lags_the_wall_clock_by_its_late_start_and_not_an_earlier_lines() {
-        let design = SuspendedDesign::new(SuspendedConfig::default()).unwrap();
-        let plan = LinePlan::new(
-            &design,
-            &vec3(1.0, 1.5, 1.0),
-            &vec3(2.0, 1.5, 1.0),
-            &MotionLimits::default(),
-        )
-        .unwrap();
+        let plan = line_along_x(2.0);
         let announced = Instant::now() - Duration::from_secs(1);
         let mut log = CommandedLog::default();
-        let id = log.begin(plan.summary(), 0.02);
+        let id = log.begin(&plan, 0.02);
         // Its first setpoint went out 0.3 s after the move was announced (the drives engaged first), one every
         // 20 ms since: 1 s after the announcement the drives are 0.7 s along the plan, not 1 s.
         let line = log.line(id).unwrap();
