@@ -8,10 +8,12 @@ SHELL := bash
 ROOT := $(CURDIR)
 TOOLS := $(ROOT)/tools
 export CARGO_TARGET_DIR ?= $(ROOT)/target
-export PATH := $(TOOLS)/node_modules/.bin:$(HOME)/.cargo/bin:$(PATH)
+# npm's binaryen last: a native wasm-opt (Debian's binaryen) wins where there is one.
+export PATH := $(HOME)/.cargo/bin:$(PATH):$(TOOLS)/node_modules/.bin
 
 CARGO_LEPTOS_VERSION := 0.3.5
 CARGO_DEB_VERSION := 3.8.0
+# npm's binaryen, where no native wasm-opt can be installed (.wasm-opt below).
 BINARYEN_VERSION := 132
 # The wasm-bindgen CLI must be exactly the version of the crate in Cargo.lock.
 WASM_BINDGEN_VERSION := $(shell awk '/^name = "wasm-bindgen"$$/ { getline; gsub(/version = |"/, ""); print }' Cargo.lock)
@@ -30,7 +32,7 @@ LIBPHIDGET22 := $(TOOLS)/libphidget22
 ARM64 := aarch64-unknown-linux-gnu
 ARM64_BUILD := $(CARGO_TARGET_DIR)/arm64
 
-.PHONY: help tools test-tools libphidget22 run build dist dist-arm64 test fmt-check clippy unit wasm-test \
+.PHONY: help tools tools-background test-tools libphidget22 run build dist dist-arm64 test fmt-check clippy unit wasm-test \
         api-release install-test install-test-arm64 test-slow e2e python-test python-wheel bench bench-geometry bench-reactive bench-fk bench-load bench-programs bench-platform bench-web clean
 
 help:
@@ -42,16 +44,43 @@ help:
 
 # ---- tools: each step checks first and does nothing when the right version is there ----
 
-# The tools are built without their own release profiles' fat LTO and single codegen unit (cargo-leptos's): on a
-# 2-core machine that last step ran alone on one core for minutes. They are built at opt-level 1, which compiles
-# far faster than 2 or 3, and what they do per build takes seconds; brotli (cargo-leptos's --precompress at
-# quality 11) stays fully optimised, being the one piece whose speed shows (docs/PERFORMANCE.md, "make test").
-TOOL_BUILD := CARGO_PROFILE_RELEASE_LTO=false CARGO_PROFILE_RELEASE_CODEGEN_UNITS=16 CARGO_PROFILE_RELEASE_OPT_LEVEL=1 \
+# The tools compiled from crates.io are built without their own release profiles' fat LTO and single codegen unit
+# (cargo-leptos's): on a 2-core machine that last step ran alone on one core for minutes. They are built at
+# opt-level 0, which compiles fastest; what they do per build takes seconds, but for the few crates whose speed
+# shows, optimised: brotli and gzip (cargo-leptos's --precompress of ~430 files), the WASM reader and writer and the
+# splitter and bindgen passes over the 2 MB module (docs/PERFORMANCE.md, "make test on a fresh machine").
+TOOL_BUILD := CARGO_PROFILE_RELEASE_LTO=false CARGO_PROFILE_RELEASE_CODEGEN_UNITS=16 CARGO_PROFILE_RELEASE_OPT_LEVEL=0 \
               CARGO_PROFILE_RELEASE_DEBUG=false
-TOOL_CONFIG := --config 'profile.release.package.brotli.opt-level=3'
+HOT_CRATES := brotli brotli-decompressor miniz_oxide walrus wasmparser wasm-encoder wasm_split_cli_support \
+              wasm-bindgen-cli-support md-5
+TOOL_CONFIG := $(foreach crate,$(HOT_CRATES),--config 'profile.release.package.$(crate).opt-level=3')
+
+# The three compiled tools (about 20 min on a fresh 2-core machine, cargo-leptos most of it). `make test` compiles
+# them in the background while formatting, lints and the Rust tests run (tools-background); a step that needs one
+# waits for that compile first (WAIT_FOR_TOOLS), then checks, and makes it itself if the background failed.
+COMPILED_TOOLS := $(TOOLS)/.wasm-bindgen-$(WASM_BINDGEN_VERSION) $(TOOLS)/.cargo-leptos-$(CARGO_LEPTOS_VERSION) \
+                  $(TOOLS)/.cargo-deb-$(CARGO_DEB_VERSION)
+TOOLS_LOCK := $(TOOLS)/.compiling.lock
+TOOLS_LOG := $(TOOLS)/compiling.log
+WAIT_FOR_TOOLS := [ -n "$${CABLEBOT_COMPILING_TOOLS:-}" ] || [ ! -e $(TOOLS_LOCK) ] || \
+                  flock -n $(TOOLS_LOCK) true || { echo "waiting for the tools compiling in the background ($(TOOLS_LOG))"; \
+                  flock $(TOOLS_LOCK) true; tail -n 1 $(TOOLS_LOG); }
 
 tools: $(TOOLS)/.wasm32 $(TOOLS)/.cargo-leptos-$(CARGO_LEPTOS_VERSION) \
-       $(TOOLS)/.wasm-bindgen-$(WASM_BINDGEN_VERSION) $(TOOLS)/node_modules/.bin/wasm-opt
+       $(TOOLS)/.wasm-bindgen-$(WASM_BINDGEN_VERSION) $(TOOLS)/.wasm-opt
+
+# Starts the compile of the missing compiled tools and returns. The lock is taken here and handed to the background
+# job, so a step that waits can never run before it has started; the job runs at a lower priority than the phases
+# beside it, whose times stay comparable, and uses the processor they leave idle (tests running, linking).
+tools-background:
+	@mkdir -p $(TOOLS)
+	@if $(MAKE) --no-print-directory -q $(COMPILED_TOOLS); then exit 0; fi; \
+	 echo "checking and compiling the tools in the background (log: $(TOOLS_LOG)); the steps that need them wait"; \
+	 { flock 9; ( start=$$(date +%s); \
+	   if CABLEBOT_COMPILING_TOOLS=1 nice -n 10 $(MAKE) --no-print-directory $(COMPILED_TOOLS); \
+	   then echo "the tools compiled in the background in $$(( $$(date +%s) - start )) s"; \
+	   else echo "the background compile of the tools failed: the step that needs them makes them again"; fi \
+	 ) </dev/null >$(TOOLS_LOG) 2>&1 & } 9>$(TOOLS_LOCK)
 
 $(TOOLS)/.wasm32:
 	@mkdir -p $(TOOLS)
@@ -60,20 +89,28 @@ $(TOOLS)/.wasm32:
 
 $(TOOLS)/.cargo-leptos-$(CARGO_LEPTOS_VERSION):
 	@mkdir -p $(TOOLS)
+	@$(WAIT_FOR_TOOLS)
 	cargo leptos --version 2>/dev/null | grep -qw $(CARGO_LEPTOS_VERSION) \
 	  || $(TOOL_BUILD) cargo install $(TOOL_CONFIG) --locked cargo-leptos@$(CARGO_LEPTOS_VERSION) --features no_downloads
 	@touch $@
 
 $(TOOLS)/.wasm-bindgen-$(WASM_BINDGEN_VERSION):
 	@mkdir -p $(TOOLS)
+	@$(WAIT_FOR_TOOLS)
 	wasm-bindgen --version 2>/dev/null | grep -qw $(WASM_BINDGEN_VERSION) \
-	  || $(TOOL_BUILD) cargo install wasm-bindgen-cli --version $(WASM_BINDGEN_VERSION)
+	  || $(TOOL_BUILD) cargo install $(TOOL_CONFIG) wasm-bindgen-cli --version $(WASM_BINDGEN_VERSION)
 	@touch $@
 
-$(TOOLS)/node_modules/.bin/wasm-opt:
+# wasm-opt (cargo-leptos runs it on the main module and each of its ~140 chunks): Debian's binaryen, native, where
+# apt-get can install it; otherwise npm's, binaryen compiled to WASM, which took about 3.5 min of every release
+# build against seconds (docs/PERFORMANCE.md).
+$(TOOLS)/.wasm-opt:
 	@mkdir -p $(TOOLS)
-	npm install --prefix $(TOOLS) --no-save --no-audit --no-fund binaryen@$(BINARYEN_VERSION)
-	@test -x $@
+	command -v wasm-opt >/dev/null \
+	  || ( command -v apt-get >/dev/null && apt-get update && apt-get install -y --no-install-recommends binaryen ) \
+	  || npm install --prefix $(TOOLS) --no-save --no-audit --no-fund binaryen@$(BINARYEN_VERSION)
+	wasm-opt --version
+	@touch $@
 
 # Always run: the script does nothing when the pinned version is there.
 libphidget22:
@@ -81,8 +118,9 @@ libphidget22:
 
 $(TOOLS)/.cargo-deb-$(CARGO_DEB_VERSION):
 	@mkdir -p $(TOOLS)
+	@$(WAIT_FOR_TOOLS)
 	cargo deb --version 2>/dev/null | grep -qw $(CARGO_DEB_VERSION) \
-	  || $(TOOL_BUILD) cargo install --locked cargo-deb@$(CARGO_DEB_VERSION)
+	  || $(TOOL_BUILD) cargo install $(TOOL_CONFIG) --locked cargo-deb@$(CARGO_DEB_VERSION)
 	@touch $@
 
 end2end/node_modules/.installed: end2end/package.json end2end/package-lock.json
@@ -140,7 +178,9 @@ test:
 	  install=install-test "e2e=api-release e2e" python=python-test
 	@echo "make test: all checks passed"
 
-test-tools: tools libphidget22 end2end/node_modules/.installed $(CHROMIUM) $(TOOLS)/.cargo-deb-$(CARGO_DEB_VERSION)
+# The tools phase makes what installs in seconds or a minute and starts the compiled tools' compile in the
+# background; `wasm` waits for the wasm-bindgen CLI (its test runner), `build` for cargo-leptos, `install` for cargo-deb.
+test-tools: $(TOOLS)/.wasm32 $(TOOLS)/.wasm-opt libphidget22 end2end/node_modules/.installed $(CHROMIUM) tools-background
 
 fmt-check:
 	cargo fmt --all --check
@@ -161,7 +201,7 @@ unit:
 # it still runs its externref pass, on a runtime built without it), so the geometry's tests keep the compiler's
 # default; the geometry passes no JavaScript values, so the code under test is the same. (That the geometry
 # builds with the browser's flags, clippy's WASM pass and the release site show.)
-wasm-test:
+wasm-test: $(TOOLS)/.wasm32 $(TOOLS)/.wasm-bindgen-$(WASM_BINDGEN_VERSION)
 	RUSTFLAGS="--cfg erase_components" cargo test -p cablebot-shared --target wasm32-unknown-unknown
 
 # The JSON API's tests again, over HTTP against the release server that `build` made (the one e2e uses). That
