@@ -21,8 +21,14 @@ print("arrived")
 
 def interrupt_a_move(url, lang):
     environment = dict(os.environ, PYTHONPATH=str(PACKAGE))
+    # A command started in the background of a non-interactive shell (`make test &`, some CI runners) inherits
+    # SIGINT ignored, and Python then installs no Ctrl-C handler: the script gets the default a terminal gives it.
     script = subprocess.Popen(
-        [sys.executable, "-c", SCRIPT, url, lang], env=environment, stdout=subprocess.PIPE, stderr=subprocess.PIPE
+        [sys.executable, "-c", SCRIPT, url, lang],
+        env=environment,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
     )
     watcher = cablebot.connect(url, lang="en")
     deadline = time.monotonic() + 10
