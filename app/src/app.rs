@@ -4,7 +4,7 @@ use crate::components::{estop::EmergencyStop, nav::Nav, notices::MotionBar};
 use crate::i18n::*;
 use crate::live::{initial_snapshot, Live};
 use crate::page::Page;
-use crate::pages::{control::ControlPage, lazy_pages, platform::PlatformPage};
+use crate::pages::{control::ControlPage, lazy_pages};
 use crate::text::text;
 use leptos::either::EitherOf5;
 use leptos::prelude::*;
@@ -31,7 +31,7 @@ pub fn App() -> impl IntoView {
                     // Chunks of their own, fetched before hydration (lazy_pages.rs).
                     Page::Setup => EitherOf5::B(lazy_pages::setup()),
                     Page::Calibration => EitherOf5::C(lazy_pages::calibration()),
-                    Page::Platform => EitherOf5::D(view! { <PlatformPage /> }),
+                    Page::Platform => EitherOf5::D(lazy_pages::platform()),
                     Page::NotFound => EitherOf5::E(view! { <NotFound /> }),
                 }}
             </main>

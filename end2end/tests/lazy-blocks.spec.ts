@@ -20,7 +20,7 @@ function watchChunks(page: Page): string[] {
 test("the classroom's blocks start folded and fetch their code when first unfolded", async ({ page }, info) => {
   const chunks = watchChunks(page);
   await open(page, "/", { folded: true });
-  for (const id of ["session", "platform", "challenge", "programs", "workspace", "maths"]) {
+  for (const id of ["session", "join", "platform", "challenge", "programs", "workspace", "maths"]) {
     await expect(page.locator(`#block-${id} .block-title`)).toHaveAttribute("aria-expanded", "false");
     await expect(page.locator(`#block-${id}-body`)).toBeHidden();
   }
@@ -38,6 +38,18 @@ test("the classroom's blocks start folded and fetch their code when first unfold
   await expect(page.locator("main")).toHaveAttribute("data-hydrated", "true");
   await expect(page.locator("#maths-lengths")).toBeVisible();
   await expect(page.locator("#block-programs-body")).toBeHidden();
+});
+
+test("the platform phone's page is a chunk of its own: fetched before that page hydrates, never by Control", async ({ page }) => {
+  const chunks = watchChunks(page);
+  await open(page, "/", { folded: true });
+  await page.locator("#block-join .block-title").click();
+  await expect(page.locator("#join-list a")).toHaveCount(1);
+  expect(chunks.some((path) => path.includes("/split_control_join.")), `who may join: ${chunks}`).toBe(true);
+  expect(chunks.some((path) => path.includes("/split_page_platform.")), "Control fetched the platform page").toBe(false);
+  await page.goto("/platform");
+  await expect(page.locator("main")).toHaveAttribute("data-hydrated", "true");
+  expect(chunks.some((path) => path.includes("/split_page_platform.")), `the platform page: ${chunks}`).toBe(true);
 });
 
 for (const { language, failed, retry } of [

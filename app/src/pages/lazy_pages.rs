@@ -1,11 +1,12 @@
-//! Setup's and Calibration's page code, each a WASM chunk of its own (`cargo leptos build --split`), so that the
-//! Control page a phone opens carries neither. The browser fetches the chunk of the page it shows before it
+//! Setup's, Calibration's and the platform phone's page code, each a WASM chunk of its own (`cargo leptos build
+//! --split`), so that the Control page a phone opens carries none of them. The browser fetches the chunk of the page it shows before it
 //! hydrates (`preload`), so the page is built synchronously, as every other page, and hydration finds it whole.
 // The `wasm_split` attribute declares each chunk's import and export (`unsafe extern "C"`, generated; sound by
 // its contract: one crate, one ABI).
 #![allow(unsafe_code)]
 
 use super::calibration::CalibrationPage;
+use super::platform::PlatformPage;
 use super::setup::SetupPage;
 use crate::components::lazy_block::{ready, LazyBody};
 use crate::page::Page;
@@ -22,12 +23,18 @@ fn calibration_page() -> LazyBody {
     Ok(view! { <CalibrationPage /> }.into_any())
 }
 
+#[wasm_split(page_platform, fallible, preload(preload_platform), wasm_split_path = ::leptos::wasm_split)]
+fn platform_page() -> LazyBody {
+    Ok(view! { <PlatformPage /> }.into_any())
+}
+
 /// Fetches the chunk of `page` when it has one (the browser, before hydrating).
 pub async fn preload(page: Page) -> Result<(), SplitLoaderError> {
     match page {
         Page::Setup => preload_setup().await,
         Page::Calibration => preload_calibration().await,
-        Page::Control | Page::Platform | Page::NotFound => Ok(()),
+        Page::Platform => preload_platform().await,
+        Page::Control | Page::NotFound => Ok(()),
     }
 }
 
@@ -40,4 +47,9 @@ pub fn setup() -> AnyView {
 /// The Calibration page, its chunk fetched already.
 pub fn calibration() -> AnyView {
     ready(std::pin::pin!(calibration_page())).unwrap_or_else(|| ().into_any())
+}
+
+/// The platform phone's page, its chunk fetched already.
+pub fn platform() -> AnyView {
+    ready(std::pin::pin!(platform_page())).unwrap_or_else(|| ().into_any())
 }

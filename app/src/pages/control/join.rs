@@ -1,8 +1,8 @@
 //! Where the other devices of the class reach the robot: every address the server listens on, as a teacher
-//! types it into a phone on the same Wi-Fi (the server prints the same list when it starts).
+//! types it into a phone on the same Wi-Fi (the server prints the same list when it starts). The block's body is a
+//! chunk of its own, fetched when the block is first unfolded (`lazy_bodies.rs`).
 
 use crate::client;
-use crate::components::block::Block;
 use crate::i18n::*;
 use crate::text::text;
 use crate::wire::Addresses;
@@ -10,7 +10,7 @@ use leptos::prelude::*;
 use leptos::task::spawn_local;
 
 #[component]
-pub fn JoinBlock() -> impl IntoView {
+pub fn Join() -> impl IntoView {
     let i18n = use_i18n();
     let urls = RwSignal::new(None::<Vec<String>>);
     // Only the browser asks; the list can change when the computer joins another network.
@@ -29,14 +29,12 @@ pub fn JoinBlock() -> impl IntoView {
             .collect_view()
     };
     view! {
-        <Block id="join" title=move || text(i18n, |l| td_string!(l, join.title))>
-            <p class="help">{text(i18n, |l| td_string!(l, join.help))}</p>
-            <Show
-                when=move || urls.with(|list| list.as_ref().is_none_or(|list| !list.is_empty()))
-                fallback=move || view! { <p class="empty">{text(i18n, |l| td_string!(l, join.none))}</p> }
-            >
-                <ul class="join-list" id="join-list">{rows}</ul>
-            </Show>
-        </Block>
+        <p class="help">{text(i18n, |l| td_string!(l, join.help))}</p>
+        <Show
+            when=move || urls.with(|list| list.as_ref().is_none_or(|list| !list.is_empty()))
+            fallback=move || view! { <p class="empty">{text(i18n, |l| td_string!(l, join.none))}</p> }
+        >
+            <ul class="join-list" id="join-list">{rows}</ul>
+        </Show>
     }
 }

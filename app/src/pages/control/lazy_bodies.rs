@@ -1,4 +1,4 @@
-//! The Control page's classroom blocks — who drives, the phone on the platform, the challenge, the programs
+//! The Control page's classroom blocks — who drives, who may join, the phone on the platform, the challenge, the programs
 //! (their one list, the step editor and the text editor), the workspace map and the maths view — each folded
 //! at first and fetched as a WASM chunk of its own when first unfolded (docs/PERFORMANCE.md, "The page a phone
 //! gets"). A block whose activity runs (a challenge, a program) unfolds itself.
@@ -10,6 +10,7 @@
 #![allow(improper_ctypes_definitions, improper_ctypes)]
 
 use super::challenge::Challenge;
+use super::join::Join;
 use super::maths::Maths;
 use super::platform::Platform;
 use super::programs::Programs;
@@ -26,6 +27,12 @@ use leptos::wasm_split::wasm_split;
 pub fn SessionBlock() -> impl IntoView {
     let i18n = use_i18n();
     view! { <LazyBlock id="session" title=move || text(i18n, |l| td_string!(l, session.title)) load=session /> }
+}
+
+#[component]
+pub fn JoinBlock() -> impl IntoView {
+    let i18n = use_i18n();
+    view! { <LazyBlock id="join" title=move || text(i18n, |l| td_string!(l, join.title)) load=join /> }
 }
 
 #[component]
@@ -98,6 +105,11 @@ pub fn MathsBlock() -> impl IntoView {
 #[wasm_split(control_session, fallible, wasm_split_path = ::leptos::wasm_split)]
 fn session() -> LazyBody {
     Ok(view! { <Session /> }.into_any())
+}
+
+#[wasm_split(control_join, fallible, wasm_split_path = ::leptos::wasm_split)]
+fn join() -> LazyBody {
+    Ok(view! { <Join /> }.into_any())
 }
 
 #[wasm_split(control_platform, fallible, wasm_split_path = ::leptos::wasm_split)]

@@ -24,7 +24,9 @@ mod step_editor;
 use crate::components::{picture::PictureBlock, status::StatusBlock};
 use crate::i18n::*;
 use crate::text::text;
-use lazy_bodies::{ChallengeBlock, MathsBlock, PlatformBlock, ProgramsBlock, SessionBlock, WorkspaceMapBlock};
+use lazy_bodies::{
+    ChallengeBlock, JoinBlock, MathsBlock, PlatformBlock, ProgramsBlock, SessionBlock, WorkspaceMapBlock,
+};
 use leptos::prelude::*;
 use leptos_meta::Title;
 
@@ -51,9 +53,9 @@ pub fn ControlPage() -> impl IntoView {
             <coil_steps::CoilStepsBlock />
             <saved::SavedBlock />
             <PictureBlock on_top_click />
-            // Folded at first, their code fetched when first unfolded (lazy_bodies.rs); but who may join.
+            // Folded at first, their code fetched when first unfolded (lazy_bodies.rs).
             <SessionBlock />
-            <join::JoinBlock />
+            <JoinBlock />
             <PlatformBlock />
             <ChallengeBlock picked />
             <ProgramsBlock source=program />
