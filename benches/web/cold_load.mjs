@@ -102,15 +102,24 @@ async function load(page, cdp, url, navigate) {
   ]) cdp.off(name, handler);
   const counted = [...requests.values()].filter((r) => !r.url.includes("/api/events"));
   const fromNetwork = counted.filter((r) => !r.cached && r.done);
+  // The typed move's plots follow the preview, from a chunk of their own: wait for them, so that the reload
+  // after a cold load finds their files in the cache instead of fetching again what the reload cut off.
+  await page.locator('#goto-curves figure[data-plot="lengths"] polyline.curve.planned').first().waitFor({ timeout: 60_000 });
+  const plotsAt = await page.evaluate(() => performance.now());
   return {
     bytes: fromNetwork.reduce((sum, r) => sum + r.bytes, 0),
     pkgFetched: fromNetwork.filter((r) => new URL(r.url).pathname.startsWith("/pkg/") && r.bytes > 0).length,
+    // Which bundle files, their content hash left out, and their bytes: what a change added to the first load.
+    files: fromNetwork
+      .filter((r) => new URL(r.url).pathname.startsWith("/pkg/") && r.bytes > 0)
+      .map((r) => `${new URL(r.url).pathname.slice(5).replace(/\.[A-Za-z0-9_-]{22}\./, ".")} ${r.bytes}`),
     clockStart,
     firstByte: clockStart + timing.responseStart,
     wasmArrived: clockStart + timing.wasmEnd,
     firstPaint: clockStart + timing.firstPaint,
     hydrated: clockStart + timing.hydrated,
     preview: clockStart + previewAt,
+    plots: clockStart + plotsAt,
   };
 }
 
@@ -145,7 +154,11 @@ try {
   server.stop();
 }
 
-const summary = (runs) => Object.fromEntries(Object.keys(runs[0]).map((key) => [key, median(runs.map((r) => r[key]))]));
+// The median of each number; the first run's list of files.
+const summary = (runs) =>
+  Object.fromEntries(
+    Object.keys(runs[0]).map((key) => [key, typeof runs[0][key] === "number" ? median(runs.map((r) => r[key])) : runs[0][key]]),
+  );
 const result = { runs: cold.length, cold: summary(cold), warm: summary(warm) };
 console.log(JSON.stringify(result));
 const kb = (bytes) => `${(bytes / 1000).toFixed(0)} KB`;
@@ -160,4 +173,7 @@ console.log(`
 | main WASM module arrived (from the network or the cache) | ${s(result.cold.wasmArrived)} | ${s(result.warm.wasmArrived)} |
 | first paint | ${s(result.cold.firstPaint)} | ${s(result.warm.firstPaint)} |
 | hydrated | ${s(result.cold.hydrated)} | ${s(result.warm.hydrated)} |
-| go-to preview answers a typed target | ${s(result.cold.preview)} | ${s(result.warm.preview)} |`);
+| go-to preview answers a typed target | ${s(result.cold.preview)} | ${s(result.warm.preview)} |
+| the typed move's plots drawn (their chunk fetched; not counted in the bytes) | ${s(result.cold.plots)} | ${s(result.warm.plots)} |
+
+Bundle files fetched from the network (first run): cold ${result.cold.files.join(", ")}; warm reload ${result.warm.files.join(", ") || "none"}`);
