@@ -28,6 +28,7 @@ pub mod small_lp;
 pub mod spheres;
 pub mod statics;
 pub mod suspended;
+pub mod tagged;
 pub mod trilateration;
 pub mod trilateration_report;
 pub mod winch;

@@ -67,7 +67,7 @@ mod browser {
                         }
                     }),
                     Ok(MotionEvent::MotionStarted { .. }) => live.notice.set(None),
-                    Ok(MotionEvent::ProgramInstant { instant }) => live.program_trace.update(|trace| {
+                    Ok(MotionEvent::ProgramInstant(instant)) => live.program_trace.update(|trace| {
                         // A new run starts counting from 0 again: its marks replace the last run's.
                         if trace.last().is_some_and(|last| last.instant >= instant.instant) {
                             trace.clear();

@@ -13,8 +13,11 @@ mod requests;
 mod said;
 mod saved_position;
 mod session;
+mod signal_at;
 mod state;
 mod steps;
+#[cfg(test)]
+mod tagged_tests;
 
 pub use addresses::Addresses;
 pub use answers::*;
@@ -35,6 +38,7 @@ pub use requests::*;
 pub use said::{DriveFault, MotionName, Said};
 pub use saved_position::SavedPosition;
 pub use session::{ClientInfo, ClientNameRequest, HandRequest, Role, SessionInfo, UnlockRequest};
+pub use signal_at::SignalAt;
 pub use state::{CoilState, CoilStatus, Progress, RobotState};
 pub use steps::{run_steps, statements, validate_steps, Step, StepError, StepPlace, StepProgram};
 

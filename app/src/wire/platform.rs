@@ -3,6 +3,7 @@
 //! phone's own clock, as it sent it.
 
 use cablebot_shared::sensors::{Axes, SampleCounts, SampleRefusal};
+use cablebot_shared::tagged::{Error, Value};
 use serde::{Deserialize, Serialize};
 
 /// `GET /api/platform`: what the Control block shows.
@@ -115,7 +116,7 @@ pub struct PlatformPhone {
 }
 
 /// Accepted and refused samples, by reason; `second_phone` and `malformed` count over the server's life.
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
 pub struct PlatformCounts {
     #[serde(flatten)]
     pub samples: SampleCounts,
@@ -123,6 +124,29 @@ pub struct PlatformCounts {
     pub malformed: u64,
     /// Phones refused because another one was the platform phone, or not designated by the teacher.
     pub second_phone: u64,
+}
+
+/// Read by hand: serde's derive of a `flatten` buffers the object first (`cablebot_shared::tagged`).
+impl<'de> Deserialize<'de> for PlatformCounts {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        fn decode(value: Value) -> Result<PlatformCounts, Error> {
+            #[derive(Deserialize)]
+            struct Own {
+                malformed: u64,
+                second_phone: u64,
+            }
+            let Own {
+                malformed,
+                second_phone,
+            } = Own::deserialize(&value)?;
+            Ok(PlatformCounts {
+                samples: SampleCounts::deserialize(value)?,
+                malformed,
+                second_phone,
+            })
+        }
+        decode(Value::deserialize(deserializer)?).map_err(serde::de::Error::custom)
+    }
 }
 
 /// The detector's thresholds.

@@ -341,15 +341,13 @@ async fn run(programs: Programs, lease: Arc<Lease>, control: Arc<ProgramControl>
             if !present.is_empty() || reaction.active != shown_active || reaction.variables != shown_variables {
                 shown_active = reaction.active.clone();
                 shown_variables = reaction.variables.clone();
-                handle.publish(MotionEvent::ProgramInstant {
-                    instant: ProgramInstant {
-                        instant: reaction.instant,
-                        present,
-                        active: reaction.active.clone(),
-                        values: reaction.values,
-                        variables: reaction.variables,
-                    },
-                });
+                handle.publish(MotionEvent::ProgramInstant(ProgramInstant {
+                    instant: reaction.instant,
+                    present,
+                    active: reaction.active.clone(),
+                    values: reaction.values,
+                    variables: reaction.variables,
+                }));
             }
             if let Some(run) = lock(&programs.shown.run).as_mut() {
                 run.instant = reaction.instant;

@@ -215,7 +215,7 @@ impl Hub {
         self.inner
             .service
             .handle()
-            .publish(MotionEvent::PlatformAligned { alignment: summary });
+            .publish(MotionEvent::PlatformAligned(summary));
         Some(summary)
     }
 

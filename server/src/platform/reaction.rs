@@ -3,7 +3,7 @@
 //! edges) are signals for the running program.
 
 use crate::motion::MotionService;
-use cablebot_app::wire::{MotionEvent, MotionName, Said};
+use cablebot_app::wire::{MotionEvent, MotionName, Said, SignalAt};
 use cablebot_shared::reactive::Builtin;
 use cablebot_shared::sensors::Signal;
 use std::time::Instant;
@@ -63,10 +63,10 @@ pub async fn carry_out(service: &MotionService, decided: &Decided) -> Done {
         service.handle().stop_because(said.clone()).await;
         stop_ms = Some(decided.arrived.elapsed().as_secs_f64() * 1000.0);
     }
-    service.handle().publish(MotionEvent::PlatformSignal {
+    service.handle().publish(MotionEvent::PlatformSignal(SignalAt {
         signal: decided.signal,
         at_ms: decided.at_ms,
-    });
+    }));
     let delivered = match program_signal(&decided.signal) {
         Some(builtin) => service.programs().platform_signal(builtin),
         None => false,

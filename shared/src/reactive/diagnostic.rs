@@ -52,60 +52,64 @@ impl Diagnostic {
     }
 }
 
-/// What the parser expected where it found something else.
-#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case", tag = "kind", content = "keyword")]
-pub enum Expected {
-    /// The start of a statement (`move`, `wait`, `par`, …).
-    Statement,
-    /// One keyword (shown in the user's language).
-    Keyword(Keyword),
-    /// A number.
-    Number,
-    /// A signal name, `button NAME` or a built-in.
-    Signal,
-    /// A name (for `emit`, `button`).
-    Name,
-    /// A quoted name, `"home"`.
-    QuotedName,
-    /// `s` or `ms`.
-    TimeUnit,
-    /// A coil letter, `A`.
-    CoilLetter,
-    /// `wind` or `unwind`.
-    WindOrUnwind,
-    /// `to` or `by` after `move`.
-    ToOrBy,
-    /// `{`.
-    OpenBrace,
-    /// `}`.
-    CloseBrace,
-    /// `(`.
-    OpenParen,
-    /// `)`.
-    CloseParen,
-    /// `,`.
-    Comma,
-    /// A new line or `;` between two statements.
-    StatementEnd,
-    /// `at` (`à`) between a timed input's signal and its time.
-    At,
-    /// A number expression: a number, a variable, `?S`, `(`, `-`, `√`, a function.
-    Expression,
-    /// A condition: a comparison (`n > 2`), `pre(S)`, or a signal alone.
-    Condition,
-    /// `=` after `var NAME`.
-    Equals,
+crate::tagged_enum! {
+    #[serde(tag = "kind", content = "keyword", rename_all = "snake_case")]
+    /// What the parser expected where it found something else.
+    #[derive(Debug, Clone, PartialEq, Eq)]
+    pub enum Expected {
+        /// The start of a statement (`move`, `wait`, `par`, …).
+        Statement,
+        /// One keyword (shown in the user's language).
+        Keyword(Keyword),
+        /// A number.
+        Number,
+        /// A signal name, `button NAME` or a built-in.
+        Signal,
+        /// A name (for `emit`, `button`).
+        Name,
+        /// A quoted name, `"home"`.
+        QuotedName,
+        /// `s` or `ms`.
+        TimeUnit,
+        /// A coil letter, `A`.
+        CoilLetter,
+        /// `wind` or `unwind`.
+        WindOrUnwind,
+        /// `to` or `by` after `move`.
+        ToOrBy,
+        /// `{`.
+        OpenBrace,
+        /// `}`.
+        CloseBrace,
+        /// `(`.
+        OpenParen,
+        /// `)`.
+        CloseParen,
+        /// `,`.
+        Comma,
+        /// A new line or `;` between two statements.
+        StatementEnd,
+        /// `at` (`à`) between a timed input's signal and its time.
+        At,
+        /// A number expression: a number, a variable, `?S`, `(`, `-`, `√`, a function.
+        Expression,
+        /// A condition: a comparison (`n > 2`), `pre(S)`, or a signal alone.
+        Condition,
+        /// `=` after `var NAME`.
+        Equals,
+    }
 }
 
-/// What the parser found instead.
-#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case", tag = "kind", content = "text")]
-pub enum Found {
-    /// The source ended.
-    EndOfProgram,
-    /// A word or a character, as written.
-    Text(String),
+crate::tagged_enum! {
+    #[serde(tag = "kind", content = "text", rename_all = "snake_case")]
+    /// What the parser found instead.
+    #[derive(Debug, Clone, PartialEq, Eq)]
+    pub enum Found {
+        /// The source ended.
+        EndOfProgram,
+        /// A word or a character, as written.
+        Text(String),
+    }
 }
 
 /// Which repeating construct a message is about.
@@ -175,180 +179,184 @@ pub struct ExampleInstant {
     pub events: Vec<ExampleEvent>,
 }
 
-/// Something that happens at a statement in an example instant (what the checker does not count itself).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case", tag = "event")]
-pub enum ExampleEvent {
-    /// The motion at `at` arrives.
-    Arrives {
-        /// The motion statement.
-        at: Pos,
-    },
-    /// The `wait` at `at` ends.
-    WaitEnds {
-        /// The wait.
-        at: Pos,
-    },
-    /// The counted test at `at` (`await 3 S`, `every 2 s`) reaches its count.
-    CountReached {
-        /// The signal's place in the statement.
-        at: Pos,
-    },
-    /// The `within` of the `await` at `at` runs out.
-    TimesOut {
-        /// The await.
-        at: Pos,
-    },
-    /// The `repeat` at `at` ends its last round.
-    LastRound {
-        /// The repeat.
-        at: Pos,
-    },
-    /// The condition of the `if` at `at` holds (a test of values or of `pre`, free for the analysis).
-    Holds {
-        /// The if.
-        at: Pos,
-    },
+crate::tagged_enum! {
+    #[serde(tag = "event", rename_all = "snake_case")]
+    /// Something that happens at a statement in an example instant (what the checker does not count itself).
+    #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+    pub enum ExampleEvent {
+        /// The motion at `at` arrives.
+        Arrives {
+            /// The motion statement.
+            at: Pos,
+        },
+        /// The `wait` at `at` ends.
+        WaitEnds {
+            /// The wait.
+            at: Pos,
+        },
+        /// The counted test at `at` (`await 3 S`, `every 2 s`) reaches its count.
+        CountReached {
+            /// The signal's place in the statement.
+            at: Pos,
+        },
+        /// The `within` of the `await` at `at` runs out.
+        TimesOut {
+            /// The await.
+            at: Pos,
+        },
+        /// The `repeat` at `at` ends its last round.
+        LastRound {
+            /// The repeat.
+            at: Pos,
+        },
+        /// The condition of the `if` at `at` holds (a test of values or of `pre`, free for the analysis).
+        Holds {
+            /// The if.
+            at: Pos,
+        },
+    }
 }
 
-/// Every message, with its arguments. Translations key on the variant name (`snake_case` in JSON).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case", tag = "code")]
-pub enum Code {
-    // --- syntax
-    /// Something else was found where `expected` must be.
-    Expected {
-        /// What must come here.
-        expected: Expected,
-        /// What is there.
-        found: Found,
-    },
-    /// A `"` with no closing `"` on its line.
-    UnclosedString,
-    /// A `{` never closed (the span is the `{`).
-    UnclosedBrace,
-    /// A number too big to be a number (`1e999`).
-    NumberNotFinite,
-    /// `repeat 2.5`: a count must be a whole number.
-    NotAWholeNumber,
-    /// `await 0 bump`: a count of occurrences must be at least 1.
-    CountZero,
-    /// A number above what the statement allows.
-    NumberTooLarge {
-        /// The largest value allowed.
-        max: f64,
-    },
-    /// A duration or turn count below zero (`wait -1 s`, `wind -0.5`: write `unwind 0.5`).
-    Negative,
-    /// `coil Z`: no such coil letter.
-    UnknownCoil {
-        /// The letter written.
-        name: String,
-    },
-    /// `go ""`.
-    EmptyName,
-    /// The source is longer than [`MAX_SOURCE_BYTES`](super::limits::MAX_SOURCE_BYTES).
-    SourceTooLong {
-        /// The limit, in bytes.
-        max_bytes: usize,
-    },
-    /// Blocks nested deeper than [`MAX_DEPTH`](super::limits::MAX_DEPTH).
-    TooDeep {
-        /// The limit.
-        max: usize,
-    },
-    /// More statements than [`MAX_STATEMENTS`](super::limits::MAX_STATEMENTS).
-    TooManyStatements {
-        /// The limit.
-        max: usize,
-    },
-    /// A timed input names a signal the program emits: only inputs can be given.
-    NotAnInput {
-        /// The name.
-        name: String,
-    },
-    // --- checks
-    /// `emit bump`: input signals come from the host, a program emits only its own names.
-    EmitInput {
-        /// The signal.
-        signal: Signal,
-    },
-    /// A `loop` or `repeat` whose body can end in the instant it starts: the instant would never end.
-    InstantaneousLoop {
-        /// Which construct.
-        kind: LoopKind,
-    },
-    /// `exit T` outside every `trap T { … }`.
-    UnknownTrap {
-        /// T.
-        name: String,
-    },
-    /// Two `par` branches can both be moving in one instant (one robot moves one way at a time).
-    ConcurrentMotions {
-        /// Where the other branch's motion is.
-        other: Pos,
-    },
-    /// The program is not constructive: in an instant it can reach, whether the signals of a cycle are
-    /// present cannot be settled from what is known, without guessing (Esterel's causality error). The span is
-    /// the first test of the cycle.
-    CausalityCycle(Box<Cycle>),
-    /// The causality check gave up: the program can be in too many states to look at every one within the
-    /// check's bound ([`MAX_CAUSALITY_STATES`](super::limits::MAX_CAUSALITY_STATES),
-    /// [`MAX_CAUSALITY_WORK`](super::limits::MAX_CAUSALITY_WORK)). The span is a test of one of `signals`.
-    CausalityTooLarge {
-        /// The states looked at before it stopped.
-        states: usize,
-        /// The signals that could depend on themselves (what the check had to settle).
-        signals: Vec<String>,
-    },
-    // --- warnings
-    /// A name is awaited but nothing emits it.
-    NeverEmitted {
-        /// The name.
-        name: String,
-    },
-    // --- values (after the warning above so that older codes keep their place)
-    /// A variable used or changed where no `var NAME` is in scope (before its `var`, or outside its block).
-    UnknownVariable {
-        /// The name.
-        name: String,
-    },
-    /// `foo(…)` in an expression: not one of `sqrt`, `min`, `max`, `pre`.
-    UnknownFunction {
-        /// The name written.
-        name: String,
-    },
-    /// `?bump`: the robot's signals and the buttons carry no value; only the program's own names do.
-    InputValue {
-        /// The signal.
-        signal: Signal,
-    },
-    /// A division by zero in numbers written in the program (`move to (1 / 0, …)`).
-    DivisionByZero,
-    /// The square root of a negative number written in the program.
-    SquareRootOfNegative,
-    /// A variable changed in one branch of a `par` and used in another: the result would depend on which
-    /// branch runs first (branches share values through signals: `emit S(v)`, `?S`).
-    SharedVariable {
-        /// The variable.
-        name: String,
-        /// Where the other branch uses or changes it.
-        other: Pos,
-    },
-    /// `if n { … }` (or `await n`) where `n` is a variable and nothing emits a signal `n`: a condition compares
-    /// a value (`if n > 0`).
-    VariableNotSignal {
-        /// The name.
-        name: String,
-    },
-    /// A signal's value depends on itself in one instant (`emit s(?s + 1)`, or through a variable): no value can
-    /// be settled. `through`: the signals of the cycle after `signal`, ending with it.
-    ValueCycle {
-        /// The signal whose value is read at the refusal's place.
-        signal: String,
-        /// The cycle.
-        through: Vec<String>,
-    },
+crate::tagged_enum! {
+    #[serde(tag = "code", rename_all = "snake_case")]
+    /// Every message, with its arguments. Translations key on the variant name (`snake_case` in JSON).
+    #[derive(Debug, Clone, PartialEq)]
+    pub enum Code {
+        // --- syntax
+        /// Something else was found where `expected` must be.
+        Expected {
+            /// What must come here.
+            expected: Expected,
+            /// What is there.
+            found: Found,
+        },
+        /// A `"` with no closing `"` on its line.
+        UnclosedString,
+        /// A `{` never closed (the span is the `{`).
+        UnclosedBrace,
+        /// A number too big to be a number (`1e999`).
+        NumberNotFinite,
+        /// `repeat 2.5`: a count must be a whole number.
+        NotAWholeNumber,
+        /// `await 0 bump`: a count of occurrences must be at least 1.
+        CountZero,
+        /// A number above what the statement allows.
+        NumberTooLarge {
+            /// The largest value allowed.
+            max: f64,
+        },
+        /// A duration or turn count below zero (`wait -1 s`, `wind -0.5`: write `unwind 0.5`).
+        Negative,
+        /// `coil Z`: no such coil letter.
+        UnknownCoil {
+            /// The letter written.
+            name: String,
+        },
+        /// `go ""`.
+        EmptyName,
+        /// The source is longer than [`MAX_SOURCE_BYTES`](super::limits::MAX_SOURCE_BYTES).
+        SourceTooLong {
+            /// The limit, in bytes.
+            max_bytes: usize,
+        },
+        /// Blocks nested deeper than [`MAX_DEPTH`](super::limits::MAX_DEPTH).
+        TooDeep {
+            /// The limit.
+            max: usize,
+        },
+        /// More statements than [`MAX_STATEMENTS`](super::limits::MAX_STATEMENTS).
+        TooManyStatements {
+            /// The limit.
+            max: usize,
+        },
+        /// A timed input names a signal the program emits: only inputs can be given.
+        NotAnInput {
+            /// The name.
+            name: String,
+        },
+        // --- checks
+        /// `emit bump`: input signals come from the host, a program emits only its own names.
+        EmitInput {
+            /// The signal.
+            signal: Signal,
+        },
+        /// A `loop` or `repeat` whose body can end in the instant it starts: the instant would never end.
+        InstantaneousLoop {
+            /// Which construct.
+            kind: LoopKind,
+        },
+        /// `exit T` outside every `trap T { … }`.
+        UnknownTrap {
+            /// T.
+            name: String,
+        },
+        /// Two `par` branches can both be moving in one instant (one robot moves one way at a time).
+        ConcurrentMotions {
+            /// Where the other branch's motion is.
+            other: Pos,
+        },
+        /// The program is not constructive: in an instant it can reach, whether the signals of a cycle are
+        /// present cannot be settled from what is known, without guessing (Esterel's causality error). The span is
+        /// the first test of the cycle.
+        CausalityCycle(Box<Cycle>),
+        /// The causality check gave up: the program can be in too many states to look at every one within the
+        /// check's bound ([`MAX_CAUSALITY_STATES`](super::limits::MAX_CAUSALITY_STATES),
+        /// [`MAX_CAUSALITY_WORK`](super::limits::MAX_CAUSALITY_WORK)). The span is a test of one of `signals`.
+        CausalityTooLarge {
+            /// The states looked at before it stopped.
+            states: usize,
+            /// The signals that could depend on themselves (what the check had to settle).
+            signals: Vec<String>,
+        },
+        // --- warnings
+        /// A name is awaited but nothing emits it.
+        NeverEmitted {
+            /// The name.
+            name: String,
+        },
+        // --- values (after the warning above so that older codes keep their place)
+        /// A variable used or changed where no `var NAME` is in scope (before its `var`, or outside its block).
+        UnknownVariable {
+            /// The name.
+            name: String,
+        },
+        /// `foo(…)` in an expression: not one of `sqrt`, `min`, `max`, `pre`.
+        UnknownFunction {
+            /// The name written.
+            name: String,
+        },
+        /// `?bump`: the robot's signals and the buttons carry no value; only the program's own names do.
+        InputValue {
+            /// The signal.
+            signal: Signal,
+        },
+        /// A division by zero in numbers written in the program (`move to (1 / 0, …)`).
+        DivisionByZero,
+        /// The square root of a negative number written in the program.
+        SquareRootOfNegative,
+        /// A variable changed in one branch of a `par` and used in another: the result would depend on which
+        /// branch runs first (branches share values through signals: `emit S(v)`, `?S`).
+        SharedVariable {
+            /// The variable.
+            name: String,
+            /// Where the other branch uses or changes it.
+            other: Pos,
+        },
+        /// `if n { … }` (or `await n`) where `n` is a variable and nothing emits a signal `n`: a condition compares
+        /// a value (`if n > 0`).
+        VariableNotSignal {
+            /// The name.
+            name: String,
+        },
+        /// A signal's value depends on itself in one instant (`emit s(?s + 1)`, or through a variable): no value can
+        /// be settled. `through`: the signals of the cycle after `signal`, ending with it.
+        ValueCycle {
+            /// The signal whose value is read at the refusal's place.
+            signal: String,
+            /// The cycle.
+            through: Vec<String>,
+        },
+    }
 }
 
 impl fmt::Display for Expected {

@@ -79,56 +79,58 @@ impl Alignment {
     }
 }
 
-/// Why no rotation could be trusted. Serialised with a `code` tag.
-#[derive(Debug, Clone, Copy, PartialEq, Error, Serialize, Deserialize)]
-#[serde(tag = "code", rename_all = "snake_case")]
-pub enum AlignRefusal {
-    /// A pair holds NaN or infinity.
-    #[error("pair {index} is not made of finite numbers")]
-    NonFinite {
-        /// Its index.
-        index: usize,
-    },
-    /// The platform hardly accelerated: nothing to compare.
-    #[error("the largest commanded acceleration, {largest_m_s2} m/s², is below {min_m_s2} m/s²")]
-    TooSmall {
-        /// The largest commanded acceleration (m/s²).
-        largest_m_s2: f64,
-        /// The minimum.
-        min_m_s2: f64,
-    },
-    /// Too few pairs with a usable acceleration.
-    #[error("{got} pairs with a usable acceleration, at least {min} needed")]
-    TooFewPairs {
-        /// How many there were.
-        got: usize,
-        /// How many are needed.
-        min: usize,
-    },
-    /// The gravity given as the vertical is not about g long (not taken at rest, or not a gravity).
-    #[error("the vertical given is {magnitude_m_s2} m/s² long, not about 9.81")]
-    BadVertical {
-        /// Its length (m/s²).
-        magnitude_m_s2: f64,
-    },
-    /// The commanded accelerations all lie along one line: the rotation about it is unknown.
-    #[error("the commanded accelerations lie along one line (spread {spread:.3}, at least {min_spread} needed)")]
-    Collinear {
-        /// √(λ₂/λ₁).
-        spread: f64,
-        /// The minimum.
-        min_spread: f64,
-    },
-    /// The best rotation still leaves most of the commanded acceleration unexplained.
-    #[error(
-        "the phone does not follow the platform (residual {relative_residual:.2} of the commanded, at most {max})"
-    )]
-    NotFollowing {
-        /// Residual over commanded RMS.
-        relative_residual: f64,
-        /// The maximum.
-        max: f64,
-    },
+crate::tagged_enum! {
+    #[serde(tag = "code", rename_all = "snake_case")]
+    /// Why no rotation could be trusted. Serialised with a `code` tag.
+    #[derive(Debug, Clone, Copy, PartialEq, Error)]
+    pub enum AlignRefusal {
+        /// A pair holds NaN or infinity.
+        #[error("pair {index} is not made of finite numbers")]
+        NonFinite {
+            /// Its index.
+            index: usize,
+        },
+        /// The platform hardly accelerated: nothing to compare.
+        #[error("the largest commanded acceleration, {largest_m_s2} m/s², is below {min_m_s2} m/s²")]
+        TooSmall {
+            /// The largest commanded acceleration (m/s²).
+            largest_m_s2: f64,
+            /// The minimum.
+            min_m_s2: f64,
+        },
+        /// Too few pairs with a usable acceleration.
+        #[error("{got} pairs with a usable acceleration, at least {min} needed")]
+        TooFewPairs {
+            /// How many there were.
+            got: usize,
+            /// How many are needed.
+            min: usize,
+        },
+        /// The gravity given as the vertical is not about g long (not taken at rest, or not a gravity).
+        #[error("the vertical given is {magnitude_m_s2} m/s² long, not about 9.81")]
+        BadVertical {
+            /// Its length (m/s²).
+            magnitude_m_s2: f64,
+        },
+        /// The commanded accelerations all lie along one line: the rotation about it is unknown.
+        #[error("the commanded accelerations lie along one line (spread {spread:.3}, at least {min_spread} needed)")]
+        Collinear {
+            /// √(λ₂/λ₁).
+            spread: f64,
+            /// The minimum.
+            min_spread: f64,
+        },
+        /// The best rotation still leaves most of the commanded acceleration unexplained.
+        #[error(
+            "the phone does not follow the platform (residual {relative_residual:.2} of the commanded, at most {max})"
+        )]
+        NotFollowing {
+            /// Residual over commanded RMS.
+            relative_residual: f64,
+            /// The maximum.
+            max: f64,
+        },
+    }
 }
 
 fn finite(v: &Vec3) -> bool {

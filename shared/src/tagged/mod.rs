@@ -1,0 +1,262 @@
+//! Tagged enums on the wire without serde's buffering.
+//!
+//! serde's derived `Deserialize` for an internally tagged (`#[serde(tag = "…")]`) or adjacently tagged enum
+//! does not know the variant until it has seen the tag, so it first copies the whole object into its private
+//! `Content` tree, and every such enum brings that machinery, once per decoder, into the browser's WASM (a fifth
+//! of the main module's code). [`tagged_enum!`](crate::tagged_enum) writes the same enum with serde's derived
+//! `Serialize` (the JSON is unchanged) and a `Deserialize` that reads the object once as a
+//! [`serde_json::Value`], takes the tag out and reads the rest as the variant's fields: the tag may stand
+//! anywhere in the object, unknown fields are ignored, and the errors are serde's own words (`missing field
+//! `code``, `unknown variant `x`, expected one of …`). Only what the variant reads is decoded by serde's derive,
+//! which for a plain struct needs no buffering.
+
+pub use serde_json::{Error, Map, Value};
+
+use serde::de::{Error as _, Unexpected};
+
+/// The tag's value and the object without it, or why `value` is not a tagged object (`expecting` names the
+/// enum, as serde's derive does: "internally tagged enum Said").
+pub fn split_tag(value: Value, tag: &'static str, expecting: &'static str) -> Result<(Value, Value), Error> {
+    let (tag_value, rest) = split_object(value, tag, expecting)?;
+    Ok((tag_value, Value::Object(rest)))
+}
+
+fn split_object(
+    value: Value,
+    tag: &'static str,
+    expecting: &'static str,
+) -> Result<(Value, Map<String, Value>), Error> {
+    let Value::Object(mut object) = value else {
+        return Err(Error::invalid_type(unexpected(&value), &expecting));
+    };
+    let tag_value = object.remove(tag).ok_or_else(|| Error::missing_field(tag))?;
+    if !tag_value.is_string() {
+        return Err(Error::invalid_type(unexpected(&tag_value), &"variant identifier"));
+    }
+    Ok((tag_value, object))
+}
+
+/// An adjacently tagged object's tag and its content (`None`: no content key, or `null`, as for a unit
+/// variant).
+pub fn split_adjacent(
+    value: Value,
+    tag: &'static str,
+    content: &'static str,
+    expecting: &'static str,
+) -> Result<(Value, Option<Value>), Error> {
+    let (tag_value, mut rest) = split_object(value, tag, expecting)?;
+    Ok((tag_value, rest.remove(content).filter(|content| !content.is_null())))
+}
+
+/// The content of an adjacently tagged variant that has one.
+pub fn required(content: Option<Value>, name: &'static str) -> Result<Value, Error> {
+    content.ok_or_else(|| Error::missing_field(name))
+}
+
+/// A value as serde names it in "invalid type: …" errors.
+fn unexpected(value: &Value) -> Unexpected<'_> {
+    match value {
+        Value::Null => Unexpected::Unit,
+        Value::Bool(b) => Unexpected::Bool(*b),
+        Value::Number(n) => match (n.as_u64(), n.as_i64()) {
+            (Some(u), _) => Unexpected::Unsigned(u),
+            (None, Some(i)) => Unexpected::Signed(i),
+            (None, None) => Unexpected::Float(n.as_f64().unwrap_or(f64::NAN)),
+        },
+        Value::String(s) => Unexpected::Str(s),
+        Value::Array(_) => Unexpected::Seq,
+        Value::Object(_) => Unexpected::Map,
+    }
+}
+
+/// An enum tagged as serde tags it, whose `Deserialize` needs no buffering (see the module's comment).
+///
+/// The first attribute is serde's, in one of two forms: `#[serde(tag = "code", rename_all = "snake_case")]`
+/// (internally tagged: unit, struct and newtype variants, the newtype's fields beside the tag) or
+/// `#[serde(tag = "kind", content = "text", rename_all = "snake_case")]` (adjacently tagged: unit and newtype
+/// variants). The enum derives `Serialize` itself; every other attribute, the variants' included, stays as
+/// written. A variant's own `#[serde(…)]` attributes are not read by the `Deserialize` (none is used), and a
+/// field cannot be `flatten`ed (that would bring the buffering back: make the variant a newtype instead).
+#[macro_export]
+macro_rules! tagged_enum {
+    (
+        #[serde(tag = $tag:literal, rename_all = $rename:literal)]
+        $(#[$meta:meta])*
+        $vis:vis enum $name:ident {
+            $(
+                $(#[$vmeta:meta])*
+                $variant:ident
+                $( { $( $(#[$fmeta:meta])* $field:ident : $fty:ty ),* $(,)? } )?
+                $( ( $nty:ty ) )?
+            ),* $(,)?
+        }
+    ) => {
+        $(#[$meta])*
+        #[derive(serde::Serialize)]
+        #[serde(tag = $tag, rename_all = $rename)]
+        $vis enum $name {
+            $(
+                $(#[$vmeta])*
+                $variant
+                $( { $( $(#[$fmeta])* $field : $fty ),* } )?
+                $( ( $nty ) )?
+            ),*
+        }
+
+        impl<'de> serde::Deserialize<'de> for $name {
+            fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+                // Not generic: compiled once, whichever decoder reads the value.
+                fn decode(value: $crate::tagged::Value) -> Result<$name, $crate::tagged::Error> {
+                    #[derive(serde::Deserialize)]
+                    #[serde(rename_all = $rename)]
+                    enum Tag { $( $variant ),* }
+                    let (tag, rest) = $crate::tagged::split_tag(
+                        value,
+                        $tag,
+                        concat!("internally tagged enum ", stringify!($name)),
+                    )?;
+                    match <Tag as serde::Deserialize>::deserialize(tag)? {
+                        $(
+                            Tag::$variant => $crate::tagged_enum!(
+                                @variant $name $variant rest
+                                $( { $( $(#[$fmeta])* $field : $fty ),* } )?
+                                $( ( $nty ) )?
+                            ),
+                        )*
+                    }
+                }
+                let value = <$crate::tagged::Value as serde::Deserialize>::deserialize(deserializer)?;
+                decode(value).map_err(<D::Error as serde::de::Error>::custom)
+            }
+        }
+
+        impl $name {
+            /// How many variants the enum has (a test checks its samples cover them all).
+            #[cfg(test)]
+            pub(crate) const VARIANT_COUNT: usize = [$( stringify!($variant) ),*].len();
+        }
+    };
+
+    (
+        #[serde(tag = $tag:literal, content = $content:literal, rename_all = $rename:literal)]
+        $(#[$meta:meta])*
+        $vis:vis enum $name:ident {
+            $(
+                $(#[$vmeta:meta])*
+                $variant:ident $( ( $nty:ty ) )?
+            ),* $(,)?
+        }
+    ) => {
+        $(#[$meta])*
+        #[derive(serde::Serialize)]
+        #[serde(tag = $tag, content = $content, rename_all = $rename)]
+        $vis enum $name {
+            $(
+                $(#[$vmeta])*
+                $variant $( ( $nty ) )?
+            ),*
+        }
+
+        impl<'de> serde::Deserialize<'de> for $name {
+            fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+                fn decode(value: $crate::tagged::Value) -> Result<$name, $crate::tagged::Error> {
+                    #[derive(serde::Deserialize)]
+                    #[serde(rename_all = $rename)]
+                    enum Tag { $( $variant ),* }
+                    let (tag, content) = $crate::tagged::split_adjacent(
+                        value,
+                        $tag,
+                        $content,
+                        concat!("adjacently tagged enum ", stringify!($name)),
+                    )?;
+                    match <Tag as serde::Deserialize>::deserialize(tag)? {
+                        $(
+                            Tag::$variant => $crate::tagged_enum!(
+                                @adjacent $name $variant content $content $( ( $nty ) )?
+                            ),
+                        )*
+                    }
+                }
+                let value = <$crate::tagged::Value as serde::Deserialize>::deserialize(deserializer)?;
+                decode(value).map_err(<D::Error as serde::de::Error>::custom)
+            }
+        }
+
+        impl $name {
+            /// How many variants the enum has (a test checks its samples cover them all).
+            #[cfg(test)]
+            pub(crate) const VARIANT_COUNT: usize = [$( stringify!($variant) ),*].len();
+        }
+    };
+
+    // A unit variant: whatever else the object holds is ignored, as serde's derive does.
+    (@variant $name:ident $variant:ident $rest:ident) => {{
+        let _ = $rest;
+        Ok($name::$variant)
+    }};
+    // A struct variant: its fields, read as a struct of their own.
+    (@variant $name:ident $variant:ident $rest:ident
+        { $( $(#[$fmeta:meta])* $field:ident : $fty:ty ),* }
+    ) => {{
+        #[derive(serde::Deserialize)]
+        struct Fields { $( $(#[$fmeta])* $field : $fty ),* }
+        let fields = <Fields as serde::Deserialize>::deserialize($rest)?;
+        Ok($name::$variant { $( $field: fields.$field ),* })
+    }};
+    // A newtype variant: the inner value is the rest of the object.
+    (@variant $name:ident $variant:ident $rest:ident ( $nty:ty )) => {
+        Ok($name::$variant(<$nty as serde::Deserialize>::deserialize($rest)?))
+    };
+
+    (@adjacent $name:ident $variant:ident $content:ident $key:literal) => {{
+        let _ = $content;
+        Ok($name::$variant)
+    }};
+    (@adjacent $name:ident $variant:ident $content:ident $key:literal ( $nty:ty )) => {
+        Ok($name::$variant(<$nty as serde::Deserialize>::deserialize(
+            $crate::tagged::required($content, $key)?,
+        )?))
+    };
+}
+
+/// Checks that every sample, written by serde's derived `Serialize` (what the server sends), reads back equal
+/// through its `Deserialize` from the JSON value (as the browser reads it: `JSON.parse` then the value), and
+/// reads from the JSON text (as the server reads it) the same with the tag moved to the object's end; gives the
+/// tags seen (so that a test can check every variant has a sample), or the first sample that does not come back
+/// and how. (From text, serde_json may round a float's last digit, with serde's derive as well.)
+pub fn round_trip_tags<T>(samples: &[T], tag: &str) -> Result<std::collections::BTreeSet<String>, String>
+where
+    T: serde::Serialize + serde::de::DeserializeOwned + PartialEq + std::fmt::Debug,
+{
+    let mut tags = std::collections::BTreeSet::new();
+    for sample in samples {
+        let value = serde_json::to_value(sample).map_err(|e| format!("{sample:?} is not written: {e}"))?;
+        match T::deserialize(value.clone()) {
+            Ok(read) if read == *sample => {}
+            Ok(read) => return Err(format!("{value} reads as {read:?}, not {sample:?}")),
+            Err(e) => return Err(format!("{value} does not read: {e}")),
+        }
+        let text = value.to_string();
+        let Value::Object(mut object) = value else {
+            return Err(format!("{sample:?} is not written as an object: {text}"));
+        };
+        let Some(tag_value) = object.remove(tag) else {
+            return Err(format!("{sample:?} is written without its tag `{tag}`: {text}"));
+        };
+        tags.insert(tag_value.as_str().unwrap_or_default().to_string());
+        let mut moved = Value::Object(object).to_string();
+        moved.pop();
+        let comma = if moved.len() > 1 { "," } else { "" };
+        let moved = format!("{moved}{comma}\"{tag}\":{tag_value}}}");
+        match (serde_json::from_str::<T>(&text), serde_json::from_str::<T>(&moved)) {
+            (Ok(first), Ok(last)) if first == last => {}
+            (Ok(first), Ok(last)) => return Err(format!("{text} reads as {first:?}, {moved} as {last:?}")),
+            (Err(e), _) => return Err(format!("{text} does not read: {e}")),
+            (_, Err(e)) => return Err(format!("{moved} does not read: {e}")),
+        }
+    }
+    Ok(tags)
+}
+
+#[cfg(test)]
+mod tests;
