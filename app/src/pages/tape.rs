@@ -24,7 +24,7 @@ impl TapeMeasurements {
         {
             let storage = web_sys::window().and_then(|window| window.local_storage().ok().flatten())?;
             let text = storage.get_item(KEY).ok().flatten()?;
-            serde_json::from_str(&text).ok()
+            crate::json::parse(&text).ok()
         }
         #[cfg(not(feature = "hydrate"))]
         {
