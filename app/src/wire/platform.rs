@@ -145,7 +145,7 @@ impl<'de> Deserialize<'de> for PlatformCounts {
                 second_phone,
             })
         }
-        decode(Value::deserialize(deserializer)?).map_err(serde::de::Error::custom)
+        cablebot_shared::tagged::through_value(deserializer, decode)
     }
 }
 

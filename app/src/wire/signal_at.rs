@@ -27,6 +27,6 @@ impl<'de> Deserialize<'de> for SignalAt {
                 at_ms,
             })
         }
-        decode(Value::deserialize(deserializer)?).map_err(serde::de::Error::custom)
+        cablebot_shared::tagged::through_value(deserializer, decode)
     }
 }

@@ -14,6 +14,16 @@ pub use serde_json::{Error, Map, Value};
 
 use serde::de::{Error as _, Unexpected};
 
+/// `deserializer`'s value read once as a [`Value`], then by `decode`: every hand-written `Deserialize` here goes
+/// through this, so that `decode` (a plain function, not generic) is compiled once, whichever decoder reads.
+pub fn through_value<'de, D, T>(deserializer: D, decode: fn(Value) -> Result<T, Error>) -> Result<T, D::Error>
+where
+    D: serde::Deserializer<'de>,
+{
+    let value = <Value as serde::Deserialize>::deserialize(deserializer)?;
+    decode(value).map_err(D::Error::custom)
+}
+
 /// The tag's value and the object without it, or why `value` is not a tagged object (`expecting` names the
 /// enum, as serde's derive does: "internally tagged enum Said").
 pub fn split_tag(value: Value, tag: &'static str, expecting: &'static str) -> Result<(Value, Value), Error> {
@@ -105,7 +115,6 @@ macro_rules! tagged_enum {
 
         impl<'de> serde::Deserialize<'de> for $name {
             fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
-                // Not generic: compiled once, whichever decoder reads the value.
                 fn decode(value: $crate::tagged::Value) -> Result<$name, $crate::tagged::Error> {
                     #[derive(serde::Deserialize)]
                     #[serde(rename_all = $rename)]
@@ -125,8 +134,7 @@ macro_rules! tagged_enum {
                         )*
                     }
                 }
-                let value = <$crate::tagged::Value as serde::Deserialize>::deserialize(deserializer)?;
-                decode(value).map_err(<D::Error as serde::de::Error>::custom)
+                $crate::tagged::through_value(deserializer, decode)
             }
         }
 
@@ -177,8 +185,7 @@ macro_rules! tagged_enum {
                         )*
                     }
                 }
-                let value = <$crate::tagged::Value as serde::Deserialize>::deserialize(deserializer)?;
-                decode(value).map_err(<D::Error as serde::de::Error>::custom)
+                $crate::tagged::through_value(deserializer, decode)
             }
         }
 
