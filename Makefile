@@ -133,10 +133,13 @@ $(CHROMIUM):
 
 # ---- build and run ----
 
-# The release site and server. The server links Phidgets' libphidget22 (found by the linker's LIBRARY_PATH),
-# copied beside the binary, where the binary's RUNPATH finds it after /usr/lib/cablebot (server/build.rs).
+# The release site and server; then the WASM chunks' loader and the main script named after their content, which
+# cargo-leptos does not do for the loader (bundle-names/), so that a browser keeps every bundle file. The server
+# links Phidgets' libphidget22 (found by the linker's LIBRARY_PATH), copied beside the binary, where the binary's
+# RUNPATH finds it after /usr/lib/cablebot (server/build.rs).
 build: tools libphidget22
 	LIBRARY_PATH=$(LIBPHIDGET22) cargo leptos build --release --precompress --split --bin-features phidget
+	cargo run --release --quiet -p cablebot-bundle-names -- $(SITE_ROOT)/pkg $(CARGO_TARGET_DIR)/release/hash.txt
 	cp -L $(LIBPHIDGET22)/libphidget22.so.0 $(CARGO_TARGET_DIR)/release/libphidget22.so.0
 
 run: build

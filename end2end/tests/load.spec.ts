@@ -214,15 +214,15 @@ test("the next visit downloads no bundle file, and a page is always asked for ag
   for (const [url, cache] of first) {
     const file = new URL(url).pathname;
     expect(file, "content-named").toMatch(/^\/pkg\/(cablebot|__wasm_split)\.[A-Za-z0-9_-]+\.(js|wasm|css)$/);
-    // The WASM chunks' loader keeps its name when the chunks it names change: it is checked at every visit.
-    expect(cache, url).toBe(file.startsWith("/pkg/__wasm_split.") ? "no-cache" : "public, max-age=31536000, immutable");
+    // The WASM chunks' loader too: the build names it after its content (bundle-names/).
+    expect(cache, url).toBe("public, max-age=31536000, immutable");
   }
 
   const firstFiles = new Set([...first.keys()].map((url) => new URL(url).pathname));
 
   // The next visit (a link, the address typed again): every bundle file the first one fetched comes from the
   // browser's cache, which the page's own resource timing tells (a transfer size of 0: nothing crossed the
-  // network, not even a 304), but the chunks' loader, which is asked again and answered "not modified".
+  // network, not even a 304).
   await page.goto("/setup");
   await expect(page.locator("main")).toHaveAttribute("data-hydrated", "true");
   const transfers = await page.evaluate(() =>
@@ -235,9 +235,7 @@ test("the next visit downloads no bundle file, and a page is always asked for ag
   // Setup's own code (its page's chunks) is new to this visit.
   const again = transfers.filter((t) => firstFiles.has(t.file));
   expect(again.map((t) => t.file.split(".").pop()).sort()).toEqual(["css", "js", "js", "wasm"]);
-  const loader = again.filter((t) => t.file.startsWith("/pkg/__wasm_split."));
-  expect(loader.length, "the chunks' loader").toBe(1);
-  expect(loader[0].bytes, "its 304: headers, no body").toBeLessThan(1000);
-  expect(again.filter((t) => t.bytes > 0 && !t.file.startsWith("/pkg/__wasm_split.")), "fetched again").toEqual([]);
+  expect(again.filter((t) => t.file.startsWith("/pkg/__wasm_split.")).length, "the chunks' loader").toBe(1);
+  expect(again.filter((t) => t.bytes > 0), "fetched again").toEqual([]);
 });
 

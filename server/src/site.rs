@@ -62,13 +62,14 @@ pub fn router(
         ));
     // The bundle: compressed once by the build (`.br`, `.gz` beside each file), served as is; files named after
     // their content are kept by the browser for a year, so a second visit downloads none of them.
-    // The WASM chunks' loader is the exception: its name does not change with the chunks it names.
-    let hashed = BundleFiles::get(&options).hashed;
+    // The WASM chunks' loader too once the build step has named it after its content (bundle-names/).
+    let files = BundleFiles::get(&options);
+    let (hashed, split_content_named) = (files.hashed, files.split_content_named);
     let bundle = Router::new()
         .fallback_service(ServeDir::new(pkg).precompressed_br().precompressed_gzip())
         .layer(axum::middleware::from_fn(
             move |request: Request, next: Next| async move {
-                let cache = bundle_cache(hashed, request.uri().path());
+                let cache = bundle_cache(hashed, split_content_named, request.uri().path());
                 let mut response = next.run(request).await;
                 if response.status().is_success() {
                     response
@@ -121,12 +122,13 @@ pub fn router(
         .layer(TraceLayer::new_for_http())
 }
 
-/// How long the browser may keep a bundle file: forever when it is named after its content, but the chunks'
-/// loader (`__wasm_split.<hash>.js`, whose hash cargo-leptos takes before it writes the chunks' names in) is
-/// checked again at every visit, so that after an upgrade it never names yesterday's chunks.
-fn bundle_cache(hashed: bool, path: &str) -> &'static str {
+/// How long the browser may keep a bundle file: forever when it is named after its content. The chunks'
+/// loader (`__wasm_split.<hash>.js`) is named by cargo-leptos before it writes the chunks' names in: unless the
+/// build step renamed it after its content, it is checked again at every visit, so that after an upgrade it
+/// never names yesterday's chunks.
+fn bundle_cache(hashed: bool, split_content_named: bool, path: &str) -> &'static str {
     let file = path.rsplit('/').next().unwrap_or_default();
-    if hashed && !file.starts_with(SPLIT_LOADER_PREFIX) {
+    if hashed && (split_content_named || !file.starts_with(SPLIT_LOADER_PREFIX)) {
         "public, max-age=31536000, immutable"
     } else {
         "no-cache"

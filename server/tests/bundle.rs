@@ -123,7 +123,8 @@ fn the_chunks_loader_is_checked_at_every_visit_and_the_chunks_are_kept() {
         .get("/")
         .text()
         .contains(r#"<link rel="modulepreload" href="/pkg/__wasm_split.h4split.js""#));
-    // Its name does not change when the chunks it names do: a cached one could name yesterday's chunks.
+    // cargo-leptos's name for it does not change when the chunks it names do: a cached one could name
+    // yesterday's chunks.
     let loader = server.get("/pkg/__wasm_split.h4split.js");
     assert_eq!(loader.status, 200, "{}", loader.head);
     assert_eq!(header(&loader, "cache-control"), Some("no-cache"));
@@ -131,6 +132,24 @@ fn the_chunks_loader_is_checked_at_every_visit_and_the_chunks_are_kept() {
     assert_eq!(chunk.status, 200, "{}", chunk.head);
     assert_eq!(
         header(&chunk, "cache-control"),
+        Some("public, max-age=31536000, immutable")
+    );
+}
+
+#[test]
+fn a_chunks_loader_named_after_its_content_is_kept_for_good() {
+    let (site, hashes) = built_site("split-named");
+    // As the build step after cargo-leptos (bundle-names/) leaves the list.
+    std::fs::write(
+        &hashes,
+        "js: h1js\nwasm: h2wasm\ncss: h3css\nsplit: h4split\nsplit-content-named: true\n",
+    )
+    .expect("hash file");
+    let server = start("split-named", &site, &hashes);
+    let loader = server.get("/pkg/__wasm_split.h4split.js");
+    assert_eq!(loader.status, 200, "{}", loader.head);
+    assert_eq!(
+        header(&loader, "cache-control"),
         Some("public, max-age=31536000, immutable")
     );
 }

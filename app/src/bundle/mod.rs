@@ -14,9 +14,12 @@ pub struct BundleFiles {
     pub wasm: String,
     pub css: String,
     /// The loader of the WASM chunks (`/pkg/__wasm_split.<hash>.js`, `cargo leptos build --split`), which the
-    /// main script imports. Its name does not follow the chunks' names it holds (cargo-leptos hashes it before
-    /// writing them in), so it is asked for again at every visit (`SPLIT_LOADER_PREFIX`).
+    /// main script imports.
     pub split: Option<String>,
+    /// Whether the loader's name is a content name (`split-content-named: true`, written by the build step
+    /// `cablebot-bundle-names`, bundle-names/). cargo-leptos alone names it before writing the chunks' names in,
+    /// so that a new build can keep its name: then it is asked for again at every visit (`SPLIT_LOADER_PREFIX`).
+    pub split_content_named: bool,
     /// Whether the names carry a content hash (then they may be cached forever).
     pub hashed: bool,
 }
@@ -59,6 +62,7 @@ impl BundleFiles {
         };
         BundleFiles {
             split: lookup("split").map(|hash| format!("/{}/{SPLIT_LOADER_PREFIX}{hash}.js", options.site_pkg_dir)),
+            split_content_named: lookup("split-content-named").as_deref() == Some("true"),
             hashed: ["js", "wasm", "css"].iter().all(|kind| lookup(kind).is_some()),
             js: name("js"),
             wasm: name("wasm"),
@@ -96,6 +100,12 @@ mod tests {
         assert_eq!(files.split, None, "a build without chunks has no chunk loader");
         let split = BundleFiles::from_hashes(&options(), Some("js: abc\nwasm: def\ncss: 123\nsplit: 456\n"));
         assert_eq!(split.split.as_deref(), Some("/pkg/__wasm_split.456.js"));
+        assert!(!split.split_content_named, "cargo-leptos's own name for the loader");
+        let renamed = BundleFiles::from_hashes(
+            &options(),
+            Some("js: abc\nwasm: def\ncss: 123\nsplit: 789\nsplit-content-named: true\n"),
+        );
+        assert!(renamed.split_content_named);
     }
 
     #[test]
