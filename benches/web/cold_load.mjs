@@ -108,6 +108,8 @@ async function load(page, cdp, url, navigate) {
   const plotsAt = await page.evaluate(() => performance.now());
   return {
     bytes: fromNetwork.reduce((sum, r) => sum + r.bytes, 0),
+    // The bundle's share: what a warm visit should not fetch at all (a 304's headers count too).
+    bundleBytes: fromNetwork.filter((r) => new URL(r.url).pathname.startsWith("/pkg/")).reduce((sum, r) => sum + r.bytes, 0),
     pkgFetched: fromNetwork.filter((r) => new URL(r.url).pathname.startsWith("/pkg/") && r.bytes > 0).length,
     // Which bundle files, their content hash left out, and their bytes: what a change added to the first load.
     files: fromNetwork
@@ -167,6 +169,7 @@ console.log(`
 | Slow 4G, CPU 4×, 360×740 (median of ${result.runs}) | cold | warm reload |
 |---|---|---|
 | bytes on the wire before the preview answers (all but the event stream) | ${kb(result.cold.bytes)} | ${kb(result.warm.bytes)} |
+| of which bundle files (\`/pkg/\`, a 304's headers included) | ${kb(result.cold.bundleBytes)} | ${result.warm.bundleBytes} B |
 | bundle files fetched from the network | ${result.cold.pkgFetched} | ${result.warm.pkgFetched} |
 | the page's own clock starts (after navigation start) | ${s(result.cold.clockStart)} | ${s(result.warm.clockStart)} |
 | first byte of the page | ${s(result.cold.firstByte)} | ${s(result.warm.firstByte)} |
