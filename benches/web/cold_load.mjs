@@ -1,6 +1,7 @@
 // What a student's phone feels on a crowded classroom Wi-Fi: the Control page loaded cold and warm in Chromium
 // at 360×740 under Chrome's "Slow 4G" preset (150 ms RTT, 1.6 Mbps × 0.9 down, 750 kbps × 0.9 up, CPU 4× slower),
-// through the DevTools protocol. Prints the median of several runs as JSON and as a Markdown table.
+// through the DevTools protocol. Prints the median of several runs as JSON and as a Markdown table. Every time is
+// from navigation start: the moment the bench asks for the page (below, `load`).
 //
 //   node benches/web/cold_load.mjs --server target/release/cablebot --site-root target/site [--runs 5]
 //
@@ -39,7 +40,12 @@ function recordHydration() {
   }).observe(document, { subtree: true, attributes: true, attributeFilter: ["data-hydrated"] });
 }
 
-/** One load of `/` in `page`: bytes on the wire and the moments that matter, in ms from navigation start. */
+/**
+ * One load of `/` in `page`: bytes on the wire and the moments that matter, in ms from navigation start — the
+ * moment the bench asks the browser to load the page, as a phone's person taps (`navigate` is called), not the
+ * new document's own clock (`performance.timeOrigin`), which on a reload starts later: `clockStart` is how much
+ * later (the old page's unload, the request until the response starts). Both are wall clocks of this machine.
+ */
 async function load(page, cdp, url, navigate) {
   const requests = new Map();
   const onSent = (e) => requests.set(e.requestId, { url: e.request.url, bytes: 0, done: false, cached: false });
@@ -59,6 +65,7 @@ async function load(page, cdp, url, navigate) {
   cdp.on("Network.responseReceived", onServed);
   cdp.on("Network.requestServedFromCache", onCache);
   cdp.on("Network.loadingFinished", onFinished);
+  const navigationStart = performance.timeOrigin + performance.now();
   await navigate();
   await page.waitForFunction(() => window.__hydratedAt !== undefined, null, { timeout: 120_000 });
   // A person types a target: the preview must show cable A's length for it.
@@ -74,10 +81,19 @@ async function load(page, cdp, url, navigate) {
     { timeout: 60_000 },
   );
   const previewAt = await page.evaluate(() => performance.now());
-  const timing = await page.evaluate(() => ({
-    firstPaint: performance.getEntriesByName("first-contentful-paint")[0]?.startTime ?? NaN,
-    hydrated: window.__hydratedAt,
-  }));
+  const timing = await page.evaluate(() => {
+    const wasm = performance.getEntriesByType("resource").find((r) => /\/pkg\/cablebot\.[^/]*wasm$/.test(r.name));
+    const navigation = performance.getEntriesByType("navigation")[0];
+    return {
+      origin: performance.timeOrigin,
+      firstPaint: performance.getEntriesByName("first-contentful-paint")[0]?.startTime ?? NaN,
+      hydrated: window.__hydratedAt,
+      responseStart: navigation?.responseStart ?? NaN,
+      wasmEnd: wasm ? wasm.responseEnd : NaN,
+    };
+  });
+  // The page's clock started this long after the bench asked for the page.
+  const clockStart = timing.origin - navigationStart;
   for (const [name, handler] of [
     ["Network.requestWillBeSent", onSent],
     ["Network.responseReceived", onServed],
@@ -89,9 +105,12 @@ async function load(page, cdp, url, navigate) {
   return {
     bytes: fromNetwork.reduce((sum, r) => sum + r.bytes, 0),
     pkgFetched: fromNetwork.filter((r) => new URL(r.url).pathname.startsWith("/pkg/") && r.bytes > 0).length,
-    firstPaint: timing.firstPaint,
-    hydrated: timing.hydrated,
-    preview: previewAt,
+    clockStart,
+    firstByte: clockStart + timing.responseStart,
+    wasmArrived: clockStart + timing.wasmEnd,
+    firstPaint: clockStart + timing.firstPaint,
+    hydrated: clockStart + timing.hydrated,
+    preview: clockStart + previewAt,
   };
 }
 
@@ -136,6 +155,9 @@ console.log(`
 |---|---|---|
 | bytes on the wire before the preview answers (all but the event stream) | ${kb(result.cold.bytes)} | ${kb(result.warm.bytes)} |
 | bundle files fetched from the network | ${result.cold.pkgFetched} | ${result.warm.pkgFetched} |
+| the page's own clock starts (after navigation start) | ${s(result.cold.clockStart)} | ${s(result.warm.clockStart)} |
+| first byte of the page | ${s(result.cold.firstByte)} | ${s(result.warm.firstByte)} |
+| main WASM module arrived (from the network or the cache) | ${s(result.cold.wasmArrived)} | ${s(result.warm.wasmArrived)} |
 | first paint | ${s(result.cold.firstPaint)} | ${s(result.warm.firstPaint)} |
 | hydrated | ${s(result.cold.hydrated)} | ${s(result.warm.hydrated)} |
 | go-to preview answers a typed target | ${s(result.cold.preview)} | ${s(result.warm.preview)} |`);
