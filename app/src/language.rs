@@ -37,6 +37,36 @@ pub fn request_languages() -> UseLocalesOptions {
     })
 }
 
+/// The language the server renders this request's page in (as leptos_i18n chooses it from `request_languages`):
+/// the shell names that language's texts file in the page's head (`crate::texts`).
+pub fn request_locale() -> Locale {
+    #[cfg(feature = "ssr")]
+    {
+        let parts = leptos::prelude::use_context::<http::request::Parts>();
+        let header = |name| {
+            parts
+                .as_ref()
+                .and_then(|parts| parts.headers.get(name))
+                .and_then(|value| value.to_str().ok())
+        };
+        locale_of(preferred(header(http::header::COOKIE), header(http::header::ACCEPT_LANGUAGE)).as_deref())
+    }
+    #[cfg(not(feature = "ssr"))]
+    Locale::default()
+}
+
+/// The language an `Accept-Language`-style list picks: its first one that is French or English, else English.
+pub fn locale_of(preferred: Option<&str>) -> Locale {
+    use leptos_i18n::Locale as _;
+    let languages: Vec<&str> = preferred
+        .unwrap_or_default()
+        .split(',')
+        .map(|language| language.split(';').next().unwrap_or_default().trim())
+        .filter(|language| !language.is_empty())
+        .collect();
+    Locale::find_locale(&languages)
+}
+
 /// The `Accept-Language`-style answer: the cookie's language when there is one, else the header as it came.
 pub fn preferred(cookie_header: Option<&str>, accept_language: Option<&str>) -> Option<String> {
     let chosen = cookie_header.and_then(|cookies| {
@@ -53,7 +83,17 @@ pub fn preferred(cookie_header: Option<&str>, accept_language: Option<&str>) -> 
 
 #[cfg(test)]
 mod tests {
-    use super::preferred;
+    use super::{locale_of, preferred};
+    use crate::i18n::Locale;
+
+    #[test]
+    fn the_page_language_is_the_first_known_one() {
+        assert_eq!(locale_of(Some("fr-FR,fr;q=0.9,en;q=0.8")), Locale::fr);
+        assert_eq!(locale_of(Some("de-DE, en-GB;q=0.8, fr;q=0.5")), Locale::en);
+        assert_eq!(locale_of(Some("fr")), Locale::fr);
+        assert_eq!(locale_of(Some("de")), Locale::en);
+        assert_eq!(locale_of(None), Locale::en);
+    }
 
     #[test]
     fn the_remembered_choice_comes_before_the_browser_languages() {

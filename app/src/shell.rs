@@ -12,6 +12,7 @@ pub fn shell(options: LeptosOptions) -> impl IntoView {
     let snapshot = snapshot_json(&use_context::<Snapshot>().unwrap_or_default());
     let files = BundleFiles::get(&options);
     let nonce = leptos::nonce::use_nonce();
+    let texts = crate::texts::url(crate::language::request_locale());
     view! {
         <!DOCTYPE html>
         <html>
@@ -28,6 +29,8 @@ pub fn shell(options: LeptosOptions) -> impl IntoView {
                 // The chunks' loader, which the main script imports: asked for at once, not after the script.
                 {files.split.clone().map(|split| view! { <link rel="modulepreload" href=split /> })}
                 <link rel="preload" href=files.wasm.clone() r#as="fetch" r#type="application/wasm" crossorigin="" />
+                // The page's language's texts (`crate::texts`), which the program reads before it hydrates.
+                <link rel="preload" href=texts r#as="fetch" r#type="application/json" crossorigin="" />
                 <AutoReload options=options.clone() />
                 <script type="module" nonce=nonce>
                     {files.loader()}

@@ -198,3 +198,55 @@ fn the_page_renders_the_stop_form_and_the_bundle_notes() {
     assert!(html.contains(r#"id="bundle-loading""#) && html.contains(r#"id="bundle-failed""#));
     assert!(html.contains("data-bundle"), "the loader marks a failed bundle");
 }
+
+#[test]
+fn a_page_names_only_its_language_texts_which_are_kept_for_a_year() {
+    use cablebot_app::i18n::Locale;
+    use cablebot_app::texts;
+    let server = Server::start(&temp_config("texts-files"));
+    for (accept, mine, other) in [
+        ("en-GB,en;q=0.9", Locale::en, Locale::fr),
+        ("fr-FR,fr;q=0.9", Locale::fr, Locale::en),
+    ] {
+        let page = server.request("GET", "/", &format!("Accept-Language: {accept}\r\n"), "");
+        let html = page.text();
+        assert!(
+            html.contains(&texts::url(mine)),
+            "{accept}: the page does not name {}",
+            texts::url(mine)
+        );
+        assert!(
+            !html.contains(&texts::url(other)),
+            "{accept}: the page names the other language's texts"
+        );
+    }
+    // The remembered choice wins over the browser's languages, as for the page's words.
+    let page = server.request("GET", "/", "Accept-Language: en\r\nCookie: i18n_pref_locale=fr\r\n", "");
+    assert!(page.text().contains(&texts::url(Locale::fr)));
+
+    for locale in [Locale::en, Locale::fr] {
+        let answer = server.request("GET", &texts::url(locale), "", "");
+        assert_eq!(answer.status, 200, "{}", answer.head);
+        assert_eq!(
+            header(&answer, "cache-control"),
+            Some("public, max-age=31536000, immutable")
+        );
+        assert!(header(&answer, "content-type")
+            .unwrap_or_default()
+            .starts_with("application/json"));
+        let strings: Vec<String> = serde_json::from_str(&answer.text()).expect("a JSON array of texts");
+        assert_eq!(answer.text(), texts::json(locale));
+        assert!(strings.len() > 900, "{locale:?}: {} texts", strings.len());
+        let compressed = server.request("GET", &texts::url(locale), "Accept-Encoding: br\r\n", "");
+        assert_eq!(
+            header(&compressed, "content-encoding"),
+            Some("br"),
+            "{}",
+            compressed.head
+        );
+    }
+    // A name from another build: not found, and that answer is not kept.
+    let gone = server.request("GET", "/texts/fr.0000000000000000.json", "", "");
+    assert_eq!(gone.status, 404);
+    assert_eq!(header(&gone, "cache-control"), Some("no-store"));
+}

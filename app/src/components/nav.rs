@@ -14,6 +14,9 @@ pub fn Nav(current: Page) -> impl IntoView {
         Locale::en => Locale::fr,
         Locale::fr => Locale::en,
     };
+    // The other language's texts come when someone first switches (`crate::texts`); if they cannot, the page
+    // stays in its language and says so under the bar.
+    let switch_failed = RwSignal::new(false);
     let code = move || match other() {
         Locale::en => "EN",
         Locale::fr => "FR",
@@ -40,14 +43,42 @@ pub fn Nav(current: Page) -> impl IntoView {
                 lang=move || other().as_str()
                 // The name starts with the visible letters, so "click FR" works for a voice user too.
                 aria-label=move || format!("{} · {}", code(), t_string!(i18n, nav.switch_language))
-                on:click=move |_| {
-                    let chosen = other();
-                    i18n.set_locale(chosen);
-                    crate::language::remember(chosen);
-                }
+                on:click=move |_| switch(i18n, other(), switch_failed)
             >
                 {code}
             </button>
+            {move || {
+                switch_failed
+                    .get()
+                    .then(|| view! { <p class="refused switch-failed" role="alert">{t_string!(i18n, nav.switch_failed)}</p> })
+            }}
         </header>
     }
+}
+
+/// Shows the page in `chosen`, its texts fetched first if this page has not had them yet.
+fn switch(i18n: leptos_i18n::I18nContext<Locale>, chosen: Locale, failed: RwSignal<bool>) {
+    let apply = move || {
+        failed.set(false);
+        i18n.set_locale(chosen);
+        crate::language::remember(chosen);
+    };
+    #[cfg(feature = "hydrate")]
+    {
+        if crate::texts::loaded(chosen) {
+            apply();
+        } else {
+            leptos::task::spawn_local(async move {
+                match crate::texts::load(chosen).await {
+                    Ok(()) => apply(),
+                    Err(error) => {
+                        leptos::logging::warn!("the {chosen:?} texts: {error}");
+                        failed.set(true);
+                    }
+                }
+            });
+        }
+    }
+    #[cfg(not(feature = "hydrate"))]
+    apply();
 }
