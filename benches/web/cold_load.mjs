@@ -102,6 +102,8 @@ async function load(page, cdp, url, navigate) {
   ]) cdp.off(name, handler);
   const counted = [...requests.values()].filter((r) => !r.url.includes("/api/events"));
   const fromNetwork = counted.filter((r) => !r.cached && r.done);
+  // The bundle, and the page's language's texts (/texts/): named after their content, kept for a year.
+  const bundle = fromNetwork.filter((r) => /^\/(pkg|texts)\//.test(new URL(r.url).pathname));
   // The typed move's plots follow the preview, from a chunk of their own: wait for them, so that the reload
   // after a cold load finds their files in the cache instead of fetching again what the reload cut off.
   await page.locator('#goto-curves figure[data-plot="lengths"] polyline.curve.planned').first().waitFor({ timeout: 60_000 });
@@ -109,12 +111,12 @@ async function load(page, cdp, url, navigate) {
   return {
     bytes: fromNetwork.reduce((sum, r) => sum + r.bytes, 0),
     // The bundle's share: what a warm visit should not fetch at all (a 304's headers count too).
-    bundleBytes: fromNetwork.filter((r) => new URL(r.url).pathname.startsWith("/pkg/")).reduce((sum, r) => sum + r.bytes, 0),
-    pkgFetched: fromNetwork.filter((r) => new URL(r.url).pathname.startsWith("/pkg/") && r.bytes > 0).length,
+    bundleBytes: bundle.reduce((sum, r) => sum + r.bytes, 0),
+    pkgFetched: bundle.filter((r) => r.bytes > 0).length,
     // Which bundle files, their content hash left out, and their bytes: what a change added to the first load.
-    files: fromNetwork
-      .filter((r) => new URL(r.url).pathname.startsWith("/pkg/") && r.bytes > 0)
-      .map((r) => `${new URL(r.url).pathname.slice(5).replace(/\.[A-Za-z0-9_-]{22}\./, ".")} ${r.bytes}`),
+    files: bundle
+      .filter((r) => r.bytes > 0)
+      .map((r) => `${new URL(r.url).pathname.replace(/^\/pkg\//, "").replace(/\.[A-Za-z0-9_-]{16,22}\./, ".")} ${r.bytes}`),
     clockStart,
     firstByte: clockStart + timing.responseStart,
     wasmArrived: clockStart + timing.wasmEnd,
@@ -169,7 +171,7 @@ console.log(`
 | Slow 4G, CPU 4×, 360×740 (median of ${result.runs}) | cold | warm reload |
 |---|---|---|
 | bytes on the wire before the preview answers (all but the event stream) | ${kb(result.cold.bytes)} | ${kb(result.warm.bytes)} |
-| of which bundle files (\`/pkg/\`, a 304's headers included) | ${kb(result.cold.bundleBytes)} | ${result.warm.bundleBytes} B |
+| of which bundle files (\`/pkg/\`, \`/texts/\`, a 304's headers included) | ${kb(result.cold.bundleBytes)} | ${result.warm.bundleBytes} B |
 | bundle files fetched from the network | ${result.cold.pkgFetched} | ${result.warm.pkgFetched} |
 | the page's own clock starts (after navigation start) | ${s(result.cold.clockStart)} | ${s(result.warm.clockStart)} |
 | first byte of the page | ${s(result.cold.firstByte)} | ${s(result.warm.firstByte)} |
