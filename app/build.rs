@@ -119,11 +119,14 @@ fn texts_at_run_time(module: &str, locale: &str) -> Result<String, Box<dyn Error
     let getter = format!(
         "pub const fn get_translations () -> & 'static [& 'static str ; {count}usize] {{ < Self as l_i18n_crate :: __private :: fetch_translations :: TranslationUnit > :: STRINGS }}"
     );
-    if !module.contains(&getter) {
-        return Err(format!("{locale}: the translations' accessor is not as expected").into());
-    }
+    // The accessor in `locale`'s own `impl` (the other language's reads the same when both have as many texts).
+    let own = format!("impl I18nKeys_{locale} {{");
+    let at = module
+        .find(&own)
+        .and_then(|start| module[start..].find(&getter).map(|offset| start + offset))
+        .ok_or(format!("{locale}: the translations' accessor is not as expected"))?;
     let run_time = format!(
         "pub fn get_translations () -> & 'static [& 'static str ; {count}usize] {{ crate :: texts :: strings :: < {count}usize > (Locale :: {locale}) }}"
     );
-    Ok(module.replace(&getter, &run_time))
+    Ok(format!("{}{run_time}{}", &module[..at], &module[at + getter.len()..]))
 }
