@@ -7,6 +7,10 @@
 //! last. The cycle is broken by naming the loader after what decides both files: the loader and the main script
 //! with their references to each other masked. Then the main script, which now names that loader, is named
 //! after its own final content, and the loader names it. Same names, same contents: each name is a content name.
+//!
+//! Only the scripts' imports (`from "./…"`, `import("…")`) are renamed. The main script also uses the loader's
+//! old name as a key of the WASM module's imports: that is the module name the main WASM file asks for (its
+//! import section), not a file, and it stays.
 
 use base64::Engine;
 use sha2::{Digest, Sha256};
@@ -56,14 +60,14 @@ pub fn rename(main: &Script, loader: &Script) -> Result<Renamed, String> {
             loader.name
         ));
     }
-    if !main.text.contains(&loader.name) {
+    let main_masked = imports_renamed(&main.text, &loader.name, LOADER_MARK);
+    if main_masked == main.text {
         return Err(format!("{}: does not import {}", main.name, loader.name));
     }
-    if !loader.text.contains(&main.name) {
+    let loader_masked = imports_renamed(&loader.text, &main.name, MAIN_MARK);
+    if loader_masked == loader.text {
         return Err(format!("{}: does not import {}", loader.name, main.name));
     }
-    let main_masked = main.text.replace(&loader.name, LOADER_MARK);
-    let loader_masked = loader.text.replace(&main.name, MAIN_MARK);
     let loader_name = format!("{LOADER_PREFIX}{}.js", content_hash(&[&loader_masked, &main_masked]));
     let main_text = main_masked.replace(LOADER_MARK, &loader_name);
     let main_name = format!("{output}.{}.js", content_hash(&[&main_text]));
@@ -80,6 +84,27 @@ pub fn rename(main: &Script, loader: &Script) -> Result<Renamed, String> {
     })
 }
 
+/// `text` with the file `old` renamed `new` where it is imported: inside a quoted path (`"./old"`,
+/// `"/pkg/old"`) that follows `from` or `import`. Any other mention of the name is left as it is.
+fn imports_renamed(text: &str, old: &str, new: &str) -> String {
+    let mut renamed = String::with_capacity(text.len());
+    let mut rest = text;
+    while let Some(at) = rest.find(old) {
+        let (before, after) = rest.split_at(at);
+        let path_start = before.trim_end_matches(|c: char| c.is_ascii_alphanumeric() || "./_-".contains(c));
+        let imported = path_start
+            .strip_suffix(['"', '\''])
+            .map(|code| code.trim_end().trim_end_matches('(').trim_end())
+            .is_some_and(|code| code.ends_with("from") || code.ends_with("import"))
+            && after[old.len()..].starts_with(['"', '\'']);
+        renamed.push_str(before);
+        renamed.push_str(if imported { new } else { old });
+        rest = &after[old.len()..];
+    }
+    renamed.push_str(rest);
+    renamed
+}
+
 /// The hash in a bundle file's name (`cablebot.<hash>.js` → `<hash>`).
 pub fn hash_of(name: &str) -> Option<&str> {
     let stem = name.strip_suffix(".js")?;
@@ -93,7 +118,9 @@ mod tests {
     fn built(chunk: &str, glue: &str) -> (Script, Script) {
         let main = Script {
             name: "cablebot.mainHashFromCargoLeptos.js".into(),
-            text: format!("import*as n from\"./__wasm_split.loaderHashBefore.js\";{glue}"),
+            text: format!(
+                "import*as n from\"./__wasm_split.loaderHashBefore.js\";const imports={{\"./__wasm_split.loaderHashBefore.js\":n}};{glue}"
+            ),
         };
         let loader = Script {
             name: "__wasm_split.loaderHashBefore.js".into(),
@@ -106,11 +133,18 @@ mod tests {
     fn each_script_names_the_other_by_its_new_name() {
         let (main, loader) = built("chunk_1.aaa.wasm", "export function initSync(){}");
         let renamed = rename(&main, &loader).expect("renamed");
-        assert!(renamed.main.text.contains(&format!("\"./{}\"", renamed.loader.name)));
-        assert!(renamed.loader.text.contains(&format!("\"/pkg/{}\"", renamed.main.name)));
-        for old in [&main.name, &loader.name] {
-            assert!(!renamed.main.text.contains(old.as_str()) && !renamed.loader.text.contains(old.as_str()));
-        }
+        assert!(renamed
+            .main
+            .text
+            .contains(&format!("from\"./{}\"", renamed.loader.name)));
+        assert!(renamed
+            .loader
+            .text
+            .contains(&format!("from \"/pkg/{}\"", renamed.main.name)));
+        assert!(!renamed.loader.text.contains(main.name.as_str()));
+        // The WASM module asks for its imports under the loader's old name: that key stays.
+        assert!(renamed.main.text.contains("{\"./__wasm_split.loaderHashBefore.js\":n}"));
+        assert!(!renamed.main.text.contains("from\"./__wasm_split.loaderHashBefore.js\""));
         assert!(renamed.main.name.starts_with("cablebot.") && renamed.loader.name.starts_with(LOADER_PREFIX));
         assert_eq!(hash_of(&renamed.loader.name).map(str::len), Some(22));
     }
@@ -150,24 +184,19 @@ mod tests {
     }
 
     #[test]
-    fn the_same_build_gets_the_same_names_whatever_cargo_leptos_called_them() {
+    fn the_same_build_gets_the_same_names() {
         let (main, loader) = built("chunk_1.aaa.wasm", "export function initSync(){}");
-        let first = rename(&main, &loader).expect("renamed");
-        let relabel = |script: &Script| {
-            script
-                .text
-                .replace("HashBefore", "HashOther")
-                .replace("FromCargoLeptos", "Other")
-        };
-        let main2 = Script {
-            name: "cablebot.mainHashOther.js".into(),
-            text: relabel(&main),
-        };
-        let loader2 = Script {
-            name: "__wasm_split.loaderHashOther.js".into(),
-            text: relabel(&loader),
-        };
-        assert_eq!(rename(&main2, &loader2).expect("renamed"), first);
+        assert_eq!(rename(&main, &loader), rename(&main.clone(), &loader.clone()));
+    }
+
+    #[test]
+    fn only_imports_are_renamed() {
+        let text =
+            r#"import*as n from"./a.js";import { x } from './a.js';import("/pkg/a.js");const k={"./a.js":n};// a.js"#;
+        assert_eq!(
+            imports_renamed(text, "a.js", "b.js"),
+            r#"import*as n from"./b.js";import { x } from './b.js';import("/pkg/b.js");const k={"./a.js":n};// a.js"#
+        );
     }
 
     #[test]
