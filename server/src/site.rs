@@ -18,6 +18,8 @@ use std::path::Path;
 use std::sync::Arc;
 use tower_http::compression::CompressionLayer;
 use tower_http::services::{ServeDir, ServeFile};
+
+mod texts;
 use tower_http::set_header::SetResponseHeaderLayer;
 use tower_http::trace::TraceLayer;
 
@@ -92,7 +94,7 @@ pub fn router(
     Router::new()
         .merge(pages)
         .route_service("/platform.js", platform_script)
-        .route(&format!("{}/{{file}}", cablebot_app::texts::ROUTE), get(texts))
+        .route(&format!("{}/{{file}}", cablebot_app::texts::ROUTE), get(texts::texts))
         .nest_service(pkg_route.trim_end_matches('/'), bundle)
         // Other files of the site root (favicon, images); anything else is rendered by the app as "not found".
         .fallback(leptos_axum::file_and_error_handler_with_context(
@@ -133,28 +135,6 @@ fn bundle_cache(hashed: bool, split_content_named: bool, path: &str) -> &'static
         "public, max-age=31536000, immutable"
     } else {
         "no-cache"
-    }
-}
-
-/// One language's texts for the browser (`cablebot_app::texts`): named after their content, so kept for a year
-/// like the bundle; compressed as they are sent, as JSON is.
-async fn texts(axum::extract::Path(file): axum::extract::Path<String>) -> axum::response::Response {
-    use axum::response::IntoResponse;
-    match cablebot_app::texts::by_file_name(&file) {
-        Some(locale) => (
-            [
-                (axum::http::header::CONTENT_TYPE, "application/json"),
-                (CACHE_CONTROL, "public, max-age=31536000, immutable"),
-            ],
-            cablebot_app::texts::json(locale),
-        )
-            .into_response(),
-        None => (
-            axum::http::StatusCode::NOT_FOUND,
-            [(CACHE_CONTROL, "no-store")],
-            "no such texts",
-        )
-            .into_response(),
     }
 }
 

@@ -256,12 +256,25 @@ fn a_page_names_only_its_language_texts_which_are_kept_for_a_year() {
         let strings: Vec<String> = serde_json::from_str(&answer.text()).expect("a JSON array of texts");
         assert_eq!(answer.text(), texts::json(locale));
         assert!(strings.len() > 900, "{locale:?}: {} texts", strings.len());
-        let compressed = server.request("GET", &texts::url(locale), "Accept-Encoding: br\r\n", "");
+        let compressed = server.request("GET", &texts::url(locale), "Accept-Encoding: gzip, br\r\n", "");
         assert_eq!(
             header(&compressed, "content-encoding"),
             Some("br"),
             "{}",
             compressed.head
+        );
+        // Brotli'd at the bundle's quality: what the browser reads back is the same texts.
+        let mut read_back = String::new();
+        std::io::Read::read_to_string(
+            &mut brotli::Decompressor::new(compressed.body.as_slice(), 4096),
+            &mut read_back,
+        )
+        .expect("brotli");
+        assert_eq!(read_back, texts::json(locale));
+        assert!(
+            compressed.body.len() * 3 < read_back.len(),
+            "{} bytes brotli'd",
+            compressed.body.len()
         );
     }
     // A name from another build: not found, and that answer is not kept.
