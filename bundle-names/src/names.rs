@@ -129,6 +129,12 @@ mod tests {
         (main, loader)
     }
 
+    /// The two scripts of a build whose loader names `chunk` and whose main script ends with `glue`, renamed.
+    fn renamed(chunk: &str, glue: &str) -> Renamed {
+        let (main, loader) = built(chunk, glue);
+        rename(&main, &loader).expect("renamed")
+    }
+
     #[test]
     fn each_script_names_the_other_by_its_new_name() {
         let (main, loader) = built("chunk_1.aaa.wasm", "export function initSync(){}");
@@ -151,8 +157,7 @@ mod tests {
 
     #[test]
     fn the_main_script_is_named_after_its_final_text() {
-        let (main, loader) = built("chunk_1.aaa.wasm", "export function initSync(){}");
-        let renamed = rename(&main, &loader).expect("renamed");
+        let renamed = renamed("chunk_1.aaa.wasm", "export function initSync(){}");
         assert_eq!(
             hash_of(&renamed.main.name),
             Some(content_hash(&[&renamed.main.text]).as_str())
@@ -161,21 +166,17 @@ mod tests {
 
     #[test]
     fn new_chunks_rename_the_loader_and_the_main_script_that_imports_it() {
-        let (main, loader) = built("chunk_1.aaa.wasm", "export function initSync(){}");
-        let before = rename(&main, &loader).expect("renamed");
+        let before = renamed("chunk_1.aaa.wasm", "export function initSync(){}");
         // cargo-leptos keeps the loader's name when only the chunks change: that is what this step is for.
-        let (main, loader) = built("chunk_1.bbb.wasm", "export function initSync(){}");
-        let after = rename(&main, &loader).expect("renamed");
+        let after = renamed("chunk_1.bbb.wasm", "export function initSync(){}");
         assert_ne!(before.loader.name, after.loader.name);
         assert_ne!(before.main.name, after.main.name);
     }
 
     #[test]
     fn a_new_main_script_renames_the_loader_that_imports_it() {
-        let (main, loader) = built("chunk_1.aaa.wasm", "export function initSync(){}");
-        let before = rename(&main, &loader).expect("renamed");
-        let (main, loader) = built("chunk_1.aaa.wasm", "export function initSync(){ return 2 }");
-        let after = rename(&main, &loader).expect("renamed");
+        let before = renamed("chunk_1.aaa.wasm", "export function initSync(){}");
+        let after = renamed("chunk_1.aaa.wasm", "export function initSync(){ return 2 }");
         assert_ne!(before.main.name, after.main.name);
         assert_ne!(
             before.loader.name, after.loader.name,
@@ -185,8 +186,8 @@ mod tests {
 
     #[test]
     fn the_same_build_gets_the_same_names() {
-        let (main, loader) = built("chunk_1.aaa.wasm", "export function initSync(){}");
-        assert_eq!(rename(&main, &loader), rename(&main.clone(), &loader.clone()));
+        let first = renamed("chunk_1.aaa.wasm", "export function initSync(){}");
+        assert_eq!(renamed("chunk_1.aaa.wasm", "export function initSync(){}"), first);
     }
 
     #[test]
