@@ -26,9 +26,24 @@ where
 
 /// The tag's value and the object without it, or why `value` is not a tagged object (`expecting` names the
 /// enum, as serde's derive does: "internally tagged enum Said").
-pub fn split_tag(value: Value, tag: &'static str, expecting: &'static str) -> Result<(Value, Value), Error> {
-    let (tag_value, rest) = split_object(value, tag, expecting)?;
-    Ok((tag_value, Value::Object(rest)))
+pub fn split_tag(
+    value: Value,
+    tag: &'static str,
+    expecting: &'static str,
+) -> Result<(Value, Map<String, Value>), Error> {
+    split_object(value, tag, expecting)
+}
+
+/// A struct variant's field, taken out of its object. Read by hand rather than through a derived struct per
+/// variant: this function is compiled once per field *type*, where serde's derive compiles a visitor, its field
+/// names' visitor and an array form per *variant* (112 KB of the browser's code before wasm-opt). A missing
+/// field reads as `null` when its type allows it (an `Option` is `None`, as with serde's derive), else it is
+/// serde's "missing field `name`".
+pub fn field<T: serde::de::DeserializeOwned>(object: &mut Map<String, Value>, name: &'static str) -> Result<T, Error> {
+    match object.remove(name) {
+        Some(value) => T::deserialize(value),
+        None => T::deserialize(Value::Null).map_err(|_| Error::missing_field(name)),
+    }
 }
 
 fn split_object(
@@ -85,8 +100,10 @@ fn unexpected(value: &Value) -> Unexpected<'_> {
 /// (internally tagged: unit, struct and newtype variants, the newtype's fields beside the tag) or
 /// `#[serde(tag = "kind", content = "text", rename_all = "snake_case")]` (adjacently tagged: unit and newtype
 /// variants). The enum derives `Serialize` itself; every other attribute, the variants' included, stays as
-/// written. A variant's own `#[serde(…)]` attributes are not read by the `Deserialize` (none is used), and a
-/// field cannot be `flatten`ed (that would bring the buffering back: make the variant a newtype instead).
+/// written. A variant's own `#[serde(…)]` attributes are not read by the `Deserialize` (none is used), nor are a
+/// field's: a field is read by its Rust name, a missing `Option` as `None` (so `#[serde(default)]` on an `Option`
+/// changes nothing), and a field cannot be `flatten`ed (that would bring the buffering back: make the variant a
+/// newtype instead).
 #[macro_export]
 macro_rules! tagged_enum {
     (
@@ -201,18 +218,17 @@ macro_rules! tagged_enum {
         let _ = $rest;
         Ok($name::$variant)
     }};
-    // A struct variant: its fields, read as a struct of their own.
+    // A struct variant: each field taken out of the object by its name.
     (@variant $name:ident $variant:ident $rest:ident
         { $( $(#[$fmeta:meta])* $field:ident : $fty:ty ),* }
     ) => {{
-        #[derive(serde::Deserialize)]
-        struct Fields { $( $(#[$fmeta])* $field : $fty ),* }
-        let fields = <Fields as serde::Deserialize>::deserialize($rest)?;
-        Ok($name::$variant { $( $field: fields.$field ),* })
+        #[allow(unused_mut)]
+        let mut rest = $rest;
+        Ok($name::$variant { $( $field: $crate::tagged::field::<$fty>(&mut rest, stringify!($field))? ),* })
     }};
     // A newtype variant: the inner value is the rest of the object.
     (@variant $name:ident $variant:ident $rest:ident ( $nty:ty )) => {
-        Ok($name::$variant(<$nty as serde::Deserialize>::deserialize($rest)?))
+        Ok($name::$variant(<$nty as serde::Deserialize>::deserialize($crate::tagged::Value::Object($rest))?))
     };
 
     (@adjacent $name:ident $variant:ident $content:ident $key:literal) => {{

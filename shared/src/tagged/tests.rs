@@ -1,7 +1,7 @@
 //! The tagged enums of this crate read back what serde's derive writes, every variant, the tag anywhere; and a
 //! wrongly shaped object is refused with serde's words, naming what is wrong.
 
-use super::round_trip_tags;
+use super::{round_trip_tags, Value};
 use crate::reactive::ast::{Pos, Signal as ProgramSignal, Span};
 use crate::reactive::diagnostic::{
     Code, Cycle, CycleKind, CycleLink, ExampleEvent, ExampleInstant, Expected, Found, LoopKind,
@@ -310,4 +310,28 @@ fn fields_beyond_the_variant_are_ignored_as_serde_does() {
     );
     let unit: Found = serde_json::from_str(r#"{"kind": "end_of_program", "text": null}"#).expect("read");
     assert_eq!(unit, Found::EndOfProgram);
+}
+
+#[test]
+fn a_field_is_taken_by_its_name_and_a_missing_option_is_none() {
+    let Value::Object(mut object) = serde_json::json!({"t_ms": 2.5, "note": null}) else {
+        unreachable!("an object")
+    };
+    assert_eq!(
+        super::field::<Option<String>>(&mut object, "name").expect("absent"),
+        None
+    );
+    assert_eq!(super::field::<Option<String>>(&mut object, "note").expect("null"), None);
+    assert_eq!(
+        super::field::<String>(&mut object, "name")
+            .expect_err("absent")
+            .to_string(),
+        "missing field `name`"
+    );
+    assert_eq!(super::field::<f64>(&mut object, "t_ms").expect("present"), 2.5);
+    // Taken out: the same field cannot be read twice.
+    assert_eq!(
+        super::field::<f64>(&mut object, "t_ms").expect_err("taken").to_string(),
+        "missing field `t_ms`"
+    );
 }
