@@ -7,8 +7,10 @@
 //! `Serialize` (the JSON is unchanged) and a `Deserialize` that reads the object once as a
 //! [`serde_json::Value`], takes the tag out and reads the rest as the variant's fields: the tag may stand
 //! anywhere in the object, unknown fields are ignored, and the errors are serde's own words (`missing field
-//! `code``, `unknown variant `x`, expected one of …`). Only what the variant reads is decoded by serde's derive,
-//! which for a plain struct needs no buffering.
+//! `code``, `unknown variant `x`, expected one of …`). A struct variant's fields are taken out of the object one
+//! by one ([`field`]), not through a struct derived per variant: the browser's code then holds one reader per
+//! field *type* rather than serde's visitors per variant. For the same reason the externally tagged enums the
+//! browser reads (serde's default form, which needs no buffering) are written with the macro too.
 
 pub use serde_json::{Error, Map, Value};
 
@@ -73,6 +75,34 @@ pub fn split_adjacent(
     Ok((tag_value, rest.remove(content).filter(|content| !content.is_null())))
 }
 
+/// An externally tagged value's variant name and what it holds: `"Name"` (a unit variant, `None`) or an object
+/// of exactly one key, `{"Name": …}`, as serde writes them.
+pub fn split_external(value: Value, expecting: &'static str) -> Result<(Value, Option<Value>), Error> {
+    match value {
+        Value::String(_) => Ok((value, None)),
+        Value::Object(object) if object.len() == 1 => {
+            let (name, inner) = object.into_iter().next().expect("one entry");
+            Ok((Value::String(name), Some(inner)))
+        }
+        Value::Object(_) => Err(Error::invalid_value(Unexpected::Map, &"map with a single key")),
+        other => Err(Error::invalid_type(unexpected(&other), &expecting)),
+    }
+}
+
+/// The fields of an externally tagged struct variant.
+pub fn struct_variant(inner: Option<Value>) -> Result<Map<String, Value>, Error> {
+    match inner {
+        Some(Value::Object(fields)) => Ok(fields),
+        Some(other) => Err(Error::invalid_type(unexpected(&other), &"struct variant")),
+        None => Err(Error::invalid_type(Unexpected::UnitVariant, &"struct variant")),
+    }
+}
+
+/// The value of an externally tagged newtype variant.
+pub fn newtype_variant(inner: Option<Value>) -> Result<Value, Error> {
+    inner.ok_or_else(|| Error::invalid_type(Unexpected::UnitVariant, &"newtype variant"))
+}
+
 /// The content of an adjacently tagged variant that has one.
 pub fn required(content: Option<Value>, name: &'static str) -> Result<Value, Error> {
     content.ok_or_else(|| Error::missing_field(name))
@@ -96,10 +126,12 @@ fn unexpected(value: &Value) -> Unexpected<'_> {
 
 /// An enum tagged as serde tags it, whose `Deserialize` needs no buffering (see the module's comment).
 ///
-/// The first attribute is serde's, in one of two forms: `#[serde(tag = "code", rename_all = "snake_case")]`
-/// (internally tagged: unit, struct and newtype variants, the newtype's fields beside the tag) or
+/// The first attribute is serde's, in one of three forms: `#[serde(tag = "code", rename_all = "snake_case")]`
+/// (internally tagged: unit, struct and newtype variants, the newtype's fields beside the tag),
 /// `#[serde(tag = "kind", content = "text", rename_all = "snake_case")]` (adjacently tagged: unit and newtype
-/// variants). The enum derives `Serialize` itself; every other attribute, the variants' included, stays as
+/// variants) or `#[serde(rename_all = "PascalCase")]` alone (externally tagged, serde's default: `"Name"` or
+/// `{"Name": …}`; unit, struct and newtype variants, the newtype's field may carry attributes such as
+/// thiserror's `#[from]`). The enum derives `Serialize` itself; every other attribute, the variants' included, stays as
 /// written. A variant's own `#[serde(…)]` attributes are not read by the `Deserialize` (none is used), nor are a
 /// field's: a field is read by its Rust name, a missing `Option` as `None` (so `#[serde(default)]` on an `Option`
 /// changes nothing), and a field cannot be `flatten`ed (that would bring the buffering back: make the variant a
@@ -213,6 +245,58 @@ macro_rules! tagged_enum {
         }
     };
 
+    (
+        #[serde(rename_all = $rename:literal)]
+        $(#[$meta:meta])*
+        $vis:vis enum $name:ident {
+            $(
+                $(#[$vmeta:meta])*
+                $variant:ident
+                $( { $( $(#[$fmeta:meta])* $field:ident : $fty:ty ),* $(,)? } )?
+                $( ( $(#[$nmeta:meta])* $nty:ty ) )?
+            ),* $(,)?
+        }
+    ) => {
+        $(#[$meta])*
+        #[derive(serde::Serialize)]
+        #[serde(rename_all = $rename)]
+        $vis enum $name {
+            $(
+                $(#[$vmeta])*
+                $variant
+                $( { $( $(#[$fmeta])* $field : $fty ),* } )?
+                $( ( $(#[$nmeta])* $nty ) )?
+            ),*
+        }
+
+        impl<'de> serde::Deserialize<'de> for $name {
+            fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+                fn decode(value: $crate::tagged::Value) -> Result<$name, $crate::tagged::Error> {
+                    #[derive(serde::Deserialize)]
+                    #[serde(rename_all = $rename)]
+                    enum Tag { $( $variant ),* }
+                    let (tag, inner) = $crate::tagged::split_external(value, concat!("enum ", stringify!($name)))?;
+                    match <Tag as serde::Deserialize>::deserialize(tag)? {
+                        $(
+                            Tag::$variant => $crate::tagged_enum!(
+                                @external $name $variant inner
+                                $( { $( $(#[$fmeta])* $field : $fty ),* } )?
+                                $( ( $nty ) )?
+                            ),
+                        )*
+                    }
+                }
+                $crate::tagged::through_value(deserializer, decode)
+            }
+        }
+
+        impl $name {
+            /// How many variants the enum has (a test checks its samples cover them all).
+            #[cfg(test)]
+            pub(crate) const VARIANT_COUNT: usize = [$( stringify!($variant) ),*].len();
+        }
+    };
+
     // A unit variant: whatever else the object holds is ignored, as serde's derive does.
     (@variant $name:ident $variant:ident $rest:ident) => {{
         let _ = $rest;
@@ -229,6 +313,23 @@ macro_rules! tagged_enum {
     // A newtype variant: the inner value is the rest of the object.
     (@variant $name:ident $variant:ident $rest:ident ( $nty:ty )) => {
         Ok($name::$variant(<$nty as serde::Deserialize>::deserialize($crate::tagged::Value::Object($rest))?))
+    };
+
+    (@external $name:ident $variant:ident $inner:ident) => {{
+        let _ = $inner;
+        Ok($name::$variant)
+    }};
+    (@external $name:ident $variant:ident $inner:ident
+        { $( $(#[$fmeta:meta])* $field:ident : $fty:ty ),* }
+    ) => {{
+        #[allow(unused_mut)]
+        let mut fields = $crate::tagged::struct_variant($inner)?;
+        Ok($name::$variant { $( $field: $crate::tagged::field::<$fty>(&mut fields, stringify!($field))? ),* })
+    }};
+    (@external $name:ident $variant:ident $inner:ident ( $nty:ty )) => {
+        Ok($name::$variant(<$nty as serde::Deserialize>::deserialize(
+            $crate::tagged::newtype_variant($inner)?,
+        )?))
     };
 
     (@adjacent $name:ident $variant:ident $content:ident $key:literal) => {{
@@ -279,6 +380,37 @@ where
         }
     }
     Ok(tags)
+}
+
+/// Checks that every sample of an externally tagged enum, written by serde's derived `Serialize`, reads back
+/// equal from the JSON value and from its text; gives the variant names seen, or the first sample that does not
+/// come back and how.
+pub fn round_trip_names<T>(samples: &[T]) -> Result<std::collections::BTreeSet<String>, String>
+where
+    T: serde::Serialize + serde::de::DeserializeOwned + PartialEq + std::fmt::Debug,
+{
+    let mut names = std::collections::BTreeSet::new();
+    for sample in samples {
+        let value = serde_json::to_value(sample).map_err(|e| format!("{sample:?} is not written: {e}"))?;
+        match T::deserialize(value.clone()) {
+            Ok(read) if read == *sample => {}
+            Ok(read) => return Err(format!("{value} reads as {read:?}, not {sample:?}")),
+            Err(e) => return Err(format!("{value} does not read: {e}")),
+        }
+        let text = value.to_string();
+        match serde_json::from_str::<T>(&text) {
+            Ok(read) if read == *sample => {}
+            Ok(read) => return Err(format!("{text} reads as {read:?}, not {sample:?}")),
+            Err(e) => return Err(format!("{text} does not read: {e}")),
+        }
+        let name = match value {
+            Value::String(name) => name,
+            Value::Object(object) if object.len() == 1 => object.keys().next().cloned().unwrap_or_default(),
+            _ => return Err(format!("{sample:?} is not written externally tagged: {text}")),
+        };
+        names.insert(name);
+    }
+    Ok(names)
 }
 
 #[cfg(test)]

@@ -6,8 +6,9 @@ use crate::reactive::ast::{Pos, Signal as ProgramSignal, Span};
 use crate::reactive::diagnostic::{
     Code, Cycle, CycleKind, CycleLink, ExampleEvent, ExampleInstant, Expected, Found, LoopKind,
 };
-use crate::reactive::{Builtin, Keyword};
+use crate::reactive::{Builtin, Keyword, RuntimeError};
 use crate::sensors::{AlignRefusal, Signal};
+use crate::{GeometryError, Refusal};
 
 /// Every variant has a sample, and each reads back equal.
 fn covers<T>(samples: &[T], tag: &str, variants: usize)
@@ -334,4 +335,156 @@ fn a_field_is_taken_by_its_name_and_a_missing_option_is_none() {
         super::field::<f64>(&mut object, "t_ms").expect_err("taken").to_string(),
         "missing field `t_ms`"
     );
+}
+
+/// Every variant of the externally tagged enums has a sample, and each reads back equal.
+fn covers_names<T>(samples: &[T], variants: usize)
+where
+    T: serde::Serialize + serde::de::DeserializeOwned + PartialEq + std::fmt::Debug,
+{
+    let names = super::round_trip_names(samples).unwrap_or_else(|why| panic!("{why}"));
+    assert_eq!(names.len(), variants, "a sample for every variant: {names:?}");
+}
+
+fn refusals() -> Vec<Refusal> {
+    vec![
+        Refusal::InvalidTarget {
+            reason: "target.x is NaN".into(),
+        },
+        Refusal::BelowFloor {
+            z_m: -0.25,
+            floor_m: 0.0,
+        },
+        Refusal::TooCloseToCoils {
+            cable: 'B',
+            below_m: 0.05,
+            min_m: 0.2,
+        },
+        Refusal::CableTooLong {
+            cable: 'C',
+            needed_m: 7.5,
+            max_m: 6.0,
+        },
+        Refusal::CableTooShort {
+            cable: 'D',
+            needed_m: 0.1,
+            min_m: 0.3,
+        },
+        Refusal::Slack {
+            cable: 'A',
+            best_n: 0.5,
+            min_n: 2.0,
+        },
+        Refusal::TensionTooHigh {
+            cable: 'A',
+            needed_n: 120.0,
+            max_n: 80.0,
+        },
+    ]
+}
+
+#[test]
+fn the_externally_tagged_enums_read_back_what_serde_writes() {
+    covers_names(&refusals(), Refusal::VARIANT_COUNT);
+    let mut geometry = vec![
+        GeometryError::non_finite("target.x"),
+        GeometryError::NonPositive {
+            field: "drum radius".into(),
+            value: -1.0,
+        },
+        GeometryError::OutOfRange {
+            field: "z".into(),
+            value: 9.0,
+            min: 0.0,
+            max: 3.0,
+        },
+        GeometryError::CoilCount { got: 2, min: 3, max: 8 },
+        GeometryError::WrongCount {
+            what: "cable lengths".into(),
+            expected: 4,
+            got: 3,
+        },
+        GeometryError::DegenerateLayout {
+            reason: "coils on one line".into(),
+        },
+        GeometryError::TriangleInequality {
+            face: "ABD".into(),
+            longest_m: 5.0,
+            other_sum_m: 4.0,
+        },
+        GeometryError::CayleyMenger {
+            z_d_squared_m2: -0.5,
+            tolerance_m2: 0.01,
+        },
+        GeometryError::DistanceBelowHeightDifference {
+            pair: "AC".into(),
+            distance_m: 0.1,
+            height_difference_m: 0.5,
+        },
+        GeometryError::NoCommonPoint {
+            detail: "no point lies within reach".into(),
+        },
+        GeometryError::NotConverged {
+            what: "forward kinematics".into(),
+            iterations: 50,
+        },
+        GeometryError::TooFewPoses { needed: 6, given: 2 },
+        GeometryError::PosesBunched {
+            spread_m: 0.05,
+            needed_m: 0.3,
+        },
+        GeometryError::PoorlyDetermined {
+            mode: "a shift along x".into(),
+            uncertainty_m: 0.02,
+            advice: "more poses spread along x".into(),
+        },
+    ];
+    geometry.extend(refusals().into_iter().map(GeometryError::Refused));
+    covers_names(&geometry, GeometryError::VARIANT_COUNT);
+    let at = Span {
+        start: pos(3),
+        end: pos(4),
+    };
+    let runtime = [
+        RuntimeError::NotConstructive,
+        RuntimeError::DivisionByZero { at },
+        RuntimeError::SquareRootOfNegative { at },
+        RuntimeError::TooLarge { at },
+        RuntimeError::NoValue { signal: "h".into(), at },
+        RuntimeError::UnknownVariable { name: "n".into(), at },
+        RuntimeError::ValueConflict { signal: "h".into(), at },
+        RuntimeError::CoordinateTooLarge { at },
+    ];
+    covers_names(&runtime, RuntimeError::VARIANT_COUNT);
+}
+
+#[test]
+fn a_wrongly_shaped_externally_tagged_value_is_refused_naming_what_is_wrong() {
+    assert_eq!(
+        refusal::<Refusal>(r#"{"BelowFloor": {"z_m": -0.25}}"#),
+        "missing field `floor_m`"
+    );
+    let unknown = refusal::<Refusal>(r#"{"Underground": {}}"#);
+    assert!(
+        unknown.starts_with("unknown variant `Underground`, expected one of `InvalidTarget`"),
+        "{unknown}"
+    );
+    assert_eq!(
+        refusal::<Refusal>(r#"{"BelowFloor": {"z_m": 1}, "Slack": {}}"#),
+        "invalid value: map, expected map with a single key"
+    );
+    assert_eq!(
+        refusal::<Refusal>(r#""BelowFloor""#),
+        "invalid type: unit variant, expected struct variant"
+    );
+    assert_eq!(
+        refusal::<GeometryError>(r#""Refused""#),
+        "invalid type: unit variant, expected newtype variant"
+    );
+    assert_eq!(
+        refusal::<RuntimeError>("3"),
+        "invalid type: integer `3`, expected enum RuntimeError"
+    );
+    let unit: RuntimeError = serde_json::from_str(r#""not_constructive""#).expect("read");
+    assert_eq!(unit, RuntimeError::NotConstructive);
 }
