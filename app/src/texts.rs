@@ -94,7 +94,8 @@ pub async fn load(locale: Locale) -> Result<(), String> {
         return Err(format!("{} {}", response.status(), response.url()));
     }
     let text = response.text().await.map_err(|error| error.to_string())?;
-    let texts: Vec<String> = serde_json::from_str(&text).map_err(|error| error.to_string())?;
+    // Through the browser's JSON.parse like every answer: serde_json's text parser is then not in the WASM.
+    let texts: Vec<String> = crate::json::parse(&text)?;
     table::install(locale, texts);
     Ok(())
 }
