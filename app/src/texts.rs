@@ -94,8 +94,19 @@ pub async fn load(locale: Locale) -> Result<(), String> {
         return Err(format!("{} {}", response.status(), response.url()));
     }
     let text = response.text().await.map_err(|error| error.to_string())?;
-    // Through the browser's JSON.parse like every answer: serde_json's text parser is then not in the WASM.
-    let texts: Vec<String> = crate::json::parse(&text)?;
+    // The browser's JSON.parse, each string taken as it is: serde_json's text parser is then not in the WASM,
+    // and the thousand texts do not go through a `serde_json::Value` before the page can hydrate.
+    use wasm_bindgen::JsCast;
+    let not_texts = || format!("{} is not a JSON array of strings", url(locale));
+    let array: js_sys::Array = js_sys::JSON::parse(&text)
+        .ok()
+        .and_then(|value| value.dyn_into().ok())
+        .ok_or_else(not_texts)?;
+    let texts: Vec<String> = array
+        .iter()
+        .map(|text| text.as_string())
+        .collect::<Option<_>>()
+        .ok_or_else(not_texts)?;
     table::install(locale, texts);
     Ok(())
 }
