@@ -187,11 +187,7 @@ macro_rules! tagged_enum {
             }
         }
 
-        impl $name {
-            /// How many variants the enum has (a test checks its samples cover them all).
-            #[cfg(test)]
-            pub(crate) const VARIANT_COUNT: usize = [$( stringify!($variant) ),*].len();
-        }
+        $crate::tagged_enum!(@count $name $( $variant )*);
     };
 
     (
@@ -238,11 +234,7 @@ macro_rules! tagged_enum {
             }
         }
 
-        impl $name {
-            /// How many variants the enum has (a test checks its samples cover them all).
-            #[cfg(test)]
-            pub(crate) const VARIANT_COUNT: usize = [$( stringify!($variant) ),*].len();
-        }
+        $crate::tagged_enum!(@count $name $( $variant )*);
     };
 
     (
@@ -290,8 +282,18 @@ macro_rules! tagged_enum {
             }
         }
 
+        $crate::tagged_enum!(@count $name $( $variant )*);
+    };
+
+    // A struct variant of any form, from the object of its fields: each taken out by its name.
+    (@fields $name:ident $variant:ident $object:ident { $( $field:ident : $fty:ty ),* }) => {{
+        #[allow(unused_mut)]
+        let mut object = $object;
+        Ok($name::$variant { $( $field: $crate::tagged::field::<$fty>(&mut object, stringify!($field))? ),* })
+    }};
+    // How many variants the enum has (a test checks its samples cover them all).
+    (@count $name:ident $( $variant:ident )*) => {
         impl $name {
-            /// How many variants the enum has (a test checks its samples cover them all).
             #[cfg(test)]
             pub(crate) const VARIANT_COUNT: usize = [$( stringify!($variant) ),*].len();
         }
@@ -305,11 +307,9 @@ macro_rules! tagged_enum {
     // A struct variant: each field taken out of the object by its name.
     (@variant $name:ident $variant:ident $rest:ident
         { $( $(#[$fmeta:meta])* $field:ident : $fty:ty ),* }
-    ) => {{
-        #[allow(unused_mut)]
-        let mut rest = $rest;
-        Ok($name::$variant { $( $field: $crate::tagged::field::<$fty>(&mut rest, stringify!($field))? ),* })
-    }};
+    ) => {
+        $crate::tagged_enum!(@fields $name $variant $rest { $( $field : $fty ),* })
+    };
     // A newtype variant: the inner value is the rest of the object.
     (@variant $name:ident $variant:ident $rest:ident ( $nty:ty )) => {
         Ok($name::$variant(<$nty as serde::Deserialize>::deserialize($crate::tagged::Value::Object($rest))?))
@@ -322,9 +322,8 @@ macro_rules! tagged_enum {
     (@external $name:ident $variant:ident $inner:ident
         { $( $(#[$fmeta:meta])* $field:ident : $fty:ty ),* }
     ) => {{
-        #[allow(unused_mut)]
-        let mut fields = $crate::tagged::struct_variant($inner)?;
-        Ok($name::$variant { $( $field: $crate::tagged::field::<$fty>(&mut fields, stringify!($field))? ),* })
+        let fields = $crate::tagged::struct_variant($inner)?;
+        $crate::tagged_enum!(@fields $name $variant fields { $( $field : $fty ),* })
     }};
     (@external $name:ident $variant:ident $inner:ident ( $nty:ty )) => {
         Ok($name::$variant(<$nty as serde::Deserialize>::deserialize(
@@ -343,6 +342,20 @@ macro_rules! tagged_enum {
     };
 }
 
+/// `sample` as serde's derived `Serialize` writes it (what the server sends), once checked to read back equal
+/// from that value (as the browser reads it: `JSON.parse`, then the value).
+fn written_and_read_back<T>(sample: &T) -> Result<Value, String>
+where
+    T: serde::Serialize + serde::de::DeserializeOwned + PartialEq + std::fmt::Debug,
+{
+    let value = serde_json::to_value(sample).map_err(|e| format!("{sample:?} is not written: {e}"))?;
+    match T::deserialize(value.clone()) {
+        Ok(read) if read == *sample => Ok(value),
+        Ok(read) => Err(format!("{value} reads as {read:?}, not {sample:?}")),
+        Err(e) => Err(format!("{value} does not read: {e}")),
+    }
+}
+
 /// Checks that every sample, written by serde's derived `Serialize` (what the server sends), reads back equal
 /// through its `Deserialize` from the JSON value (as the browser reads it: `JSON.parse` then the value), and
 /// reads from the JSON text (as the server reads it) the same with the tag moved to the object's end; gives the
@@ -354,12 +367,7 @@ where
 {
     let mut tags = std::collections::BTreeSet::new();
     for sample in samples {
-        let value = serde_json::to_value(sample).map_err(|e| format!("{sample:?} is not written: {e}"))?;
-        match T::deserialize(value.clone()) {
-            Ok(read) if read == *sample => {}
-            Ok(read) => return Err(format!("{value} reads as {read:?}, not {sample:?}")),
-            Err(e) => return Err(format!("{value} does not read: {e}")),
-        }
+        let value = written_and_read_back(sample)?;
         let text = value.to_string();
         let Value::Object(mut object) = value else {
             return Err(format!("{sample:?} is not written as an object: {text}"));
@@ -391,12 +399,7 @@ where
 {
     let mut names = std::collections::BTreeSet::new();
     for sample in samples {
-        let value = serde_json::to_value(sample).map_err(|e| format!("{sample:?} is not written: {e}"))?;
-        match T::deserialize(value.clone()) {
-            Ok(read) if read == *sample => {}
-            Ok(read) => return Err(format!("{value} reads as {read:?}, not {sample:?}")),
-            Err(e) => return Err(format!("{value} does not read: {e}")),
-        }
+        let value = written_and_read_back(sample)?;
         let text = value.to_string();
         match serde_json::from_str::<T>(&text) {
             Ok(read) if read == *sample => {}
